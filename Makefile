@@ -1,0 +1,45 @@
+# lcplan: the two commands a user needs are `make demo` and `make test`; both install missing
+# Debian packages first (deploy/install-deps.sh), so each works on a fresh Debian 12 machine.
+BUILD_DIR ?= build
+BUILD_TYPE ?= RelWithDebInfo
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build test demo bench fuzz models clean format
+
+all: build
+
+deps:
+	@bash deploy/install-deps.sh
+
+configure:
+	@cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS) > /dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+	@if [ -x $(BUILD_DIR)/bin/lcplan-prep ]; then bash deploy/bundle-maps.sh $(BUILD_DIR); fi
+
+test: deps build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+demo: deps build
+	@bash deploy/demo.sh $(BUILD_DIR)
+
+bench: deps build
+	@bash bench/run.sh $(BUILD_DIR)
+
+fuzz: deps
+	@cmake -S . -B $(BUILD_DIR)-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DLCPLAN_BUILD_FUZZERS=ON \
+	  -DLCPLAN_BUILD_BENCHMARKS=OFF > /dev/null
+	@cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target lcplan-fuzzers
+	@bash tests/fuzz/run.sh $(BUILD_DIR)-fuzz
+
+models: deps build
+	@bash deploy/make-models.sh $(BUILD_DIR)
+
+format:
+	@git ls-files '*.h' '*.cc' | xargs clang-format -i
+
+clean:
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR)-fuzz

@@ -1,0 +1,62 @@
+# Helpers shared by every CMakeLists.txt of lcplan.
+
+# Project-code compile settings: C++20, -Wall -Wextra, warnings as errors (project targets only).
+function(lcplan_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+endfunction()
+
+# lcplan_library(NAME SOURCES a.cc b.cc DEPS lib1 lib2)
+# A static library of core code with the public include directory core/include.
+function(lcplan_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  lcplan_target_defaults(${name})
+endfunction()
+
+# lcplan_executable(NAME SOURCES ... DEPS ...): a program that lands in build/bin/.
+function(lcplan_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  lcplan_target_defaults(${name})
+endfunction()
+
+# lcplan_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s]): one GoogleTest executable,
+# registered with ctest test by test (gtest_discover_tests), run from the source tree so tests can
+# read data/maps and models/.
+function(lcplan_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE LCPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             LCPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  lcplan_target_defaults(${name})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# lcplan_benchmark(NAME SOURCES ... DEPS ...): a Google Benchmark program in build/bin/.
+function(lcplan_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  target_compile_definitions(${name} PRIVATE LCPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  lcplan_target_defaults(${name})
+endfunction()
+
+# Adds a sub-directory only where it has a CMakeLists.txt (parts of the tree grow one by one).
+macro(lcplan_optional_subdirectory dir)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endmacro()

@@ -1,0 +1,3 @@
+lcplan_library(lcplan_artifact
+  SOURCES artifact.cc
+  DEPS lcplan_proto absl::status absl::str_format ZLIB::ZLIB)

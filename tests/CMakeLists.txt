@@ -1,0 +1,13 @@
+# GoogleTest suites, one folder per module; fuzz targets in tests/fuzz.
+add_subdirectory(dynamics)
+add_subdirectory(proto)
+lcplan_optional_subdirectory(image)
+lcplan_optional_subdirectory(map)
+lcplan_optional_subdirectory(medial)
+lcplan_optional_subdirectory(learn)
+lcplan_optional_subdirectory(plan)
+lcplan_optional_subdirectory(server)
+lcplan_optional_subdirectory(client)
+if(LCPLAN_BUILD_FUZZERS)
+  lcplan_optional_subdirectory(fuzz)
+endif()
