@@ -71,15 +71,15 @@ TEST_P(OmplSpaceTest, OmplRrtSolvesObstacleFreeProblem) {
   ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   ToOmpl(robot, State{1, 1, 0, 0, 0}, start.get());
   ToOmpl(robot, State{7, 6, 0, 0, 0}, goal.get());
-  // Goal region: within 0.5 m (plus the other components' distance, small for wheel speeds).
-  setup.setStartAndGoalStates(start, goal, robot.system() == System::kFirstOrder ? 2.0 : 2.5);
+  // Goal region: OMPL distance (position + heading [+ 0.5 x wheel speeds]) below 1.
+  setup.setStartAndGoalStates(start, goal, 1.0);
   setup.setPlanner(std::make_shared<oc::RRT>(si));
   const ob::PlannerStatus status = setup.solve(20.0);
   ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION);
   oc::PathControl& path = setup.getSolutionPath();
   EXPECT_TRUE(path.check());
   const State end = FromOmpl(robot, path.getStates().back());
-  EXPECT_LT(DistanceE(end, State{7, 6, 0, 0, 0}), 2.5);
+  EXPECT_LT(DistanceE(end, State{7, 6, 0, 0, 0}), 1.0);
   for (double d : path.getControlDurations()) {
     const double steps = d / robot.step_s();
     EXPECT_NEAR(steps, std::round(steps), 1e-9);
