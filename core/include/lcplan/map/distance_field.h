@@ -1,0 +1,76 @@
+// Exact Euclidean distance transform of a GridMap (Meijster et al. 2000, linear in cells) and its
+// feature transform (the nearest obstacle cell of every cell).
+//
+// Obstacle model (used by every clearance in lcplan): each blocked cell is a disc of diameter
+// resolution_m inscribed in the cell, and the map's border is blocked — the ring of cells just
+// outside the map counts as blocked cells. So, for a point p,
+//     clearance(p) = (distance from p to the nearest blocked or outside cell CENTRE) - res / 2,
+// which is exact for straight walls of cells (and for the map edge) and cuts a lone convex cell
+// corner by at most (sqrt(2) - 1) / 2 * res (0.02 m at 0.1 m/cell). clearance is 1-Lipschitz.
+// The field stores clearance at every free cell's centre (0 in blocked cells), in metres, and the
+// exact squared centre distance in cells (an integer).
+//
+// Thread-safety: immutable after construction; share freely.
+#ifndef LCPLAN_MAP_DISTANCE_FIELD_H_
+#define LCPLAN_MAP_DISTANCE_FIELD_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "lcplan/map/grid_map.h"
+
+namespace lcplan::map {
+
+// A cell position that may lie on the blocked ring outside the map: col in [-1, width],
+// row in [-1, height].
+struct Cell {
+  int col = 0;
+  int row = 0;
+  friend bool operator==(const Cell&, const Cell&) = default;
+};
+
+class DistanceField {
+ public:
+  DistanceField() = default;
+
+  // Exact EDT + feature transform of `map`. O(cells) time and memory.
+  static DistanceField Compute(const GridMap& map);
+  // A field without feature transform from stored clearances (a loaded bundle). `clearance_m`
+  // has width * height entries. Errors: kInvalidArgument on size mismatch or a negative /
+  // non-finite value (message names the cell).
+  static absl::StatusOr<DistanceField> FromClearance(int width, int height, double resolution_m,
+                                                     std::vector<float> clearance_m);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution_m() const { return resolution_m_; }
+
+  // Clearance of the cell's centre, metres (0 for blocked cells). REQUIRES: in bounds.
+  float clearance_m(size_t index) const { return clearance_m_[index]; }
+  float clearance_m(int col, int row) const { return clearance_m_[Index(col, row)]; }
+  const std::vector<float>& clearance() const { return clearance_m_; }
+
+  // Only after Compute (has_features() true):
+  bool has_features() const { return !feature_.empty(); }
+  // Squared distance, in cells, from the cell's centre to its nearest blocked/outside cell centre
+  // (0 for blocked cells).
+  int64_t squared_distance_cells(int col, int row) const;
+  // The nearest blocked or outside cell (ties broken deterministically).
+  Cell nearest_obstacle(int col, int row) const;
+
+ private:
+  size_t Index(int col, int row) const { return static_cast<size_t>(row) * width_ + col; }
+
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_m_ = kDefaultResolutionM;
+  std::vector<float> clearance_m_;
+  // Nearest obstacle per cell, packed as (row + 1) * (width + 2) + (col + 1) in the padded grid.
+  std::vector<uint32_t> feature_;
+};
+
+}  // namespace lcplan::map
+
+#endif  // LCPLAN_MAP_DISTANCE_FIELD_H_

@@ -1,0 +1,132 @@
+#include "lcplan/map/distance_field.h"
+
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace lcplan::map {
+namespace {
+
+int64_t FloorDiv(int64_t n, int64_t d) {  // d > 0
+  return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
+
+}  // namespace
+
+// Meijster, Roerdink, Hesselink (2000) on the grid padded with a blocked ring, keeping the nearest
+// obstacle of every cell (feature transform).
+DistanceField DistanceField::Compute(const GridMap& map) {
+  DistanceField f;
+  f.width_ = map.width();
+  f.height_ = map.height();
+  f.resolution_m_ = map.resolution_m();
+  const int pw = f.width_ + 2, ph = f.height_ + 2;
+  const size_t padded = static_cast<size_t>(pw) * ph;
+  // Phase 1: per padded column, distance to (and row of) the nearest obstacle in the column.
+  std::vector<int32_t> g(padded), grow(padded);
+  auto blocked = [&](int pc, int pr) { return map.IsBlocked(pc - 1, pr - 1); };
+  for (int pc = 0; pc < pw; ++pc) {
+    g[pc] = 0;
+    grow[pc] = 0;
+    for (int pr = 1; pr < ph; ++pr) {
+      const size_t i = static_cast<size_t>(pr) * pw + pc;
+      if (blocked(pc, pr)) {
+        g[i] = 0;
+        grow[i] = pr;
+      } else {
+        g[i] = g[i - pw] + 1;
+        grow[i] = grow[i - pw];
+      }
+    }
+    for (int pr = ph - 2; pr >= 0; --pr) {
+      const size_t i = static_cast<size_t>(pr) * pw + pc;
+      if (g[i + pw] + 1 < g[i]) {
+        g[i] = g[i + pw] + 1;
+        grow[i] = grow[i + pw];
+      }
+    }
+  }
+  // Phase 2: per map row, lower envelope of the column parabolas.
+  f.feature_.resize(map.cell_count());
+  f.clearance_m_.resize(map.cell_count());
+  std::vector<int32_t> s(pw), t(pw);
+  std::vector<int64_t> g2(pw);
+  for (int pr = 1; pr < ph - 1; ++pr) {
+    const size_t base = static_cast<size_t>(pr) * pw;
+    for (int x = 0; x < pw; ++x) g2[x] = static_cast<int64_t>(g[base + x]) * g[base + x];
+    auto fval = [&](int64_t x, int i) { return (x - i) * (x - i) + g2[i]; };
+    int q = 0;
+    s[0] = 0;
+    t[0] = 0;
+    for (int u = 1; u < pw; ++u) {
+      while (q >= 0 && fval(t[q], s[q]) > fval(t[q], u)) --q;
+      if (q < 0) {
+        q = 0;
+        s[0] = u;
+      } else {
+        const int64_t i = s[q];
+        const int64_t w =
+            1 + FloorDiv(static_cast<int64_t>(u) * u - i * i + g2[u] - g2[i], 2 * (u - i));
+        if (w < pw) {
+          ++q;
+          s[q] = u;
+          t[q] = static_cast<int32_t>(w);
+        }
+      }
+    }
+    const int row = pr - 1;
+    for (int u = pw - 1; u >= 0; --u) {
+      const int fc = s[q];
+      if (u >= 1 && u <= f.width_) {
+        const size_t cell = static_cast<size_t>(row) * f.width_ + (u - 1);
+        const int fr = grow[base + fc];
+        f.feature_[cell] = static_cast<uint32_t>(fr) * pw + fc;
+        const int64_t dx = u - fc, dy = pr - fr;
+        const int64_t d2 = dx * dx + dy * dy;
+        f.clearance_m_[cell] =
+            d2 == 0
+                ? 0.0f
+                : static_cast<float>((std::sqrt(static_cast<double>(d2)) - 0.5) * f.resolution_m_);
+      }
+      if (u == t[q]) --q;
+    }
+  }
+  return f;
+}
+
+absl::StatusOr<DistanceField> DistanceField::FromClearance(int width, int height,
+                                                           double resolution_m,
+                                                           std::vector<float> clearance_m) {
+  const size_t cells = static_cast<size_t>(std::max(width, 0)) * std::max(height, 0);
+  if (width < 1 || height < 1 || clearance_m.size() != cells) {
+    return absl::InvalidArgumentError(absl::StrCat("clearance_m has ", clearance_m.size(),
+                                                   " entries, expected ", width, "x", height));
+  }
+  for (size_t i = 0; i < cells; ++i) {
+    if (!std::isfinite(clearance_m[i]) || clearance_m[i] < 0.0f) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("clearance_m[", i, "] = ", clearance_m[i], " is not a distance"));
+    }
+  }
+  DistanceField f;
+  f.width_ = width;
+  f.height_ = height;
+  f.resolution_m_ = resolution_m;
+  f.clearance_m_ = std::move(clearance_m);
+  return f;
+}
+
+int64_t DistanceField::squared_distance_cells(int col, int row) const {
+  const Cell c = nearest_obstacle(col, row);
+  const int64_t dx = c.col - col, dy = c.row - row;
+  return dx * dx + dy * dy;
+}
+
+Cell DistanceField::nearest_obstacle(int col, int row) const {
+  const uint32_t p = feature_[Index(col, row)];
+  const int pw = width_ + 2;
+  return Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
+}
+
+}  // namespace lcplan::map

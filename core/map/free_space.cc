@@ -1,0 +1,154 @@
+#include "lcplan/map/free_space.h"
+
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace lcplan::map {
+
+FreeSpace FreeSpace::Compute(const DistanceField& field, double radius_m) {
+  FreeSpace fs;
+  fs.width_ = field.width();
+  fs.height_ = field.height();
+  fs.resolution_m_ = field.resolution_m();
+  fs.radius_m_ = radius_m;
+  const size_t cells = static_cast<size_t>(fs.width_) * fs.height_;
+  fs.labels_.assign(cells, kNotFree);
+  constexpr int32_t kUnvisited = -2;
+  for (size_t i = 0; i < cells; ++i) {
+    if (field.clearance_m(i) >= radius_m) fs.labels_[i] = kUnvisited;
+  }
+  std::vector<uint32_t> stack;
+  for (size_t i = 0; i < cells; ++i) {
+    if (fs.labels_[i] != kUnvisited) continue;
+    const int32_t label = fs.component_count_++;
+    int64_t size = 0;
+    fs.labels_[i] = label;
+    stack.push_back(static_cast<uint32_t>(i));
+    while (!stack.empty()) {
+      const uint32_t c = stack.back();
+      stack.pop_back();
+      ++size;
+      const int col = static_cast<int>(c % fs.width_), row = static_cast<int>(c / fs.width_);
+      const int nbr[4][2] = {{col + 1, row}, {col - 1, row}, {col, row + 1}, {col, row - 1}};
+      for (const auto& n : nbr) {
+        if (n[0] < 0 || n[1] < 0 || n[0] >= fs.width_ || n[1] >= fs.height_) continue;
+        const size_t j = static_cast<size_t>(n[1]) * fs.width_ + n[0];
+        if (fs.labels_[j] == kUnvisited) {
+          fs.labels_[j] = label;
+          stack.push_back(static_cast<uint32_t>(j));
+        }
+      }
+    }
+    fs.component_sizes_.push_back(size);
+  }
+  return fs;
+}
+
+int32_t FreeSpace::Label(int col, int row) const {
+  if (col < 0 || row < 0 || col >= width_ || row >= height_) return kNotFree;
+  return labels_[static_cast<size_t>(row) * width_ + col];
+}
+
+int32_t FreeSpace::LabelAt(double x_m, double y_m) const {
+  const double cx = x_m / resolution_m_, cy = y_m / resolution_m_;
+  if (!(cx >= 0.0 && cy >= 0.0 && cx < width_ && cy < height_)) return kNotFree;
+  return Label(static_cast<int>(cx), static_cast<int>(cy));
+}
+
+bool FreeSpace::SameComponent(double ax_m, double ay_m, double bx_m, double by_m) const {
+  const int32_t a = LabelAt(ax_m, ay_m);
+  return a != kNotFree && a == LabelAt(bx_m, by_m);
+}
+
+absl::StatusOr<double> FreeSpace::ShortestPathLengthM(double ax_m, double ay_m, double bx_m,
+                                                      double by_m) const {
+  const int32_t la = LabelAt(ax_m, ay_m), lb = LabelAt(bx_m, by_m);
+  if (la == kNotFree) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("start (", ax_m, ", ", ay_m, ") is not in the free space"));
+  }
+  if (lb == kNotFree) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal (", bx_m, ", ", by_m, ") is not in the free space"));
+  }
+  if (la != lb) {
+    return absl::NotFoundError(absl::StrCat("start (", ax_m, ", ", ay_m, ") and goal (", bx_m, ", ",
+                                            by_m, ") are in different components"));
+  }
+  const int ac = static_cast<int>(ax_m / resolution_m_),
+            ar = static_cast<int>(ay_m / resolution_m_);
+  const int bc = static_cast<int>(bx_m / resolution_m_),
+            br = static_cast<int>(by_m / resolution_m_);
+  const double end_pieces =
+      std::hypot(ax_m - (ac + 0.5) * resolution_m_, ay_m - (ar + 0.5) * resolution_m_) +
+      std::hypot(bx_m - (bc + 0.5) * resolution_m_, by_m - (br + 0.5) * resolution_m_);
+  const size_t target = static_cast<size_t>(br) * width_ + bc;
+  // 16-connected moves: (dx, dy) and the cells their segment crosses besides the ends.
+  struct Move {
+    int dx, dy;
+    double len;
+    int n;          // number of intermediate cells
+    int via[2][2];  // intermediate cell offsets
+  };
+  std::vector<Move> moves;
+  for (int dx = -2; dx <= 2; ++dx) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      const int ax = std::abs(dx), ay = std::abs(dy);
+      if ((ax == 0 && ay == 0) || (ax == 2 && ay != 1) || (ay == 2 && ax != 1)) continue;
+      Move m{dx, dy, std::hypot(dx, dy), 0, {{0, 0}, {0, 0}}};
+      const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+      if (ax == 1 && ay == 1) {
+        m.n = 2;
+        m.via[0][0] = sx;  // both orthogonal neighbours: 4-connected path stays free
+        m.via[1][1] = sy;
+      } else if (ax == 2) {
+        m.n = 2;
+        m.via[0][0] = sx;
+        m.via[1][0] = sx;
+        m.via[1][1] = sy;
+      } else if (ay == 2) {
+        m.n = 2;
+        m.via[0][1] = sy;
+        m.via[1][0] = sx;
+        m.via[1][1] = sy;
+      }
+      moves.push_back(m);
+    }
+  }
+  const size_t cells = labels_.size();
+  std::vector<double> dist(cells, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, uint32_t>;  // (f = g + h, cell)
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  auto h = [&](int c, int r) { return std::hypot(c - bc, r - br); };
+  const size_t start = static_cast<size_t>(ar) * width_ + ac;
+  dist[start] = 0.0;
+  open.push({h(ac, ar), static_cast<uint32_t>(start)});
+  while (!open.empty()) {
+    const auto [f, cell] = open.top();
+    open.pop();
+    const int c = static_cast<int>(cell % width_), r = static_cast<int>(cell / width_);
+    const double g = dist[cell];
+    if (f > g + h(c, r) + 1e-9) continue;  // stale
+    if (cell == target) return g * resolution_m_ + end_pieces;
+    for (const Move& m : moves) {
+      const int nc = c + m.dx, nr = r + m.dy;
+      if (Label(nc, nr) == kNotFree) continue;
+      bool ok = true;
+      for (int k = 0; k < m.n && ok; ++k) ok = Label(c + m.via[k][0], r + m.via[k][1]) != kNotFree;
+      if (!ok) continue;
+      const size_t j = static_cast<size_t>(nr) * width_ + nc;
+      const double ng = g + m.len;
+      if (ng < dist[j]) {
+        dist[j] = ng;
+        open.push({ng + h(nc, nr), static_cast<uint32_t>(j)});
+      }
+    }
+  }
+  return absl::NotFoundError("no grid path between start and goal");
+}
+
+}  // namespace lcplan::map

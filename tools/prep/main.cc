@@ -1,0 +1,209 @@
+// lcplan-prep: offline map preparation.
+//   lcplan-prep bundle MAP.map -o OUT.lcmap [--resolution-m 0.1] [--radius-m 0.3] [--json]
+//   lcplan-prep render BUNDLE -o OUT.png [--goal x,y] [--region x0,y0,x1,y1] [--json]
+#include <openssl/evp.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "lcplan/map/bundle.h"
+#include "lcplan/map/grid_map.h"
+#include "render.h"
+
+namespace lcplan::prep {
+namespace {
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += absl::StrFormat("\\u%04x", static_cast<unsigned char>(c));
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string Sha256Hex(const std::string& bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr);
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) hex += absl::StrFormat("%02x", digest[i]);
+  return hex;
+}
+
+int Fail(const absl::Status& s) {
+  std::fprintf(stderr, "lcplan-prep: %s\n", std::string(s.message()).c_str());
+  return 1;
+}
+
+// One status line on stderr when it is a terminal.
+void Progress(const std::string& what) {
+  if (isatty(2) == 1) std::fprintf(stderr, "\r%s\033[K", what.c_str());
+}
+void ProgressDone() {
+  if (isatty(2) == 1) std::fprintf(stderr, "\r\033[K");
+}
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct BundleArgs {
+  std::string map_path;
+  std::string output;
+  double resolution_m = map::kDefaultResolutionM;
+  double radius_m = 0.3;
+  bool json = false;
+};
+
+int RunBundle(const BundleArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  absl::StatusOr<std::string> text = map::ReadFileToString(a.map_path);
+  if (!text.ok()) return Fail(text.status());
+  Progress("parsing " + a.map_path);
+  absl::StatusOr<map::GridMap> grid = map::ParseMovingAiMap(*text, a.map_path, a.resolution_m);
+  if (!grid.ok()) return Fail(grid.status());
+  map::BundleOptions options;
+  options.radius_m = a.radius_m;
+  options.source_file = std::filesystem::path(a.map_path).filename().string();
+  options.source_sha256 = Sha256Hex(*text);
+  Progress("building bundle of " + grid->name());
+  absl::StatusOr<std::shared_ptr<const map::Bundle>> bundle =
+      map::Bundle::Build(*std::move(grid), options);
+  if (!bundle.ok()) return Fail(bundle.status());
+  Progress("writing " + a.output);
+  if (absl::Status s = (*bundle)->Save(a.output); !s.ok()) return Fail(s);
+  ProgressDone();
+  const map::Bundle& b = **bundle;
+  const double elapsed = Seconds(t0);
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(a.output, ec);
+  if (a.json) {
+    std::printf(
+        "{\"map\":%s,\"output\":%s,\"width_cells\":%d,\"height_cells\":%d,\"resolution_m\":%g,"
+        "\"radius_m\":%g,\"free_cells\":%zu,\"robot_free_cells\":%lld,\"free_components\":%d,"
+        "\"medial_axis_nodes\":%zu,\"medial_axis_edges\":%zu,\"build_s\":%.4f,\"bytes\":%llu,"
+        "\"elapsed_s\":%.4f}\n",
+        JsonString(b.name()).c_str(), JsonString(a.output).c_str(), b.map().width(),
+        b.map().height(), b.resolution_m(), b.radius_m(), b.map().free_cells(),
+        static_cast<long long>([&] {
+          int64_t n = 0;
+          for (int64_t s : b.free_space().component_sizes()) n += s;
+          return n;
+        }()),
+        b.free_space().component_count(), b.medial_axis().node_count(),
+        b.medial_axis().edge_count(), b.build_elapsed_s(),
+        static_cast<unsigned long long>(ec ? 0 : bytes), elapsed);
+  } else {
+    std::printf("%s: %dx%d cells, %zu free, medial axis %zu nodes / %zu edges -> %s (%.2f s)\n",
+                b.name().c_str(), b.map().width(), b.map().height(), b.map().free_cells(),
+                b.medial_axis().node_count(), b.medial_axis().edge_count(), a.output.c_str(),
+                elapsed);
+  }
+  return 0;
+}
+
+struct RenderArgs {
+  std::string bundle_path;
+  std::string output;
+  std::vector<double> goal;
+  std::vector<double> region;
+  int panel_px = 720;
+  int arrow_spacing_px = 18;
+  double w = -1.0;
+  bool json = false;
+};
+
+int RunRender(const RenderArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  map::BundleRuntimeOptions runtime;
+  if (a.w >= 0.0) runtime.fields.w = a.w;
+  absl::StatusOr<std::shared_ptr<const map::Bundle>> bundle =
+      map::LoadBundle(a.bundle_path, runtime);
+  if (!bundle.ok()) return Fail(bundle.status());
+  RenderOptions o;
+  o.panel_px = a.panel_px;
+  o.arrow_spacing_px = a.arrow_spacing_px;
+  if (!a.goal.empty()) o.goal = std::array<double, 2>{a.goal[0], a.goal[1]};
+  if (!a.region.empty()) {
+    o.region = std::array<double, 4>{a.region[0], a.region[1], a.region[2], a.region[3]};
+  }
+  absl::StatusOr<image::Canvas> canvas = RenderBundle(**bundle, o);
+  if (!canvas.ok()) return Fail(canvas.status());
+  if (absl::Status s = canvas->WritePng(a.output); !s.ok()) return Fail(s);
+  if (a.json) {
+    std::printf(
+        "{\"bundle\":%s,\"output\":%s,\"width_px\":%d,\"height_px\":%d,\"elapsed_s\":%.4f}\n",
+        JsonString(a.bundle_path).c_str(), JsonString(a.output).c_str(), canvas->width(),
+        canvas->height(), Seconds(t0));
+  } else {
+    std::printf("%s: %dx%d px\n", a.output.c_str(), canvas->width(), canvas->height());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace lcplan::prep
+
+int main(int argc, char** argv) {
+  using lcplan::prep::BundleArgs;
+  using lcplan::prep::RenderArgs;
+  CLI::App app{
+      "lcplan-prep: map bundles (distance field, medial axis, vector fields) and pictures"};
+  app.require_subcommand(1);
+
+  BundleArgs b;
+  CLI::App* bundle = app.add_subcommand(
+      "bundle",
+      "Build the map bundle (.lcmap) of a MovingAI .map file: grid, clearance, medial "
+      "axis graph, repulsive field");
+  bundle->add_option("map", b.map_path, "MovingAI .map file")->required()->check(CLI::ExistingFile);
+  bundle->add_option("-o,--output", b.output, "output bundle (.lcmap)")->required();
+  bundle->add_option("--resolution-m", b.resolution_m, "cell size, metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bundle->add_option("--radius-m", b.radius_m, "robot disc radius, metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  bundle->add_flag("--json", b.json, "print one JSON line of results");
+
+  RenderArgs r;
+  CLI::App* render = app.add_subcommand(
+      "render", std::string("Draw a bundle as PNG: the map, the medial axis and U_rep; with "
+                            "--goal also U_att and U_int (one panel each).\n") +
+                    lcplan::prep::kRenderLegend);
+  render->add_option("bundle", r.bundle_path, "map bundle (.lcmap)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  render->add_option("-o,--output", r.output, "output PNG")->required();
+  render->add_option("--goal", r.goal, "goal x,y in metres (world frame: x right, y up)")
+      ->delimiter(',')
+      ->expected(2);
+  render->add_option("--region", r.region, "world rectangle x0,y0,x1,y1 in metres (a close-up)")
+      ->delimiter(',')
+      ->expected(4);
+  render->add_option("--panel-px", r.panel_px, "longest side of each panel, pixels")
+      ->capture_default_str();
+  render->add_option("--arrow-spacing-px", r.arrow_spacing_px, "arrow lattice spacing, pixels")
+      ->capture_default_str();
+  render->add_option("--w", r.w, "weight of U_rep in U_int (default: the library's)")
+      ->check(CLI::Range(0.0, 1.0));
+  render->add_flag("--json", r.json, "print one JSON line of results");
+
+  CLI11_PARSE(app, argc, argv);
+  if (app.got_subcommand(bundle)) return lcplan::prep::RunBundle(b);
+  if (app.got_subcommand(render)) return lcplan::prep::RunRender(r);
+  return 2;
+}
