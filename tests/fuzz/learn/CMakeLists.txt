@@ -1,0 +1,1 @@
+lcplan_fuzzer(learn_model_loader_fuzz SOURCES model_loader_fuzz.cc DEPS lcplan_learn)

@@ -1,0 +1,55 @@
+// The sub-commands of lcplan-train (private to the tool).
+#ifndef LCPLAN_TOOLS_TRAIN_COMMANDS_H_
+#define LCPLAN_TOOLS_TRAIN_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "lcplan/dynamics/dynamics.h"
+#include "lcplan/learn/datagen.h"
+#include "lcplan/learn/eval.h"
+#include "lcplan/learn/train.h"
+
+namespace lcplan::train {
+
+// The robot with core/dynamics' default parameters.
+inline dynamics::Robot DefaultRobot(dynamics::System system) {
+  return system == dynamics::System::kFirstOrder ? dynamics::Robot(dynamics::FirstOrderParams{})
+                                                 : dynamics::Robot(dynamics::SecondOrderParams{});
+}
+
+struct DatagenArgs {
+  std::string system;
+  std::string output;
+  bool json = false;
+  learn::DatagenOptions options;
+};
+void AddDatagenCommand(CLI::App& app, DatagenArgs& args);
+int RunDatagen(DatagenArgs& args);
+
+struct TrainArgs {
+  std::string data;
+  std::string output;
+  std::string hidden;
+  std::string curve_csv;
+  std::string curve_png;
+  bool json = false;
+  learn::TrainOptions options;
+};
+void AddTrainCommand(CLI::App& app, TrainArgs& args);
+// command_line is recorded in the model's TrainingInfo.
+int RunTrain(TrainArgs& args, const std::string& command_line);
+
+struct EvalArgs {
+  std::string model;
+  std::string data;
+  std::string png_dir;
+  bool json = false;
+  learn::EvalOptions options;
+};
+void AddEvalCommand(CLI::App& app, EvalArgs& args);
+int RunEval(EvalArgs& args);
+
+}  // namespace lcplan::train
+
+#endif  // LCPLAN_TOOLS_TRAIN_COMMANDS_H_

@@ -1,0 +1,193 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "commands.h"
+#include "lcplan/artifact/artifact.h"
+#include "lcplan/learn/controller.h"
+#include "lcplan/learn/eval.h"
+#include "plot.h"
+
+namespace lcplan::train {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// 500 target (blue) vs reached (red) end states joined by lines, in the start's body frame:
+// position, heading (on rings), and for second order wheel speeds. Like the paper's figure.
+absl::Status DrawPairs(const std::string& path, const learn::Controller& c,
+                       const std::vector<learn::EvalPair>& pairs) {
+  const bool second = c.system() == dynamics::System::kSecondOrder;
+  const int panels = second ? 3 : 2;
+  image::Canvas canvas(40 + panels * 420, 480);
+  const double reach = c.reach_m() * 1.05;
+  const auto body = [](const dynamics::State& from, const dynamics::State& s, double* x,
+                       double* y) {
+    const double dx = s.x - from.x, dy = s.y - from.y;
+    *x = std::cos(from.theta) * dx + std::sin(from.theta) * dy;
+    *y = -std::sin(from.theta) * dx + std::cos(from.theta) * dy;
+  };
+  const image::Rgb line = image::colors::kLightGray;
+  Axes e(&canvas, 60, 50, 360, 360, -reach, reach, -reach, reach);
+  Axes r(&canvas, 60 + 420, 50, 360, 360, -1.1, 1.1, -1.1, 1.1);
+  for (const learn::EvalPair& p : pairs) {
+    double tx, ty, rx, ry;
+    body(p.start, p.target, &tx, &ty);
+    body(p.start, p.reached, &rx, &ry);
+    e.Segment(tx, ty, rx, ry, line);
+    const double rad = 0.5 + 0.5 * std::min(1.0, std::hypot(tx, ty) / reach);
+    const double ta = dynamics::WrapAngle(p.target.theta - p.start.theta);
+    const double ra = dynamics::WrapAngle(p.reached.theta - p.start.theta);
+    r.Segment(rad * std::cos(ta), rad * std::sin(ta), rad * std::cos(ra), rad * std::sin(ra), line);
+  }
+  for (const learn::EvalPair& p : pairs) {
+    double tx, ty, rx, ry;
+    body(p.start, p.target, &tx, &ty);
+    body(p.start, p.reached, &rx, &ry);
+    e.Point(tx, ty, image::colors::kBlue);
+    e.Point(rx, ry, image::colors::kRed);
+    const double rad = 0.5 + 0.5 * std::min(1.0, std::hypot(tx, ty) / reach);
+    const double ta = dynamics::WrapAngle(p.target.theta - p.start.theta);
+    const double ra = dynamics::WrapAngle(p.reached.theta - p.start.theta);
+    r.Point(rad * std::cos(ta), rad * std::sin(ta), image::colors::kBlue);
+    r.Point(rad * std::cos(ra), rad * std::sin(ra), image::colors::kRed);
+  }
+  e.Frame("position (body frame)", "dx m", "dy m");
+  r.Frame("heading change", "cos", "sin");
+  if (second) {
+    const double v = c.robot().wheel_speed_max_mps() * 1.05;
+    Axes vel(&canvas, 60 + 840, 50, 360, 360, -v, v, -v, v);
+    for (const learn::EvalPair& p : pairs) {
+      vel.Segment(p.target.v_left, p.target.v_right, p.reached.v_left, p.reached.v_right, line);
+    }
+    for (const learn::EvalPair& p : pairs) {
+      vel.Point(p.target.v_left, p.target.v_right, image::colors::kBlue);
+      vel.Point(p.reached.v_left, p.reached.v_right, image::colors::kRed);
+    }
+    vel.Frame("wheel speeds", "v_left m/s", "v_right m/s");
+  }
+  canvas.DrawText(60, 450, "blue: target (actual)   red: reached with the predicted control",
+                  image::colors::kBlack, 2);
+  return canvas.WritePng(path);
+}
+
+absl::Status DrawHistogram(const std::string& path, const std::string& title,
+                           const std::string& x_label, const std::string& y_label,
+                           const std::vector<double>& counts, int bins, double lo, double hi) {
+  image::Canvas canvas(480, 480);
+  Axes a(&canvas, 70, 50, 380, 380, lo, hi, lo, hi);
+  a.HeatMap(counts, bins, bins, image::colors::kPurple);
+  a.Frame(title, x_label, y_label);
+  return canvas.WritePng(path);
+}
+
+// 2-D histogram of the dataset's controls (it should favour bang-bang: mass at the corners).
+std::vector<double> ControlHistogram(const v1::ControlDataset& d, int bins, double m) {
+  std::vector<double> counts(static_cast<size_t>(bins) * bins, 0.0);
+  const auto bin = [&](double u) {
+    return std::clamp(static_cast<int>(std::floor((u + m) / (2 * m) * bins)), 0, bins - 1);
+  };
+  for (int i = 0; i < d.steps_size(); ++i) {
+    counts[static_cast<size_t>(bin(d.control_left(i))) * bins + bin(d.control_right(i))] += 1;
+  }
+  return counts;
+}
+
+}  // namespace
+
+void AddEvalCommand(CLI::App& app, EvalArgs& a) {
+  CLI::App* cmd = app.add_subcommand("eval", "Evaluate a model: validation MSEs, reach errors");
+  cmd->add_option("--model", a.model, "model file (*.lcm)")->required();
+  cmd->add_option("--data", a.data, "the dataset it was trained on (for the validation MSEs)");
+  cmd->add_option("--targets", a.options.targets, "random reachable targets");
+  cmd->add_option("--seed", a.options.seed, "seed of the random targets");
+  cmd->add_option("--png-dir", a.png_dir, "write the pictures into this directory");
+  cmd->add_flag("--json", a.json, "print one JSON line of results");
+}
+
+int RunEval(EvalArgs& a) {
+  absl::StatusOr<std::shared_ptr<const learn::Controller>> c = learn::Controller::Load(a.model);
+  if (!c.ok()) {
+    std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(c.status().message()).c_str());
+    return 1;
+  }
+  v1::ControlDataset data;
+  const bool have_data = !a.data.empty();
+  if (have_data) {
+    if (absl::Status s = artifact::ReadArtifact(a.data, &data); !s.ok()) {
+      std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(s.message()).c_str());
+      return 1;
+    }
+  }
+  absl::StatusOr<learn::EvalResult> r =
+      learn::EvaluateController(**c, have_data ? &data : nullptr, a.options);
+  if (!r.ok()) {
+    std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(r.status().message()).c_str());
+    return 1;
+  }
+  std::vector<std::string> pictures;
+  if (!a.png_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.png_dir, ec);
+    const std::string stem = a.png_dir + "/" + std::filesystem::path(a.model).stem().string();
+    std::vector<absl::Status> status;
+    pictures.push_back(stem + ".pred_vs_actual.png");
+    status.push_back(DrawPairs(pictures.back(), **c, r->pairs));
+    const double m = (*c)->robot().control_max();
+    if (have_data) {
+      pictures.push_back(stem + ".controls.png");
+      status.push_back(DrawHistogram(pictures.back(), "dataset controls", "left", "right",
+                                     ControlHistogram(data, 20, m), 20, -m, m));
+    }
+    const v1::VelocityHistogram& h = (*c)->model().velocity_histogram();
+    if ((*c)->system() == dynamics::System::kSecondOrder && h.bins() > 0) {
+      pictures.push_back(stem + ".goal_velocity.png");
+      status.push_back(DrawHistogram(pictures.back(), "goal wheel speeds", "v_left m/s",
+                                     "v_right m/s",
+                                     std::vector<double>(h.counts().begin(), h.counts().end()),
+                                     static_cast<int>(h.bins()), h.v_min_mps(), h.v_max_mps()));
+    }
+    for (const absl::Status& s : status) {
+      if (!s.ok()) {
+        std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(s.message()).c_str());
+        return 1;
+      }
+    }
+  }
+  std::string pics;
+  for (const std::string& p : pictures)
+    pics += absl::StrFormat("%s\"%s\"", pics.empty() ? "" : ",", p);
+  if (a.json) {
+    const std::string validation =
+        r->has_validation
+            ? absl::StrFormat(
+                  "\"validation_examples\":%d,\"control_duration_mse\":%.6g,\"state_mse\":%.6g,"
+                  "\"combined_mse\":%.6g,",
+                  r->validation_examples, r->control_duration_mse, r->state_mse, r->combined_mse)
+            : "";
+    absl::PrintF(
+        "{\"model\":\"%s\",\"system\":\"%s\",\"parameters\":%d,%s\"targets\":%d,"
+        "\"median_position_error_m\":%.6g,\"p90_position_error_m\":%.6g,"
+        "\"median_heading_error_rad\":%.6g,\"p90_heading_error_rad\":%.6g,"
+        "\"median_velocity_error_mps\":%.6g,\"within_epsilon_share\":%.6g,\"pictures\":[%s]}\n",
+        a.model, dynamics::SystemName((*c)->system()), r->parameters, validation, a.options.targets,
+        r->median_position_error_m, r->p90_position_error_m, r->median_heading_error_rad,
+        r->p90_heading_error_rad, r->median_velocity_error_mps, r->within_epsilon_share, pics);
+  } else {
+    absl::PrintF("eval %s: %d parameters", a.model, r->parameters);
+    if (r->has_validation) {
+      absl::PrintF(", validation cd %.4g state %.4g combined %.4g", r->control_duration_mse,
+                   r->state_mse, r->combined_mse);
+    }
+    absl::PrintF(", position error median %.3f m p90 %.3f m, heading median %.3f rad\n",
+                 r->median_position_error_m, r->p90_position_error_m, r->median_heading_error_rad);
+  }
+  return 0;
+}
+
+}  // namespace lcplan::train

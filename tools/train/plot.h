@@ -1,0 +1,40 @@
+// Small plotting helpers on core/image for lcplan-train's pictures (private to the tool).
+#ifndef LCPLAN_TOOLS_TRAIN_PLOT_H_
+#define LCPLAN_TOOLS_TRAIN_PLOT_H_
+
+#include <string>
+#include <vector>
+
+#include "lcplan/image/image.h"
+
+namespace lcplan::train {
+
+// A rectangular plot area on a canvas mapping data (x, y) (y up) to pixels.
+class Axes {
+ public:
+  // Plot area [left, left + width) x [top, top + height) in pixels; data ranges [x0, x1] x [y0,
+  // y1].
+  Axes(image::Canvas* canvas, int left, int top, int width, int height, double x0, double x1,
+       double y0, double y1);
+  double Px(double x) const;
+  double Py(double y) const;
+  // Frame, title above, tick labels at both ends of each axis, axis labels.
+  void Frame(const std::string& title, const std::string& x_label, const std::string& y_label);
+  void Point(double x, double y, image::Rgb color, double radius_px = 1.5);
+  void Segment(double xa, double ya, double xb, double yb, image::Rgb color,
+               double thickness = 1.0);
+  // A polyline through (xs[i], ys[i]).
+  void Polyline(const std::vector<double>& xs, const std::vector<double>& ys, image::Rgb color,
+                double thickness = 1.5);
+  // A bins_x x bins_y heat map (counts row-major [ix][iy]) over the data ranges, white to `hot`.
+  void HeatMap(const std::vector<double>& counts, int bins_x, int bins_y, image::Rgb hot);
+
+ private:
+  image::Canvas* canvas_;
+  int left_, top_, width_, height_;
+  double x0_, x1_, y0_, y1_;
+};
+
+}  // namespace lcplan::train
+
+#endif  // LCPLAN_TOOLS_TRAIN_PLOT_H_

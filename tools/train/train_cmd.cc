@@ -1,0 +1,161 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "absl/strings/str_format.h"
+#include "commands.h"
+#include "lcplan/artifact/artifact.h"
+#include "lcplan/learn/train.h"
+#include "plot.h"
+#include "progress.h"
+
+namespace lcplan::train {
+namespace {
+
+absl::Status WriteCurveCsv(const std::string& path, const std::vector<learn::EpochStats>& curve) {
+  std::ofstream out(path);
+  out << "epoch,train_loss,validation_loss,validation_control_duration_mse,validation_state_mse,"
+         "learning_rate,elapsed_s\n";
+  for (const learn::EpochStats& e : curve) {
+    out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.8g,%.6g,%.3f\n", e.epoch, e.train_loss,
+                           e.validation_loss, e.validation_control_duration_mse,
+                           e.validation_state_mse, e.learning_rate, e.elapsed_s);
+  }
+  out.close();
+  if (!out) return absl::InternalError(absl::StrFormat("%s: cannot write", path));
+  return absl::OkStatus();
+}
+
+// Losses on a log10 scale against the epoch.
+absl::Status WriteCurvePng(const std::string& path, const std::vector<learn::EpochStats>& curve,
+                           const std::string& title) {
+  image::Canvas canvas(720, 480);
+  double lo = 1e9, hi = -1e9;
+  std::vector<double> epochs, train, val, cd, st;
+  for (const learn::EpochStats& e : curve) {
+    epochs.push_back(e.epoch);
+    const auto lg = [](double v) { return std::log10(std::max(v, 1e-8)); };
+    train.push_back(lg(e.train_loss));
+    val.push_back(lg(e.validation_loss));
+    cd.push_back(lg(e.validation_control_duration_mse));
+    st.push_back(lg(e.validation_state_mse));
+    for (double v : {train.back(), val.back(), cd.back(), st.back()}) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (curve.empty() || !(hi > lo)) hi = lo + 1;
+  Axes axes(&canvas, 90, 50, 600, 370, 1, std::max(2.0, epochs.empty() ? 2.0 : epochs.back()),
+            std::floor(lo) + 0.0, std::ceil(hi) + 0.0);  // + 0.0: no "-0" label
+  axes.Frame(title, "epoch", "log10 loss");
+  axes.Polyline(epochs, train, image::colors::kBlue);
+  axes.Polyline(epochs, val, image::colors::kRed);
+  axes.Polyline(epochs, cd, image::colors::kGreen, 1.0);
+  axes.Polyline(epochs, st, image::colors::kOrange, 1.0);
+  canvas.DrawText(100, 440, "train", image::colors::kBlue, 2);
+  canvas.DrawText(200, 440, "validation", image::colors::kRed, 2);
+  canvas.DrawText(360, 440, "val ctrl+dur", image::colors::kGreen, 2);
+  canvas.DrawText(540, 440, "val state", image::colors::kOrange, 2);
+  return canvas.WritePng(path);
+}
+
+std::vector<int> ParseHidden(const std::string& s) {
+  std::vector<int> out;
+  size_t pos = 0;
+  while (pos < s.size()) {
+    const size_t comma = s.find(',', pos);
+    out.push_back(std::stoi(s.substr(pos, comma - pos)));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+void AddTrainCommand(CLI::App& app, TrainArgs& a) {
+  CLI::App* cmd = app.add_subcommand("train", "Train the controller network on a dataset");
+  cmd->add_option("--data", a.data, "dataset file from datagen (*.lcd)")->required();
+  cmd->add_option("-o,--output", a.output, "model file to write (*.lcm)")->required();
+  cmd->add_option("--seed", a.options.seed, "random seed (split, init, shuffling)");
+  cmd->add_option("--epochs", a.options.max_epochs, "maximum epochs");
+  cmd->add_option("--batch", a.options.batch_size, "minibatch size");
+  cmd->add_option("--lr", a.options.learning_rate, "Adam learning rate");
+  cmd->add_option("--patience", a.options.patience_epochs, "early stopping patience, epochs");
+  cmd->add_option("--plateau", a.options.plateau_epochs, "halve the learning rate after, epochs");
+  cmd->add_option("--validation-share", a.options.validation_share, "held-out share");
+  cmd->add_option("--state-weight", a.options.state_loss_weight,
+                  "weight of the state MSE through the dynamics (0: off)");
+  cmd->add_option("--hidden", a.hidden, "hidden sizes, e.g. 64,32 (default: the paper's)");
+  cmd->add_option("--curve-csv", a.curve_csv, "training curve CSV (default: OUTPUT.curve.csv)");
+  cmd->add_option("--curve-png", a.curve_png, "training curve PNG (default: OUTPUT.curve.png)");
+  cmd->add_flag("--json", a.json, "print one JSON line of results");
+}
+
+int RunTrain(TrainArgs& a, const std::string& command_line) {
+  v1::ControlDataset data;
+  if (absl::Status s = artifact::ReadArtifact(a.data, &data); !s.ok()) {
+    std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
+    return 1;
+  }
+  try {
+    if (!a.hidden.empty()) a.options.hidden = ParseHidden(a.hidden);
+  } catch (const std::exception&) {
+    std::fprintf(stderr,
+                 "lcplan-train train: --hidden must be comma-separated integers, not '%s'\n",
+                 a.hidden.c_str());
+    return 2;
+  }
+  a.options.command = command_line;
+  ProgressBar bar("train");
+  a.options.on_epoch = [&](const learn::EpochStats& e) {
+    bar.Update(static_cast<double>(e.epoch) / a.options.max_epochs,
+               absl::StrFormat("epoch %d train %.4g val %.4g (cd %.4g state %.4g) lr %.2g", e.epoch,
+                               e.train_loss, e.validation_loss, e.validation_control_duration_mse,
+                               e.validation_state_mse, e.learning_rate));
+  };
+  absl::StatusOr<learn::TrainResult> r = learn::TrainController(data, a.options);
+  bar.Finish();
+  if (!r.ok()) {
+    std::fprintf(stderr, "lcplan-train train: %s\n", std::string(r.status().message()).c_str());
+    return 1;
+  }
+  if (absl::Status s = artifact::WriteArtifact(a.output, r->model); !s.ok()) {
+    std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
+    return 1;
+  }
+  const std::string csv = a.curve_csv.empty() ? a.output + ".curve.csv" : a.curve_csv;
+  const std::string png = a.curve_png.empty() ? a.output + ".curve.png" : a.curve_png;
+  const v1::TrainingInfo& t = r->model.training();
+  for (absl::Status s : {WriteCurveCsv(csv, r->curve),
+                         WriteCurvePng(png, r->curve, absl::StrFormat("training %s", a.output))}) {
+    if (!s.ok()) {
+      std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
+      return 1;
+    }
+  }
+  int params = 0;
+  for (const v1::DenseLayer& l : r->model.layers()) params += l.weights_size() + l.bias_size();
+  if (a.json) {
+    absl::PrintF(
+        "{\"output\":\"%s\",\"parameters\":%d,\"epochs\":%d,\"best_epoch\":%d,\"train_examples\":%"
+        "d,"
+        "\"validation_examples\":%d,\"train_loss\":%.6g,\"validation_loss\":%.6g,"
+        "\"control_duration_mse\":%.6g,\"state_mse\":%.6g,\"combined_mse\":%.6g,"
+        "\"elapsed_s\":%.2f,\"curve_csv\":\"%s\",\"curve_png\":\"%s\"}\n",
+        a.output, params, t.epochs(), t.best_epoch(), t.train_examples(), t.validation_examples(),
+        t.train_loss(), t.validation_loss(), t.control_duration_mse(), t.state_mse(),
+        t.combined_mse(), t.elapsed_s(), csv, png);
+  } else {
+    absl::PrintF(
+        "train: %d parameters, %d epochs (best %d), validation cd %.4g state %.4g "
+        "combined %.4g in %.1f s -> %s\n",
+        params, t.epochs(), t.best_epoch(), t.control_duration_mse(), t.state_mse(),
+        t.combined_mse(), t.elapsed_s(), a.output);
+  }
+  return 0;
+}
+
+}  // namespace lcplan::train
