@@ -1,0 +1,3 @@
+lcplan_executable(lcplan-plan-bench
+  SOURCES plan_bench.cc
+  DEPS lcplan_plan lcplan_bundle lcplan_learn CLI11::CLI11 absl::strings absl::str_format)

@@ -1,0 +1,200 @@
+// Kinodynamic planning on a map bundle: one query in, one trajectory out.
+//
+// The planners (ListPlanners() gives their parameters):
+//   dirt_rand  DIRT with blossom, random controls (uniform control, uniform whole-step duration).
+//   dirt_lc    DIRT with blossom, learned controls towards waypoints sampled in the reachable set.
+//   dirt_ma    DIRT with blossom, first blossom edge towards the medial-axis waypoint (U_int),
+//              the rest as dirt_lc.
+//   rrt_lc     OMPL's control RRT with the learned controller as its DirectedControlSampler.
+//   sst        OMPL 1.5.2's control SST, untouched. Note: it samples plain random controls (not
+//              the DirectedControlSampler) and optimises path length (endpoint distance), not
+//              duration; its beaten witness representatives are never pruned (OMPL bug, see
+//              shared/reference/dirt_ompl.md §1.2). Reported cost_s is still the duration.
+//   rrt        OMPL's control RRT with SimpleDirectedControlSampler(k = blossom), untouched.
+//
+// Costs are durations: cost_s = sum(steps) * step_s (0.1 s). The straight-line bound and the DIRT
+// heuristic are max(0, distance to the goal position - tolerance_m) / robot.max_speed_mps().
+//
+// Thread-safety: every function here may run concurrently on the same PlanWorld from any number
+// of threads; a PlanWorld is read-only once built (its members are immutable, shared).
+// Determinism: for the DIRT planners the same query (same seed) with an iteration cap and no
+// time limit reached gives an identical result on every run and thread. OMPL's own planners
+// (sst, rrt, rrt_lc) draw from OMPL's process-wide seed sequence, so they are not repeatable
+// per query in OMPL 1.5.2 (their results are valid, just not reproducible).
+#ifndef LCPLAN_PLAN_PLAN_H_
+#define LCPLAN_PLAN_PLAN_H_
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "lcplan/dynamics/dynamics.h"
+
+namespace lcplan::map {
+class Bundle;
+}  // namespace lcplan::map
+namespace lcplan::learn {
+class Controller;
+}  // namespace lcplan::learn
+
+namespace lcplan::plan {
+
+// Mirrors lcplan.v1.Outcome (values differ: there is no UNSPECIFIED here).
+enum class Outcome {
+  kExactSolution,        // the trajectory reaches the goal within its tolerances
+  kApproximateSolution,  // ends as close to the goal as the planner got; never a success
+  kNoSolution,           // no trajectory left the start before the budget / cap ran out
+  kStartInvalid,         // start collides with the map or is outside the robot's bounds
+  kGoalInvalid,          // the goal position collides with the map
+  kCancelled,            // cancelled; the best trajectory so far is returned
+};
+// "exact_solution", "approximate_solution", ...
+const char* OutcomeName(Outcome outcome);
+
+// Where the robot must arrive. Mirrors lcplan.v1.Goal (0 defaults resolved by the caller).
+struct GoalSpec {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double tolerance_m = 0.5;  // position tolerance, metres, > 0
+  // Heading, radians; checked only when set, with heading_tolerance_rad (> 0).
+  std::optional<double> theta_rad;
+  double heading_tolerance_rad = 0.5235987755982988;  // pi / 6
+  // Second order only: when set, both wheel speeds must end within this of zero, m/s (>= 0).
+  std::optional<double> wheel_speed_tolerance_mps;
+};
+
+// True iff `s` satisfies `goal` (position strictly within tolerance_m, heading / wheel speeds when
+// set). Distance to the goal position in metres into *distance_m when non-null.
+bool GoalSatisfied(const GoalSpec& goal, const dynamics::State& s, double* distance_m = nullptr);
+
+// One planning problem and how to solve it. Mirrors lcplan.v1.PlanRequest.
+struct PlanQuery {
+  std::string planner = "dirt_ma";  // one of ListPlanners()
+  int blossom = 8;                  // 1..64: blossom size (DIRT), k (rrt)
+  // Further planner parameters by name, values as text (ListPlanners() names them).
+  std::map<std::string, std::string> params;
+  dynamics::State start;  // wheel speeds ignored (must be 0 or finite) for first order
+  GoalSpec goal;
+  double budget_ms = 1000.0;         // > 0, wall time
+  std::uint64_t max_iterations = 0;  // 0 = no cap
+  std::uint64_t seed = 1;
+  bool stop_at_first_solution = false;
+};
+
+// A piecewise-constant-control trajectory: applying controls[i] for steps[i] * step_s from
+// states[i] reaches states[i + 1] bit for bit (Robot::Propagate). |states| = |controls| + 1 =
+// |steps| + 1 when non-empty; empty for NO_SOLUTION, START_INVALID, GOAL_INVALID.
+struct Trajectory {
+  std::vector<dynamics::State> states;
+  std::vector<dynamics::Control> controls;
+  std::vector<int> steps;  // whole propagation steps per control, each >= 1
+  double step_s = 0.1;
+
+  // Total duration, seconds: sum(steps) * step_s.
+  double cost_s() const;
+  bool empty() const { return controls.empty(); }
+};
+
+// One point of the anytime cost curve.
+struct CostSample {
+  double time_s = 0.0;          // since planning started
+  std::uint64_t iteration = 0;  // planner iteration at which the solution was found
+  double cost_s = 0.0;          // duration of the solution
+};
+
+struct PlanStats {
+  std::uint64_t iterations = 0;  // node selections / expansions (ptc evaluations for OMPL's)
+  std::uint64_t tree_size = 0;   // nodes in the tree at the end (OMPL planners: nodes added)
+  std::optional<double> first_solution_s;
+  std::optional<std::uint64_t> first_solution_iteration;
+  double cost_s = 0.0;     // of the returned trajectory (0 when empty)
+  double elapsed_s = 0.0;  // wall time of Plan()
+  // Every improvement of the exact solution, in order, costs strictly decreasing. For sst / rrt /
+  // rrt_lc (OMPL planners do not report improvements with their controls) it holds the final
+  // solution only; first_solution_* still come from the first goal hit.
+  std::vector<CostSample> cost_trace;
+  double goal_distance_m = 0.0;        // trajectory end (or start when empty) to goal position
+  double straight_line_bound_s = 0.0;  // see the header comment
+};
+
+struct PlanResult {
+  Outcome outcome = Outcome::kNoSolution;
+  Trajectory trajectory;
+  PlanStats stats;
+  std::string message;  // human-readable detail of the outcome
+};
+
+// What planning happens in. Shared, immutable, borrowed by every Plan() call.
+struct PlanWorld {
+  // The map (grid, distance field, medial axis, ...). Required for Plan / ValidateTrajectory;
+  // when null the world is an obstacle-free rectangle `free_extent_m` (tests, demos).
+  std::shared_ptr<const map::Bundle> bundle;
+  // The learned controller; required by dirt_lc, dirt_ma and rrt_lc only (else ValidateQuery
+  // fails with FAILED_PRECONDITION). Its robot must match `robot`.
+  std::shared_ptr<const learn::Controller> controller;
+  // The robot's dynamics (the controller model's robot when there is one).
+  dynamics::Robot robot{dynamics::FirstOrderParams{}};
+  // Disc footprint radius, metres, for the obstacle-free world only (<= 0: 0.3 m). With a bundle
+  // the radius is always the bundle's radius_m (its checker, free space and medial axis are built
+  // for it).
+  double radius_m = 0.0;
+  // Used only when bundle is null: width and height of the free world, origin (0, 0).
+  double free_width_m = 25.6;
+  double free_height_m = 25.6;
+};
+
+// A planner parameter, OMPL declareParam style.
+struct ParamInfo {
+  std::string name;
+  std::string type;  // "bool" (0/1/true/false), "int" or "double"
+  std::string default_value;
+  std::string range;  // OMPL range string, e.g. "0:1", "1:64", "0.:0.01:1."
+  std::string description;
+};
+struct PlannerInfo {
+  std::string name;
+  std::string description;
+  bool needs_controller = false;
+  std::vector<ParamInfo> params;  // accepted in PlanQuery::params (blossom is separate)
+};
+// The planners this library knows, in a fixed order.
+const std::vector<PlannerInfo>& ListPlanners();
+
+// Checks a query against the world without planning. INVALID_ARGUMENT naming the field for:
+// NaN/inf values, start outside the map or the robot's wheel-speed bounds, goal position outside
+// the map, tolerances <= 0, budget_ms <= 0 or not finite, blossom outside 1..64, an unknown
+// planner, an unknown parameter for that planner or a value it cannot parse / outside its range.
+// FAILED_PRECONDITION when the planner needs a controller and the world has none, or the
+// controller's robot differs from world.robot. A start or goal in collision is NOT an error
+// (Plan reports it as an outcome).
+absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query);
+
+using CancelledFn = std::function<bool()>;
+using ImprovementFn = std::function<void(const CostSample&, const Trajectory&)>;
+
+// Plans. REQUIRES: ValidateQuery(world, query).ok() (otherwise returns kNoSolution with the
+// validation message). Stops at the first of: budget_ms of wall time, max_iterations, cancelled()
+// returning true (polled once per iteration, so within one expansion), the first exact solution if
+// stop_at_first_solution (DIRT/sst; rrt and rrt_lc always stop at their first solution).
+// on_improvement (may be empty) is called from the calling thread for every improved exact
+// solution. cancelled may be empty. Every returned non-empty trajectory passes
+// ValidateTrajectory(world, trajectory, exact ? &query.goal : nullptr).
+PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledFn& cancelled,
+                const ImprovementFn& on_improvement);
+
+// Checks a trajectory: sizes consistent, step_s equal to the robot's, every steps[i] >= 1, the
+// start within the robot's bounds, every control within bounds, re-propagating controls[i] for
+// steps[i] from states[i] gives states[i + 1] bit for bit, every propagated step state is free of
+// collision with the world's disc checker (world.radius_m), and, when goal is non-null, the last
+// state satisfies it. INVALID_ARGUMENT naming the first offending index otherwise.
+absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& trajectory,
+                                const GoalSpec* goal);
+
+}  // namespace lcplan::plan
+
+#endif  // LCPLAN_PLAN_PLAN_H_

@@ -1,0 +1,557 @@
+#include "lcplan/plan/dirt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/control/PlannerData.h>
+
+#include "lcplan/dynamics/ompl_space.h"
+#include "lcplan/plan/goal.h"
+
+namespace lcplan::plan {
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+using dynamics::State;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Side of a neighbour-grid cell, metres: about the largest region radius (an edge's reach).
+constexpr double kGridCellM = 1.0;
+
+struct Candidate {
+  Edge edge;
+  State end;
+  double h = 0.0;
+};
+
+struct Node {
+  State x;
+  Node* parent = nullptr;
+  Edge edge;             // from parent
+  long total_steps = 0;  // from the root; g = total_steps * step_s exactly
+  double g = 0.0;
+  double h = 0.0;
+  double r = 0.0;
+  int bn = 0;
+  bool blossom_done = false;
+  bool active = false;  // in the neighbour grid (selectable)
+  bool on_best_path = false;
+  std::vector<Candidate> pending;  // back() has the lowest h
+  std::vector<Node*> children;
+  std::size_t slot = 0;  // index in the node storage
+  double f() const { return g + h; }
+};
+
+double Dist(const State& a, const State& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+template <typename T>
+void EraseValue(std::vector<T>* v, const T& value) {
+  auto it = std::find(v->begin(), v->end(), value);
+  if (it != v->end()) {
+    *it = v->back();
+    v->pop_back();
+  }
+}
+
+// Active nodes bucketed by (x, y) cell, for radius and nearest queries in the plane.
+class Grid {
+ public:
+  explicit Grid(const dynamics::Extent& e)
+      : x0_(e.x_min_m),
+        y0_(e.y_min_m),
+        nx_(std::max(1, static_cast<int>(std::ceil((e.x_max_m - e.x_min_m) / kGridCellM)))),
+        ny_(std::max(1, static_cast<int>(std::ceil((e.y_max_m - e.y_min_m) / kGridCellM)))),
+        cells_(static_cast<std::size_t>(nx_) * ny_) {}
+
+  void Add(Node* n) {
+    cells_[Cell(n->x.x, n->x.y)].push_back(n);
+    ++size_;
+  }
+  void Remove(Node* n) {
+    EraseValue(&cells_[Cell(n->x.x, n->x.y)], n);
+    --size_;
+  }
+  std::size_t size() const { return size_; }
+
+  // Appends the nodes within radius_m of (x, y) to *out.
+  void Within(double x, double y, double radius_m, std::vector<Node*>* out) const {
+    const int cx0 = Cx(x - radius_m), cx1 = Cx(x + radius_m);
+    const int cy0 = Cy(y - radius_m), cy1 = Cy(y + radius_m);
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      for (int cx = cx0; cx <= cx1; ++cx) {
+        for (Node* n : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
+          if (std::hypot(n->x.x - x, n->x.y - y) <= radius_m) out->push_back(n);
+        }
+      }
+    }
+  }
+
+  // The nearest node to (x, y), or nullptr when empty.
+  Node* Nearest(double x, double y) const {
+    if (size_ == 0) return nullptr;
+    const int cx = Cx(x), cy = Cy(y);
+    Node* best = nullptr;
+    double best_d = kInf;
+    for (int k = 0; k <= std::max(nx_, ny_); ++k) {
+      for (int yy = cy - k; yy <= cy + k; ++yy) {
+        if (yy < 0 || yy >= ny_) continue;
+        const bool edge_row = (yy == cy - k || yy == cy + k);
+        for (int xx = cx - k; xx <= cx + k; xx += (edge_row || k == 0) ? 1 : 2 * k) {
+          if (xx < 0 || xx >= nx_) continue;
+          for (Node* n : cells_[static_cast<std::size_t>(yy) * nx_ + xx]) {
+            const double d = std::hypot(n->x.x - x, n->x.y - y);
+            if (d < best_d) {
+              best_d = d;
+              best = n;
+            }
+          }
+        }
+      }
+      if (best != nullptr && best_d <= k * kGridCellM) break;
+    }
+    return best;
+  }
+
+ private:
+  int Cx(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - x0_) / kGridCellM)), 0, nx_ - 1);
+  }
+  int Cy(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - y0_) / kGridCellM)), 0, ny_ - 1);
+  }
+  std::size_t Cell(double x, double y) const {
+    return static_cast<std::size_t>(Cy(y)) * nx_ + Cx(x);
+  }
+
+  double x0_, y0_;
+  int nx_, ny_;
+  std::vector<std::vector<Node*>> cells_;
+  std::size_t size_ = 0;
+};
+
+dynamics::Extent ExtentOf(const dynamics::Robot& robot, const ob::StateSpacePtr& space) {
+  const ob::SE2StateSpace* se2 =
+      robot.system() == dynamics::System::kFirstOrder
+          ? space->as<ob::SE2StateSpace>()
+          : space->as<ob::CompoundStateSpace>()->getSubspace(0)->as<ob::SE2StateSpace>();
+  const ob::RealVectorBounds& b = se2->getBounds();
+  return {b.low[0], b.high[0], b.low[1], b.high[1]};
+}
+
+// The path from the root to `leaf` as an OMPL control path.
+std::shared_ptr<oc::PathControl> BuildPath(const oc::SpaceInformationPtr& si,
+                                           const dynamics::Robot& robot, const Node* leaf) {
+  std::vector<const Node*> chain;
+  for (const Node* n = leaf; n != nullptr; n = n->parent) {
+    chain.push_back(n);
+  }
+  std::reverse(chain.begin(), chain.end());
+  auto path = std::make_shared<oc::PathControl>(si);
+  ob::State* s = si->allocState();
+  oc::Control* u = si->allocControl();
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    dynamics::ToOmpl(robot, chain[i]->x, s);
+    if (i == 0) {
+      path->append(s);
+    } else {
+      dynamics::ToOmpl(chain[i]->edge.control, u);
+      path->append(s, u, chain[i]->edge.steps * robot.step_s());
+    }
+  }
+  si->freeControl(u);
+  si->freeState(s);
+  return path;
+}
+
+}  // namespace
+
+struct Dirt::Impl {
+  std::vector<std::unique_ptr<Node>> storage;
+  std::unique_ptr<Grid> grid;
+  Node* root = nullptr;
+  Node* best_goal = nullptr;
+  double best_cost = kInf;
+  Node* closest = nullptr;
+  double closest_dist = kInf;
+  double max_radius = 0.0;
+  Node* sel = nullptr;
+  bool child_ext = false;
+  Rng rng;
+  const SpecGoal* goal = nullptr;
+  dynamics::Extent extent;
+  // Scratch.
+  std::vector<State> traj;
+  std::vector<Edge> edges;
+  std::vector<Node*> nbrs;
+  // Planner-data storage (states / controls referenced by PlannerData vertices and edges).
+  mutable std::vector<ob::State*> pd_states;
+  mutable std::vector<oc::Control*> pd_controls;
+};
+
+Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
+           std::unique_ptr<Expander> expander, std::uint64_t seed, const DirtParams& params)
+    : ob::Planner(si, "DIRT"),
+      impl_(std::make_unique<Impl>()),
+      siC_(si.get()),
+      robot_(robot),
+      expander_(std::move(expander)),
+      seed_(seed),
+      params_(params) {
+  specs_.approximateSolutions = true;
+  specs_.optimizingPaths = true;
+  specs_.directed = true;
+  declareParam<int>("blossom", this, &Dirt::SetBlossom, &Dirt::GetBlossom, "1:64");
+  declareParam<bool>("use_pruning", this, &Dirt::SetUsePruning, &Dirt::GetUsePruning, "0,1");
+  declareParam<bool>("add_random_control", this, &Dirt::SetAddRandomControl,
+                     &Dirt::GetAddRandomControl, "0,1");
+  declareParam<bool>("stop_at_first_solution", this, &Dirt::SetStopAtFirstSolution,
+                     &Dirt::GetStopAtFirstSolution, "0,1");
+  addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
+  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(best_cost_s()); });
+  addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(tree_size()); });
+  impl_->rng.seed(seed_);
+}
+
+Dirt::~Dirt() { clear(); }
+
+std::size_t Dirt::tree_size() const { return impl_->storage.size(); }
+double Dirt::best_cost_s() const { return impl_->best_cost; }
+
+void Dirt::clear() {
+  Planner::clear();
+  Impl& m = *impl_;
+  for (ob::State* s : m.pd_states) si_->freeState(s);
+  for (oc::Control* c : m.pd_controls) siC_->freeControl(c);
+  m.pd_states.clear();
+  m.pd_controls.clear();
+  m.storage.clear();
+  m.grid.reset();
+  m.root = m.best_goal = m.closest = m.sel = nullptr;
+  m.best_cost = m.closest_dist = kInf;
+  m.max_radius = 0.0;
+  m.child_ext = false;
+  m.rng.seed(seed_);
+  iterations_ = 0;
+}
+
+namespace {
+
+// The tree operations of one DIRT instance; a thin view over Dirt::Impl.
+class Tree {
+ public:
+  explicit Tree(Dirt::Impl* m) : m_(*m) {}
+
+  Node* NewNode() {
+    m_.storage.push_back(std::make_unique<Node>());
+    Node* n = m_.storage.back().get();
+    n->slot = m_.storage.size() - 1;
+    return n;
+  }
+
+  void Activate(Node* n) {
+    m_.grid->Add(n);
+    n->active = true;
+  }
+  void Deactivate(Node* n) {
+    if (!n->active) return;
+    m_.grid->Remove(n);
+    n->active = false;
+  }
+
+  // Removes a leaf from the tree and frees it.
+  void Delete(Node* n) {
+    Deactivate(n);
+    if (n->parent != nullptr) EraseValue(&n->parent->children, n);
+    if (m_.sel == n) {
+      m_.sel = nullptr;
+      m_.child_ext = false;
+    }
+    if (m_.closest == n) m_.closest = n->parent;
+    const std::size_t slot = n->slot;
+    if (slot + 1 != m_.storage.size()) {
+      std::swap(m_.storage[slot], m_.storage.back());
+      m_.storage[slot]->slot = slot;
+    }
+    m_.storage.pop_back();
+  }
+
+  // Deletes n and then its ancestors while they are inactive leaves off the best path.
+  void DeleteInactiveLeafChain(Node* n) {
+    while (n != nullptr && n != m_.root && !n->active && n->children.empty() && !n->on_best_path) {
+      Node* parent = n->parent;
+      Delete(n);
+      n = parent;
+    }
+  }
+
+  // Branch and bound: deletes every leaf (repeatedly) with f > best cost, except the best path.
+  void BranchAndBound() {
+    std::vector<Node*> order;
+    std::vector<Node*> stack{m_.root};
+    while (!stack.empty()) {
+      Node* n = stack.back();
+      stack.pop_back();
+      order.push_back(n);
+      for (Node* c : n->children) stack.push_back(c);
+    }
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      Node* n = *it;
+      if (n != m_.root && n->children.empty() && !n->on_best_path && n->f() > m_.best_cost) {
+        Delete(n);
+      }
+    }
+  }
+
+  void MarkBestPath(Node* goal) {
+    for (Node* n = m_.best_goal; n != nullptr; n = n->parent) n->on_best_path = false;
+    for (Node* n = goal; n != nullptr; n = n->parent) n->on_best_path = true;
+    m_.best_goal = goal;
+    m_.best_cost = goal->g;
+  }
+
+  // DIR-based selection (the pseudocode's "if !child_ext" branch).
+  Node* Select() {
+    std::uniform_real_distribution<double> ux(m_.extent.x_min_m, m_.extent.x_max_m);
+    std::uniform_real_distribution<double> uy(m_.extent.y_min_m, m_.extent.y_max_m);
+    State xr;
+    xr.x = ux(m_.rng);
+    xr.y = uy(m_.rng);
+    std::vector<Node*>& c = m_.nbrs;
+    c.clear();
+    Containing(xr, &c);
+    if (c.empty()) {
+      Node* nn = m_.grid->Nearest(xr.x, xr.y);
+      if (nn == nullptr) return m_.root;
+      Containing(nn->x, &c);
+      if (c.empty()) return nn;
+    }
+    std::uniform_int_distribution<std::size_t> pick(0, c.size() - 1);
+    return c[pick(m_.rng)];
+  }
+
+ private:
+  // Active nodes whose region contains p.
+  void Containing(const State& p, std::vector<Node*>* out) {
+    std::vector<Node*> near;
+    m_.grid->Within(p.x, p.y, m_.max_radius, &near);
+    for (Node* n : near) {
+      if (Dist(p, n->x) <= n->r) out->push_back(n);
+    }
+  }
+
+  Dirt::Impl& m_;
+};
+
+}  // namespace
+
+ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  Impl& m = *impl_;
+  m.goal = dynamic_cast<const SpecGoal*>(pdef_->getGoal().get());
+  if (m.goal == nullptr) {
+    OMPL_ERROR("%s: the goal must be a lcplan::plan::SpecGoal", getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  if (!edge_valid_) {
+    edge_valid_ = [this, scratch = std::shared_ptr<ob::State>(
+                             si_->allocState(), [si = si_](ob::State* s) { si->freeState(s); })](
+                      const std::vector<State>& states) {
+      for (std::size_t i = 1; i < states.size(); ++i) {
+        dynamics::ToOmpl(robot_, states[i], scratch.get());
+        if (!si_->isValid(scratch.get())) return false;
+      }
+      return true;
+    };
+  }
+  Tree tree(&m);
+  const oc::SpaceInformationPtr siC_ptr = std::static_pointer_cast<oc::SpaceInformation>(si_);
+  if (m.root == nullptr) {
+    const ob::State* start = pis_.nextStart();
+    if (start == nullptr) {
+      OMPL_ERROR("%s: no valid start state", getName().c_str());
+      return ob::PlannerStatus::INVALID_START;
+    }
+    m.extent = ExtentOf(robot_, si_->getStateSpace());
+    m.grid = std::make_unique<Grid>(m.extent);
+    Node* root = tree.NewNode();
+    root->x = dynamics::FromOmpl(robot_, start);
+    root->h = m.goal->HeuristicS(root->x);
+    root->bn = params_.blossom;
+    tree.Activate(root);
+    m.root = m.closest = m.sel = root;
+    m.closest_dist = std::hypot(root->x.x - m.goal->spec().x_m, root->x.y - m.goal->spec().y_m);
+    m.child_ext = true;
+  }
+  RandomExpander random(robot_);
+  const double step_s = robot_.step_s();
+  const int max_steps = robot_.timing().max_steps;
+
+  while (!ptc) {
+    if (params_.stop_at_first_solution && m.best_goal != nullptr) break;
+    ++iterations_;
+    Node* n = m.child_ext && m.sel != nullptr ? m.sel : tree.Select();
+    m.child_ext = false;
+    if (n->pending.empty()) {
+      m.edges.clear();
+      expander_->Expand(n->x, n->bn, !n->blossom_done, m.rng, &m.edges);
+      if (params_.add_random_control) m.edges.push_back(random.Sample(m.rng));
+      n->blossom_done = true;
+      n->bn = 1;
+      for (Edge e : m.edges) {
+        e.control = robot_.ClampControl(e.control);
+        e.steps = std::clamp(e.steps, 1, max_steps);
+        const State end = robot_.Propagate(n->x, e.control, e.steps);
+        n->pending.push_back({e, end, m.goal->HeuristicS(end)});
+      }
+      std::stable_sort(n->pending.begin(), n->pending.end(),
+                       [](const Candidate& a, const Candidate& b) { return a.h > b.h; });
+    }
+    while (!n->pending.empty()) {
+      const Candidate c = n->pending.back();
+      n->pending.pop_back();
+      const long total_steps = n->total_steps + c.edge.steps;
+      const double g = static_cast<double>(total_steps) * step_s;
+      const double f = g + c.h;
+      if (m.best_goal != nullptr && f > m.best_cost) continue;  // branch and bound on h(end)
+      double r = Dist(c.end, n->x);
+      m.nbrs.clear();
+      m.grid->Within(c.end.x, c.end.y, std::max(r, m.max_radius), &m.nbrs);
+      for (Node* o : m.nbrs) {
+        if (f > o->f()) r = std::min(r, Dist(c.end, o->x));
+      }
+      if (params_.use_pruning) {
+        const bool dominated = std::any_of(m.nbrs.begin(), m.nbrs.end(), [&](Node* o) {
+          return f > o->f() && r + Dist(o->x, c.end) < o->r;
+        });
+        if (dominated) continue;
+      }
+      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m.traj);
+      if (!edge_valid_(m.traj)) continue;
+
+      Node* v = tree.NewNode();
+      v->x = m.traj.back();
+      v->parent = n;
+      v->edge = c.edge;
+      v->total_steps = total_steps;
+      v->g = g;
+      v->h = c.h;
+      v->r = r;
+      v->bn = params_.blossom;
+      n->children.push_back(v);
+      m.max_radius = std::max(m.max_radius, r);
+      const std::vector<Node*> near = m.nbrs;  // pruning may reuse the scratch
+      for (Node* o : near) {
+        if (v->f() < o->f()) {
+          const double d = Dist(o->x, v->x);
+          o->r = std::min(o->r, d);
+          if (params_.use_pruning && o->r + d < r && !o->on_best_path && o != m.root) {
+            tree.Deactivate(o);
+            tree.DeleteInactiveLeafChain(o);
+          }
+        }
+      }
+      if (v->h < n->h) {
+        m.child_ext = true;
+        m.sel = v;
+      }
+      tree.Activate(v);
+      double dist = 0.0;
+      const bool at_goal = GoalSatisfied(m.goal->spec(), v->x, &dist);
+      if (dist < m.closest_dist) {
+        m.closest_dist = dist;
+        m.closest = v;
+      }
+      if (at_goal && v->g < m.best_cost) {
+        tree.MarkBestPath(v);
+        tree.BranchAndBound();
+        if (on_improvement_) {
+          on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
+        }
+      }
+      break;
+    }
+  }
+
+  if (m.best_goal != nullptr) {
+    pdef_->addSolutionPath(BuildPath(siC_ptr, robot_, m.best_goal), false, 0.0, getName());
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  if (m.closest != nullptr && m.closest != m.root) {
+    pdef_->addSolutionPath(BuildPath(siC_ptr, robot_, m.closest), true, m.closest_dist, getName());
+    return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  }
+  return ob::PlannerStatus::TIMEOUT;
+}
+
+void Dirt::getPlannerData(ob::PlannerData& data) const {
+  Planner::getPlannerData(data);
+  const Impl& m = *impl_;
+  for (ob::State* s : m.pd_states) si_->freeState(s);
+  for (oc::Control* c : m.pd_controls) siC_->freeControl(c);
+  m.pd_states.clear();
+  m.pd_controls.clear();
+  std::vector<ob::State*> state_of(m.storage.size());
+  for (std::size_t i = 0; i < m.storage.size(); ++i) {
+    state_of[i] = si_->allocState();
+    dynamics::ToOmpl(robot_, m.storage[i]->x, state_of[i]);
+    m.pd_states.push_back(state_of[i]);
+  }
+  for (std::size_t i = 0; i < m.storage.size(); ++i) {
+    const Node* n = m.storage[i].get();
+    if (n->parent == nullptr) {
+      data.addStartVertex(ob::PlannerDataVertex(state_of[i]));
+      continue;
+    }
+    oc::Control* u = siC_->allocControl();
+    dynamics::ToOmpl(n->edge.control, u);
+    m.pd_controls.push_back(u);
+    data.addEdge(ob::PlannerDataVertex(state_of[n->parent->slot]),
+                 ob::PlannerDataVertex(state_of[i]),
+                 oc::PlannerDataEdgeControl(u, n->edge.steps * robot_.step_s()));
+  }
+  if (m.best_goal != nullptr) data.tagState(state_of[m.best_goal->slot], 1);
+}
+
+bool Dirt::CheckInvariants() const {
+  const Impl& m = *impl_;
+  std::size_t active = 0;
+  for (const auto& p : m.storage) {
+    const Node* n = p.get();
+    if (n->active) ++active;
+    if (std::abs(n->h - m.goal->HeuristicS(n->x)) > 1e-12) return false;
+    if (n->parent == nullptr) {
+      if (n != m.root) return false;
+      continue;
+    }
+    if (n->total_steps != n->parent->total_steps + n->edge.steps) return false;
+    if (n->g != static_cast<double>(n->total_steps) * robot_.step_s()) return false;
+    const auto& siblings = n->parent->children;
+    if (std::find(siblings.begin(), siblings.end(), n) == siblings.end()) return false;
+  }
+  if (active != m.grid->size()) return false;
+  if (m.best_goal != nullptr) {
+    const Node* n = m.best_goal;
+    while (n->parent != nullptr) {
+      if (!n->on_best_path) return false;
+      n = n->parent;
+    }
+    if (n != m.root || std::abs(m.best_goal->g - m.best_cost) > 1e-12) return false;
+    if (!GoalSatisfied(m.goal->spec(), m.best_goal->x)) return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<double, double>> Dirt::BestPathCosts() const {
+  std::vector<std::pair<double, double>> out;
+  for (const Node* n = impl_->best_goal; n != nullptr; n = n->parent) out.push_back({n->g, n->h});
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace lcplan::plan

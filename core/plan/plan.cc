@@ -1,0 +1,428 @@
+#include "lcplan/plan/plan.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/control/PathControl.h>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "lcplan/dynamics/ompl_space.h"
+#include "lcplan/learn/controller.h"
+#include "lcplan/plan/dirt.h"
+#include "lcplan/plan/goal.h"
+#include "lcplan/plan/planners.h"
+#include "lcplan/plan/world_checker.h"
+
+namespace lcplan::plan {
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+using Clock = std::chrono::steady_clock;
+
+const char* OutcomeName(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kExactSolution:
+      return "exact_solution";
+    case Outcome::kApproximateSolution:
+      return "approximate_solution";
+    case Outcome::kNoSolution:
+      return "no_solution";
+    case Outcome::kStartInvalid:
+      return "start_invalid";
+    case Outcome::kGoalInvalid:
+      return "goal_invalid";
+    case Outcome::kCancelled:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
+double Trajectory::cost_s() const {
+  long total = 0;
+  for (int s : steps) total += s;
+  return static_cast<double>(total) * step_s;
+}
+
+namespace {
+
+bool Finite(double v) { return std::isfinite(v); }
+
+bool ParseBool(const std::string& v, bool* out) {
+  if (v == "1" || v == "true") {
+    *out = true;
+    return true;
+  }
+  if (v == "0" || v == "false") {
+    *out = false;
+    return true;
+  }
+  return false;
+}
+
+// Checks a parameter value against its type and OMPL range string ("lo:hi" or "lo:step:hi").
+absl::Status CheckParamValue(const ParamInfo& info, const std::string& value) {
+  const std::string field = absl::StrCat("params[", info.name, "]");
+  if (info.type == "bool") {
+    bool b;
+    if (!ParseBool(value, &b)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": '", value, "' is not a boolean (0, 1, true, false)"));
+    }
+    return absl::OkStatus();
+  }
+  double v = 0.0;
+  if (!absl::SimpleAtod(value, &v) || !Finite(v)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": '", value, "' is not a number"));
+  }
+  if (info.type == "int" && v != std::floor(v)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": '", value, "' is not an integer"));
+  }
+  const std::size_t first = info.range.find(':');
+  const std::size_t last = info.range.rfind(':');
+  double lo = 0.0, hi = 0.0;
+  if (first != std::string::npos && absl::SimpleAtod(info.range.substr(0, first), &lo) &&
+      absl::SimpleAtod(info.range.substr(last + 1), &hi) && (v < lo || v > hi)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": ", value, " is outside [", lo, ", ", hi, "]"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckState(const std::string& field, const dynamics::Robot& robot,
+                        const dynamics::State& s) {
+  const double v[] = {s.x, s.y, s.theta, s.v_left, s.v_right};
+  static const char* const kNames[] = {"x_m", "y_m", "theta_rad", "v_left_mps", "v_right_mps"};
+  for (int i = 0; i < 5; ++i) {
+    if (!Finite(v[i])) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".", kNames[i], " is not finite"));
+    }
+  }
+  if (robot.system() == dynamics::System::kSecondOrder) {
+    const double vmax = robot.wheel_speed_max_mps();
+    if (std::abs(s.v_left) > vmax || std::abs(s.v_right) > vmax) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "%s: wheel speeds (%g, %g) m/s exceed %g m/s", field, s.v_left, s.v_right, vmax));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
+  const PlannerInfo* info = FindPlanner(query.planner);
+  if (info == nullptr) {
+    std::string names;
+    for (const PlannerInfo& p : ListPlanners())
+      absl::StrAppend(&names, names.empty() ? "" : ", ", p.name);
+    return absl::InvalidArgumentError(
+        absl::StrCat("planner: unknown '", query.planner, "' (known: ", names, ")"));
+  }
+  if (query.blossom < 1 || query.blossom > 64) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("blossom: ", query.blossom, " is outside 1..64"));
+  }
+  for (const auto& [key, value] : query.params) {
+    const ParamInfo* param = nullptr;
+    for (const ParamInfo& p : info->params) {
+      if (p.name == key) param = &p;
+    }
+    if (param == nullptr) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("params: unknown parameter '", key, "' for planner ", query.planner));
+    }
+    if (absl::Status s = CheckParamValue(*param, value); !s.ok()) return s;
+  }
+  if (!Finite(query.budget_ms) || query.budget_ms <= 0.0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("budget_ms: must be finite and > 0, got ", query.budget_ms));
+  }
+  const WorldChecker checker(world);
+  if (absl::Status s = CheckState("start", world.robot, query.start); !s.ok()) return s;
+  if (!checker.InMap(query.start.x, query.start.y)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("start: (%g, %g) m is outside the map (%g x %g m)", query.start.x,
+                        query.start.y, checker.extent().x_max_m, checker.extent().y_max_m));
+  }
+  const GoalSpec& g = query.goal;
+  if (!Finite(g.x_m) || !Finite(g.y_m)) {
+    return absl::InvalidArgumentError("goal.x_m / goal.y_m: not finite");
+  }
+  if (!checker.InMap(g.x_m, g.y_m)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("goal: (%g, %g) m is outside the map (%g x %g m)", g.x_m, g.y_m,
+                        checker.extent().x_max_m, checker.extent().y_max_m));
+  }
+  if (!Finite(g.tolerance_m) || g.tolerance_m <= 0.0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal.tolerance_m: must be finite and > 0, got ", g.tolerance_m));
+  }
+  if (g.theta_rad.has_value() && (!Finite(*g.theta_rad) || !Finite(g.heading_tolerance_rad) ||
+                                  g.heading_tolerance_rad <= 0.0)) {
+    return absl::InvalidArgumentError(
+        "goal.theta_rad / goal.heading_tolerance_rad: must be finite, tolerance > 0");
+  }
+  if (g.wheel_speed_tolerance_mps.has_value() &&
+      (!Finite(*g.wheel_speed_tolerance_mps) || *g.wheel_speed_tolerance_mps < 0.0)) {
+    return absl::InvalidArgumentError("goal.wheel_speed_tolerance_mps: must be finite and >= 0");
+  }
+  if (info->needs_controller) {
+    if (world.controller == nullptr) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("planner ", query.planner, " needs a learned controller"));
+    }
+    if (absl::Status s = world.controller->CheckRobot(world.robot); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+namespace {
+
+Trajectory FromPath(const dynamics::Robot& robot, const oc::PathControl& path) {
+  Trajectory t;
+  t.step_s = robot.step_s();
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+    t.states.push_back(dynamics::FromOmpl(robot, path.getState(i)));
+  }
+  for (std::size_t i = 0; i < path.getControlCount(); ++i) {
+    t.controls.push_back(dynamics::FromOmpl(path.getControl(i)));
+    t.steps.push_back(static_cast<int>(std::lround(path.getControlDuration(i) / robot.step_s())));
+  }
+  return t;
+}
+
+// The planning-time state shared by the termination condition and the callbacks.
+struct Run {
+  Clock::time_point start;
+  Clock::time_point deadline;
+  std::uint64_t max_iterations = 0;
+  std::uint64_t iterations = 0;  // ptc evaluations that let planning go on
+  bool cancelled = false;
+  bool stop_at_first = false;
+  std::optional<double> first_solution_s;
+  std::optional<std::uint64_t> first_solution_iteration;
+
+  double Elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+  void MarkFirstSolution() {
+    if (first_solution_s.has_value()) return;
+    first_solution_s = Elapsed();
+    first_solution_iteration = iterations;
+  }
+};
+
+}  // namespace
+
+PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledFn& cancelled,
+                const ImprovementFn& on_improvement) {
+  Run run;
+  run.start = Clock::now();
+  run.deadline = run.start + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double, std::milli>(query.budget_ms));
+  run.max_iterations = query.max_iterations;
+  run.stop_at_first = query.stop_at_first_solution;
+  const dynamics::Robot& robot = world.robot;
+
+  PlanResult result;
+  result.trajectory.step_s = robot.step_s();
+  result.stats.straight_line_bound_s = StraightLineBoundS(robot, query.goal, query.start);
+  result.stats.goal_distance_m =
+      std::hypot(query.start.x - query.goal.x_m, query.start.y - query.goal.y_m);
+  auto finish = [&](Outcome outcome, std::string message) {
+    result.outcome = outcome;
+    result.message = std::move(message);
+    result.stats.elapsed_s = run.Elapsed();
+    return result;
+  };
+  if (absl::Status s = ValidateQuery(world, query); !s.ok()) {
+    return finish(Outcome::kNoSolution, std::string(s.message()));
+  }
+  const WorldChecker checker(world);
+  if (!checker.StateFree(robot, query.start)) {
+    return finish(
+        Outcome::kStartInvalid,
+        absl::StrFormat("start is %.3f m from an obstacle (radius %.3f m)",
+                        checker.ClearanceM(query.start.x, query.start.y), checker.radius_m()));
+  }
+  if (!checker.DiscFree(query.goal.x_m, query.goal.y_m)) {
+    return finish(
+        Outcome::kGoalInvalid,
+        absl::StrFormat("goal is %.3f m from an obstacle (radius %.3f m)",
+                        checker.ClearanceM(query.goal.x_m, query.goal.y_m), checker.radius_m()));
+  }
+  if (GoalSatisfied(query.goal, query.start)) {
+    result.trajectory.states = {query.start};
+    result.stats.first_solution_s = run.Elapsed();
+    result.stats.first_solution_iteration = 0;
+    result.stats.goal_distance_m =
+        std::hypot(query.start.x - query.goal.x_m, query.start.y - query.goal.y_m);
+    result.stats.cost_trace.push_back({*result.stats.first_solution_s, 0, 0.0});
+    if (on_improvement) on_improvement(result.stats.cost_trace.back(), result.trajectory);
+    return finish(Outcome::kExactSolution, "the start satisfies the goal");
+  }
+
+  oc::SpaceInformationPtr si = dynamics::MakeSpaceInformation(robot, checker.extent());
+  const double margin_m = StepMarginM(robot);
+  si->setStateValidityChecker([&checker, &robot, margin_m](const ob::State* s) {
+    return checker.StateFree(robot, dynamics::FromOmpl(robot, s), margin_m);
+  });
+  si->setStateValidityCheckingResolution(0.01);
+  absl::StatusOr<ob::PlannerPtr> planner = MakePlanner(world, query, si);
+  if (!planner.ok()) return finish(Outcome::kNoSolution, std::string(planner.status().message()));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  {
+    ob::ScopedState<> start(si);
+    dynamics::ToOmpl(robot, query.start, start.get());
+    pdef->addStartState(start);
+  }
+  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal);
+  auto* dirt = dynamic_cast<Dirt*>(planner->get());
+  if (dirt == nullptr) goal->SetObserver([&run] { run.MarkFirstSolution(); });
+  pdef->setGoal(goal);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+
+  std::optional<double> sample_first_time;
+  if (dirt != nullptr) {
+    dirt->SetEdgeValidator([&checker, &robot, margin_m](const std::vector<dynamics::State>& s) {
+      for (std::size_t i = 1; i < s.size(); ++i) {
+        if (!checker.StateFree(robot, s[i], margin_m)) return false;
+      }
+      return true;
+    });
+    dirt->SetImprovementCallback(
+        [&](const oc::PathControl& path, double /*cost_s*/, std::uint64_t /*iteration*/) {
+          run.MarkFirstSolution();
+          const Trajectory t = FromPath(robot, path);
+          const CostSample sample{run.Elapsed(), run.iterations, t.cost_s()};
+          if (result.stats.cost_trace.empty()) sample_first_time = sample.time_s;
+          result.stats.cost_trace.push_back(sample);
+          if (on_improvement) on_improvement(sample, t);
+        });
+  }
+  (*planner)->setProblemDefinition(pdef);
+  (*planner)->setup();
+
+  const ob::PlannerTerminationCondition ptc([&run, &cancelled] {
+    if (run.max_iterations != 0 && run.iterations >= run.max_iterations) return true;
+    if (Clock::now() >= run.deadline) return true;
+    if (cancelled && cancelled()) {
+      run.cancelled = true;
+      return true;
+    }
+    if (run.stop_at_first && run.first_solution_s.has_value()) return true;
+    ++run.iterations;
+    return false;
+  });
+  const ob::PlannerStatus status = (*planner)->solve(ptc);
+
+  result.stats.iterations = run.iterations;
+  result.stats.first_solution_s = sample_first_time ? sample_first_time : run.first_solution_s;
+  result.stats.first_solution_iteration = run.first_solution_iteration;
+  if (dirt != nullptr) {
+    result.stats.tree_size = dirt->tree_size();
+  } else {
+    // OMPL's RRT and SST test the goal exactly once per node they add (and 1.5.2 SST never
+    // deletes nodes, see plan.h), so this counts the tree without the cost of getPlannerData.
+    result.stats.tree_size = 1 + goal->tests();
+  }
+
+  Outcome outcome = Outcome::kNoSolution;
+  std::string message = absl::StrCat("planner status: ", status.asString());
+  if (pdef->hasSolution()) {
+    const auto path = std::dynamic_pointer_cast<oc::PathControl>(pdef->getSolutionPath());
+    if (path != nullptr && path->getControlCount() > 0) {
+      result.trajectory = FromPath(robot, *path);
+      const bool exact = pdef->hasExactSolution();
+      outcome = exact ? Outcome::kExactSolution : Outcome::kApproximateSolution;
+      if (absl::Status s =
+              ValidateTrajectory(world, result.trajectory, exact ? &query.goal : nullptr);
+          !s.ok()) {
+        result.trajectory = Trajectory{};
+        result.trajectory.step_s = robot.step_s();
+        outcome = Outcome::kNoSolution;
+        message =
+            absl::StrCat("internal error: the planner's trajectory is invalid: ", s.message());
+      }
+    }
+  }
+  if (!result.trajectory.empty()) {
+    const dynamics::State& end = result.trajectory.states.back();
+    result.stats.goal_distance_m = std::hypot(end.x - query.goal.x_m, end.y - query.goal.y_m);
+    result.stats.cost_s = result.trajectory.cost_s();
+    if (outcome == Outcome::kExactSolution && dirt == nullptr) {
+      result.stats.cost_trace.push_back({run.first_solution_s.value_or(run.Elapsed()),
+                                         run.first_solution_iteration.value_or(0),
+                                         result.stats.cost_s});
+      if (on_improvement) on_improvement(result.stats.cost_trace.back(), result.trajectory);
+    }
+  }
+  if (run.cancelled) outcome = Outcome::kCancelled;
+  return finish(outcome, std::move(message));
+}
+
+absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& t, const GoalSpec* goal) {
+  const dynamics::Robot& robot = world.robot;
+  if (t.states.empty()) return absl::InvalidArgumentError("trajectory: no states");
+  if (t.controls.size() + 1 != t.states.size() || t.steps.size() != t.controls.size()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "trajectory: %d states, %d controls, %d durations (need states = controls + 1 = "
+        "durations + 1)",
+        t.states.size(), t.controls.size(), t.steps.size()));
+  }
+  if (t.step_s != robot.step_s()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "trajectory.step_s: %g differs from the robot's %g", t.step_s, robot.step_s()));
+  }
+  if (absl::Status s = CheckState("trajectory.states[0]", robot, t.states[0]); !s.ok()) return s;
+  const WorldChecker checker(world);
+  if (!checker.StateFree(robot, t.states[0])) {
+    return absl::InvalidArgumentError("trajectory.states[0]: in collision or out of bounds");
+  }
+  std::vector<dynamics::State> steps;
+  for (std::size_t i = 0; i < t.controls.size(); ++i) {
+    const dynamics::Control& u = t.controls[i];
+    const dynamics::Control clamped = robot.ClampControl(u);
+    if (!Finite(u.left) || !Finite(u.right) || clamped.left != u.left || clamped.right != u.right) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "trajectory.controls[%d]: (%g, %g) is outside the bounds", i, u.left, u.right));
+    }
+    if (t.steps[i] < 1) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("trajectory.steps[%d]: %d is not >= 1", i, t.steps[i]));
+    }
+    const dynamics::State end = robot.Propagate(t.states[i], u, t.steps[i], &steps);
+    const dynamics::State& want = t.states[i + 1];
+    if (end.x != want.x || end.y != want.y || end.theta != want.theta ||
+        end.v_left != want.v_left || end.v_right != want.v_right) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "trajectory.states[%d]: re-propagation gives (%.17g, %.17g, %.17g), stored (%.17g, "
+          "%.17g, %.17g)",
+          i + 1, end.x, end.y, end.theta, want.x, want.y, want.theta));
+    }
+    if (!checker.PathFree(steps)) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("trajectory.controls[%d]: the robot collides along this segment", i));
+    }
+  }
+  if (goal != nullptr) {
+    double d = 0.0;
+    if (!GoalSatisfied(*goal, t.states.back(), &d)) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "trajectory: the last state is %.3f m from the goal (tolerance %.3f m) or misses its "
+          "heading / wheel speeds",
+          d, goal->tolerance_m));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace lcplan::plan

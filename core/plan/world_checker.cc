@@ -1,0 +1,75 @@
+#include "lcplan/plan/world_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lcplan/map/bundle.h"
+
+namespace lcplan::plan {
+
+// The design default footprint when neither the world nor a bundle gives one, metres.
+constexpr double kDefaultRadiusM = 0.3;
+
+double StepMarginM(const dynamics::Robot& robot) {
+  return 0.5 * robot.max_speed_mps() * robot.step_s();
+}
+
+WorldChecker::WorldChecker(const PlanWorld& world) : bundle_(world.bundle) {
+  if (bundle_ != nullptr) {
+    radius_m_ = bundle_->radius_m();
+    extent_ = {0.0, bundle_->map().width_m(), 0.0, bundle_->map().height_m()};
+  } else {
+    radius_m_ = world.radius_m > 0.0 ? world.radius_m : kDefaultRadiusM;
+    extent_ = {0.0, world.free_width_m, 0.0, world.free_height_m};
+  }
+}
+
+bool WorldChecker::InMap(double x_m, double y_m) const {
+  return x_m >= extent_.x_min_m && x_m < extent_.x_max_m && y_m >= extent_.y_min_m &&
+         y_m < extent_.y_max_m;
+}
+
+double WorldChecker::ClearanceM(double x_m, double y_m) const {
+  if (!InMap(x_m, y_m)) return 0.0;
+  if (bundle_ != nullptr) {
+    return std::max(0.0, bundle_->collision().ClearanceLowerBound(x_m, y_m));
+  }
+  return std::min(
+      {x_m - extent_.x_min_m, extent_.x_max_m - x_m, y_m - extent_.y_min_m, extent_.y_max_m - y_m});
+}
+
+bool WorldChecker::DiscFree(double x_m, double y_m, double margin_m) const {
+  if (!InMap(x_m, y_m)) return false;
+  if (bundle_ != nullptr) {
+    return bundle_->collision().ClearanceLowerBound(x_m, y_m) >= radius_m_ + margin_m;
+  }
+  return ClearanceM(x_m, y_m) >= radius_m_ + margin_m;
+}
+
+bool WorldChecker::StateFree(const dynamics::Robot& robot, const dynamics::State& s,
+                             double margin_m) const {
+  return robot.IsValidState(s) && DiscFree(s.x, s.y, margin_m);
+}
+
+bool WorldChecker::PathFree(const std::vector<dynamics::State>& states) const {
+  if (bundle_ != nullptr) return bundle_->collision().IsTrajectoryValid(states);
+  // Obstacle-free world: the border is convex, so the polyline's vertices decide.
+  return std::all_of(states.begin(), states.end(),
+                     [this](const dynamics::State& s) { return DiscFree(s.x, s.y); });
+}
+
+bool WorldChecker::SameComponent(double ax_m, double ay_m, double bx_m, double by_m) const {
+  if (bundle_ != nullptr) return bundle_->free_space().SameComponent(ax_m, ay_m, bx_m, by_m);
+  return DiscFree(ax_m, ay_m) && DiscFree(bx_m, by_m);
+}
+
+double WorldChecker::ShortestPathM(double ax_m, double ay_m, double bx_m, double by_m) const {
+  if (bundle_ != nullptr) {
+    absl::StatusOr<double> len = bundle_->free_space().ShortestPathLengthM(ax_m, ay_m, bx_m, by_m);
+    return len.ok() ? *len : -1.0;
+  }
+  if (!SameComponent(ax_m, ay_m, bx_m, by_m)) return -1.0;
+  return std::hypot(bx_m - ax_m, by_m - ay_m);
+}
+
+}  // namespace lcplan::plan

@@ -1,0 +1,423 @@
+#include "lcplan/plan/plan.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/util/Console.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "lcplan/dynamics/ompl_space.h"
+#include "lcplan/learn/controller.h"
+#include "lcplan/learn/datagen.h"
+#include "lcplan/learn/train.h"
+#include "lcplan/map/bundle.h"
+#include "lcplan/plan/dirt.h"
+#include "lcplan/plan/goal.h"
+#include "lcplan/plan/planners.h"
+#include "lcplan/plan/problems.h"
+#include "lcplan/plan/world_checker.h"
+
+namespace lcplan::plan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const char* const kPlanners[] = {"dirt_rand", "dirt_lc", "dirt_ma", "rrt_lc", "sst", "rrt"};
+
+// The committed first-order model when present; otherwise a small one trained here on a tiny
+// dataset (a real, if weaker, controller).
+std::shared_ptr<const learn::Controller> LoadOrTrainController() {
+  const std::string path = std::string(LCPLAN_SOURCE_DIR) + "/models/first_order.lcm";
+  if (std::filesystem::exists(path)) {
+    auto c = learn::Controller::Load(path);
+    EXPECT_TRUE(c.ok()) << c.status();
+    if (c.ok()) return *c;
+  }
+  const dynamics::Robot robot{dynamics::FirstOrderParams{}};
+  learn::DatagenOptions d;
+  d.controls = 40000;
+  d.probes = 2000;
+  d.threads = 1;
+  auto data = learn::GenerateDataset(robot, d);
+  EXPECT_TRUE(data.ok()) << data.status();
+  learn::TrainOptions t;
+  t.max_epochs = 15;
+  auto trained = learn::TrainController(*data, t);
+  EXPECT_TRUE(trained.ok()) << trained.status();
+  auto c = learn::Controller::FromProto(trained->model, "test-model");
+  EXPECT_TRUE(c.ok()) << c.status();
+  return *c;
+}
+
+// Berlin_0_256 (25.6 m square) with the first-order robot and its controller; built once per
+// test process.
+const PlanWorld& MapWorld() {
+  static const PlanWorld* const kWorld = [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    auto grid =
+        map::LoadMovingAiMap(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/Berlin_0_256.map");
+    EXPECT_TRUE(grid.ok()) << grid.status();
+    auto bundle = map::Bundle::Build(*std::move(grid), map::BundleOptions{});
+    EXPECT_TRUE(bundle.ok()) << bundle.status();
+    auto* w = new PlanWorld;
+    w->bundle = *bundle;
+    w->controller = LoadOrTrainController();
+    w->robot = w->controller->robot();
+    return w;
+  }();
+  return *kWorld;
+}
+
+const std::vector<Problem>& MapProblems() {
+  static const std::vector<Problem>* const kProblems = [] {
+    ProblemOptions o;
+    o.min_separation_m = 10.0;  // the 256 maps are half the 512 maps' size
+    auto p = GenerateProblems(MapWorld(), 20, /*seed=*/5, o);
+    EXPECT_TRUE(p.ok()) << p.status();
+    return new std::vector<Problem>(*p);
+  }();
+  return *kProblems;
+}
+
+PlanQuery QueryFor(const std::string& planner, const Problem& p, double budget_ms,
+                   std::uint64_t seed) {
+  PlanQuery q;
+  q.planner = planner;
+  q.start = p.start;
+  q.goal = p.goal;
+  q.budget_ms = budget_ms;
+  q.seed = seed;
+  return q;
+}
+
+TEST(ValidateQuery, NamesTheBadField) {
+  PlanWorld w;
+  w.free_width_m = 10.0;
+  w.free_height_m = 10.0;
+  PlanQuery good;
+  good.planner = "dirt_rand";
+  good.start = {1.0, 1.0, 0.0, 0.0, 0.0};
+  good.goal.x_m = 8.0;
+  good.goal.y_m = 8.0;
+  ASSERT_TRUE(ValidateQuery(w, good).ok());
+  struct Case {
+    std::function<void(PlanQuery*)> mutate;
+    std::string field;
+  };
+  const Case cases[] = {
+      {[](PlanQuery* q) { q->planner = "astar"; }, "planner"},
+      {[](PlanQuery* q) { q->blossom = 0; }, "blossom"},
+      {[](PlanQuery* q) { q->blossom = 65; }, "blossom"},
+      {[](PlanQuery* q) { q->budget_ms = 0; }, "budget_ms"},
+      {[](PlanQuery* q) { q->budget_ms = std::nan(""); }, "budget_ms"},
+      {[](PlanQuery* q) { q->start.x = std::numeric_limits<double>::infinity(); }, "start.x_m"},
+      {[](PlanQuery* q) { q->start.theta = std::nan(""); }, "start.theta_rad"},
+      {[](PlanQuery* q) { q->start.x = 11.0; }, "start"},
+      {[](PlanQuery* q) { q->goal.y_m = -1.0; }, "goal"},
+      {[](PlanQuery* q) { q->goal.tolerance_m = 0.0; }, "goal.tolerance_m"},
+      {[](PlanQuery* q) { q->params["range"] = "1"; }, "params"},
+      {[](PlanQuery* q) { q->params["use_pruning"] = "maybe"; }, "params[use_pruning]"},
+      {[](PlanQuery* q) {
+         q->planner = "sst";
+         q->params["goal_bias"] = "2";
+       },
+       "params[goal_bias]"},
+  };
+  for (const Case& c : cases) {
+    PlanQuery q = good;
+    c.mutate(&q);
+    const absl::Status s = ValidateQuery(w, q);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << c.field;
+    EXPECT_NE(s.message().find(c.field), std::string::npos) << s.message();
+  }
+  PlanQuery learned = good;
+  learned.planner = "dirt_lc";
+  EXPECT_EQ(ValidateQuery(w, learned).code(), absl::StatusCode::kFailedPrecondition);
+}
+
+TEST(Plan, StartAndGoalInCollisionAreOutcomes) {
+  const PlanWorld& w = MapWorld();
+  const WorldChecker checker(w);
+  // Find a blocked cell and a free problem.
+  const Problem& p = MapProblems()[0];
+  double bx = -1, by = -1;
+  for (double y = 0.5; y < 25 && bx < 0; y += 0.5) {
+    for (double x = 0.5; x < 25; x += 0.5) {
+      if (checker.ClearanceM(x, y) == 0.0) {
+        bx = x;
+        by = y;
+        break;
+      }
+    }
+  }
+  ASSERT_GE(bx, 0.0);
+  PlanQuery q = QueryFor("dirt_rand", p, 100, 1);
+  q.start.x = bx;
+  q.start.y = by;
+  ASSERT_TRUE(ValidateQuery(w, q).ok());
+  EXPECT_EQ(Plan(w, q, nullptr, nullptr).outcome, Outcome::kStartInvalid);
+  q = QueryFor("dirt_rand", p, 100, 1);
+  q.goal.x_m = bx;
+  q.goal.y_m = by;
+  EXPECT_EQ(Plan(w, q, nullptr, nullptr).outcome, Outcome::kGoalInvalid);
+}
+
+// Each planner solves >= 90 % of 20 seeded problems on a 256 map within 1 s (first solution),
+// and every solution validates. Two threads share the world.
+class Statistical : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Statistical, SolvesNinetyPercentWithinOneSecond) {
+  const PlanWorld& w = MapWorld();
+  const std::vector<Problem>& problems = MapProblems();
+  std::atomic<int> next{0}, solved{0}, invalid{0};
+  std::mutex mu;
+  std::vector<std::string> failures;
+  auto worker = [&] {
+    for (int i = next++; i < static_cast<int>(problems.size()); i = next++) {
+      PlanQuery q = QueryFor(GetParam(), problems[i], 1000, 100 + i);
+      q.stop_at_first_solution = true;
+      const PlanResult r = Plan(w, q, nullptr, nullptr);
+      if (r.outcome != Outcome::kExactSolution) {
+        std::lock_guard<std::mutex> lock(mu);
+        failures.push_back(
+            absl::StrCat("problem ", i, ": ", OutcomeName(r.outcome), " ", r.message));
+        continue;
+      }
+      ++solved;
+      if (!ValidateTrajectory(w, r.trajectory, &q.goal).ok()) ++invalid;
+    }
+  };
+  std::thread a(worker), b(worker);
+  a.join();
+  b.join();
+  EXPECT_GE(solved.load(), 18) << absl::StrJoin(failures, "\n");
+  EXPECT_EQ(invalid.load(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, Statistical,
+                         ::testing::Values("dirt_rand", "dirt_lc", "dirt_ma", "rrt_lc", "sst",
+                                           "rrt"));
+
+TEST(Determinism, SameSeedAndIterationCapGiveTheSameResult) {
+  const PlanWorld& w = MapWorld();
+  for (const char* planner : {"dirt_rand", "dirt_lc", "dirt_ma"}) {
+    PlanQuery q = QueryFor(planner, MapProblems()[1], 60000, 42);
+    q.max_iterations = 1500;
+    PlanResult r1, r2;
+    std::thread t1([&] { r1 = Plan(w, q, nullptr, nullptr); });
+    std::thread t2([&] { r2 = Plan(w, q, nullptr, nullptr); });
+    t1.join();
+    t2.join();
+    SCOPED_TRACE(planner);
+    EXPECT_EQ(r1.stats.iterations, 1500u);
+    EXPECT_EQ(r1.stats.iterations, r2.stats.iterations);
+    EXPECT_EQ(r1.stats.tree_size, r2.stats.tree_size);
+    EXPECT_EQ(r1.stats.cost_s, r2.stats.cost_s);
+    EXPECT_EQ(r1.outcome, r2.outcome);
+    ASSERT_EQ(r1.trajectory.states.size(), r2.trajectory.states.size());
+    for (std::size_t i = 0; i < r1.trajectory.states.size(); ++i) {
+      EXPECT_EQ(r1.trajectory.states[i].x, r2.trajectory.states[i].x);
+      EXPECT_EQ(r1.trajectory.states[i].y, r2.trajectory.states[i].y);
+    }
+    PlanQuery other = q;
+    other.seed = 43;
+    const PlanResult r3 = Plan(w, other, nullptr, nullptr);
+    EXPECT_TRUE(r3.stats.tree_size != r1.stats.tree_size || r3.stats.cost_s != r1.stats.cost_s);
+  }
+}
+
+TEST(Cancellation, StopsWithinTenMilliseconds) {
+  const PlanWorld& w = MapWorld();
+  for (const char* planner : kPlanners) {
+    std::atomic<bool> flag{false};
+    Clock::time_point first_seen{};
+    auto cancelled = [&] {
+      if (!flag.load()) return false;
+      if (first_seen == Clock::time_point{}) first_seen = Clock::now();
+      return true;
+    };
+    PlanQuery q = QueryFor(planner, MapProblems()[2], 10000, 3);
+    std::thread canceller([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
+      flag = true;
+    });
+    const PlanResult r = Plan(w, q, cancelled, nullptr);
+    const Clock::time_point returned = Clock::now();
+    canceller.join();
+    SCOPED_TRACE(planner);
+    // rrt / rrt_lc may finish (first solution) before the cancel arrives.
+    if (first_seen == Clock::time_point{}) {
+      EXPECT_EQ(r.outcome, Outcome::kExactSolution);
+      continue;
+    }
+    EXPECT_EQ(r.outcome, Outcome::kCancelled);
+    const double after_ms =
+        std::chrono::duration<double, std::milli>(returned - first_seen).count();
+    EXPECT_LE(after_ms, 10.0);
+    EXPECT_LT(r.stats.elapsed_s, 1.0);
+  }
+}
+
+TEST(Budget, EndsWithinBudgetPlusOneExpansion) {
+  const PlanWorld& w = MapWorld();
+  for (const char* planner : kPlanners) {
+    for (double budget_ms : {10.0, 100.0, 500.0}) {
+      if (budget_ms == 500.0 && std::string(planner) != "dirt_ma" &&
+          std::string(planner) != "sst") {
+        continue;  // keep the suite short: the anytime planners cover the long budget
+      }
+      const PlanQuery q = QueryFor(planner, MapProblems()[3], budget_ms, 9);
+      const PlanResult r = Plan(w, q, nullptr, nullptr);
+      SCOPED_TRACE(absl::StrCat(planner, " ", budget_ms, " ms"));
+      // One expansion is well under a millisecond; the 25 ms margin covers it plus setup (the
+      // goal's attractive field for dirt_ma), result assembly and scheduling noise on a loaded
+      // machine. This is a wall-clock check (the issue asks for it).
+      EXPECT_LE(r.stats.elapsed_s * 1000.0, budget_ms + 25.0);
+      if (r.outcome != Outcome::kExactSolution) {
+        EXPECT_GE(r.stats.elapsed_s * 1000.0, budget_ms);
+      }
+    }
+  }
+}
+
+// Runs DIRT directly to look at its tree: branch and bound never removes the best path, every
+// improvement keeps the tree's invariants, and h never exceeds the true cost-to-go on the
+// solution path.
+TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
+  const PlanWorld& w = MapWorld();
+  const WorldChecker checker(w);
+  for (const char* planner : {"dirt_rand", "dirt_ma"}) {
+    for (int k = 0; k < 3; ++k) {
+      const Problem& p = MapProblems()[4 + k];
+      auto si = dynamics::MakeSpaceInformation(w.robot, checker.extent());
+      const double margin = StepMarginM(w.robot);
+      si->setStateValidityChecker([&](const ompl::base::State* s) {
+        return checker.StateFree(w.robot, dynamics::FromOmpl(w.robot, s), margin);
+      });
+      PlanQuery q = QueryFor(planner, p, 400, 11 + k);
+      auto base = MakePlanner(w, q, si);
+      ASSERT_TRUE(base.ok()) << base.status();
+      si->setup();
+      auto* dirt = dynamic_cast<Dirt*>(base->get());
+      ASSERT_NE(dirt, nullptr);
+      auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+      ompl::base::ScopedState<> start(si);
+      dynamics::ToOmpl(w.robot, p.start, start.get());
+      pdef->addStartState(start);
+      pdef->setGoal(std::make_shared<SpecGoal>(si, w.robot, p.goal));
+      dirt->setProblemDefinition(pdef);
+      dirt->setup();
+      int improvements = 0;
+      double last = std::numeric_limits<double>::infinity();
+      dirt->SetImprovementCallback([&](const ompl::control::PathControl&, double cost, auto) {
+        ++improvements;
+        EXPECT_LT(cost, last);
+        last = cost;
+        EXPECT_TRUE(dirt->CheckInvariants());
+      });
+      const auto status = dirt->solve(ompl::base::timedPlannerTerminationCondition(0.4));
+      SCOPED_TRACE(absl::StrCat(planner, " problem ", 4 + k));
+      EXPECT_TRUE(dirt->CheckInvariants());
+      if (status != ompl::base::PlannerStatus::EXACT_SOLUTION) continue;
+      EXPECT_GE(improvements, 1);
+      EXPECT_EQ(dirt->best_cost_s(), last);
+      const auto costs = dirt->BestPathCosts();
+      ASSERT_FALSE(costs.empty());
+      const double best = costs.back().first;
+      for (const auto& [g, h] : costs) EXPECT_LE(h, best - g + 1e-9);
+      EXPECT_GE(best, p.lower_bound_s - 1e-9);
+    }
+  }
+}
+
+TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
+  const PlanWorld& w = MapWorld();
+  const PlanQuery q = QueryFor("dirt_lc", MapProblems()[8], 300, 5);
+  std::vector<CostSample> seen;
+  bool all_valid = true;
+  const PlanResult r = Plan(w, q, nullptr, [&](const CostSample& s, const Trajectory& t) {
+    seen.push_back(s);
+    all_valid = all_valid && ValidateTrajectory(w, t, &q.goal).ok() && t.cost_s() == s.cost_s;
+  });
+  ASSERT_EQ(r.outcome, Outcome::kExactSolution) << r.message;
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(all_valid);
+  for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_LT(seen[i].cost_s, seen[i - 1].cost_s);
+  EXPECT_EQ(seen.back().cost_s, r.stats.cost_s);
+  EXPECT_EQ(r.stats.cost_trace.size(), seen.size());
+  ASSERT_TRUE(r.stats.first_solution_s.has_value());
+  EXPECT_EQ(*r.stats.first_solution_s, seen.front().time_s);
+}
+
+TEST(ValidateTrajectory, RejectsTamperedTrajectories) {
+  const PlanWorld& w = MapWorld();
+  const PlanQuery q = QueryFor("dirt_rand", MapProblems()[9], 200, 5);
+  const PlanResult r = Plan(w, q, nullptr, nullptr);
+  ASSERT_EQ(r.outcome, Outcome::kExactSolution) << r.message;
+  ASSERT_TRUE(ValidateTrajectory(w, r.trajectory, &q.goal).ok());
+  Trajectory t = r.trajectory;
+  t.states[1].x += 1e-9;
+  EXPECT_EQ(ValidateTrajectory(w, t, nullptr).code(), absl::StatusCode::kInvalidArgument);
+  t = r.trajectory;
+  t.steps[0] += 1;
+  EXPECT_FALSE(ValidateTrajectory(w, t, nullptr).ok());
+  t = r.trajectory;
+  t.controls[0].left = 5.0;
+  EXPECT_FALSE(ValidateTrajectory(w, t, nullptr).ok());
+  t = r.trajectory;
+  t.controls.pop_back();
+  EXPECT_FALSE(ValidateTrajectory(w, t, nullptr).ok());
+  GoalSpec far = q.goal;
+  far.x_m = r.trajectory.states.front().x;
+  far.y_m = r.trajectory.states.front().y;
+  EXPECT_FALSE(ValidateTrajectory(w, r.trajectory, &far).ok());
+}
+
+TEST(Problems, GeneratedProblemsMeetTheirContract) {
+  const PlanWorld& w = MapWorld();
+  const WorldChecker checker(w);
+  const auto& problems = MapProblems();
+  ASSERT_EQ(problems.size(), 20u);
+  for (const Problem& p : problems) {
+    EXPECT_GE(std::hypot(p.goal.x_m - p.start.x, p.goal.y_m - p.start.y), 10.0);
+    EXPECT_TRUE(checker.DiscFree(p.start.x, p.start.y));
+    EXPECT_TRUE(checker.DiscFree(p.goal.x_m, p.goal.y_m));
+    EXPECT_TRUE(checker.SameComponent(p.start.x, p.start.y, p.goal.x_m, p.goal.y_m));
+    EXPECT_GE(p.shortest_path_m, std::hypot(p.goal.x_m - p.start.x, p.goal.y_m - p.start.y) - 0.2);
+    EXPECT_GT(p.lower_bound_s, 0.0);
+  }
+  ProblemOptions o;
+  o.min_separation_m = 10.0;
+  auto again = GenerateProblems(w, 20, 5, o);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ((*again)[7].start.x, problems[7].start.x);
+  auto scen =
+      map::LoadScenarios(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/Berlin_0_256.map.scen");
+  ASSERT_TRUE(scen.ok()) << scen.status();
+  auto from_scen = ProblemsFromScenarios(w, *scen, 5, o);
+  ASSERT_TRUE(from_scen.ok()) << from_scen.status();
+  EXPECT_EQ(from_scen->size(), 5u);
+}
+
+TEST(ListPlanners, NamesAndParametersMatchTheFactory) {
+  ASSERT_EQ(ListPlanners().size(), 6u);
+  for (const PlannerInfo& p : ListPlanners()) {
+    EXPECT_NE(FindPlanner(p.name), nullptr);
+    for (const ParamInfo& param : p.params) {
+      EXPECT_FALSE(param.type.empty()) << p.name << "." << param.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lcplan::plan
