@@ -25,11 +25,19 @@ function(lcplan_executable name)
   lcplan_target_defaults(${name})
 endfunction()
 
-# lcplan_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s]): one GoogleTest executable,
-# registered with ctest test by test (gtest_discover_tests), run from the source tree so tests can
-# read data/maps and models/.
+# lcplan_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [SERIAL]): one GoogleTest
+# executable, registered with ctest test by test (gtest_discover_tests), run from the source tree
+# so tests can read data/maps and models/. SERIAL: its tests never run alongside other tests
+# (ctest RUN_SERIAL), for tests that measure budgets and latencies against the wall clock.
 function(lcplan_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  set(props TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
+  if(ARG_LABELS)
+    list(APPEND props LABELS "${ARG_LABELS}")
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -40,7 +48,7 @@ function(lcplan_test name)
                                              LCPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   lcplan_target_defaults(${name})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+                       PROPERTIES ${props}
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
