@@ -1,0 +1,27 @@
+# lcplan: the thin client. It depends on the generated proto code (lcplan_grpc and the gRPC
+# health stubs generated here from Debian's grpc-proto) and CLI11; --png also uses core/image and
+# core/map's MovingAI .map parser (nothing of the planning core).
+set(HEALTH_PROTO_DIR /usr/share/grpc-proto)
+set(HEALTH_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(HEALTH_SRCS ${HEALTH_GEN_DIR}/grpc/health/v1/health.pb.cc
+                ${HEALTH_GEN_DIR}/grpc/health/v1/health.grpc.pb.cc)
+file(MAKE_DIRECTORY ${HEALTH_GEN_DIR})
+add_custom_command(
+  OUTPUT ${HEALTH_SRCS} ${HEALTH_GEN_DIR}/grpc/health/v1/health.pb.h
+         ${HEALTH_GEN_DIR}/grpc/health/v1/health.grpc.pb.h
+  COMMAND protobuf::protoc --cpp_out=${HEALTH_GEN_DIR} --grpc_out=${HEALTH_GEN_DIR}
+          --plugin=protoc-gen-grpc=${GRPC_CPP_PLUGIN} -I ${HEALTH_PROTO_DIR}
+          ${HEALTH_PROTO_DIR}/grpc/health/v1/health.proto
+  DEPENDS ${HEALTH_PROTO_DIR}/grpc/health/v1/health.proto
+  COMMENT "protoc grpc/health/v1/health.proto")
+add_library(lcplan_health_grpc STATIC ${HEALTH_SRCS})
+target_include_directories(lcplan_health_grpc SYSTEM PUBLIC ${HEALTH_GEN_DIR})
+target_link_libraries(lcplan_health_grpc PUBLIC gRPC::grpc++ protobuf::libprotobuf)
+
+add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc requests.cc stats.cc)
+target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
+                                           lcplan_image lcplan_map Threads::Threads)
+lcplan_target_defaults(lcplan_client)
+
+lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client CLI11::CLI11)

@@ -1,0 +1,434 @@
+#include "client/commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "client/channel.h"
+#include "client/draw.h"
+#include "client/json.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "lcplan/v1/planner.grpc.pb.h"
+
+namespace lcplan::client {
+namespace {
+
+constexpr double kDefaultDeadlineMs = 10000.0;
+// Plans: the deadline is the budget plus this, unless --deadline-ms is given.
+constexpr double kPlanDeadlineSlackMs = 10000.0;
+
+int Usage(const std::string& message) {
+  std::cerr << "usage: " << message << "\n";
+  return 2;
+}
+
+int RpcFailed(const grpc::Status& status) {
+  std::cerr << StatusLine(status) << "\n";
+  return 1;
+}
+
+void SetDeadline(grpc::ClientContext* ctx, double ms) {
+  ctx->set_deadline(std::chrono::system_clock::now() +
+                    std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
+}
+
+double DeadlineMs(const CommonFlags& common, double fallback) {
+  return common.deadline_ms > 0 ? common.deadline_ms : fallback;
+}
+
+std::unique_ptr<v1::Planner::Stub> Stub(const CommonFlags& common, std::string* error) {
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, error);
+  return channel ? v1::Planner::NewStub(channel) : nullptr;
+}
+
+void PrintLine(const std::string& line) { std::cout << line << "\n" << std::flush; }
+
+// The map's info from ListMaps (resolution, radius) for drawing.
+bool FindMapInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std::string& name,
+                 v1::MapInfo* info, grpc::Status* status) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
+  v1::ListMapsResponse maps;
+  *status = stub->ListMaps(&ctx, v1::ListMapsRequest(), &maps);
+  if (!status->ok()) return false;
+  for (const v1::MapInfo& m : maps.maps()) {
+    if (m.name() == name) {
+      *info = m;
+      return true;
+    }
+  }
+  *status = grpc::Status(grpc::StatusCode::NOT_FOUND, "map \"" + name + "\" is not loaded");
+  return false;
+}
+
+int WritePng(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+             const v1::PlanRequest& request, const v1::PlanResponse& response) {
+  v1::MapInfo info;
+  grpc::Status status;
+  if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
+  const std::string file =
+      flags.map_file.empty() ? flags.map_dir + "/" + request.map() + ".map" : flags.map_file;
+  std::string error;
+  if (!DrawPlanPng(file, info, request, response, flags.png, &error)) {
+    std::cerr << "png: " << error << "\n";
+    return 1;
+  }
+  if (!common.json) std::cerr << "wrote " << flags.png << "\n";
+  return 0;
+}
+
+std::string PlanJson(const v1::PlanResponse& response, double latency_ms) {
+  JsonWriter json;
+  json.BeginObject();
+  PlanResponseFields(response, &json);
+  json.Key("latency_ms").Number(latency_ms);
+  json.EndObject();
+  return json.str();
+}
+
+}  // namespace
+
+int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
+  std::string error;
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, &error);
+  if (!channel) return Usage(error);
+  auto stub = grpc::health::v1::Health::NewStub(channel);
+  const auto give_up = std::chrono::steady_clock::now() +
+                       std::chrono::microseconds(static_cast<int64_t>(flags.wait_ms * 1e3));
+  for (;;) {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, DeadlineMs(common, 2000.0));
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(flags.service);
+    grpc::health::v1::HealthCheckResponse response;
+    const grpc::Status status = stub->Check(&ctx, request, &response);
+    const bool serving =
+        status.ok() && response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
+    if (serving || std::chrono::steady_clock::now() >= give_up) {
+      if (!status.ok()) return RpcFailed(status);
+      const std::string name =
+          grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
+      if (common.json) {
+        PrintLine(JsonWriter()
+                      .BeginObject()
+                      .Key("service")
+                      .String(flags.service)
+                      .Key("status")
+                      .String(name)
+                      .EndObject()
+                      .str());
+      } else {
+        PrintLine(flags.service + ": " + name);
+      }
+      return serving ? 0 : 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+int RunMaps(const CommonFlags& common) {
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
+  v1::ListMapsResponse response;
+  const grpc::Status status = stub->ListMaps(&ctx, v1::ListMapsRequest(), &response);
+  if (!status.ok()) return RpcFailed(status);
+  if (common.json) {
+    JsonWriter json;
+    json.BeginObject().Key("maps").BeginArray();
+    for (const v1::MapInfo& m : response.maps()) {
+      json.BeginObject()
+          .Key("name")
+          .String(m.name())
+          .Key("width_cells")
+          .Uint(m.width_cells())
+          .Key("height_cells")
+          .Uint(m.height_cells())
+          .Key("resolution_m")
+          .Number(m.resolution_m())
+          .Key("width_m")
+          .Number(m.width_m())
+          .Key("height_m")
+          .Number(m.height_m())
+          .Key("radius_m")
+          .Number(m.radius_m())
+          .Key("free_cells")
+          .Uint(m.free_cells())
+          .Key("medial_axis_nodes")
+          .Uint(m.medial_axis_nodes())
+          .Key("medial_axis_edges")
+          .Uint(m.medial_axis_edges())
+          .EndObject();
+    }
+    PrintLine(json.EndArray().EndObject().str());
+    return 0;
+  }
+  for (const v1::MapInfo& m : response.maps()) {
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "%-16s %5ux%-5u cells  %.2f m/cell  %.1f x %.1f m  radius %.2f m  %llu free  "
+                  "medial axis %u nodes / %u edges",
+                  m.name().c_str(), m.width_cells(), m.height_cells(), m.resolution_m(),
+                  m.width_m(), m.height_m(), m.radius_m(),
+                  static_cast<unsigned long long>(m.free_cells()), m.medial_axis_nodes(),
+                  m.medial_axis_edges());
+    PrintLine(line);
+  }
+  return 0;
+}
+
+int RunModels(const CommonFlags& common) {
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
+  v1::ListModelsResponse response;
+  const grpc::Status status = stub->ListModels(&ctx, v1::ListModelsRequest(), &response);
+  if (!status.ok()) return RpcFailed(status);
+  if (common.json) {
+    JsonWriter json;
+    json.BeginObject().Key("models").BeginArray();
+    for (const v1::ModelInfo& m : response.models()) {
+      json.BeginObject().Key("name").String(m.name()).Key("system").String(m.system());
+      json.Key("state_names").BeginArray();
+      for (const std::string& s : m.state_names()) json.String(s);
+      json.EndArray().Key("control_names").BeginArray();
+      for (const std::string& s : m.control_names()) json.String(s);
+      json.EndArray();
+      json.Key("control_min").Numbers({m.control_min().begin(), m.control_min().end()});
+      json.Key("control_max").Numbers({m.control_max().begin(), m.control_max().end()});
+      json.Key("track_width_m")
+          .Number(m.track_width_m())
+          .Key("wheel_speed_max_mps")
+          .Number(m.wheel_speed_max_mps())
+          .Key("step_s")
+          .Number(m.step_s())
+          .Key("t_min_s")
+          .Number(m.t_min_s())
+          .Key("t_max_s")
+          .Number(m.t_max_s())
+          .Key("parameters")
+          .Uint(m.parameters())
+          .Key("validation_loss")
+          .Number(m.validation_loss())
+          .EndObject();
+    }
+    PrintLine(json.EndArray().EndObject().str());
+    return 0;
+  }
+  for (const v1::ModelInfo& m : response.models()) {
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "%-14s %-12s track %.2f m  |v| <= %.2f m/s  control in [%g, %g]  step %.2f s  "
+                  "t in [%.1f, %.1f] s  %u parameters  validation loss %.4g",
+                  m.name().c_str(), m.system().c_str(), m.track_width_m(), m.wheel_speed_max_mps(),
+                  m.control_min_size() ? m.control_min(0) : 0.0,
+                  m.control_max_size() ? m.control_max(0) : 0.0, m.step_s(), m.t_min_s(),
+                  m.t_max_s(), m.parameters(), m.validation_loss());
+    PrintLine(line);
+  }
+  return 0;
+}
+
+int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  v1::PlanRequest request;
+  if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, flags.plan.budget_ms + kPlanDeadlineSlackMs));
+  v1::PlanResponse response;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status status = stub->Plan(&ctx, request, &response);
+  const double latency_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!status.ok()) return RpcFailed(status);
+  if (common.json) {
+    PrintLine(PlanJson(response, latency_ms));
+  } else {
+    PrintLine(PlanSummary(response));
+  }
+  return flags.png.empty() ? 0 : WritePng(stub.get(), common, flags, request, response);
+}
+
+int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  v1::PlanRequest request;
+  if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, flags.plan.budget_ms + kPlanDeadlineSlackMs));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto reader = stub->PlanStream(&ctx, request);
+  v1::PlanProgress progress;
+  v1::PlanResponse final_response;
+  bool have_final = false;
+  while (reader->Read(&progress)) {
+    const double at_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (progress.has_improvement()) {
+      const v1::Improvement& imp = progress.improvement();
+      if (common.json) {
+        JsonWriter json;
+        json.BeginObject()
+            .Key("type")
+            .String("improvement")
+            .Key("time_s")
+            .Number(imp.sample().time_s())
+            .Key("iteration")
+            .Uint(imp.sample().iteration())
+            .Key("cost_s")
+            .Number(imp.sample().cost_s())
+            .Key("received_ms")
+            .Number(at_ms)
+            .Key("trajectory");
+        TrajectoryJson(imp.trajectory(), &json);
+        PrintLine(json.EndObject().str());
+      } else {
+        char line[160];
+        std::snprintf(
+            line, sizeof(line), "improvement: %.3f s, iteration %llu, cost %.1f s (%d controls)",
+            imp.sample().time_s(), static_cast<unsigned long long>(imp.sample().iteration()),
+            imp.sample().cost_s(), imp.trajectory().controls_size());
+        PrintLine(line);
+      }
+    } else if (progress.has_final()) {
+      final_response = progress.final();
+      have_final = true;
+      if (common.json) {
+        JsonWriter json;
+        json.BeginObject().Key("type").String("final");
+        PlanResponseFields(final_response, &json);
+        PrintLine(json.Key("latency_ms").Number(at_ms).EndObject().str());
+      } else {
+        PrintLine("final: " + PlanSummary(final_response));
+      }
+    }
+  }
+  const grpc::Status status = reader->Finish();
+  if (!status.ok()) return RpcFailed(status);
+  if (!have_final) {
+    return RpcFailed(
+        grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"));
+  }
+  return flags.png.empty() ? 0 : WritePng(stub.get(), common, flags, request, final_response);
+}
+
+int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
+  if (flags.states.size() != flags.waypoints.size() || flags.states.empty()) {
+    return Usage("give --state and --waypoint equally often (once per query)");
+  }
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  v1::PredictRequest request;
+  request.set_model(flags.model);
+  for (size_t i = 0; i < flags.states.size(); ++i) {
+    std::vector<double> s, w;
+    if (!ParseNumbers(flags.states[i], "--state", &s, &error) ||
+        !ParseNumbers(flags.waypoints[i], "--waypoint", &w, &error)) {
+      return Usage(error);
+    }
+    v1::PredictQuery* q = request.add_queries();
+    for (double v : s) q->mutable_state()->add_values(v);
+    for (double v : w) q->mutable_waypoint()->add_values(v);
+  }
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
+  v1::PredictResponse response;
+  const grpc::Status status = stub->Predict(&ctx, request, &response);
+  if (!status.ok()) return RpcFailed(status);
+  if (common.json) {
+    JsonWriter json;
+    json.BeginObject().Key("predictions").BeginArray();
+    for (const v1::Prediction& p : response.predictions()) {
+      json.BeginObject()
+          .Key("control")
+          .Numbers({p.control().values().begin(), p.control().values().end()})
+          .Key("duration_s")
+          .Number(p.duration_s())
+          .Key("reached")
+          .Numbers({p.reached().values().begin(), p.reached().values().end()})
+          .Key("position_error_m")
+          .Number(p.position_error_m())
+          .Key("heading_error_rad")
+          .Number(p.heading_error_rad())
+          .EndObject();
+    }
+    PrintLine(json.EndArray().EndObject().str());
+    return 0;
+  }
+  for (const v1::Prediction& p : response.predictions()) {
+    std::string reached;
+    for (double v : p.reached().values())
+      reached += (reached.empty() ? "" : ", ") + std::to_string(v);
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "control (%.4f, %.4f) for %.1f s -> reached (%s); position error %.3f m, "
+                  "heading error %.3f rad",
+                  p.control().values_size() > 0 ? p.control().values(0) : 0.0,
+                  p.control().values_size() > 1 ? p.control().values(1) : 0.0, p.duration_s(),
+                  reached.c_str(), p.position_error_m(), p.heading_error_rad());
+    PrintLine(line);
+  }
+  return 0;
+}
+
+int RunLoad(const CommonFlags& common, const LoadFlags& flags) {
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  LoadOptions o;
+  o.concurrency = flags.concurrency;
+  o.rate_rps = flags.rate_rps;
+  o.duration_s = flags.duration_s;
+  o.count = flags.count;
+  o.deadline_ms = DeadlineMs(common, kDefaultDeadlineMs);
+  o.progress = isatty(STDERR_FILENO) != 0;
+  if (flags.rpc == "predict") {
+    o.rpc = LoadRpc::kPredict;
+    if (flags.predict.states.size() != 1 || flags.predict.waypoints.size() != 1) {
+      return Usage("load --rpc predict needs --model, one --state and one --waypoint");
+    }
+    std::vector<double> s, w;
+    if (!ParseNumbers(flags.predict.states[0], "--state", &s, &error) ||
+        !ParseNumbers(flags.predict.waypoints[0], "--waypoint", &w, &error)) {
+      return Usage(error);
+    }
+    o.predict.set_model(flags.predict.model);
+    for (int i = 0; i < std::max(1, flags.batch); ++i) {
+      v1::PredictQuery* q = o.predict.add_queries();
+      for (double v : s) q->mutable_state()->add_values(v);
+      for (double v : w) q->mutable_waypoint()->add_values(v);
+    }
+  } else if (flags.rpc == "plan") {
+    o.rpc = LoadRpc::kPlan;
+    v1::PlanRequest request;
+    if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
+    o.plan_request = [request](uint64_t) { return request; };
+  } else if (flags.rpc == "list_models") {
+    o.rpc = LoadRpc::kListModels;
+  } else {
+    return Usage("--rpc is predict, plan or list_models");
+  }
+  const std::string bad = CheckLoadOptions(o);
+  if (!bad.empty()) return Usage(bad);
+  const LoadReport report = client::RunLoad(stub.get(), o);
+  if (common.json) {
+    PrintLine(LoadReportJson(report));
+  } else {
+    std::cout << LoadReportText(report) << std::flush;
+  }
+  return 0;
+}
+
+}  // namespace lcplan::client

@@ -1,0 +1,61 @@
+// The client's subcommands, callable from main.cc and from tests. Each returns the process exit
+// code: 0 success, 1 an RPC failed (one stderr line "CODE: message") or health is not SERVING,
+// 2 bad usage.
+#ifndef LCPLAN_CLIENT_COMMANDS_H_
+#define LCPLAN_CLIENT_COMMANDS_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "client/load.h"
+#include "client/requests.h"
+
+namespace lcplan::client {
+
+struct CommonFlags {
+  std::string server = "127.0.0.1:50051";  // see channel.h
+  bool json = false;                       // one JSON object per line on stdout
+  double deadline_ms = 0.0;                // 0: a per-command default
+};
+
+struct HealthFlags {
+  std::string service = "lcplan.v1.Planner";
+  double wait_ms = 0.0;  // keep asking until SERVING or this much time passed
+};
+
+struct PlanCommandFlags {
+  PlanFlags plan;
+  std::string png;       // write a picture here
+  std::string map_file;  // the .map to draw; default <map_dir>/<map>.map
+  std::string map_dir = "data/maps";
+};
+
+struct PredictFlags {
+  std::string model;
+  std::vector<std::string> states;     // "x,y,theta[,v_l,v_r]", one per query
+  std::vector<std::string> waypoints;  // same count
+};
+
+struct LoadFlags {
+  std::string rpc = "predict";  // predict | plan | list_models
+  int concurrency = 1;
+  double rate_rps = 0.0;
+  double duration_s = 0.0;
+  uint64_t count = 0;
+  int batch = 1;  // predict: queries per request
+  PredictFlags predict;
+  PlanFlags plan;
+};
+
+int RunHealth(const CommonFlags& common, const HealthFlags& flags);
+int RunMaps(const CommonFlags& common);
+int RunModels(const CommonFlags& common);
+int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags);
+int RunStream(const CommonFlags& common, const PlanCommandFlags& flags);
+int RunPredict(const CommonFlags& common, const PredictFlags& flags);
+int RunLoad(const CommonFlags& common, const LoadFlags& flags);
+
+}  // namespace lcplan::client
+
+#endif  // LCPLAN_CLIENT_COMMANDS_H_

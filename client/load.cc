@@ -1,0 +1,326 @@
+#include "client/load.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "client/json.h"
+#include "client/requests.h"
+
+namespace lcplan::client {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+class LoadRun {
+ public:
+  LoadRun(v1::Planner::Stub* stub, const LoadOptions& options) : stub_(stub), options_(options) {}
+
+  LoadReport Run() {
+    start_ = Clock::now();
+    end_ = start_ + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(options_.duration_s));
+    std::thread progress;
+    if (options_.progress) progress = std::thread([this] { ProgressLoop(); });
+    if (options_.rate_rps > 0) {
+      OpenLoop();
+    } else {
+      ClosedLoop();
+    }
+    std::unique_lock lock(mu_);
+    cv_.wait(lock, [this] { return outstanding_ == 0 && dispatch_done_; });
+    finished_ = true;
+    lock.unlock();
+    cv_.notify_all();
+    if (progress.joinable()) progress.join();
+    return Report();
+  }
+
+ private:
+  struct Call {
+    grpc::ClientContext ctx;
+    Clock::time_point intended;
+    v1::PlanRequest plan_request;
+    v1::PlanResponse plan_response;
+    v1::PredictResponse predict_response;
+    v1::ListModelsRequest list_request;
+    v1::ListModelsResponse list_response;
+  };
+
+  bool MayIssueLocked(Clock::time_point now) const {
+    if (options_.count > 0 && issued_ >= options_.count) return false;
+    if (options_.duration_s > 0 && now >= end_) return false;
+    return true;
+  }
+
+  void ClosedLoop() {
+    std::vector<uint64_t> first;
+    {
+      std::lock_guard lock(mu_);
+      for (int k = 0; k < options_.concurrency && MayIssueLocked(Clock::now()); ++k) {
+        first.push_back(issued_++);
+        ++outstanding_;
+      }
+      dispatch_done_ = true;  // completions keep the loop going
+    }
+    for (uint64_t i : first) Issue(i, Clock::now());
+    cv_.notify_all();
+  }
+
+  void OpenLoop() {
+    const auto period = std::chrono::duration<double>(1.0 / options_.rate_rps);
+    for (uint64_t i = 0;; ++i) {
+      const Clock::time_point due =
+          start_ + std::chrono::duration_cast<Clock::duration>(period * static_cast<double>(i));
+      {
+        std::lock_guard lock(mu_);
+        if (!MayIssueLocked(due)) break;
+      }
+      std::this_thread::sleep_until(due);
+      {
+        std::lock_guard lock(mu_);
+        if (outstanding_ >= kMaxOutstanding) {
+          ++issued_;
+          ++skipped_;
+          continue;
+        }
+        ++issued_;
+        ++outstanding_;
+      }
+      Issue(i, due);
+    }
+    {
+      std::lock_guard lock(mu_);
+      dispatch_done_ = true;
+    }
+    cv_.notify_all();
+  }
+
+  // Starts call `index`, due at `intended`. Called without the lock.
+  void Issue(uint64_t index, Clock::time_point intended) {
+    auto* call = new Call;
+    call->intended = intended;
+    double deadline_ms = options_.deadline_ms;
+    auto done = [this, call](grpc::Status status) { OnDone(call, std::move(status)); };
+    switch (options_.rpc) {
+      case LoadRpc::kPredict:
+        SetDeadline(call, deadline_ms);
+        stub_->async()->Predict(&call->ctx, &options_.predict, &call->predict_response, done);
+        break;
+      case LoadRpc::kPlan:
+        call->plan_request = options_.plan_request(index);
+        deadline_ms += call->plan_request.budget_ms();
+        SetDeadline(call, deadline_ms);
+        stub_->async()->Plan(&call->ctx, &call->plan_request, &call->plan_response, done);
+        break;
+      case LoadRpc::kListModels:
+        SetDeadline(call, deadline_ms);
+        stub_->async()->ListModels(&call->ctx, &call->list_request, &call->list_response, done);
+        break;
+    }
+  }
+
+  static void SetDeadline(Call* call, double ms) {
+    call->ctx.set_deadline(std::chrono::system_clock::now() +
+                           std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
+  }
+
+  void OnDone(Call* call, grpc::Status status) {
+    const Clock::time_point now = Clock::now();
+    CallRecord r;
+    r.latency_ms = MsBetween(call->intended, now);
+    r.code = status.error_code();
+    if (!status.ok()) r.error = StatusLine(status);
+    if (options_.rpc == LoadRpc::kPlan) {
+      r.budget_ms = call->plan_request.budget_ms();
+      if (status.ok()) {
+        r.outcome = call->plan_response.outcome();
+        r.cost_s = call->plan_response.statistics().cost_s();
+        r.iterations = call->plan_response.statistics().iterations();
+      }
+    }
+    delete call;
+    bool again = false;
+    uint64_t next = 0;
+    {
+      std::lock_guard lock(mu_);
+      records_.push_back(std::move(r));
+      last_done_ = now;
+      --outstanding_;
+      if (options_.rate_rps <= 0 && MayIssueLocked(now)) {
+        next = issued_++;
+        ++outstanding_;
+        again = true;
+      }
+      // Notify under the lock: once outstanding_ is 0, Run() may return and destroy *this.
+      cv_.notify_all();
+    }
+    if (again) Issue(next, Clock::now());
+  }
+
+  void ProgressLoop() {
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    std::unique_lock lock(mu_);
+    while (!cv_.wait_for(lock, std::chrono::milliseconds(500), [this] { return finished_; })) {
+      const double t = MsBetween(start_, Clock::now()) / 1e3;
+      uint64_t errors = skipped_;
+      for (const CallRecord& r : records_) errors += r.code != grpc::StatusCode::OK;
+      std::fprintf(stderr, "%sload: %.1f s, %zu done, %llu in flight, %.1f rps, %llu errors%s",
+                   tty ? "\r" : "", t, records_.size(),
+                   static_cast<unsigned long long>(outstanding_),
+                   t > 0 ? static_cast<double>(records_.size()) / t : 0.0,
+                   static_cast<unsigned long long>(errors), tty ? "   " : "\n");
+    }
+    if (tty) std::fprintf(stderr, "\n");
+  }
+
+  LoadReport Report() {
+    LoadReport rep;
+    rep.records = std::move(records_);
+    rep.count = rep.records.size();
+    rep.elapsed_s = rep.count > 0 ? MsBetween(start_, last_done_) / 1e3 : 0.0;
+    rep.rps = rep.elapsed_s > 0 ? static_cast<double>(rep.count) / rep.elapsed_s : 0.0;
+    std::vector<double> latency, cost, iterations;
+    uint64_t solved = 0;
+    for (const CallRecord& r : rep.records) {
+      latency.push_back(r.latency_ms);
+      ++rep.codes[StatusCodeName(r.code)];
+      if (r.code != grpc::StatusCode::OK) ++rep.errors[r.error];
+      if (r.code == grpc::StatusCode::OK && options_.rpc == LoadRpc::kPlan) {
+        iterations.push_back(static_cast<double>(r.iterations));
+        if (r.outcome == v1::OUTCOME_EXACT_SOLUTION) {
+          ++solved;
+          cost.push_back(r.cost_s);
+        }
+      }
+    }
+    if (skipped_ > 0) {
+      rep.errors["client: not sent, " + std::to_string(kMaxOutstanding) + " calls outstanding"] =
+          skipped_;
+    }
+    rep.latency_ms = Summarize(latency);
+    rep.plans = options_.rpc == LoadRpc::kPlan;
+    rep.solved_share = rep.count > 0 ? static_cast<double>(solved) / rep.count : 0.0;
+    rep.cost_s = Summarize(cost);
+    rep.iterations = Summarize(iterations);
+    return rep;
+  }
+
+  v1::Planner::Stub* const stub_;
+  const LoadOptions& options_;
+  Clock::time_point start_, end_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  uint64_t issued_ = 0;              // guarded by mu_
+  uint64_t outstanding_ = 0;         // guarded by mu_
+  uint64_t skipped_ = 0;             // guarded by mu_
+  bool dispatch_done_ = false;       // guarded by mu_
+  bool finished_ = false;            // guarded by mu_
+  Clock::time_point last_done_;      // guarded by mu_
+  std::vector<CallRecord> records_;  // guarded by mu_
+};
+
+void SummaryJson(const Summary& s, const char* suffix, JsonWriter* json) {
+  const std::string x = suffix;
+  json->Key("min" + x).Number(s.min);
+  json->Key("mean" + x).Number(s.mean);
+  json->Key("p50" + x).Number(s.p50);
+  json->Key("p90" + x).Number(s.p90);
+  json->Key("p95" + x).Number(s.p95);
+  json->Key("p99" + x).Number(s.p99);
+  json->Key("p999" + x).Number(s.p999);
+  json->Key("max" + x).Number(s.max);
+}
+
+void DistributionJson(const char* key, const Summary& s, JsonWriter* json) {
+  json->Key(key).BeginObject().Key("count").Uint(s.count);
+  SummaryJson(s, "", json);
+  json->EndObject();
+}
+
+}  // namespace
+
+std::string CheckLoadOptions(const LoadOptions& o) {
+  if (o.count == 0 && o.duration_s <= 0) return "give --count N or --duration-s D (or both)";
+  if (o.count > kMaxCount) return "--count is at most " + std::to_string(kMaxCount);
+  if (o.duration_s > kMaxDurationS) return "--duration-s is at most 3600";
+  if (o.rate_rps <= 0 && (o.concurrency < 1 || o.concurrency > kMaxOutstanding)) {
+    return "--concurrency must be in 1.." + std::to_string(kMaxOutstanding);
+  }
+  if (o.rate_rps > 1e6) return "--rate is at most 1e6";
+  if (o.rpc == LoadRpc::kPlan && !o.plan_request) return "no plan request";
+  return "";
+}
+
+LoadReport RunLoad(v1::Planner::Stub* stub, const LoadOptions& options) {
+  LoadRun run(stub, options);
+  return run.Run();
+}
+
+std::string LoadReportJson(const LoadReport& r) {
+  JsonWriter json;
+  json.BeginObject();
+  json.Key("count").Uint(r.count);
+  json.Key("elapsed_s").Number(r.elapsed_s);
+  json.Key("rps").Number(r.rps);
+  SummaryJson(r.latency_ms, "_ms", &json);
+  json.Key("codes").BeginObject();
+  for (const auto& [code, n] : r.codes) json.Key(code).Uint(n);
+  json.EndObject();
+  json.Key("errors").BeginObject();
+  for (const auto& [message, n] : r.errors) json.Key(message).Uint(n);
+  json.EndObject();
+  if (r.plans) {
+    json.Key("solved_share").Number(r.solved_share);
+    DistributionJson("cost_s", r.cost_s, &json);
+    DistributionJson("iterations", r.iterations, &json);
+  }
+  json.EndObject();
+  return json.str();
+}
+
+std::string LoadReportText(const LoadReport& r) {
+  char buf[1024];
+  std::string out;
+  std::snprintf(buf, sizeof(buf),
+                "Summary:\n  Count:        %llu\n  Total:        %.2f s\n  Requests/sec: %.1f\n\n"
+                "Latency (ms):\n  min %.3f  mean %.3f  p50 %.3f  p90 %.3f  p95 %.3f  p99 %.3f  "
+                "p99.9 %.3f  max %.3f\n\nStatus codes:\n",
+                static_cast<unsigned long long>(r.count), r.elapsed_s, r.rps, r.latency_ms.min,
+                r.latency_ms.mean, r.latency_ms.p50, r.latency_ms.p90, r.latency_ms.p95,
+                r.latency_ms.p99, r.latency_ms.p999, r.latency_ms.max);
+  out += buf;
+  for (const auto& [code, n] : r.codes) {
+    std::snprintf(buf, sizeof(buf), "  [%s] %llu\n", code.c_str(),
+                  static_cast<unsigned long long>(n));
+    out += buf;
+  }
+  if (!r.errors.empty()) {
+    out += "\nErrors:\n";
+    for (const auto& [message, n] : r.errors) {
+      out += "  [" + std::to_string(n) + "] " + message + "\n";
+    }
+  }
+  if (r.plans) {
+    std::snprintf(
+        buf, sizeof(buf),
+        "\nPlans:\n  solved (exact): %.1f %%\n  cost_s:     min %.1f  p50 %.1f  p90 %.1f  "
+        "max %.1f\n  iterations: min %.0f  p50 %.0f  p90 %.0f  max %.0f\n",
+        r.solved_share * 100, r.cost_s.min, r.cost_s.p50, r.cost_s.p90, r.cost_s.max,
+        r.iterations.min, r.iterations.p50, r.iterations.p90, r.iterations.max);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace lcplan::client

@@ -1,0 +1,120 @@
+// lcplan: the thin command-line client of lcplan-server. `lcplan --help`, `lcplan plan --help`.
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "client/commands.h"
+
+namespace {
+
+using lcplan::client::CommonFlags;
+
+void AddCommon(CLI::App* cmd, CommonFlags* common) {
+  cmd->add_option("--server", common->server,
+                  "server address; a comma-separated IP:port list balances round_robin")
+      ->capture_default_str();
+  cmd->add_flag("--json", common->json, "one JSON object per line on stdout");
+  cmd->add_option("--deadline-ms", common->deadline_ms,
+                  "RPC deadline, ms (default: 10000; plans: budget + 10000)");
+}
+
+void AddPlanFlags(CLI::App* cmd, lcplan::client::PlanFlags* p) {
+  cmd->add_option("--map", p->map, "map name (lcplan maps)")->required();
+  cmd->add_option("--model", p->model, "controller model name (lcplan models)")->required();
+  cmd->add_option("--planner", p->planner, "dirt_rand, dirt_lc, dirt_ma, rrt_lc, sst or rrt")
+      ->capture_default_str();
+  cmd->add_option("--blossom", p->blossom, "blossom size 1..64 (0: planner default)");
+  cmd->add_option("--param", p->params, "planner parameter name=value (repeatable)");
+  cmd->add_option("--start", p->start, "x,y,theta[,v_l,v_r] (metres, radians, m/s)")->required();
+  cmd->add_option("--goal", p->goal, "x,y[,theta]")->required();
+  cmd->add_option("--tolerance-m", p->tolerance_m, "goal position tolerance, m")
+      ->capture_default_str();
+  cmd->add_option("--budget-ms", p->budget_ms, "planning time budget, ms")->capture_default_str();
+  cmd->add_option("--max-iterations", p->max_iterations, "iteration cap (0: none)");
+  cmd->add_option("--seed", p->seed, "random seed (default: the server picks one)");
+  cmd->add_flag("--stop-at-first-solution", p->stop_at_first_solution,
+                "stop at the first exact solution");
+  cmd->add_option("--request-id", p->request_id, "id echoed in the response and server logs");
+}
+
+void AddDrawFlags(CLI::App* cmd, lcplan::client::PlanCommandFlags* f) {
+  cmd->add_option("--png", f->png, "draw the map and the path into this PNG");
+  cmd->add_option("--map-file", f->map_file, "the .map to draw (default: <map-dir>/<map>.map)");
+  cmd->add_option("--map-dir", f->map_dir, "where the .map files are")->capture_default_str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lcplan: client of lcplan-server (lcplan.v1.Planner over gRPC)"};
+  app.require_subcommand(1);
+  CommonFlags common;
+  int code = 0;
+
+  lcplan::client::HealthFlags health;
+  CLI::App* h = app.add_subcommand("health", "exit 0 iff the planner service is SERVING");
+  AddCommon(h, &common);
+  h->add_option("--service", health.service, "health-check service name")->capture_default_str();
+  h->add_option("--wait-ms", health.wait_ms, "keep asking until SERVING or this much time passed");
+  h->callback([&] { code = lcplan::client::RunHealth(common, health); });
+
+  CLI::App* maps = app.add_subcommand("maps", "the map bundles the server has loaded");
+  AddCommon(maps, &common);
+  maps->callback([&] { code = lcplan::client::RunMaps(common); });
+
+  CLI::App* models = app.add_subcommand("models", "the controller models (and robots) loaded");
+  AddCommon(models, &common);
+  models->callback([&] { code = lcplan::client::RunModels(common); });
+
+  lcplan::client::PlanCommandFlags plan;
+  CLI::App* p = app.add_subcommand("plan", "plan one trajectory");
+  AddCommon(p, &common);
+  AddPlanFlags(p, &plan.plan);
+  AddDrawFlags(p, &plan);
+  p->callback([&] { code = lcplan::client::RunPlan(common, plan); });
+
+  CLI::App* s = app.add_subcommand("stream", "plan, printing every improved solution");
+  AddCommon(s, &common);
+  AddPlanFlags(s, &plan.plan);
+  AddDrawFlags(s, &plan);
+  s->callback([&] { code = lcplan::client::RunStream(common, plan); });
+
+  lcplan::client::PredictFlags predict;
+  CLI::App* pr = app.add_subcommand("predict", "ask the learned controller (a batch of queries)");
+  AddCommon(pr, &common);
+  pr->add_option("--model", predict.model, "controller model name")->required();
+  pr->add_option("--state", predict.states, "x,y,theta[,v_l,v_r] (repeatable)")->required();
+  pr->add_option("--waypoint", predict.waypoints, "x,y,theta[,v_l,v_r] (repeatable)")->required();
+  pr->callback([&] { code = lcplan::client::RunPredict(common, predict); });
+
+  lcplan::client::LoadFlags load;
+  CLI::App* l = app.add_subcommand("load", "load-test the server (bounded in time and count)");
+  AddCommon(l, &common);
+  l->add_option("--rpc", load.rpc, "predict, plan or list_models")->capture_default_str();
+  auto* conc = l->add_option("--concurrency", load.concurrency, "closed loop: calls in flight")
+                   ->capture_default_str();
+  l->add_option("--rate", load.rate_rps, "open loop: calls per second")->excludes(conc);
+  l->add_option("--duration-s", load.duration_s, "stop issuing after this long");
+  l->add_option("--count", load.count, "stop issuing after this many calls");
+  l->add_option("--batch", load.batch, "predict: queries per request")->capture_default_str();
+  l->add_option("--model", load.predict.model, "predict/plan: model name");
+  l->add_option("--state", load.predict.states, "predict: state");
+  l->add_option("--waypoint", load.predict.waypoints, "predict: waypoint");
+  l->add_option("--map", load.plan.map, "plan: map name");
+  l->add_option("--planner", load.plan.planner, "plan: planner")->capture_default_str();
+  l->add_option("--blossom", load.plan.blossom, "plan: blossom size");
+  l->add_option("--param", load.plan.params, "plan: planner parameter name=value");
+  l->add_option("--start", load.plan.start, "plan: start state");
+  l->add_option("--goal", load.plan.goal, "plan: goal x,y[,theta]");
+  l->add_option("--tolerance-m", load.plan.tolerance_m, "plan: goal tolerance, m")
+      ->capture_default_str();
+  l->add_option("--budget-ms", load.plan.budget_ms, "plan: budget, ms")->capture_default_str();
+  l->add_option("--max-iterations", load.plan.max_iterations, "plan: iteration cap");
+  l->add_option("--seed", load.plan.seed, "plan: seed");
+  l->callback([&] {
+    load.plan.model = load.predict.model;
+    code = lcplan::client::RunLoad(common, load);
+  });
+
+  CLI11_PARSE(app, argc, argv);
+  return code;
+}

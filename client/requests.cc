@@ -1,0 +1,167 @@
+#include "client/requests.h"
+
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace lcplan::client {
+
+bool ParseNumbers(const std::string& text, const std::string& what, std::vector<double>* out,
+                  std::string* error) {
+  out->clear();
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0') {
+      *error = what + ": \"" + item + "\" is not a number (expected a comma-separated list)";
+      return false;
+    }
+    out->push_back(v);
+  }
+  if (out->empty()) {
+    *error = what + " is empty";
+    return false;
+  }
+  return true;
+}
+
+bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::string* error) {
+  request->Clear();
+  request->set_request_id(flags.request_id);
+  request->set_map(flags.map);
+  request->set_model(flags.model);
+  request->set_planner(flags.planner);
+  request->set_blossom(flags.blossom);
+  for (const std::string& p : flags.params) {
+    const size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      *error = "--param \"" + p + "\" is not name=value";
+      return false;
+    }
+    (*request->mutable_planner_params())[p.substr(0, eq)] = p.substr(eq + 1);
+  }
+  std::vector<double> start, goal;
+  if (!ParseNumbers(flags.start, "--start", &start, error)) return false;
+  if (!ParseNumbers(flags.goal, "--goal", &goal, error)) return false;
+  for (double v : start) request->mutable_start()->add_values(v);
+  if (goal.size() < 2 || goal.size() > 3) {
+    *error = "--goal takes x,y or x,y,theta";
+    return false;
+  }
+  v1::Goal* g = request->mutable_goal();
+  g->set_x_m(goal[0]);
+  g->set_y_m(goal[1]);
+  if (goal.size() == 3) g->set_theta_rad(goal[2]);
+  g->set_tolerance_m(flags.tolerance_m);
+  request->set_budget_ms(flags.budget_ms);
+  request->set_max_iterations(flags.max_iterations);
+  if (flags.seed) request->set_seed(*flags.seed);
+  request->set_stop_at_first_solution(flags.stop_at_first_solution);
+  return true;
+}
+
+const char* StatusCodeName(grpc::StatusCode code) {
+  static constexpr const char* kNames[] = {"OK",
+                                           "CANCELLED",
+                                           "UNKNOWN",
+                                           "INVALID_ARGUMENT",
+                                           "DEADLINE_EXCEEDED",
+                                           "NOT_FOUND",
+                                           "ALREADY_EXISTS",
+                                           "PERMISSION_DENIED",
+                                           "RESOURCE_EXHAUSTED",
+                                           "FAILED_PRECONDITION",
+                                           "ABORTED",
+                                           "OUT_OF_RANGE",
+                                           "UNIMPLEMENTED",
+                                           "INTERNAL",
+                                           "UNAVAILABLE",
+                                           "DATA_LOSS",
+                                           "UNAUTHENTICATED"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < 17 ? kNames[i] : "UNKNOWN";
+}
+
+std::string StatusLine(const grpc::Status& status) {
+  std::string line = StatusCodeName(status.error_code());
+  if (!status.error_message().empty()) line += ": " + status.error_message();
+  for (char& c : line) {
+    if (c == '\n') c = ' ';
+  }
+  return line;
+}
+
+std::string OutcomeShortName(v1::Outcome outcome) {
+  std::string name = v1::Outcome_Name(outcome);
+  if (name.rfind("OUTCOME_", 0) == 0) name = name.substr(8);
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
+void TrajectoryJson(const v1::Trajectory& trajectory, JsonWriter* json) {
+  json->BeginObject().Key("states").BeginArray();
+  for (const v1::State& s : trajectory.states()) {
+    json->Numbers({s.values().begin(), s.values().end()});
+  }
+  json->EndArray().Key("controls").BeginArray();
+  for (const v1::Control& c : trajectory.controls()) {
+    json->Numbers({c.values().begin(), c.values().end()});
+  }
+  json->EndArray();
+  json->Key("durations_s")
+      .Numbers({trajectory.durations_s().begin(), trajectory.durations_s().end()});
+  json->Key("step_s").Number(trajectory.step_s());
+  json->EndObject();
+}
+
+void PlanResponseFields(const v1::PlanResponse& r, JsonWriter* json) {
+  const v1::PlanStatistics& st = r.statistics();
+  json->Key("request_id").String(r.request_id());
+  json->Key("outcome").String(OutcomeShortName(r.outcome()));
+  json->Key("message").String(r.message());
+  json->Key("seed").Uint(r.seed());
+  json->Key("cost_s").Number(st.cost_s());
+  json->Key("iterations").Uint(st.iterations());
+  json->Key("tree_size").Uint(st.tree_size());
+  json->Key("first_solution_s");
+  st.has_first_solution_s() ? json->Number(st.first_solution_s()) : json->Null();
+  json->Key("first_solution_iteration");
+  st.has_first_solution_iteration() ? json->Uint(st.first_solution_iteration()) : json->Null();
+  json->Key("elapsed_s").Number(st.elapsed_s());
+  json->Key("effective_budget_ms").Number(st.effective_budget_ms());
+  json->Key("goal_distance_m").Number(st.goal_distance_m());
+  json->Key("straight_line_bound_s").Number(st.straight_line_bound_s());
+  json->Key("cost_trace").BeginArray();
+  for (const v1::CostSample& c : st.cost_trace()) {
+    json->BeginArray().Number(c.time_s()).Uint(c.iteration()).Number(c.cost_s()).EndArray();
+  }
+  json->EndArray();
+  json->Key("trajectory");
+  TrajectoryJson(r.trajectory(), json);
+}
+
+std::string PlanSummary(const v1::PlanResponse& r) {
+  const v1::PlanStatistics& st = r.statistics();
+  char buf[512];
+  std::snprintf(
+      buf, sizeof(buf),
+      "%s: cost %.1f s, %zu controls, %llu iterations, tree %llu, first solution %s, "
+      "goal distance %.2f m, planned %.0f of %.0f ms (seed %llu)",
+      OutcomeShortName(r.outcome()).c_str(), st.cost_s(),
+      static_cast<size_t>(r.trajectory().controls_size()),
+      static_cast<unsigned long long>(st.iterations()),
+      static_cast<unsigned long long>(st.tree_size()),
+      st.has_first_solution_s()
+          ? (std::to_string(static_cast<int>(st.first_solution_s() * 1000)) + " ms").c_str()
+          : "none",
+      st.goal_distance_m(), st.elapsed_s() * 1e3, st.effective_budget_ms(),
+      static_cast<unsigned long long>(r.seed()));
+  std::string out = buf;
+  if (!r.message().empty()) out += "\n  " + r.message();
+  return out;
+}
+
+}  // namespace lcplan::client

@@ -1,0 +1,58 @@
+// Building requests from command-line values and rendering answers (JSON and text).
+#ifndef LCPLAN_CLIENT_REQUESTS_H_
+#define LCPLAN_CLIENT_REQUESTS_H_
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "client/json.h"
+#include "grpcpp/support/status.h"
+#include "lcplan/v1/planner.pb.h"
+
+namespace lcplan::client {
+
+// Plan parameters as given on the command line.
+struct PlanFlags {
+  std::string map;
+  std::string model;
+  std::string planner = "dirt_ma";
+  uint32_t blossom = 0;             // 0: the planner's default
+  std::vector<std::string> params;  // "name=value"
+  std::string start;                // "x,y,theta[,v_l,v_r]"
+  std::string goal;                 // "x,y[,theta]"
+  double tolerance_m = 0.5;
+  double budget_ms = 1000.0;
+  uint64_t max_iterations = 0;
+  std::optional<uint64_t> seed;
+  bool stop_at_first_solution = false;
+  std::string request_id;
+};
+
+// "1,2.5,-0.3" -> {1, 2.5, -0.3}. Accepts "nan" / "inf" (the server rejects them). False with
+// *error naming `what` on anything else.
+bool ParseNumbers(const std::string& text, const std::string& what, std::vector<double>* out,
+                  std::string* error);
+
+// False with *error on a malformed flag.
+bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::string* error);
+
+// "INVALID_ARGUMENT: start.x_m is NaN".
+std::string StatusLine(const grpc::Status& status);
+const char* StatusCodeName(grpc::StatusCode code);
+
+// Writes the plan's JSON object fields (outcome, cost_s, iterations, tree_size, first_solution_s,
+// first_solution_iteration, cost_trace as [time_s, iteration, cost_s] lists, trajectory with
+// states / controls / durations_s, ...) into an open object.
+void PlanResponseFields(const v1::PlanResponse& response, JsonWriter* json);
+void TrajectoryJson(const v1::Trajectory& trajectory, JsonWriter* json);
+// A short human-readable summary of a plan.
+std::string PlanSummary(const v1::PlanResponse& response);
+// "exact_solution" for OUTCOME_EXACT_SOLUTION, ...
+std::string OutcomeShortName(v1::Outcome outcome);
+
+}  // namespace lcplan::client
+
+#endif  // LCPLAN_CLIENT_REQUESTS_H_

@@ -1,0 +1,173 @@
+#include "server/convert.h"
+
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+
+namespace lcplan::server {
+namespace {
+
+std::vector<double> StateValues(const dynamics::State& s, const dynamics::Robot& robot) {
+  if (robot.state_dim() == 3) return {s.x, s.y, s.theta};
+  return {s.x, s.y, s.theta, s.v_left, s.v_right};
+}
+
+absl::Status CheckFinite(double v, std::string_view field) {
+  if (std::isfinite(v)) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrFormat("%s is %s", field, std::isnan(v) ? "NaN" : "inf"));
+}
+
+}  // namespace
+
+std::vector<std::string> StateNames(const dynamics::Robot& robot) {
+  std::vector<std::string> names = {"x_m", "y_m", "theta_rad"};
+  if (robot.state_dim() == 5) {
+    names.push_back("v_left_mps");
+    names.push_back("v_right_mps");
+  }
+  return names;
+}
+
+std::vector<std::string> ControlNames(const dynamics::Robot& robot) {
+  if (robot.state_dim() == 3) return {"v_left_mps", "v_right_mps"};
+  return {"a_left_mps2", "a_right_mps2"};
+}
+
+absl::StatusOr<dynamics::State> StateFromProto(const v1::State& proto, const dynamics::Robot& robot,
+                                               std::string_view field) {
+  const std::vector<std::string> names = StateNames(robot);
+  if (proto.values_size() != robot.state_dim()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s has %d values; the model's %s state needs %d (%s)", field, proto.values_size(),
+        dynamics::SystemName(robot.system()), robot.state_dim(), absl::StrJoin(names, ", ")));
+  }
+  for (int i = 0; i < proto.values_size(); ++i) {
+    absl::Status s = CheckFinite(proto.values(i), absl::StrFormat("%s.%s", field, names[i]));
+    if (!s.ok()) return s;
+  }
+  dynamics::State state{proto.values(0), proto.values(1), proto.values(2)};
+  if (robot.state_dim() == 5) {
+    state.v_left = proto.values(3);
+    state.v_right = proto.values(4);
+  }
+  return state;
+}
+
+void StateToProto(const dynamics::State& state, const dynamics::Robot& robot, v1::State* proto) {
+  for (double v : StateValues(state, robot)) proto->add_values(v);
+}
+
+absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
+                                                 const dynamics::Robot& robot, std::uint64_t seed,
+                                                 const RequestDefaults& defaults) {
+  plan::PlanQuery q;
+  q.planner = request.planner();
+  // Out-of-range blossoms stay out of range (1..64 is checked by ValidateQuery) without overflow.
+  q.blossom = request.blossom() == 0
+                  ? defaults.blossom
+                  : static_cast<int>(std::min<uint32_t>(request.blossom(), 1u << 20));
+  q.params = {request.planner_params().begin(), request.planner_params().end()};
+  absl::StatusOr<dynamics::State> start = StateFromProto(request.start(), robot, "start");
+  if (!start.ok()) return start.status();
+  q.start = *start;
+
+  const v1::Goal& g = request.goal();
+  for (auto [v, name] : {std::pair{g.x_m(), "goal.x_m"}, std::pair{g.y_m(), "goal.y_m"},
+                         std::pair{g.tolerance_m(), "goal.tolerance_m"},
+                         std::pair{g.heading_tolerance_rad(), "goal.heading_tolerance_rad"},
+                         std::pair{request.budget_ms(), "budget_ms"}}) {
+    absl::Status s = CheckFinite(v, name);
+    if (!s.ok()) return s;
+  }
+  q.goal.x_m = g.x_m();
+  q.goal.y_m = g.y_m();
+  q.goal.tolerance_m = g.tolerance_m() == 0.0 ? defaults.tolerance_m : g.tolerance_m();
+  q.goal.heading_tolerance_rad =
+      g.heading_tolerance_rad() == 0.0 ? defaults.heading_tolerance_rad : g.heading_tolerance_rad();
+  if (g.has_theta_rad()) {
+    absl::Status s = CheckFinite(g.theta_rad(), "goal.theta_rad");
+    if (!s.ok()) return s;
+    q.goal.theta_rad = g.theta_rad();
+  }
+  if (g.has_wheel_speed_tolerance_mps()) {
+    absl::Status s = CheckFinite(g.wheel_speed_tolerance_mps(), "goal.wheel_speed_tolerance_mps");
+    if (!s.ok()) return s;
+    if (robot.state_dim() != 5) {
+      return absl::InvalidArgumentError(
+          "goal.wheel_speed_tolerance_mps is set, but the model is first order (no wheel speeds)");
+    }
+    q.goal.wheel_speed_tolerance_mps = g.wheel_speed_tolerance_mps();
+  }
+  if (!(request.budget_ms() > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("budget_ms must be > 0, got %g", request.budget_ms()));
+  }
+  q.budget_ms = request.budget_ms();
+  q.max_iterations = request.max_iterations();
+  q.seed = request.has_seed() ? request.seed() : seed;
+  q.stop_at_first_solution = request.stop_at_first_solution();
+  return q;
+}
+
+v1::Outcome OutcomeToProto(plan::Outcome outcome) {
+  switch (outcome) {
+    case plan::Outcome::kExactSolution:
+      return v1::OUTCOME_EXACT_SOLUTION;
+    case plan::Outcome::kApproximateSolution:
+      return v1::OUTCOME_APPROXIMATE_SOLUTION;
+    case plan::Outcome::kNoSolution:
+      return v1::OUTCOME_NO_SOLUTION;
+    case plan::Outcome::kStartInvalid:
+      return v1::OUTCOME_START_INVALID;
+    case plan::Outcome::kGoalInvalid:
+      return v1::OUTCOME_GOAL_INVALID;
+    case plan::Outcome::kCancelled:
+      return v1::OUTCOME_CANCELLED;
+  }
+  return v1::OUTCOME_UNSPECIFIED;
+}
+
+void TrajectoryToProto(const plan::Trajectory& trajectory, const dynamics::Robot& robot,
+                       v1::Trajectory* proto) {
+  proto->Clear();
+  proto->set_step_s(trajectory.step_s);
+  for (const dynamics::State& s : trajectory.states) StateToProto(s, robot, proto->add_states());
+  for (const dynamics::Control& u : trajectory.controls) {
+    v1::Control* c = proto->add_controls();
+    c->add_values(u.left);
+    c->add_values(u.right);
+  }
+  for (int steps : trajectory.steps) proto->add_durations_s(steps * trajectory.step_s);
+}
+
+void SampleToProto(const plan::CostSample& sample, v1::CostSample* proto) {
+  proto->set_time_s(sample.time_s);
+  proto->set_iteration(sample.iteration);
+  proto->set_cost_s(sample.cost_s);
+}
+
+void ResultToResponse(const plan::PlanResult& result, const dynamics::Robot& robot,
+                      double effective_budget_ms, v1::PlanResponse* response) {
+  response->set_outcome(OutcomeToProto(result.outcome));
+  response->set_message(result.message);
+  if (!result.trajectory.empty()) {
+    TrajectoryToProto(result.trajectory, robot, response->mutable_trajectory());
+  }
+  const plan::PlanStats& st = result.stats;
+  v1::PlanStatistics* out = response->mutable_statistics();
+  out->set_iterations(st.iterations);
+  out->set_tree_size(st.tree_size);
+  if (st.first_solution_s) out->set_first_solution_s(*st.first_solution_s);
+  if (st.first_solution_iteration) out->set_first_solution_iteration(*st.first_solution_iteration);
+  out->set_cost_s(st.cost_s);
+  out->set_elapsed_s(st.elapsed_s);
+  out->set_effective_budget_ms(effective_budget_ms);
+  for (const plan::CostSample& c : st.cost_trace) SampleToProto(c, out->add_cost_trace());
+  out->set_goal_distance_m(st.goal_distance_m);
+  out->set_straight_line_bound_s(st.straight_line_bound_s);
+}
+
+}  // namespace lcplan::server

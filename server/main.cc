@@ -1,0 +1,84 @@
+// lcplan-server: the planning service. See server/server.h and `lcplan-server --help`.
+//
+// Signals: SIGTERM and SIGINT are blocked in every thread and taken by a sigwait thread, which
+// runs the graceful drain (LcplanServer::Shutdown); no gRPC call ever runs in a signal handler.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <thread>
+
+#include "CLI/CLI.hpp"
+#include "server/options.h"
+#include "server/server.h"
+#include "spdlog/sinks/stdout_color_sinks.h"
+#include "spdlog/spdlog.h"
+
+namespace {
+
+void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
+  app.add_option("--listen", o.listen, "gRPC listen address (port 0 picks a free port)")
+      ->capture_default_str();
+  app.add_option("--metrics-listen", o.metrics_listen,
+                 "Prometheus /metrics address, e.g. 0.0.0.0:9464 (empty: off)")
+      ->capture_default_str();
+  app.add_option("--models", o.models_dir, "directory of controller models (*.lcm)")
+      ->capture_default_str();
+  app.add_option("--maps", o.maps_dir, "directory of map bundles (*.lcmap)")->capture_default_str();
+  app.add_option("--max-inflight", o.max_inflight,
+                 "plans at once (= planner worker threads); more get RESOURCE_EXHAUSTED. "
+                 "0: hardware threads")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-budget-ms", o.max_budget_ms, "upper bound on any plan's budget, ms")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--deadline-margin-ms", o.deadline_margin_ms,
+                 "kept back from the client deadline for sending the answer, ms")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--keepalive-time-ms", o.keepalive_time_ms)->capture_default_str();
+  app.add_option("--keepalive-timeout-ms", o.keepalive_timeout_ms)->capture_default_str();
+  app.add_option("--min-client-ping-interval-ms", o.min_client_ping_interval_ms)
+      ->capture_default_str();
+  app.add_option("--max-connection-age-ms", o.max_connection_age_ms,
+                 "connections are recycled after this age so clients re-resolve")
+      ->capture_default_str();
+  app.add_option("--max-connection-age-grace-ms", o.max_connection_age_grace_ms)
+      ->capture_default_str();
+  app.add_option("--max-predict-queries", o.max_predict_queries, "largest Predict batch")
+      ->capture_default_str();
+  app.add_option("--shutdown-grace-ms", o.shutdown_grace_ms,
+                 "on SIGTERM/SIGINT, time running plans get to finish before they are cancelled")
+      ->capture_default_str();
+  app.add_flag("!--no-request-log", o.log_requests, "do not log one line per request");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lcplan-server: kinodynamic planning over gRPC (lcplan.v1.Planner)"};
+  lcplan::server::ServerOptions options;
+  AddFlags(app, options);
+  CLI11_PARSE(app, argc, argv);
+  // Logs go to stderr; stdout stays free for results.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("lcplan-server"));
+
+  // Block the stop signals before any thread exists, so every thread inherits the mask.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  auto server = lcplan::server::LcplanServer::Start(options);
+  if (!server.ok()) {
+    std::fprintf(stderr, "lcplan-server: %s\n", std::string(server.status().ToString()).c_str());
+    return 1;
+  }
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  spdlog::info("{}: draining", signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
+  (*server)->Shutdown();
+  return 0;
+}

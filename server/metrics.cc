@@ -1,0 +1,163 @@
+#include "server/metrics.h"
+
+#include <string>
+#include <vector>
+
+namespace lcplan::server {
+namespace {
+
+constexpr std::string_view kService = "lcplan.v1.Planner";
+
+struct MethodInfo {
+  std::string_view name;
+  std::string_view type;  // go-grpc-prometheus grpc_type
+};
+constexpr std::array<MethodInfo, kNumMethods> kMethods = {{{"Plan", "unary"},
+                                                           {"PlanStream", "server_stream"},
+                                                           {"Predict", "unary"},
+                                                           {"ListMaps", "unary"},
+                                                           {"ListModels", "unary"}}};
+
+constexpr std::array<std::string_view, kNumCodes> kGoNames = {
+    "OK",       "Canceled",       "Unknown",          "InvalidArgument",   "DeadlineExceeded",
+    "NotFound", "AlreadyExists",  "PermissionDenied", "ResourceExhausted", "FailedPrecondition",
+    "Aborted",  "OutOfRange",     "Unimplemented",    "Internal",          "Unavailable",
+    "DataLoss", "Unauthenticated"};
+constexpr std::array<std::string_view, kNumCodes> kCanonicalNames = {
+    "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+    "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+    "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+    "DATA_LOSS", "UNAUTHENTICATED"};
+constexpr std::array<std::string_view, 5> kRejectNames = {"capacity", "draining", "deadline",
+                                                          "invalid_argument", "not_found"};
+constexpr std::array<std::string_view, 6> kOutcomeNames = {"exact_solution", "approximate_solution",
+                                                           "no_solution",    "start_invalid",
+                                                           "goal_invalid",   "cancelled"};
+
+int CodeIndex(grpc::StatusCode code) {
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < kNumCodes ? i : static_cast<int>(grpc::StatusCode::UNKNOWN);
+}
+
+// Geometric bucket edges from `first` while <= `last`.
+prometheus::Histogram::BucketBoundaries Geometric(double first, double factor, double last) {
+  prometheus::Histogram::BucketBoundaries b;
+  for (double v = first; v <= last * 1.0000001; v *= factor) b.push_back(v);
+  return b;
+}
+
+prometheus::Labels MethodLabels(const MethodInfo& m) {
+  return {{"grpc_type", std::string(m.type)},
+          {"grpc_service", std::string(kService)},
+          {"grpc_method", std::string(m.name)}};
+}
+
+}  // namespace
+
+std::string_view GoCodeName(grpc::StatusCode code) { return kGoNames[CodeIndex(code)]; }
+std::string_view CodeName(grpc::StatusCode code) { return kCanonicalNames[CodeIndex(code)]; }
+
+ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Registry>()) {
+  using prometheus::BuildCounter;
+  using prometheus::BuildGauge;
+  using prometheus::BuildHistogram;
+  auto& started = BuildCounter()
+                      .Name("grpc_server_started_total")
+                      .Help("Total number of RPCs started on the server.")
+                      .Register(*registry_);
+  auto& handled = BuildCounter()
+                      .Name("grpc_server_handled_total")
+                      .Help(
+                          "Total number of RPCs completed on the server, regardless of success "
+                          "or failure.")
+                      .Register(*registry_);
+  auto& handling = BuildHistogram()
+                       .Name("grpc_server_handling_seconds")
+                       .Help(
+                           "Histogram of response latency (seconds) of gRPC that had been "
+                           "application-level handled by the server.")
+                       .Register(*registry_);
+  // prom.DefBuckets, extended up to the largest budgets.
+  const prometheus::Histogram::BucketBoundaries latency = {.005, .01, .025, .05, .1, .25, .5,
+                                                           1,    2.5, 5,    10,  30, 60};
+  for (int m = 0; m < kNumMethods; ++m) {
+    const prometheus::Labels labels = MethodLabels(kMethods[m]);
+    started_[m] = &started.Add(labels);
+    handling_[m] = &handling.Add(labels, latency);
+    for (int c = 0; c < kNumCodes; ++c) {
+      prometheus::Labels with_code = labels;
+      with_code["grpc_code"] = std::string(kGoNames[c]);
+      handled_[m][c] = &handled.Add(with_code);
+    }
+  }
+  auto& rejected = BuildCounter()
+                       .Name("lcplan_rejected_total")
+                       .Help("Plans refused before planning, by reason.")
+                       .Register(*registry_);
+  for (size_t r = 0; r < kRejectNames.size(); ++r) {
+    rejected_[r] = &rejected.Add({{"reason", std::string(kRejectNames[r])}});
+  }
+  outcomes_ = &BuildCounter()
+                   .Name("lcplan_plan_outcomes_total")
+                   .Help("Plans that ran, by outcome.")
+                   .Register(*registry_);
+  for (std::string_view o : kOutcomeNames) outcomes_->Add({{"outcome", std::string(o)}});
+  iterations_ = &BuildHistogram()
+                     .Name("lcplan_plan_iterations")
+                     .Help("Planner iterations per plan.")
+                     .Register(*registry_)
+                     .Add({}, Geometric(10, 4, 1e7));
+  first_solution_ = &BuildHistogram()
+                         .Name("lcplan_first_solution_seconds")
+                         .Help("Time to the first exact solution, seconds.")
+                         .Register(*registry_)
+                         .Add({}, Geometric(0.001, 2, 65.6));
+  cost_ = &BuildHistogram()
+               .Name("lcplan_solution_cost_seconds")
+               .Help("Cost (trajectory duration) of exact solutions, seconds.")
+               .Register(*registry_)
+               .Add({}, Geometric(1, 2, 16384));
+  predict_ = &BuildHistogram()
+                  .Name("lcplan_predict_seconds")
+                  .Help("Time to answer one Predict request (whole batch), seconds.")
+                  .Register(*registry_)
+                  .Add({}, Geometric(1e-5, 2, 1.4));
+  inflight_ = &BuildGauge()
+                   .Name("lcplan_inflight_plans")
+                   .Help("Plan and PlanStream calls being planned now.")
+                   .Register(*registry_)
+                   .Add({});
+}
+
+void ServiceMetrics::RpcStarted(Method method) { started_[static_cast<int>(method)]->Increment(); }
+
+void ServiceMetrics::RpcHandled(Method method, grpc::StatusCode code, double seconds) {
+  const int m = static_cast<int>(method);
+  handled_[m][CodeIndex(code)]->Increment();
+  handling_[m]->Observe(seconds);
+}
+
+void ServiceMetrics::Rejected(RejectReason reason) {
+  rejected_[static_cast<int>(reason)]->Increment();
+}
+
+void ServiceMetrics::PlanFinished(std::string_view outcome, double iterations,
+                                  std::optional<double> first_solution_s,
+                                  std::optional<double> cost_s) {
+  outcomes_->Add({{"outcome", std::string(outcome)}}).Increment();
+  iterations_->Observe(iterations);
+  if (first_solution_s) first_solution_->Observe(*first_solution_s);
+  if (cost_s) cost_->Observe(*cost_s);
+}
+
+void ServiceMetrics::PredictServed(double seconds) { predict_->Observe(seconds); }
+
+double ServiceMetrics::handled_count(Method method, grpc::StatusCode code) const {
+  return handled_[static_cast<int>(method)][CodeIndex(code)]->Value();
+}
+
+double ServiceMetrics::rejected_count(RejectReason reason) const {
+  return rejected_[static_cast<int>(reason)]->Value();
+}
+
+}  // namespace lcplan::server

@@ -1,0 +1,74 @@
+// The server's Prometheus metrics (prometheus-cpp 1.0.1), named as go-grpc-prometheus names the
+// standard gRPC server families, plus lcplan's planning families. Every label has a small fixed
+// set of values, and every (method, code) series exists from start-up at zero.
+//
+// Thread-safety: all methods may be called concurrently (prometheus-cpp metrics are atomic).
+#ifndef LCPLAN_SERVER_METRICS_H_
+#define LCPLAN_SERVER_METRICS_H_
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string_view>
+
+#include "grpcpp/support/status.h"
+#include "prometheus/counter.h"
+#include "prometheus/family.h"
+#include "prometheus/gauge.h"
+#include "prometheus/histogram.h"
+#include "prometheus/registry.h"
+
+namespace lcplan::server {
+
+// The RPCs of lcplan.v1.Planner.
+enum class Method { kPlan, kPlanStream, kPredict, kListMaps, kListModels };
+inline constexpr int kNumMethods = 5;
+inline constexpr int kNumCodes = 17;  // grpc::StatusCode 0..16
+
+// grpc-go's name of a status code ("OK", "Canceled", "InvalidArgument", ...), used as the
+// grpc_code label value.
+std::string_view GoCodeName(grpc::StatusCode code);
+// The canonical name ("OK", "CANCELLED", "INVALID_ARGUMENT", ...), used in logs and by clients.
+std::string_view CodeName(grpc::StatusCode code);
+
+// Why an RPC was refused before any planning (label of lcplan_rejected_total).
+enum class RejectReason { kCapacity, kDraining, kDeadline, kInvalidArgument, kNotFound };
+
+class ServiceMetrics {
+ public:
+  ServiceMetrics();
+  ServiceMetrics(const ServiceMetrics&) = delete;
+  ServiceMetrics& operator=(const ServiceMetrics&) = delete;
+
+  // For Exposer::RegisterCollectable and for tests (TextSerializer).
+  std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
+
+  void RpcStarted(Method method);
+  void RpcHandled(Method method, grpc::StatusCode code, double seconds);
+  void Rejected(RejectReason reason);
+  // `outcome` is the Outcome enum's short name ("exact_solution", ...).
+  void PlanFinished(std::string_view outcome, double iterations,
+                    std::optional<double> first_solution_s, std::optional<double> cost_s);
+  void PredictServed(double seconds);
+  prometheus::Gauge& inflight_plans() { return *inflight_; }
+
+  double handled_count(Method method, grpc::StatusCode code) const;
+  double rejected_count(RejectReason reason) const;
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  std::array<prometheus::Counter*, kNumMethods> started_{};
+  std::array<std::array<prometheus::Counter*, kNumCodes>, kNumMethods> handled_{};
+  std::array<prometheus::Histogram*, kNumMethods> handling_{};
+  std::array<prometheus::Counter*, 5> rejected_{};
+  prometheus::Family<prometheus::Counter>* outcomes_ = nullptr;
+  prometheus::Histogram* iterations_ = nullptr;
+  prometheus::Histogram* first_solution_ = nullptr;
+  prometheus::Histogram* cost_ = nullptr;
+  prometheus::Histogram* predict_ = nullptr;
+  prometheus::Gauge* inflight_ = nullptr;
+};
+
+}  // namespace lcplan::server
+
+#endif  // LCPLAN_SERVER_METRICS_H_

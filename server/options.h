@@ -1,0 +1,50 @@
+// Every tunable of lcplan-server, declared once with its default. main.cc maps each to a flag;
+// tests fill the struct directly.
+#ifndef LCPLAN_SERVER_OPTIONS_H_
+#define LCPLAN_SERVER_OPTIONS_H_
+
+#include <string>
+
+namespace lcplan::server {
+
+struct ServerOptions {
+  // gRPC listen address. Port 0 picks a free port (LcplanServer::port() reports it).
+  std::string listen = "0.0.0.0:50051";
+  // Prometheus /metrics listen address; empty disables the HTTP exposer (the registry still
+  // exists, so tests can serialise it).
+  std::string metrics_listen = "";
+  // Directories scanned (non-recursively) at start-up for *.lcm models and *.lcmap bundles.
+  std::string models_dir = "models";
+  std::string maps_dir = "build/maps";
+  // Admission control: at most this many Plan/PlanStream calls at once; the worker pool has
+  // exactly this many threads, so an admitted plan never waits for a thread. 0 = the number of
+  // hardware threads.
+  int max_inflight = 0;
+  // Upper bound on any plan's budget, milliseconds.
+  double max_budget_ms = 60000.0;
+  // Time kept back from the client's deadline for validation, serialisation and the network,
+  // milliseconds.
+  double deadline_margin_ms = 10.0;
+  // Keepalive pings to idle clients, and how long to wait for the ack (gRFC A8 / keepalive.md).
+  int keepalive_time_ms = 60000;
+  int keepalive_timeout_ms = 20000;
+  // The shortest client ping interval tolerated without data (keep <= clients' keepalive time).
+  int min_client_ping_interval_ms = 30000;
+  // Connections are closed (GOAWAY) after this age, plus a grace for in-flight calls, so clients
+  // re-resolve and spread over new replicas (gRFC A9).
+  int max_connection_age_ms = 300000;
+  int max_connection_age_grace_ms = 30000;
+  // Largest request accepted, bytes (a 4096-query Predict is ~0.5 MB).
+  int max_receive_message_bytes = 8 * 1024 * 1024;
+  // Largest Predict batch.
+  int max_predict_queries = 4096;
+  // Graceful drain on SIGTERM/SIGINT: in-flight plans may finish for this long, then they are
+  // cancelled and the server stops, milliseconds.
+  int shutdown_grace_ms = 10000;
+  // Log one line per request (spdlog, info level).
+  bool log_requests = true;
+};
+
+}  // namespace lcplan::server
+
+#endif  // LCPLAN_SERVER_OPTIONS_H_

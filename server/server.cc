@@ -1,0 +1,123 @@
+#include "server/server.h"
+
+#include <chrono>
+#include <exception>
+#include <thread>
+
+#include "absl/strings/str_format.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "grpcpp/security/server_credentials.h"
+#include "grpcpp/server_builder.h"
+#include "prometheus/exposer.h"
+#include "spdlog/spdlog.h"
+
+namespace lcplan::server {
+namespace {
+
+int HardwareThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+void ApplyChannelArgs(const ServerOptions& o, grpc::ServerBuilder* b) {
+  b->AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, o.keepalive_time_ms);
+  b->AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, o.keepalive_timeout_ms);
+  b->AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  b->AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                        o.min_client_ping_interval_ms);
+  b->AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
+  b->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, o.max_connection_age_ms);
+  b->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, o.max_connection_age_grace_ms);
+  b->SetMaxReceiveMessageSize(o.max_receive_message_bytes);
+}
+
+}  // namespace
+
+LcplanServer::LcplanServer(const ServerOptions& options) : options_(options) {}
+
+absl::StatusOr<std::unique_ptr<LcplanServer>> LcplanServer::Start(const ServerOptions& options) {
+  std::unique_ptr<LcplanServer> server(new LcplanServer(options));
+  absl::Status status = server->Init();
+  if (!status.ok()) {
+    server->Shutdown();
+    return status;
+  }
+  return server;
+}
+
+absl::Status LcplanServer::Init() {
+  const int workers = options_.max_inflight > 0 ? options_.max_inflight : HardwareThreads();
+  metrics_ = std::make_unique<ServiceMetrics>();
+  pool_ = std::make_unique<WorkerPool>(workers);
+  service_ = std::make_unique<PlannerService>(options_, metrics_.get(), pool_.get());
+
+  if (!options_.metrics_listen.empty()) {
+    try {
+      exposer_ = std::make_unique<prometheus::Exposer>(options_.metrics_listen, 1);
+    } catch (const std::exception& e) {
+      return absl::UnavailableError(absl::StrFormat("--metrics-listen %s: cannot listen: %s",
+                                                    options_.metrics_listen, e.what()));
+    }
+    exposer_->RegisterCollectable(metrics_->registry());
+    metrics_port_ = exposer_->GetListeningPorts().empty() ? 0 : exposer_->GetListeningPorts()[0];
+  }
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options_.listen, grpc::InsecureServerCredentials(), &port_);
+  ApplyChannelArgs(options_, &builder);
+  builder.RegisterService(service_.get());
+  server_ = builder.BuildAndStart();
+  if (server_ == nullptr || port_ == 0) {
+    server_.reset();
+    return absl::UnavailableError(
+        absl::StrFormat("--listen %s: cannot bind the gRPC port", options_.listen));
+  }
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  health->SetServingStatus(kServiceName, false);
+  spdlog::info("listening on port {} ({} planner workers), loading models from {} and maps from {}",
+               port_, workers, options_.models_dir, options_.maps_dir);
+
+  const auto load_start = std::chrono::steady_clock::now();
+  absl::StatusOr<std::unique_ptr<const Catalog>> catalog =
+      Catalog::Load(options_.models_dir, options_.maps_dir);
+  if (!catalog.ok()) return catalog.status();
+  catalog_ = *std::move(catalog);
+  service_->SetCatalog(catalog_.get());
+  health->SetServingStatus(kServiceName, true);
+  spdlog::info("SERVING: {} models, {} maps loaded in {:.2f} s; metrics on port {}",
+               catalog_->models().size(), catalog_->maps().size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count(),
+               metrics_port_);
+  return absl::OkStatus();
+}
+
+void LcplanServer::Shutdown() {
+  std::lock_guard lock(shutdown_mu_);
+  if (shut_down_) return;
+  shut_down_ = true;
+  if (server_ != nullptr) {
+    server_->GetHealthCheckService()->Shutdown();  // every name NOT_SERVING, at once
+    service_->StartDrain();
+    pool_->Close();
+    const int busy = pool_->busy();
+    if (busy > 0)
+      spdlog::info("draining: waiting up to {} ms for {} plans", options_.shutdown_grace_ms, busy);
+    if (!pool_->WaitIdle(options_.shutdown_grace_ms)) {
+      spdlog::warn("grace period over: cancelling {} running plans", pool_->busy());
+    }
+    service_->CancelAll();
+    pool_->WaitIdle(60000);
+    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(500));
+    server_->Wait();
+    spdlog::info("stopped");
+  }
+  exposer_.reset();
+}
+
+LcplanServer::~LcplanServer() {
+  Shutdown();
+  // Members go in reverse order: the gRPC server before the service, the pool after both.
+  server_.reset();
+}
+
+}  // namespace lcplan::server

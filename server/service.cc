@@ -1,0 +1,420 @@
+#include "server/service.h"
+
+#include <mutex>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "server/convert.h"
+#include "server/status.h"
+#include "spdlog/spdlog.h"
+
+namespace lcplan::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::string_view LimitName(BudgetLimit limit) {
+  switch (limit) {
+    case BudgetLimit::kRequest:
+      return "request";
+    case BudgetLimit::kServerMax:
+      return "server_max";
+    case BudgetLimit::kDeadline:
+      return "deadline";
+  }
+  return "?";
+}
+
+// The per-request log fields of a plan call.
+std::string DescribePlan(const v1::PlanRequest& request, const PlanJob& job,
+                         const v1::PlanResponse* response) {
+  std::string out = absl::StrFormat("id=%s map=%s model=%s planner=%s budget_ms=%g",
+                                    job.request_id.empty() ? "-" : job.request_id, request.map(),
+                                    request.model(), request.planner(), request.budget_ms());
+  if (job.budget.budget_ms > 0) {
+    absl::StrAppendFormat(&out, " effective_ms=%.1f limit=%s", job.budget.budget_ms,
+                          LimitName(job.budget.limit));
+  }
+  if (response != nullptr && response->outcome() != v1::OUTCOME_UNSPECIFIED) {
+    const v1::PlanStatistics& st = response->statistics();
+    absl::StrAppendFormat(&out, " outcome=%s cost_s=%.2f iterations=%d tree=%d seed=%d",
+                          v1::Outcome_Name(response->outcome()), st.cost_s(), st.iterations(),
+                          st.tree_size(), response->seed());
+  }
+  return out;
+}
+
+// Finishes a stream: improvements are coalesced (one write in flight; a newer improvement replaces
+// a pending one), the final response is written last. gRPC may run OnWriteDone on its threads
+// while the worker offers improvements, hence mu_; gRPC calls are made outside the lock so that
+// OnDone (delete this) can never run while this object still holds it.
+class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress> {
+ public:
+  PlanStreamReactor(PlannerService* service, grpc::CallbackServerContext* ctx,
+                    const v1::PlanRequest* request)
+      : service_(service), ctx_(ctx), request_(request) {
+    job_.received = Clock::now();
+    service_->metrics()->RpcStarted(Method::kPlanStream);
+    grpc::Status status = service_->Prepare(*ctx_, *request_, &job_);
+    if (status.ok()) status = service_->TrySubmit([this](WorkerPool::Slot& slot) { Work(slot); });
+    if (status.ok()) return;
+    service_->Finished(Method::kPlanStream, status, job_.received,
+                       DescribePlan(*request_, job_, nullptr));
+    Finish(status);
+  }
+
+  void OnWriteDone(bool ok) override {
+    std::unique_lock lock(mu_);
+    writing_ = false;
+    if (!ok) write_failed_ = true;
+    NextLocked(lock);
+  }
+  void OnDone() override { delete this; }
+
+ private:
+  // On a worker. The slot is freed before the final write, so a client that sends its next call
+  // as soon as it has the answer is admitted.
+  void Work(WorkerPool::Slot& slot) {
+    v1::PlanResponse response;
+    grpc::Status status = service_->RunPlan(
+        job_, *ctx_,
+        [this](const plan::CostSample& sample, const plan::Trajectory& trajectory) {
+          Offer(sample, trajectory);
+        },
+        &response);
+    service_->Finished(Method::kPlanStream, status, job_.received,
+                       DescribePlan(*request_, job_, &response));
+    slot.Release();
+    std::unique_lock lock(mu_);
+    status_ = status;
+    if (status.ok()) *final_.mutable_final() = std::move(response);
+    done_ = true;
+    NextLocked(lock);  // must be the last use of `this`
+  }
+
+  void Offer(const plan::CostSample& sample, const plan::Trajectory& trajectory) {
+    absl::Status valid = plan::ValidateTrajectory(job_.world, trajectory, &job_.query.goal);
+    if (!valid.ok()) {
+      spdlog::error("PlanStream id={} improvement at iteration {} is invalid, not sent: {}",
+                    job_.request_id, sample.iteration, std::string(valid.message()));
+      return;
+    }
+    v1::PlanProgress progress;
+    SampleToProto(sample, progress.mutable_improvement()->mutable_sample());
+    TrajectoryToProto(trajectory, job_.world.robot,
+                      progress.mutable_improvement()->mutable_trajectory());
+    std::unique_lock lock(mu_);
+    pending_ = std::move(progress);
+    has_pending_ = true;
+    NextLocked(lock);
+  }
+
+  // Decides the next gRPC operation under the lock, starts it after unlocking.
+  void NextLocked(std::unique_lock<std::mutex>& lock) {
+    enum { kNothing, kWrite, kWriteFinal, kFinish } op = kNothing;
+    if (writing_ || finished_) {
+      op = kNothing;
+    } else if (write_failed_) {
+      if (done_) op = kFinish;
+    } else if (has_pending_) {
+      current_ = std::move(pending_);
+      has_pending_ = false;
+      op = kWrite;
+    } else if (done_) {
+      op = status_.ok() ? kWriteFinal : kFinish;
+    }
+    if (op == kWrite) writing_ = true;
+    if (op == kWriteFinal || op == kFinish) finished_ = true;
+    const grpc::Status status =
+        write_failed_ && status_.ok()
+            ? grpc::Status(grpc::StatusCode::CANCELLED, "stream write failed")
+            : status_;
+    lock.unlock();
+    switch (op) {
+      case kWrite:
+        StartWrite(&current_);
+        break;
+      case kWriteFinal:
+        StartWriteAndFinish(&final_, grpc::WriteOptions(), grpc::Status::OK);
+        break;
+      case kFinish:
+        Finish(status);
+        break;
+      case kNothing:
+        break;
+    }
+  }
+
+  PlannerService* const service_;
+  grpc::CallbackServerContext* const ctx_;
+  const v1::PlanRequest* const request_;
+  PlanJob job_;  // written in the constructor, read-only afterwards
+
+  std::mutex mu_;
+  v1::PlanProgress current_;   // the message being written; touched only when !writing_
+  v1::PlanProgress pending_;   // guarded by mu_
+  v1::PlanProgress final_;     // guarded by mu_
+  grpc::Status status_;        // guarded by mu_
+  bool has_pending_ = false;   // guarded by mu_
+  bool writing_ = false;       // guarded by mu_
+  bool write_failed_ = false;  // guarded by mu_
+  bool done_ = false;          // guarded by mu_: the worker has finished
+  bool finished_ = false;      // guarded by mu_: Finish was started
+};
+
+}  // namespace
+
+PlannerService::PlannerService(const ServerOptions& options, ServiceMetrics* metrics,
+                               WorkerPool* pool)
+    : options_(options), metrics_(metrics), pool_(pool), instance_(std::random_device{}()) {}
+
+grpc::Status PlannerService::Unavailable() const {
+  return ToGrpcStatus(absl::UnavailableError(
+      draining_.load() ? "the server is draining (shutting down); retry on another replica"
+                       : "the server is still loading its models and maps; retry with backoff"));
+}
+
+std::string PlannerService::NewRequestId() {
+  return absl::StrFormat("%08x-%d", static_cast<std::uint32_t>(instance_), ++counter_);
+}
+
+std::uint64_t PlannerService::NewSeed() { return SplitMix64(instance_ ^ (++counter_ << 20)); }
+
+grpc::Status PlannerService::TrySubmit(WorkerPool::Task task) {
+  if (pool_->TrySubmit(std::move(task))) return grpc::Status::OK;
+  metrics_->Rejected(RejectReason::kCapacity);
+  return ToGrpcStatus(absl::ResourceExhaustedError(absl::StrFormat(
+      "all %d planner workers are busy (--max-inflight); retry with backoff", pool_->capacity())));
+}
+
+grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
+                                     const v1::PlanRequest& request, PlanJob* job) {
+  job->request_id = request.request_id().empty() ? NewRequestId() : request.request_id();
+  job->map = request.map();
+  job->model = request.model();
+  const Catalog* catalog = catalog_.load();
+  if (catalog == nullptr || draining_.load()) {
+    metrics_->Rejected(RejectReason::kDraining);
+    return Unavailable();
+  }
+  const MapEntry* map = catalog->FindMap(request.map());
+  const ModelEntry* model = catalog->FindModel(request.model());
+  if (map == nullptr || model == nullptr) {
+    metrics_->Rejected(RejectReason::kNotFound);
+    return ToGrpcStatus(absl::NotFoundError(
+        map == nullptr
+            ? absl::StrFormat("map \"%s\" is not loaded (ListMaps names the loaded maps)",
+                              request.map())
+            : absl::StrFormat("model \"%s\" is not loaded (ListModels names the loaded models)",
+                              request.model())));
+  }
+  job->world.bundle = map->bundle;
+  job->world.controller = model->controller;
+  job->world.robot = model->controller->robot();
+  absl::StatusOr<plan::PlanQuery> query = QueryFromRequest(request, job->world.robot, NewSeed());
+  absl::Status valid = query.ok() ? plan::ValidateQuery(job->world, *query) : query.status();
+  if (!valid.ok()) {
+    metrics_->Rejected(RejectReason::kInvalidArgument);
+    return ToGrpcStatus(valid);
+  }
+  job->query = *std::move(query);
+  job->requested_budget_ms = job->query.budget_ms;
+  job->budget =
+      ComputeBudget(job->query.budget_ms, options_.max_budget_ms, options_.deadline_margin_ms,
+                    ctx.deadline(), std::chrono::system_clock::now());
+  if (job->budget.budget_ms <= 0.0) {
+    metrics_->Rejected(RejectReason::kDeadline);
+    return ToGrpcStatus(absl::DeadlineExceededError(absl::StrFormat(
+        "the client deadline leaves no time to plan (%.1f ms after the %.1f ms margin)",
+        job->budget.budget_ms, options_.deadline_margin_ms)));
+  }
+  job->query.budget_ms = job->budget.budget_ms;
+  return grpc::Status::OK;
+}
+
+grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackServerContext& ctx,
+                                     const plan::ImprovementFn& on_improvement,
+                                     v1::PlanResponse* response) {
+  metrics_->inflight_plans().Increment();
+  const plan::CancelledFn cancelled = [this, &ctx] {
+    return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled();
+  };
+  const plan::PlanResult result = plan::Plan(job.world, job.query, cancelled, on_improvement);
+  absl::Status status = absl::OkStatus();
+  if (!result.trajectory.empty()) {
+    const bool exact = result.outcome == plan::Outcome::kExactSolution;
+    absl::Status valid =
+        plan::ValidateTrajectory(job.world, result.trajectory, exact ? &job.query.goal : nullptr);
+    if (!valid.ok()) {
+      status = absl::InternalError(absl::StrCat(
+          "planner ", job.query.planner, " returned an invalid trajectory: ", valid.message()));
+    }
+  }
+  if (status.ok() && ctx.IsCancelled()) {
+    const bool expired = ctx.deadline() <= std::chrono::system_clock::now();
+    status = expired ? absl::DeadlineExceededError("the client deadline passed while planning")
+                     : absl::CancelledError("the client cancelled the call");
+  }
+  response->set_request_id(job.request_id);
+  response->set_seed(job.query.seed);
+  ResultToResponse(result, job.world.robot, job.budget.budget_ms, response);
+  metrics_->PlanFinished(
+      plan::OutcomeName(result.outcome), static_cast<double>(result.stats.iterations),
+      result.stats.first_solution_s,
+      result.outcome == plan::Outcome::kExactSolution ? std::optional<double>(result.stats.cost_s)
+                                                      : std::nullopt);
+  metrics_->inflight_plans().Decrement();
+  return ToGrpcStatus(status);
+}
+
+void PlannerService::Finished(Method method, const grpc::Status& status, Clock::time_point received,
+                              const std::string& detail) {
+  const double seconds = SecondsSince(received);
+  metrics_->RpcHandled(method, status.error_code(), seconds);
+  if (!options_.log_requests) return;
+  static constexpr std::array<std::string_view, kNumMethods> kNames = {
+      "Plan", "PlanStream", "Predict", "ListMaps", "ListModels"};
+  if (status.ok()) {
+    spdlog::info("{} {} code=OK elapsed_ms={:.1f}", kNames[static_cast<int>(method)], detail,
+                 seconds * 1e3);
+  } else {
+    spdlog::info("{} {} code={} elapsed_ms={:.1f} error=\"{}\"", kNames[static_cast<int>(method)],
+                 detail, CodeName(status.error_code()), seconds * 1e3, status.error_message());
+  }
+}
+
+grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* ctx,
+                                               const v1::PlanRequest* request,
+                                               v1::PlanResponse* response) {
+  auto job = std::make_shared<PlanJob>();
+  job->received = Clock::now();
+  metrics_->RpcStarted(Method::kPlan);
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  grpc::Status status = Prepare(*ctx, *request, job.get());
+  if (status.ok()) {
+    status = TrySubmit([this, ctx, request, response, reactor, job](WorkerPool::Slot& slot) {
+      const grpc::Status s = RunPlan(*job, *ctx, {}, response);
+      Finished(Method::kPlan, s, job->received, DescribePlan(*request, *job, response));
+      slot.Release();  // before the reply: the client's next call must find the slot free
+      reactor->Finish(s);
+    });
+    if (status.ok()) return reactor;
+  }
+  Finished(Method::kPlan, status, job->received, DescribePlan(*request, *job, nullptr));
+  reactor->Finish(status);
+  return reactor;
+}
+
+grpc::ServerWriteReactor<v1::PlanProgress>* PlannerService::PlanStream(
+    grpc::CallbackServerContext* ctx, const v1::PlanRequest* request) {
+  return new PlanStreamReactor(this, ctx, request);
+}
+
+grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
+                                       v1::PredictResponse* response) {
+  const Catalog* catalog = catalog_.load();
+  if (catalog == nullptr || draining_.load()) return Unavailable();
+  const ModelEntry* model = catalog->FindModel(request.model());
+  if (model == nullptr) {
+    return ToGrpcStatus(absl::NotFoundError(absl::StrFormat(
+        "model \"%s\" is not loaded (ListModels names the loaded models)", request.model())));
+  }
+  if (request.queries_size() > options_.max_predict_queries) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrFormat("queries has %d entries; at most %d per request", request.queries_size(),
+                        options_.max_predict_queries)));
+  }
+  const learn::Controller& controller = *model->controller;
+  const dynamics::Robot& robot = controller.robot();
+  const size_t n = request.queries_size();
+  std::vector<dynamics::State> from(n), waypoints(n);
+  for (size_t i = 0; i < n; ++i) {
+    const std::string field = absl::StrFormat("queries[%d]", i);
+    absl::StatusOr<dynamics::State> s =
+        StateFromProto(request.queries(i).state(), robot, field + ".state");
+    if (!s.ok()) return ToGrpcStatus(s.status());
+    absl::StatusOr<dynamics::State> w =
+        StateFromProto(request.queries(i).waypoint(), robot, field + ".waypoint");
+    if (!w.ok()) return ToGrpcStatus(w.status());
+    from[i] = *s;
+    waypoints[i] = *w;
+  }
+  std::vector<learn::Prediction> predictions(n);
+  controller.PredictBatch(from, waypoints, predictions);
+  for (size_t i = 0; i < n; ++i) {
+    const learn::Prediction& p = predictions[i];
+    v1::Prediction* out = response->add_predictions();
+    out->mutable_control()->add_values(p.control.left);
+    out->mutable_control()->add_values(p.control.right);
+    out->set_duration_s(p.steps * robot.step_s());
+    const dynamics::State reached = robot.Propagate(from[i], p.control, p.steps);
+    StateToProto(reached, robot, out->mutable_reached());
+    out->set_position_error_m(dynamics::DistanceE(reached, waypoints[i]));
+    out->set_heading_error_rad(dynamics::DistanceR(reached, waypoints[i]));
+  }
+  return grpc::Status::OK;
+}
+
+grpc::ServerUnaryReactor* PlannerService::Predict(grpc::CallbackServerContext* ctx,
+                                                  const v1::PredictRequest* request,
+                                                  v1::PredictResponse* response) {
+  const Clock::time_point received = Clock::now();
+  metrics_->RpcStarted(Method::kPredict);
+  const grpc::Status status = DoPredict(*request, response);
+  if (status.ok()) metrics_->PredictServed(SecondsSince(received));
+  Finished(Method::kPredict, status, received,
+           absl::StrFormat("model=%s queries=%d", request->model(), request->queries_size()));
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  reactor->Finish(status);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* ctx,
+                                                   const v1::ListMapsRequest*,
+                                                   v1::ListMapsResponse* response) {
+  const Clock::time_point received = Clock::now();
+  metrics_->RpcStarted(Method::kListMaps);
+  const Catalog* catalog = catalog_.load();
+  grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
+  if (catalog != nullptr) {
+    for (const auto& [name, entry] : catalog->maps()) *response->add_maps() = entry.info;
+  }
+  Finished(Method::kListMaps, status, received, absl::StrFormat("maps=%d", response->maps_size()));
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  reactor->Finish(status);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* ctx,
+                                                     const v1::ListModelsRequest*,
+                                                     v1::ListModelsResponse* response) {
+  const Clock::time_point received = Clock::now();
+  metrics_->RpcStarted(Method::kListModels);
+  const Catalog* catalog = catalog_.load();
+  grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
+  if (catalog != nullptr) {
+    for (const auto& [name, entry] : catalog->models()) *response->add_models() = entry.info;
+  }
+  Finished(Method::kListModels, status, received,
+           absl::StrFormat("models=%d", response->models_size()));
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  reactor->Finish(status);
+  return reactor;
+}
+
+}  // namespace lcplan::server

@@ -1,0 +1,245 @@
+// The lcplan binary against in-process servers on 127.0.0.1: every subcommand, --json output,
+// the one-line error format, load testing and round_robin over a server list.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "server/in_process_server.h"
+#include "server/metrics.h"
+
+namespace lcplan::client {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs build/bin/lcplan with `args` (already shell-quoted where needed).
+CliResult RunCli(const std::string& args) {
+  server::TempDir dir;
+  const auto out = dir.path() / "out";
+  const auto err = dir.path() / "err";
+  const std::string cmd = absl::StrFormat("%s/bin/lcplan %s >%s 2>%s", LCPLAN_BINARY_DIR, args,
+                                          out.string(), err.string());
+  const int rc = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = ReadAll(out);
+  r.err = ReadAll(err);
+  return r;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+class ClientTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server::ServerOptions options;
+    options.max_inflight = 2;
+    options.log_requests = false;
+    auto s = server::InProcessServer::Start(
+        server::DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
+    ASSERT_TRUE(s.ok()) << s.status();
+    server_ = s->release();
+    const std::vector<plan::Problem> solvable = server_->SolvableProblems(1, 17, 8.0);
+    ASSERT_EQ(solvable.size(), 1u) << "no solvable problem on " << server_->map();
+    problem_ = new plan::Problem(solvable[0]);
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+    delete problem_;
+    problem_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_NE(server_, nullptr);
+    ASSERT_NE(problem_, nullptr);
+  }
+
+  std::string Server() const { return "--server " + server_->address(); }
+  // Plan flags for a problem of the map.
+  // `start_x` replaces the start's x (e.g. "nan").
+  std::string PlanArgs(double budget_ms, const std::string& planner = "dirt_ma",
+                       const std::string& start_x = "") const {
+    const plan::Problem p = *problem_;
+    std::string start = absl::StrFormat(
+        "%s,%.6f,%.6f", start_x.empty() ? absl::StrFormat("%.6f", p.start.x) : start_x, p.start.y,
+        p.start.theta);
+    if (server_->World().robot.state_dim() == 5) start += ",0,0";
+    return absl::StrFormat(
+        "--map %s --model %s --planner %s --start %s --goal %.6f,%.6f "
+        "--budget-ms %g --seed 4",
+        server_->map(), server_->model(), planner, start, p.goal.x_m, p.goal.y_m, budget_ms);
+  }
+
+  static server::InProcessServer* server_;
+  static plan::Problem* problem_;  // solvable by dirt_ma
+};
+server::InProcessServer* ClientTest::server_ = nullptr;
+plan::Problem* ClientTest::problem_ = nullptr;
+
+TEST_F(ClientTest, HealthExitsZeroWhenServing) {
+  CliResult r = RunCli("health " + Server());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("lcplan.v1.Planner: SERVING"));
+  r = RunCli("health --json " + Server());
+  EXPECT_EQ(r.out, "{\"service\":\"lcplan.v1.Planner\",\"status\":\"SERVING\"}\n");
+  r = RunCli("health --service no.such.Service " + Server());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, StartsWith("NOT_FOUND"));
+}
+
+TEST_F(ClientTest, MapsAndModels) {
+  CliResult r = RunCli("maps --json " + Server());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(Lines(r.out).size(), 1u);
+  EXPECT_THAT(r.out, HasSubstr("\"name\":\"" + server_->map() + "\""));
+  EXPECT_THAT(r.out, HasSubstr("\"resolution_m\":"));
+  r = RunCli("models --json " + Server());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"name\":\"" + server_->model() + "\""));
+  EXPECT_THAT(r.out, HasSubstr("\"track_width_m\":0.6"));
+  r = RunCli("models " + Server());
+  EXPECT_THAT(r.out, HasSubstr(server_->model()));
+}
+
+TEST_F(ClientTest, PlanJsonHasTheDocumentedFields) {
+  const std::string args = PlanArgs(500);
+  const CliResult r = RunCli("plan --json " + Server() + " " + args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  SCOPED_TRACE(args);
+  ASSERT_EQ(Lines(r.out).size(), 1u);
+  for (const char* key :
+       {"\"outcome\":\"exact_solution\"", "\"cost_s\":", "\"iterations\":", "\"tree_size\":",
+        "\"first_solution_s\":", "\"first_solution_iteration\":", "\"cost_trace\":[[",
+        "\"trajectory\":{\"states\":[[", "\"controls\":[[", "\"durations_s\":[", "\"seed\":4"}) {
+    EXPECT_THAT(r.out, HasSubstr(key));
+  }
+}
+
+TEST_F(ClientTest, PlanPngIsWritten) {
+  server::TempDir dir;
+  const auto png = dir.path() / "plan.png";
+  const CliResult r = RunCli("plan " + Server() + " " + PlanArgs(300) + " --map-dir " +
+                             LCPLAN_SOURCE_DIR + "/data/maps --png " + png.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string bytes = ReadAll(png);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+TEST_F(ClientTest, StreamPrintsImprovementsThenTheFinal) {
+  const CliResult r = RunCli("stream --json " + Server() + " " + PlanArgs(800));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_GE(lines.size(), 2u);
+  for (size_t i = 0; i + 1 < lines.size(); ++i)
+    EXPECT_THAT(lines[i], HasSubstr("\"type\":\"improvement\""));
+  EXPECT_THAT(lines.back(), HasSubstr("\"type\":\"final\""));
+  EXPECT_THAT(lines.back(), HasSubstr("\"outcome\":\"exact_solution\""));
+}
+
+TEST_F(ClientTest, PredictBatch) {
+  const plan::Problem p = *problem_;
+  const bool second = server_->World().robot.state_dim() == 5;
+  const std::string state =
+      absl::StrFormat("%.4f,%.4f,0%s", p.start.x, p.start.y, second ? ",0,0" : "");
+  const std::string wp =
+      absl::StrFormat("%.4f,%.4f,0.3%s", p.start.x + 1, p.start.y + 0.2, second ? ",0.1,0.1" : "");
+  const CliResult r = RunCli(absl::StrFormat(
+      "predict --json %s --model %s --state %s --waypoint %s --state %s --waypoint %s", Server(),
+      server_->model(), state, wp, state, wp));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"predictions\":[{\"control\":["));
+  EXPECT_THAT(r.out, HasSubstr("\"position_error_m\":"));
+  EXPECT_THAT(r.out, HasSubstr("\"reached\":["));
+}
+
+TEST_F(ClientTest, RpcErrorIsOneStderrLineWithTheCodeName) {
+  CliResult r = RunCli("plan " + Server() + " " + PlanArgs(200, "dirt_ma", "nan"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(Lines(r.err).size(), 1u) << r.err;
+  EXPECT_THAT(r.err, StartsWith("INVALID_ARGUMENT: start.x_m is NaN"));
+  r = RunCli("plan " + Server() + " " + PlanArgs(200, "astar"));
+  EXPECT_THAT(r.err, StartsWith("INVALID_ARGUMENT"));
+  r = RunCli("maps --server 127.0.0.1:1 --deadline-ms 300");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, StartsWith("UNAVAILABLE"));
+}
+
+TEST_F(ClientTest, LoadPredictClosedLoop) {
+  const plan::Problem p = *problem_;
+  const bool second = server_->World().robot.state_dim() == 5;
+  const std::string tail = second ? ",0,0" : "";
+  const CliResult r = RunCli(absl::StrFormat(
+      "load --json %s --rpc predict --model %s --state %.3f,%.3f,0%s --waypoint %.3f,%.3f,0%s "
+      "--concurrency 4 --count 200",
+      Server(), server_->model(), p.start.x, p.start.y, tail, p.start.x + 1, p.start.y, tail));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* key : {"\"count\":200", "\"rps\":", "\"min_ms\":", "\"mean_ms\":", "\"p50_ms\":",
+                          "\"p90_ms\":", "\"p95_ms\":", "\"p99_ms\":", "\"p999_ms\":",
+                          "\"max_ms\":", "\"codes\":{\"OK\":200}", "\"errors\":{}"}) {
+    EXPECT_THAT(r.out, HasSubstr(key));
+  }
+}
+
+TEST_F(ClientTest, LoadPlanOpenLoopReportsPlanDistributions) {
+  const CliResult r =
+      RunCli("load --json " + Server() + " --rpc plan --rate 5 --count 4 " + PlanArgs(100));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"count\":4"));
+  EXPECT_THAT(r.out, HasSubstr("\"solved_share\":"));
+  EXPECT_THAT(r.out, HasSubstr("\"cost_s\":{\"count\":"));
+  EXPECT_THAT(r.out, HasSubstr("\"iterations\":{\"count\":"));
+  const CliResult text = RunCli("load " + Server() + " --rpc list_models --count 20");
+  EXPECT_THAT(text.out, HasSubstr("Requests/sec"));
+  EXPECT_THAT(text.out, HasSubstr("[OK] 20"));
+}
+
+TEST_F(ClientTest, ServerListBalancesRoundRobin) {
+  server::ServerOptions options;
+  options.log_requests = false;
+  auto second = server::InProcessServer::Start(
+      server::DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
+  ASSERT_TRUE(second.ok()) << second.status();
+  const CliResult r =
+      RunCli(absl::StrFormat("load --json --server %s,%s --rpc list_models --count 40",
+                             server_->address(), (*second)->address()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"codes\":{\"OK\":40}"));
+  const double a =
+      server_->server().metrics().handled_count(server::Method::kListModels, grpc::StatusCode::OK);
+  const double b = (*second)->server().metrics().handled_count(server::Method::kListModels,
+                                                               grpc::StatusCode::OK);
+  EXPECT_GE(b, 10) << "both servers get calls";
+  EXPECT_GE(a, 10);
+}
+
+}  // namespace
+}  // namespace lcplan::client

@@ -1,0 +1,144 @@
+// Unit tests of the server's building blocks: worker pool / admission, budgets, status mapping,
+// metrics exposition.
+#include <atomic>
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+#include "gtest/gtest.h"
+#include "prometheus/text_serializer.h"
+#include "server/budget.h"
+#include "server/metrics.h"
+#include "server/status.h"
+#include "server/worker_pool.h"
+
+namespace lcplan::server {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(WorkerPoolTest, RefusesBeyondCapacityAndFreesSlots) {
+  WorkerPool pool(2);
+  std::atomic<bool> release{false};
+  std::atomic<int> ran{0};
+  auto blocker = [&](WorkerPool::Slot&) {
+    while (!release.load()) std::this_thread::sleep_for(milliseconds(1));
+    ++ran;
+  };
+  ASSERT_TRUE(pool.TrySubmit(blocker));
+  ASSERT_TRUE(pool.TrySubmit(blocker));
+  EXPECT_FALSE(pool.TrySubmit(blocker)) << "a third task must be refused, not queued";
+  EXPECT_EQ(pool.busy(), 2);
+  release = true;
+  ASSERT_TRUE(pool.WaitIdle(5000));
+  EXPECT_EQ(ran.load(), 2);
+  EXPECT_TRUE(pool.TrySubmit([&](WorkerPool::Slot&) { ++ran; }));
+  ASSERT_TRUE(pool.WaitIdle(5000));
+  EXPECT_EQ(ran.load(), 3);
+}
+
+TEST(WorkerPoolTest, ReleasedSlotAdmitsTheNextTaskWhileTheFirstEnds) {
+  WorkerPool pool(1);
+  std::atomic<bool> released{false}, finish{false}, second_ran{false};
+  ASSERT_TRUE(pool.TrySubmit([&](WorkerPool::Slot& slot) {
+    slot.Release();
+    slot.Release();  // idempotent
+    released = true;
+    while (!finish.load()) std::this_thread::sleep_for(milliseconds(1));
+  }));
+  while (!released.load()) std::this_thread::sleep_for(milliseconds(1));
+  EXPECT_EQ(pool.busy(), 0);
+  ASSERT_TRUE(pool.TrySubmit([&](WorkerPool::Slot&) { second_ran = true; }));
+  EXPECT_FALSE(pool.TrySubmit([](WorkerPool::Slot&) {})) << "capacity is still 1";
+  finish = true;
+  ASSERT_TRUE(pool.WaitIdle(5000));
+  while (!second_ran.load()) std::this_thread::sleep_for(milliseconds(1));
+}
+
+TEST(WorkerPoolTest, CloseRefusesNewTasks) {
+  WorkerPool pool(1);
+  pool.Close();
+  EXPECT_FALSE(pool.TrySubmit([](WorkerPool::Slot&) {}));
+  EXPECT_TRUE(pool.WaitIdle(0));
+}
+
+TEST(WorkerPoolTest, WaitIdleTimesOutWhileBusy) {
+  WorkerPool pool(1);
+  std::atomic<bool> release{false};
+  ASSERT_TRUE(pool.TrySubmit([&](WorkerPool::Slot&) {
+    while (!release.load()) std::this_thread::sleep_for(milliseconds(1));
+  }));
+  EXPECT_FALSE(pool.WaitIdle(20));
+  release = true;
+  EXPECT_TRUE(pool.WaitIdle(5000));
+}
+
+TEST(BudgetTest, SmallestTermWins) {
+  const auto now = std::chrono::system_clock::now();
+  const auto far = std::chrono::system_clock::time_point::max();
+  EffectiveBudget b = ComputeBudget(500, 1000, 10, far, now);
+  EXPECT_EQ(b.limit, BudgetLimit::kRequest);
+  EXPECT_DOUBLE_EQ(b.budget_ms, 500);
+  b = ComputeBudget(5000, 1000, 10, far, now);
+  EXPECT_EQ(b.limit, BudgetLimit::kServerMax);
+  EXPECT_DOUBLE_EQ(b.budget_ms, 1000);
+  b = ComputeBudget(5000, 10000, 10, now + milliseconds(200), now);
+  EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
+  EXPECT_NEAR(b.budget_ms, 190, 1e-6);
+}
+
+TEST(BudgetTest, DeadlineInsideMarginLeavesNothing) {
+  const auto now = std::chrono::system_clock::now();
+  EXPECT_LE(ComputeBudget(100, 1000, 10, now + milliseconds(5), now).budget_ms, 0.0);
+  EXPECT_LE(ComputeBudget(100, 1000, 10, now - milliseconds(5), now).budget_ms, 0.0);
+}
+
+TEST(StatusTest, CodesAndMessagesCarryOver) {
+  EXPECT_TRUE(ToGrpcStatus(absl::OkStatus()).ok());
+  const grpc::Status s = ToGrpcStatus(absl::InvalidArgumentError("start.x_m is NaN"));
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message(), "start.x_m is NaN");
+  EXPECT_EQ(ToGrpcStatus(absl::NotFoundError("m")).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(ToGrpcStatus(absl::ResourceExhaustedError("m")).error_code(),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(ToGrpcStatus(absl::DeadlineExceededError("m")).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_EQ(ToGrpcStatus(absl::InternalError("m")).error_code(), grpc::StatusCode::INTERNAL);
+}
+
+TEST(MetricsTest, ExposesTheIssueNamesWithZeroSeries) {
+  ServiceMetrics m;
+  m.RpcStarted(Method::kPlan);
+  m.RpcHandled(Method::kPlan, grpc::StatusCode::RESOURCE_EXHAUSTED, 0.001);
+  m.Rejected(RejectReason::kCapacity);
+  m.PlanFinished("exact_solution", 1234, 0.05, 88.5);
+  m.PredictServed(0.0001);
+  m.inflight_plans().Increment();
+  std::ostringstream out;
+  prometheus::TextSerializer().Serialize(out, m.registry()->Collect());
+  const std::string text = out.str();
+  for (const char* name :
+       {"grpc_server_started_total", "grpc_server_handled_total", "grpc_server_handling_seconds",
+        "lcplan_plan_iterations", "lcplan_first_solution_seconds", "lcplan_solution_cost_seconds",
+        "lcplan_plan_outcomes_total", "lcplan_inflight_plans", "lcplan_rejected_total",
+        "lcplan_predict_seconds"}) {
+    EXPECT_NE(text.find(std::string("# TYPE ") + name), std::string::npos) << name;
+  }
+  EXPECT_NE(text.find("grpc_code=\"ResourceExhausted\",grpc_method=\"Plan\""), std::string::npos);
+  EXPECT_NE(text.find("grpc_code=\"DeadlineExceeded\",grpc_method=\"PlanStream\""),
+            std::string::npos)
+      << "every method x code series exists at zero";
+  EXPECT_NE(text.find("lcplan_rejected_total{reason=\"capacity\"} 1"), std::string::npos);
+  EXPECT_NE(text.find("lcplan_plan_outcomes_total{outcome=\"goal_invalid\"} 0"), std::string::npos);
+  EXPECT_EQ(m.handled_count(Method::kPlan, grpc::StatusCode::RESOURCE_EXHAUSTED), 1.0);
+  EXPECT_EQ(m.inflight_plans().Value(), 1.0);
+}
+
+TEST(MetricsTest, CodeNames) {
+  EXPECT_EQ(GoCodeName(grpc::StatusCode::CANCELLED), "Canceled");
+  EXPECT_EQ(CodeName(grpc::StatusCode::CANCELLED), "CANCELLED");
+  EXPECT_EQ(GoCodeName(grpc::StatusCode::UNAVAILABLE), "Unavailable");
+}
+
+}  // namespace
+}  // namespace lcplan::server
