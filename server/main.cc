@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <thread>
 
+#include <ompl/util/Console.h>
+
 #include "CLI/CLI.hpp"
 #include "server/options.h"
 #include "server/server.h"
@@ -54,6 +56,28 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_flag("!--no-request-log", o.log_requests, "do not log one line per request");
 }
 
+// OMPL's messages join the server's log, warnings and errors only: its per-plan info lines would
+// drown the one line per request. Installed for the object's lifetime (RAII).
+class OmplToSpdlog : public ompl::msg::OutputHandler {
+ public:
+  OmplToSpdlog() {
+    ompl::msg::useOutputHandler(this);
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  }
+  ~OmplToSpdlog() override { ompl::msg::restorePreviousOutputHandler(); }
+  OmplToSpdlog(const OmplToSpdlog&) = delete;
+  OmplToSpdlog& operator=(const OmplToSpdlog&) = delete;
+
+  void log(const std::string& text, ompl::msg::LogLevel level, const char* filename,
+           int line) override {
+    if (level >= ompl::msg::LOG_ERROR) {
+      spdlog::error("ompl: {} ({}:{})", text, filename, line);
+    } else if (level == ompl::msg::LOG_WARN) {
+      spdlog::warn("ompl: {}", text);
+    }
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,6 +87,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   // Logs go to stderr; stdout stays free for results.
   spdlog::set_default_logger(spdlog::stderr_color_mt("lcplan-server"));
+  const OmplToSpdlog ompl_log;
 
   // Block the stop signals before any thread exists, so every thread inherits the mask.
   sigset_t stop_signals;

@@ -59,8 +59,8 @@ oc::ControlSpacePtr MakeControlSpace(const Robot& robot, const ob::StateSpacePtr
 RobotPropagator::RobotPropagator(const oc::SpaceInformationPtr& si, const Robot& robot)
     : oc::StatePropagator(si), robot_(robot) {}
 
-void RobotPropagator::propagate(const ob::State* state, const oc::Control* control,
-                                double duration, ob::State* result) const {
+void RobotPropagator::propagate(const ob::State* state, const oc::Control* control, double duration,
+                                ob::State* result) const {
   const int steps = static_cast<int>(std::lround(duration / robot_.step_s()));
   const State end = robot_.Propagate(FromOmpl(robot_, state), FromOmpl(control), steps);
   ToOmpl(robot_, end, result);
@@ -83,8 +83,8 @@ State FromOmpl(const Robot& robot, const ob::State* state) {
   s.y = se2->getY();
   s.theta = se2->getYaw();
   if (robot.system() == System::kSecondOrder) {
-    const auto* v = state->as<ob::CompoundStateSpace::StateType>()
-                        ->as<ob::RealVectorStateSpace::StateType>(1);
+    const auto* v =
+        state->as<ob::CompoundStateSpace::StateType>()->as<ob::RealVectorStateSpace::StateType>(1);
     s.v_left = v->values[0];
     s.v_right = v->values[1];
   }
@@ -96,8 +96,8 @@ void ToOmpl(const Robot& robot, const State& s, ob::State* state) {
   se2->setXY(s.x, s.y);
   se2->setYaw(s.theta);
   if (robot.system() == System::kSecondOrder) {
-    auto* v = state->as<ob::CompoundStateSpace::StateType>()
-                  ->as<ob::RealVectorStateSpace::StateType>(1);
+    auto* v =
+        state->as<ob::CompoundStateSpace::StateType>()->as<ob::RealVectorStateSpace::StateType>(1);
     v->values[0] = s.v_left;
     v->values[1] = s.v_right;
   }

@@ -229,16 +229,18 @@ TEST_F(ClientTest, ServerListBalancesRoundRobin) {
       server::DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
   ASSERT_TRUE(second.ok()) << second.status();
   const CliResult r =
-      RunCli(absl::StrFormat("load --json --server %s,%s --rpc list_models --count 40",
+      RunCli(absl::StrFormat("load --json --server %s,%s --rpc list_models --count 200",
                              server_->address(), (*second)->address()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("\"codes\":{\"OK\":40}"));
+  EXPECT_THAT(r.out, HasSubstr("\"codes\":{\"OK\":200}"));
   const double a =
       server_->server().metrics().handled_count(server::Method::kListModels, grpc::StatusCode::OK);
   const double b = (*second)->server().metrics().handled_count(server::Method::kListModels,
                                                                grpc::StatusCode::OK);
-  EXPECT_GE(b, 10) << "both servers get calls";
-  EXPECT_GE(a, 10);
+  // round_robin sends the first calls to whichever server connects first, then alternates: each
+  // gets a fair share, well above a quarter of the calls.
+  EXPECT_GE(b, 50) << "both servers get calls";
+  EXPECT_GE(a, 50);
 }
 
 }  // namespace

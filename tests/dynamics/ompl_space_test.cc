@@ -18,7 +18,8 @@ namespace oc = ompl::control;
 class OmplSpaceTest : public ::testing::TestWithParam<System> {
  protected:
   Robot MakeRobot() const {
-    return GetParam() == System::kFirstOrder ? Robot{FirstOrderParams{}} : Robot{SecondOrderParams{}};
+    return GetParam() == System::kFirstOrder ? Robot{FirstOrderParams{}}
+                                             : Robot{SecondOrderParams{}};
   }
 };
 

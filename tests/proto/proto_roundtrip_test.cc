@@ -49,7 +49,8 @@ void FillAll(Message* m, int depth, int* counter) {
         rep ? r->AddBool(m, f, true) : r->SetBool(m, f, true);
         break;
       case FieldDescriptor::CPPTYPE_STRING:
-        rep ? r->AddString(m, f, "s" + std::to_string(v)) : r->SetString(m, f, "s" + std::to_string(v));
+        rep ? r->AddString(m, f, "s" + std::to_string(v))
+            : r->SetString(m, f, "s" + std::to_string(v));
         break;
       case FieldDescriptor::CPPTYPE_ENUM: {
         const auto* e = f->enum_type()->value(f->enum_type()->value_count() - 1);
@@ -57,7 +58,8 @@ void FillAll(Message* m, int depth, int* counter) {
         break;
       }
       case FieldDescriptor::CPPTYPE_MESSAGE:
-        if (depth > 0) FillAll(rep ? r->AddMessage(m, f) : r->MutableMessage(m, f), depth - 1, counter);
+        if (depth > 0)
+          FillAll(rep ? r->AddMessage(m, f) : r->MutableMessage(m, f), depth - 1, counter);
         break;
     }
   }

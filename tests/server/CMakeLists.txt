@@ -3,7 +3,7 @@ lcplan_test(server_base_test SOURCES server_base_test.cc DEPS lcplan_server_base
 
 if(TARGET lcplan_server)
   lcplan_test(server_e2e_test SOURCES server_e2e_test.cc
-              DEPS lcplan_server_in_process lcplan_health_grpc TIMEOUT 120)
+              DEPS lcplan_server_in_process lcplan_health_grpc TIMEOUT 120 SERIAL)
   lcplan_test(server_concurrency_test SOURCES server_concurrency_test.cc
               DEPS lcplan_server_in_process TIMEOUT 300)
 
