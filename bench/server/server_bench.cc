@@ -146,13 +146,14 @@ int Run(const Flags& f) {
           .count() /
       kInferenceReps;
 
-  // 2. Plan scaling: one 1 s plan vs two at once.
+  // 2. Plan scaling: one 1 s plan vs two copies of the same plan at once. Iterations/s depend on
+  // the problem and seed (the tree's shape: 88k vs 115k it/s between two seeds of one problem),
+  // so the concurrent pair repeats the very same request to compare like with like.
   std::vector<double> one, two;
   for (int rep = 0; rep < f.scaling_reps; ++rep) {
     const v1::PlanRequest a = s.Request(problems[1 + rep % 3], f.planner, 1000, 7 + rep);
-    const v1::PlanRequest b = s.Request(problems[4 + rep % 3], f.planner, 1000, 9 + rep);
     one.push_back(IterationsPerSecond(s, {a}));
-    two.push_back(IterationsPerSecond(s, {a, b}));
+    two.push_back(IterationsPerSecond(s, {a, a}));
   }
   const double one_ips = Median(one), two_ips = Median(two);
 
