@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include <ompl/util/Console.h>
+
 #include "CLI/CLI.hpp"
 #include "client/json.h"
 #include "client/load.h"
@@ -226,5 +228,7 @@ int main(int argc, char** argv) {
   bool json = true;
   app.add_flag("--json", json, "accepted for symmetry: the output is always one JSON line");
   CLI11_PARSE(app, argc, argv);
+  // stdout carries the one JSON line only: no OMPL info lines in between.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   return lcplan::Run(f);
 }
