@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config curl
   protobuf-compiler libprotobuf-dev protobuf-compiler-grpc libgrpc++-dev grpc-proto
-  libeigen3-dev
+  libeigen3-dev libabsl-dev libssl-dev zlib1g-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
