@@ -47,13 +47,24 @@ std::unique_ptr<v1::Planner::Stub> Stub(const CommonFlags& common, std::string* 
 
 void PrintLine(const std::string& line) { std::cout << line << "\n" << std::flush; }
 
+// One unary Planner call under the command's deadline (--deadline-ms, else fallback_deadline_ms).
+template <typename Request, typename Response>
+grpc::Status Call(v1::Planner::Stub* stub,
+                  grpc::Status (v1::Planner::Stub::*method)(grpc::ClientContext*, const Request&,
+                                                            Response*),
+                  const CommonFlags& common, double fallback_deadline_ms, const Request& request,
+                  Response* response) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, DeadlineMs(common, fallback_deadline_ms));
+  return (stub->*method)(&ctx, request, response);
+}
+
 // The map's info from ListMaps (resolution, radius) for drawing.
 bool FindMapInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std::string& name,
                  v1::MapInfo* info, grpc::Status* status) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
   v1::ListMapsResponse maps;
-  *status = stub->ListMaps(&ctx, v1::ListMapsRequest(), &maps);
+  *status = Call(stub, &v1::Planner::Stub::ListMaps, common, kDefaultDeadlineMs,
+                 v1::ListMapsRequest(), &maps);
   if (!status->ok()) return false;
   for (const v1::MapInfo& m : maps.maps()) {
     if (m.name() == name) {
@@ -134,10 +145,9 @@ int RunMaps(const CommonFlags& common) {
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
   v1::ListMapsResponse response;
-  const grpc::Status status = stub->ListMaps(&ctx, v1::ListMapsRequest(), &response);
+  const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListMaps, common,
+                                   kDefaultDeadlineMs, v1::ListMapsRequest(), &response);
   if (!status.ok()) return RpcFailed(status);
   if (common.json) {
     JsonWriter json;
@@ -187,10 +197,9 @@ int RunModels(const CommonFlags& common) {
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
   v1::ListModelsResponse response;
-  const grpc::Status status = stub->ListModels(&ctx, v1::ListModelsRequest(), &response);
+  const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListModels, common,
+                                   kDefaultDeadlineMs, v1::ListModelsRequest(), &response);
   if (!status.ok()) return RpcFailed(status);
   if (common.json) {
     JsonWriter json;
@@ -243,11 +252,10 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
   if (!stub) return Usage(error);
   v1::PlanRequest request;
   if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, flags.plan.budget_ms + kPlanDeadlineSlackMs));
   v1::PlanResponse response;
   const auto t0 = std::chrono::steady_clock::now();
-  const grpc::Status status = stub->Plan(&ctx, request, &response);
+  const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::Plan, common,
+                                   flags.plan.budget_ms + kPlanDeadlineSlackMs, request, &response);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!status.ok()) return RpcFailed(status);
@@ -342,10 +350,9 @@ int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
     for (double v : s) q->mutable_state()->add_values(v);
     for (double v : w) q->mutable_waypoint()->add_values(v);
   }
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, kDefaultDeadlineMs));
   v1::PredictResponse response;
-  const grpc::Status status = stub->Predict(&ctx, request, &response);
+  const grpc::Status status =
+      Call(stub.get(), &v1::Planner::Stub::Predict, common, kDefaultDeadlineMs, request, &response);
   if (!status.ok()) return RpcFailed(status);
   if (common.json) {
     JsonWriter json;
