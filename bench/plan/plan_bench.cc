@@ -31,6 +31,7 @@
 #include "lcplan/learn/controller.h"
 #include "lcplan/map/bundle.h"
 #include "lcplan/plan/plan.h"
+#include "lcplan/plan/planners.h"
 #include "lcplan/plan/problems.h"
 
 namespace lcplan::plan {
@@ -356,10 +357,7 @@ int Main(int argc, char** argv) {
     q.seed = r.seed;
     q.stop_at_first_solution = a.stop_at_first;
     for (const auto& [k, v] : params) {
-      const PlannerInfo* info = nullptr;
-      for (const PlannerInfo& pi : ListPlanners()) {
-        if (pi.name == r.planner) info = &pi;
-      }
+      const PlannerInfo* info = FindPlanner(r.planner);
       if (info == nullptr) continue;
       for (const ParamInfo& pinfo : info->params) {
         if (pinfo.name == k) q.params[k] = v;

@@ -48,7 +48,7 @@ struct Node {
   double f() const { return g + h; }
 };
 
-double Dist(const State& a, const State& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+using dynamics::DistanceE;
 
 template <typename T>
 void EraseValue(std::vector<T>* v, const T& value) {
@@ -189,6 +189,7 @@ struct Dirt::Impl {
   std::vector<State> traj;
   std::vector<Edge> edges;
   std::vector<Node*> nbrs;
+  std::vector<Node*> near;  // Containing()'s candidates
   // Planner-data storage (states / controls referenced by PlannerData vertices and edges).
   mutable std::vector<ob::State*> pd_states;
   mutable std::vector<oc::Control*> pd_controls;
@@ -338,10 +339,11 @@ class Tree {
  private:
   // Active nodes whose region contains p.
   void Containing(const State& p, std::vector<Node*>* out) {
-    std::vector<Node*> near;
+    std::vector<Node*>& near = m_.near;
+    near.clear();
     m_.grid->Within(p.x, p.y, m_.max_radius, &near);
     for (Node* n : near) {
-      if (Dist(p, n->x) <= n->r) out->push_back(n);
+      if (DistanceE(p, n->x) <= n->r) out->push_back(n);
     }
   }
 
@@ -419,15 +421,15 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       const double g = static_cast<double>(total_steps) * step_s;
       const double f = g + c.h;
       if (m.best_goal != nullptr && f > m.best_cost) continue;  // branch and bound on h(end)
-      double r = Dist(c.end, n->x);
+      double r = DistanceE(c.end, n->x);
       m.nbrs.clear();
       m.grid->Within(c.end.x, c.end.y, std::max(r, m.max_radius), &m.nbrs);
       for (Node* o : m.nbrs) {
-        if (f > o->f()) r = std::min(r, Dist(c.end, o->x));
+        if (f > o->f()) r = std::min(r, DistanceE(c.end, o->x));
       }
       if (params_.use_pruning) {
         const bool dominated = std::any_of(m.nbrs.begin(), m.nbrs.end(), [&](Node* o) {
-          return f > o->f() && r + Dist(o->x, c.end) < o->r;
+          return f > o->f() && r + DistanceE(o->x, c.end) < o->r;
         });
         if (dominated) continue;
       }
@@ -445,10 +447,9 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       v->bn = params_.blossom;
       n->children.push_back(v);
       m.max_radius = std::max(m.max_radius, r);
-      const std::vector<Node*> near = m.nbrs;  // pruning may reuse the scratch
-      for (Node* o : near) {
+      for (Node* o : m.nbrs) {
         if (v->f() < o->f()) {
-          const double d = Dist(o->x, v->x);
+          const double d = DistanceE(o->x, v->x);
           o->r = std::min(o->r, d);
           if (params_.use_pruning && o->r + d < r && !o->on_best_path && o != m.root) {
             tree.Deactivate(o);

@@ -261,8 +261,6 @@ PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledF
     result.trajectory.states = {query.start};
     result.stats.first_solution_s = run.Elapsed();
     result.stats.first_solution_iteration = 0;
-    result.stats.goal_distance_m =
-        std::hypot(query.start.x - query.goal.x_m, query.start.y - query.goal.y_m);
     result.stats.cost_trace.push_back({*result.stats.first_solution_s, 0, 0.0});
     if (on_improvement) on_improvement(result.stats.cost_trace.back(), result.trajectory);
     return finish(Outcome::kExactSolution, "the start satisfies the goal");
