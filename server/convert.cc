@@ -38,15 +38,17 @@ std::vector<std::string> ControlNames(const dynamics::Robot& robot) {
 
 absl::StatusOr<dynamics::State> StateFromProto(const v1::State& proto, const dynamics::Robot& robot,
                                                std::string_view field) {
-  const std::vector<std::string> names = StateNames(robot);
+  // Field names are formatted only for an error: Predict converts up to 4096 states per call.
   if (proto.values_size() != robot.state_dim()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "%s has %d values; the model's %s state needs %d (%s)", field, proto.values_size(),
-        dynamics::SystemName(robot.system()), robot.state_dim(), absl::StrJoin(names, ", ")));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s has %d values; the model's %s state needs %d (%s)", field,
+                        proto.values_size(), dynamics::SystemName(robot.system()),
+                        robot.state_dim(), absl::StrJoin(StateNames(robot), ", ")));
   }
   for (int i = 0; i < proto.values_size(); ++i) {
-    absl::Status s = CheckFinite(proto.values(i), absl::StrFormat("%s.%s", field, names[i]));
-    if (!s.ok()) return s;
+    if (!std::isfinite(proto.values(i))) {
+      return CheckFinite(proto.values(i), absl::StrFormat("%s.%s", field, StateNames(robot)[i]));
+    }
   }
   dynamics::State state{proto.values(0), proto.values(1), proto.values(2)};
   if (robot.state_dim() == 5) {

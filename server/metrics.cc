@@ -54,6 +54,8 @@ prometheus::Labels MethodLabels(const MethodInfo& m) {
 
 }  // namespace
 
+std::string_view MethodName(Method method) { return kMethods[static_cast<int>(method)].name; }
+
 std::string_view GoCodeName(grpc::StatusCode code) { return kGoNames[CodeIndex(code)]; }
 std::string_view CodeName(grpc::StatusCode code) { return kCanonicalNames[CodeIndex(code)]; }
 

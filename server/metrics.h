@@ -23,6 +23,8 @@ namespace lcplan::server {
 // The RPCs of lcplan.v1.Planner.
 enum class Method { kPlan, kPlanStream, kPredict, kListMaps, kListModels };
 inline constexpr int kNumMethods = 5;
+// "Plan", "PlanStream", ... (the gRPC method name).
+std::string_view MethodName(Method method);
 inline constexpr int kNumCodes = 17;  // grpc::StatusCode 0..16
 
 // grpc-go's name of a status code ("OK", "Canceled", "InvalidArgument", ...), used as the

@@ -74,7 +74,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     if (status.ok()) status = service_->TrySubmit([this](WorkerPool::Slot& slot) { Work(slot); });
     if (status.ok()) return;
     service_->Finished(Method::kPlanStream, status, job_.received,
-                       DescribePlan(*request_, job_, nullptr));
+                       [&] { return DescribePlan(*request_, job_, nullptr); });
     Finish(status);
   }
 
@@ -98,7 +98,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
         },
         &response);
     service_->Finished(Method::kPlanStream, status, job_.received,
-                       DescribePlan(*request_, job_, &response));
+                       [&] { return DescribePlan(*request_, job_, &response); });
     slot.Release();
     std::unique_lock lock(mu_);
     status_ = status;
@@ -205,8 +205,6 @@ grpc::Status PlannerService::TrySubmit(WorkerPool::Task task) {
 grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
                                      const v1::PlanRequest& request, PlanJob* job) {
   job->request_id = request.request_id().empty() ? NewRequestId() : request.request_id();
-  job->map = request.map();
-  job->model = request.model();
   const Catalog* catalog = catalog_.load();
   if (catalog == nullptr || draining_.load()) {
     metrics_->Rejected(RejectReason::kDraining);
@@ -233,7 +231,6 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
     return ToGrpcStatus(valid);
   }
   job->query = *std::move(query);
-  job->requested_budget_ms = job->query.budget_ms;
   job->budget =
       ComputeBudget(job->query.budget_ms, options_.max_budget_ms, options_.deadline_margin_ms,
                     ctx.deadline(), std::chrono::system_clock::now());
@@ -283,18 +280,16 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
 }
 
 void PlannerService::Finished(Method method, const grpc::Status& status, Clock::time_point received,
-                              const std::string& detail) {
+                              absl::FunctionRef<std::string()> detail) {
   const double seconds = SecondsSince(received);
   metrics_->RpcHandled(method, status.error_code(), seconds);
-  if (!options_.log_requests) return;
-  static constexpr std::array<std::string_view, kNumMethods> kNames = {
-      "Plan", "PlanStream", "Predict", "ListMaps", "ListModels"};
+  if (!options_.log_requests) return;  // the detail is only formatted for the log
+  const std::string_view name = MethodName(method);
   if (status.ok()) {
-    spdlog::info("{} {} code=OK elapsed_ms={:.1f}", kNames[static_cast<int>(method)], detail,
-                 seconds * 1e3);
+    spdlog::info("{} {} code=OK elapsed_ms={:.1f}", name, detail(), seconds * 1e3);
   } else {
-    spdlog::info("{} {} code={} elapsed_ms={:.1f} error=\"{}\"", kNames[static_cast<int>(method)],
-                 detail, CodeName(status.error_code()), seconds * 1e3, status.error_message());
+    spdlog::info("{} {} code={} elapsed_ms={:.1f} error=\"{}\"", name, detail(),
+                 CodeName(status.error_code()), seconds * 1e3, status.error_message());
   }
 }
 
@@ -309,13 +304,15 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* ctx,
   if (status.ok()) {
     status = TrySubmit([this, ctx, request, response, reactor, job](WorkerPool::Slot& slot) {
       const grpc::Status s = RunPlan(*job, *ctx, {}, response);
-      Finished(Method::kPlan, s, job->received, DescribePlan(*request, *job, response));
+      Finished(Method::kPlan, s, job->received,
+               [&] { return DescribePlan(*request, *job, response); });
       slot.Release();  // before the reply: the client's next call must find the slot free
       reactor->Finish(s);
     });
     if (status.ok()) return reactor;
   }
-  Finished(Method::kPlan, status, job->received, DescribePlan(*request, *job, nullptr));
+  Finished(Method::kPlan, status, job->received,
+           [&] { return DescribePlan(*request, *job, nullptr); });
   reactor->Finish(status);
   return reactor;
 }
@@ -344,13 +341,15 @@ grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
   const size_t n = request.queries_size();
   std::vector<dynamics::State> from(n), waypoints(n);
   for (size_t i = 0; i < n; ++i) {
-    const std::string field = absl::StrFormat("queries[%d]", i);
-    absl::StatusOr<dynamics::State> s =
-        StateFromProto(request.queries(i).state(), robot, field + ".state");
-    if (!s.ok()) return ToGrpcStatus(s.status());
+    // The "queries[i]." prefix is added only on error (no string work per valid query).
+    auto in_query = [i](const absl::Status& st) {
+      return ToGrpcStatus(absl::Status(st.code(), absl::StrCat("queries[", i, "].", st.message())));
+    };
+    absl::StatusOr<dynamics::State> s = StateFromProto(request.queries(i).state(), robot, "state");
+    if (!s.ok()) return in_query(s.status());
     absl::StatusOr<dynamics::State> w =
-        StateFromProto(request.queries(i).waypoint(), robot, field + ".waypoint");
-    if (!w.ok()) return ToGrpcStatus(w.status());
+        StateFromProto(request.queries(i).waypoint(), robot, "waypoint");
+    if (!w.ok()) return in_query(w.status());
     from[i] = *s;
     waypoints[i] = *w;
   }
@@ -377,8 +376,9 @@ grpc::ServerUnaryReactor* PlannerService::Predict(grpc::CallbackServerContext* c
   metrics_->RpcStarted(Method::kPredict);
   const grpc::Status status = DoPredict(*request, response);
   if (status.ok()) metrics_->PredictServed(SecondsSince(received));
-  Finished(Method::kPredict, status, received,
-           absl::StrFormat("model=%s queries=%d", request->model(), request->queries_size()));
+  Finished(Method::kPredict, status, received, [&] {
+    return absl::StrFormat("model=%s queries=%d", request->model(), request->queries_size());
+  });
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   reactor->Finish(status);
   return reactor;
@@ -394,7 +394,8 @@ grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* 
   if (catalog != nullptr) {
     for (const auto& [name, entry] : catalog->maps()) *response->add_maps() = entry.info;
   }
-  Finished(Method::kListMaps, status, received, absl::StrFormat("maps=%d", response->maps_size()));
+  Finished(Method::kListMaps, status, received,
+           [&] { return absl::StrFormat("maps=%d", response->maps_size()); });
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   reactor->Finish(status);
   return reactor;
@@ -411,7 +412,7 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
     for (const auto& [name, entry] : catalog->models()) *response->add_models() = entry.info;
   }
   Finished(Method::kListModels, status, received,
-           absl::StrFormat("models=%d", response->models_size()));
+           [&] { return absl::StrFormat("models=%d", response->models_size()); });
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   reactor->Finish(status);
   return reactor;

@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "absl/functional/function_ref.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/v1/planner.grpc.pb.h"
 #include "server/budget.h"
@@ -28,12 +29,9 @@ namespace lcplan::server {
 // A validated, admitted plan: everything a worker needs.
 struct PlanJob {
   std::string request_id;
-  std::string map;
-  std::string model;
   plan::PlanWorld world;
   plan::PlanQuery query;  // budget_ms is the effective budget
   EffectiveBudget budget;
-  double requested_budget_ms = 0.0;
   std::chrono::steady_clock::time_point received;
 };
 
@@ -73,9 +71,11 @@ class PlannerService final : public v1::Planner::CallbackService {
   // deadline passed) or CancelAll() was called. on_improvement may be empty.
   grpc::Status RunPlan(const PlanJob& job, const grpc::CallbackServerContext& ctx,
                        const plan::ImprovementFn& on_improvement, v1::PlanResponse* response);
-  // Counts and logs a finished call.
+  // Counts and logs a finished call; `detail` (the log line's request summary) is only called when
+  // request logging is on.
   void Finished(Method method, const grpc::Status& status,
-                std::chrono::steady_clock::time_point received, const std::string& detail);
+                std::chrono::steady_clock::time_point received,
+                absl::FunctionRef<std::string()> detail);
   // Hands `task` to a free worker; RESOURCE_EXHAUSTED (counted) when every worker is busy.
   grpc::Status TrySubmit(WorkerPool::Task task);
   const ServerOptions& options() const { return options_; }
