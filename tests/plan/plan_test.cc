@@ -417,6 +417,22 @@ TEST(ListPlanners, NamesAndParametersMatchTheFactory) {
       EXPECT_FALSE(param.type.empty()) << p.name << "." << param.name;
     }
   }
+  // Every listed parameter, at its listed default, is accepted for its planner; a name the list
+  // does not have is refused, naming it.
+  const PlanWorld& w = MapWorld();
+  for (const PlannerInfo& p : ListPlanners()) {
+    for (const ParamInfo& param : p.params) {
+      PlanQuery q = QueryFor(p.name, MapProblems()[0], 100, 1);
+      q.params[param.name] = param.default_value;
+      const absl::Status s = ValidateQuery(w, q);
+      EXPECT_TRUE(s.ok()) << p.name << "." << param.name << "=" << param.default_value << ": " << s;
+    }
+    PlanQuery bad = QueryFor(p.name, MapProblems()[0], 100, 1);
+    bad.params["no_such_param"] = "1";
+    const absl::Status s = ValidateQuery(w, bad);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << p.name;
+    EXPECT_NE(std::string(s.message()).find("no_such_param"), std::string::npos) << s;
+  }
 }
 
 }  // namespace
