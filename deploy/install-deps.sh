@@ -13,7 +13,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev
   libpng-dev
-  python3-grpcio python3-grpc-tools
+  # python3-grpc-tools imports pkg_resources without depending on the package that has it.
+  python3-grpcio python3-grpc-tools python3-pkg-resources
 )
 
 missing=()
