@@ -7,11 +7,14 @@ function(lcplan_target_defaults target)
 endfunction()
 
 # lcplan_library(NAME SOURCES a.cc b.cc DEPS lib1 lib2)
-# A static library of core code with the public include directory core/include.
+# A static library of core code: its public headers are under core/include/lcplan/<module>/, its
+# private ones next to its sources, included by their path from the repository root
+# ("core/plan/dirt.h").
 function(lcplan_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/core/include
+                                     PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
   lcplan_target_defaults(${name})
 endfunction()
@@ -27,7 +30,8 @@ endfunction()
 
 # lcplan_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [SERIAL]): one GoogleTest
 # executable, registered with ctest test by test (gtest_discover_tests), run from the source tree
-# so tests can read data/maps and models/. SERIAL: its tests never run alongside other tests
+# so tests can read data/maps and models/. Tests may include private headers and test support by
+# their path from the repository root ("core/plan/dirt.h", "tests/support/loopback_server.h"). SERIAL: its tests never run alongside other tests
 # (ctest RUN_SERIAL), for tests that measure budgets and latencies against the wall clock.
 function(lcplan_test name)
   cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
@@ -42,6 +46,7 @@ function(lcplan_test name)
     set(ARG_TIMEOUT 300)
   endif()
   add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE LCPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -61,10 +66,3 @@ function(lcplan_benchmark name)
   target_compile_definitions(${name} PRIVATE LCPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   lcplan_target_defaults(${name})
 endfunction()
-
-# Adds a sub-directory only where it has a CMakeLists.txt (parts of the tree grow one by one).
-macro(lcplan_optional_subdirectory dir)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endmacro()

@@ -1,8 +1,11 @@
-# The planning library, one static library per module. No gRPC in here.
+# The planning library, one static library per module (which module uses which: README.md,
+# "Layout"). No gRPC in here.
 add_subdirectory(artifact)
 add_subdirectory(dynamics)
-lcplan_optional_subdirectory(image)
-lcplan_optional_subdirectory(map)
-lcplan_optional_subdirectory(medial)
-lcplan_optional_subdirectory(learn)
-lcplan_optional_subdirectory(plan)
+add_subdirectory(image)
+add_subdirectory(map)
+add_subdirectory(medial)
+add_subdirectory(bundle)
+add_subdirectory(learn)
+add_subdirectory(train)
+add_subdirectory(plan)

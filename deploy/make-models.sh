@@ -26,7 +26,7 @@ run() {
 start=$(date +%s)
 # Per robot: datagen options, train options. Seeds are fixed. Second order uses the paper's ε;
 # first order halves them (ε_E 0.05 m, ε_R π/12): 4x the kept data, median reach error 0.05 m
-# instead of 0.11 m with the paper's ε, combined MSE still < 0.01 (core/learn/README.md).
+# instead of 0.11 m with the paper's ε, combined MSE still < 0.01 (core/train/README.md).
 declare -A DATAGEN_ARGS=(
   [first_order]="--controls 1200000 --eps-e 0.05 --eps-r 0.2617993878 --seed 1"
   [second_order]="--controls 6000000 --origins 144 --seed 1"

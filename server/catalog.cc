@@ -54,7 +54,7 @@ v1::ModelInfo DescribeModel(const std::string& name, const learn::Controller& c)
   return info;
 }
 
-v1::MapInfo DescribeMap(const std::string& name, const map::Bundle& b) {
+v1::MapInfo DescribeMap(const std::string& name, const bundle::Bundle& b) {
   const map::GridMap& m = b.map();
   v1::MapInfo info;
   info.set_name(name);
@@ -86,7 +86,7 @@ absl::StatusOr<std::unique_ptr<const Catalog>> Catalog::Load(const std::string& 
   absl::StatusOr<std::vector<fs::path>> maps = ListArtifacts(maps_dir, ".lcmap", "--maps");
   if (!maps.ok()) return maps.status();
   for (const fs::path& path : *maps) {
-    absl::StatusOr<std::shared_ptr<const map::Bundle>> b = map::LoadBundle(path);
+    absl::StatusOr<std::shared_ptr<const bundle::Bundle>> b = bundle::LoadBundle(path);
     if (!b.ok()) return b.status();
     const std::string name = path.stem().string();
     catalog->maps_[name] = {*b, DescribeMap(name, **b)};

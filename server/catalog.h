@@ -10,14 +10,14 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/map/bundle.h"
 #include "lcplan/v1/planner.pb.h"
 
 namespace lcplan::server {
 
 struct MapEntry {
-  std::shared_ptr<const map::Bundle> bundle;
+  std::shared_ptr<const bundle::Bundle> bundle;
   v1::MapInfo info;
 };
 

@@ -1,3 +1,3 @@
 # Offline tools: lcplan-prep (map bundles, pictures) and lcplan-train (datagen, train, eval).
-lcplan_optional_subdirectory(prep)
-lcplan_optional_subdirectory(train)
+add_subdirectory(prep)
+add_subdirectory(train)

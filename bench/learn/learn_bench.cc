@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "lcplan/learn/controller.h"
-#include "lcplan/learn/datagen.h"
+#include "lcplan/train/datagen.h"
 
 namespace lcplan::learn {
 namespace {
@@ -21,12 +21,12 @@ std::shared_ptr<const Controller> Model(bool second) {
 
 void BM_DatagenSecondOrder(benchmark::State& state) {
   const dynamics::Robot robot{dynamics::SecondOrderParams{}};
-  DatagenOptions o;
+  train::DatagenOptions o;
   o.controls = 2400000;
   o.threads = static_cast<int>(state.range(0));
-  DatagenStats stats;
+  train::DatagenStats stats;
   for (auto _ : state) {
-    auto d = GenerateDataset(robot, o, &stats);
+    auto d = train::GenerateDataset(robot, o, &stats);
     benchmark::DoNotOptimize(d);
   }
   state.counters["controls_compared"] = static_cast<double>(stats.controls_compared);

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "lcplan/map/bundle.h"
+#include "lcplan/bundle/bundle.h"
 
 namespace {
 
-using lcplan::map::Bundle;
+using lcplan::bundle::Bundle;
 
 struct Problem {
   double sx, sy, gx, gy, shortest_m;

@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/dynamics.h"
-#include "lcplan/map/bundle.h"
 
 namespace lcplan::map {
 namespace {
+
+using bundle::Bundle;
 
 GridMap LoadMap(const std::string& name) {
   absl::StatusOr<GridMap> m =
@@ -64,7 +66,7 @@ void BM_SaveLoadBundle1024(benchmark::State& state) {
   const std::string path = "/tmp/lcplan_bench_berlin_1024.lcmap";
   for (auto _ : state) {
     if (!Berlin1024()->Save(path).ok()) std::abort();
-    benchmark::DoNotOptimize(LoadBundle(path));
+    benchmark::DoNotOptimize(bundle::LoadBundle(path));
   }
   std::remove(path.c_str());
 }

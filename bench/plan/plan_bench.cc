@@ -28,10 +28,9 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/map/bundle.h"
 #include "lcplan/plan/plan.h"
-#include "lcplan/plan/planners.h"
 #include "lcplan/plan/problems.h"
 
 namespace lcplan::plan {
@@ -239,17 +238,17 @@ bool WriteOmplLog(const std::string& path, const Args& a, const std::string& rob
   return static_cast<bool>(out);
 }
 
-absl::StatusOr<std::shared_ptr<const map::Bundle>> LoadMap(const std::string& dir,
-                                                           const std::string& name) {
+absl::StatusOr<std::shared_ptr<const bundle::Bundle>> LoadMap(const std::string& dir,
+                                                              const std::string& name) {
   const std::string bundle = absl::StrCat(dir, "/", name, ".lcmap");
-  if (std::filesystem::exists(bundle)) return map::LoadBundle(bundle);
+  if (std::filesystem::exists(bundle)) return bundle::LoadBundle(bundle);
   const std::string text = absl::StrCat(dir, "/", name, ".map");
   absl::StatusOr<map::GridMap> grid = map::LoadMovingAiMap(text);
   if (!grid.ok()) {
     return absl::NotFoundError(
         absl::StrCat("neither ", bundle, " nor a readable ", text, ": ", grid.status().message()));
   }
-  return map::Bundle::Build(*std::move(grid), map::BundleOptions{});
+  return bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
 }
 
 int Main(int argc, char** argv) {

@@ -20,7 +20,7 @@
 #include "client/load.h"
 #include "client/stats.h"
 #include "server/convert.h"
-#include "server/in_process_server.h"
+#include "tests/support/loopback_server.h"
 
 namespace lcplan {
 namespace {
@@ -71,7 +71,7 @@ client::LoadReport Closed(v1::Planner::Stub* stub, client::LoadRpc rpc,
 }
 
 // Iterations per second of `parallel` simultaneous plans of `budget_ms`, summed.
-double IterationsPerSecond(server::InProcessServer& s,
+double IterationsPerSecond(server::LoopbackServer& s,
                            const std::vector<v1::PlanRequest>& requests) {
   std::vector<v1::PlanResponse> responses(requests.size());
   std::vector<std::thread> threads;
@@ -101,14 +101,13 @@ int Run(const Flags& f) {
   server::ServerOptions options;
   options.max_inflight = std::max(2, f.plan_concurrency);
   options.log_requests = false;
-  auto started =
-      server::InProcessServer::Start({f.model, f.map, f.models_dir, f.maps_dir}, options);
+  auto started = server::LoopbackServer::Start({f.model, f.map, f.models_dir, f.maps_dir}, options);
   if (!started.ok()) {
     std::fprintf(stderr, "lcplan-bench-server: %s\n",
                  std::string(started.status().message()).c_str());
     return 1;
   }
-  server::InProcessServer& s = **started;
+  server::LoopbackServer& s = **started;
   auto stub = s.NewStub();
   const std::vector<plan::Problem> problems = s.Problems(8, 42, 20.0);
   if (problems.size() < 8) {

@@ -11,7 +11,6 @@
 
 #include "absl/strings/str_format.h"
 #include "lcplan/artifact/artifact.h"
-#include "lcplan/learn/datagen.h"
 #include "lcplan/learn/random.h"
 
 namespace lcplan::learn {

@@ -1,7 +1,7 @@
 #include <cmath>
 
 #include "absl/strings/str_format.h"
-#include "lcplan/learn/datagen.h"
+#include "lcplan/learn/controller.h"
 
 namespace lcplan::learn {
 

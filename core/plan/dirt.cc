@@ -1,4 +1,4 @@
-#include "lcplan/plan/dirt.h"
+#include "core/plan/dirt.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/control/PlannerData.h>
 
+#include "core/plan/goal.h"
 #include "lcplan/dynamics/ompl_space.h"
-#include "lcplan/plan/goal.h"
 
 namespace lcplan::plan {
 namespace ob = ompl::base;

@@ -1,4 +1,4 @@
-#include "lcplan/plan/goal.h"
+#include "core/plan/goal.h"
 
 #include <climits>
 #include <cmath>

@@ -15,12 +15,12 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/plan/dirt.h"
+#include "core/plan/goal.h"
+#include "core/plan/planners.h"
+#include "core/plan/world_checker.h"
 #include "lcplan/dynamics/ompl_space.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/plan/dirt.h"
-#include "lcplan/plan/goal.h"
-#include "lcplan/plan/planners.h"
-#include "lcplan/plan/world_checker.h"
 
 namespace lcplan::plan {
 namespace ob = ompl::base;

@@ -1,4 +1,4 @@
-#include "lcplan/plan/planners.h"
+#include "core/plan/planners.h"
 
 #include <memory>
 #include <utility>
@@ -9,10 +9,10 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/plan/dirt.h"
+#include "core/plan/expanders/learned_control_sampler.h"
+#include "core/plan/expanders/learned_expanders.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/learn/ompl_sampler.h"
-#include "lcplan/plan/dirt.h"
-#include "lcplan/plan/learned_expander.h"
 
 namespace lcplan::plan {
 namespace ob = ompl::base;
@@ -146,7 +146,7 @@ absl::StatusOr<ob::PlannerPtr> MakePlanner(const PlanWorld& world, const PlanQue
     if (world.controller == nullptr) {
       return absl::FailedPreconditionError("planner rrt_lc needs a learned controller");
     }
-    learn::LearnedDirectedControlSampler::Options options;
+    LearnedDirectedControlSampler::Options options;
     options.seed = query.seed;
     if (auto it = query.params.find("random_fraction"); it != query.params.end()) {
       if (!absl::SimpleAtod(it->second, &options.random_fraction) ||
@@ -155,8 +155,7 @@ absl::StatusOr<ob::PlannerPtr> MakePlanner(const PlanWorld& world, const PlanQue
             absl::StrCat("params[random_fraction]: '", it->second, "' is not in [0, 1]"));
       }
     }
-    si->setDirectedControlSamplerAllocator(
-        learn::MakeLearnedSamplerAllocator(world.controller, options));
+    si->setDirectedControlSamplerAllocator(MakeLearnedSamplerAllocator(world.controller, options));
     planner = std::make_shared<oc::RRT>(si);
     planner->setName(name);
   } else if (name == "rrt") {

@@ -4,8 +4,8 @@
 #include <random>
 
 #include "absl/strings/str_format.h"
+#include "core/plan/world_checker.h"
 #include "lcplan/map/free_space.h"
-#include "lcplan/plan/world_checker.h"
 
 namespace lcplan::plan {
 

@@ -1,9 +1,9 @@
-#include "lcplan/plan/world_checker.h"
+#include "core/plan/world_checker.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "lcplan/map/bundle.h"
+#include "lcplan/bundle/bundle.h"
 
 namespace lcplan::plan {
 

@@ -12,8 +12,8 @@
 #include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "server/in_process_server.h"
 #include "server/metrics.h"
+#include "tests/support/loopback_server.h"
 
 namespace lcplan::client {
 namespace {
@@ -63,7 +63,7 @@ class ClientTest : public ::testing::Test {
     server::ServerOptions options;
     options.max_inflight = 2;
     options.log_requests = false;
-    auto s = server::InProcessServer::Start(
+    auto s = server::LoopbackServer::Start(
         server::DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
     ASSERT_TRUE(s.ok()) << s.status();
     server_ = s->release();
@@ -98,10 +98,10 @@ class ClientTest : public ::testing::Test {
         server_->map(), server_->model(), planner, start, p.goal.x_m, p.goal.y_m, budget_ms);
   }
 
-  static server::InProcessServer* server_;
+  static server::LoopbackServer* server_;
   static plan::Problem* problem_;  // solvable by dirt_ma
 };
-server::InProcessServer* ClientTest::server_ = nullptr;
+server::LoopbackServer* ClientTest::server_ = nullptr;
 plan::Problem* ClientTest::problem_ = nullptr;
 
 TEST_F(ClientTest, HealthExitsZeroWhenServing) {
@@ -225,7 +225,7 @@ TEST_F(ClientTest, LoadPlanOpenLoopReportsPlanDistributions) {
 TEST_F(ClientTest, ServerListBalancesRoundRobin) {
   server::ServerOptions options;
   options.log_requests = false;
-  auto second = server::InProcessServer::Start(
+  auto second = server::LoopbackServer::Start(
       server::DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
   ASSERT_TRUE(second.ok()) << second.status();
   const CliResult r =

@@ -1,7 +1,2 @@
-lcplan_test(learn_network_test SOURCES network_test.cc DEPS lcplan_learn)
-lcplan_test(learn_diff_dynamics_test SOURCES diff_dynamics_test.cc DEPS lcplan_learn)
-lcplan_test(learn_datagen_test SOURCES datagen_test.cc DEPS lcplan_learn)
-lcplan_test(learn_controller_test SOURCES controller_test.cc DEPS lcplan_learn)
-lcplan_test(learn_train_test SOURCES train_test.cc DEPS lcplan_learn)
-lcplan_test(learn_ompl_sampler_test SOURCES ompl_sampler_test.cc DEPS lcplan_learn)
-lcplan_test(learn_shipped_models_test SOURCES shipped_models_test.cc DEPS lcplan_learn)
+# Run-time inference; the tests train small models (lcplan_train) to load.
+lcplan_test(learn_controller_test SOURCES controller_test.cc DEPS lcplan_learn lcplan_train)

@@ -17,7 +17,7 @@
 
 #include "lcplan/artifact/artifact.h"
 #include "lcplan/learn/random.h"
-#include "test_models.h"
+#include "tests/train/test_models.h"
 
 // Counts heap allocations (the whole test binary's operator new is replaced).
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
@@ -50,8 +50,8 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 class LearnControllerTest : public ::testing::TestWithParam<bool> {
  protected:
   static void SetUpTestSuite() {
-    models_[0] = new v1::ControllerModel(TestModel(false));
-    models_[1] = new v1::ControllerModel(TestModel(true));
+    models_[0] = new v1::ControllerModel(train::TestModel(false));
+    models_[1] = new v1::ControllerModel(train::TestModel(true));
   }
   static void TearDownTestSuite() {
     delete models_[0];
@@ -78,7 +78,7 @@ TEST_P(LearnControllerTest, LoadsWhatWasWritten) {
   EXPECT_EQ((*c)->parameter_count(), GetParam() ? 7 * 64 + 64 + 64 * 32 + 32 + 32 * 3 + 3
                                                 : 3 * 64 + 64 + 64 * 16 + 16 + 16 * 3 + 3);
   EXPECT_GT((*c)->training().train_examples(), 0u);
-  EXPECT_TRUE((*c)->CheckRobot(TestRobot(GetParam())).ok());
+  EXPECT_TRUE((*c)->CheckRobot(train::TestRobot(GetParam())).ok());
   std::filesystem::remove(path);
 }
 
@@ -292,7 +292,8 @@ TEST_P(LearnControllerTest, RejectsAnotherRobot) {
   so.wheel_accel_max_mps2 = 0.3;
   const dynamics::Robot other = GetParam() ? dynamics::Robot(so) : dynamics::Robot(fo);
   EXPECT_EQ(c->CheckRobot(other).code(), absl::StatusCode::kFailedPrecondition);
-  EXPECT_EQ(c->CheckRobot(TestRobot(!GetParam())).code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(c->CheckRobot(train::TestRobot(!GetParam())).code(),
+            absl::StatusCode::kFailedPrecondition);
 }
 
 INSTANTIATE_TEST_SUITE_P(Systems, LearnControllerTest, ::testing::Bool());

@@ -9,23 +9,23 @@
 
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
-#include "lcplan/map/bundle.h"
+#include "lcplan/bundle/bundle.h"
 
 namespace lcplan::medial {
 namespace {
 
-std::shared_ptr<const map::Bundle> Build(const std::string& name) {
+std::shared_ptr<const bundle::Bundle> Build(const std::string& name) {
   absl::StatusOr<map::GridMap> m =
       map::LoadMovingAiMap(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/" + name + ".map");
   EXPECT_TRUE(m.ok()) << m.status();
-  absl::StatusOr<std::shared_ptr<const map::Bundle>> b =
-      map::Bundle::Build(*std::move(m), map::BundleOptions{});
+  absl::StatusOr<std::shared_ptr<const bundle::Bundle>> b =
+      bundle::Bundle::Build(*std::move(m), bundle::BundleOptions{});
   EXPECT_TRUE(b.ok()) << b.status();
   return *b;
 }
 
 // A random point whose cell has clearance >= radius.
-std::pair<double, double> RandomFree(const map::Bundle& b, std::mt19937* rng) {
+std::pair<double, double> RandomFree(const bundle::Bundle& b, std::mt19937* rng) {
   std::uniform_real_distribution<double> ux(0.0, b.map().width_m()), uy(0.0, b.map().height_m());
   for (;;) {
     const double x = ux(*rng), y = uy(*rng);
@@ -34,7 +34,7 @@ std::pair<double, double> RandomFree(const map::Bundle& b, std::mt19937* rng) {
 }
 
 // A random point of the largest component of the robot's free space.
-std::pair<double, double> RandomFreeInLargest(const map::Bundle& b, std::mt19937* rng) {
+std::pair<double, double> RandomFreeInLargest(const bundle::Bundle& b, std::mt19937* rng) {
   const auto& sizes = b.free_space().component_sizes();
   const int32_t largest =
       static_cast<int32_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
@@ -45,7 +45,7 @@ std::pair<double, double> RandomFreeInLargest(const map::Bundle& b, std::mt19937
 }
 
 // Every cell a segment passes (dense sampling) has clearance >= radius.
-bool DenseSegmentClear(const map::Bundle& b, double ax, double ay, double bx, double by) {
+bool DenseSegmentClear(const bundle::Bundle& b, double ax, double ay, double bx, double by) {
   const double len = std::hypot(bx - ax, by - ay);
   const int n = static_cast<int>(len / 0.002) + 2;
   for (int k = 0; k <= n; ++k) {
@@ -62,7 +62,7 @@ bool DenseSegmentClear(const map::Bundle& b, double ax, double ay, double bx, do
 TEST(VectorFieldTest, FollowingAttractiveFieldReachesTheGoal) {
   int followed = 0;
   for (const char* name : {"Berlin_0_256", "Boston_0_256", "London_0_256", "Berlin_1_512"}) {
-    const std::shared_ptr<const map::Bundle> b = Build(name);
+    const std::shared_ptr<const bundle::Bundle> b = Build(name);
     for (uint32_t seed : {1u, 2u, 3u}) {
       std::mt19937 rng(seed);
       // One goal anywhere, one in the largest component (where most starts land).
@@ -106,7 +106,7 @@ TEST(VectorFieldTest, FollowingAttractiveFieldReachesTheGoal) {
 
 // The segments U_att aims along never pass a cell with clearance < radius.
 TEST(VectorFieldTest, LineOfSightSegmentsKeepClearance) {
-  const std::shared_ptr<const map::Bundle> b = Build("Berlin_1_512");
+  const std::shared_ptr<const bundle::Bundle> b = Build("Berlin_1_512");
   std::mt19937 rng(9);
   const auto [gx, gy] = RandomFreeInLargest(*b, &rng);
   std::shared_ptr<const AttractiveField> att = *b->fields().ForGoal(gx, gy);
@@ -132,7 +132,7 @@ TEST(VectorFieldTest, LineOfSightSegmentsKeepClearance) {
 }
 
 TEST(VectorFieldTest, FieldsAreUnitVectorsAndWaypointsStayFree) {
-  const std::shared_ptr<const map::Bundle> b = Build("Berlin_0_256");
+  const std::shared_ptr<const bundle::Bundle> b = Build("Berlin_0_256");
   std::mt19937 rng(4);
   const auto [gx, gy] = RandomFree(*b, &rng);
   std::shared_ptr<const AttractiveField> att = *b->fields().ForGoal(gx, gy);
@@ -168,7 +168,7 @@ TEST(VectorFieldTest, FieldsAreUnitVectorsAndWaypointsStayFree) {
 }
 
 TEST(VectorFieldTest, GoalCacheIsSharedAndThreadSafe) {
-  const std::shared_ptr<const map::Bundle> b = Build("Boston_0_256");
+  const std::shared_ptr<const bundle::Bundle> b = Build("Boston_0_256");
   std::mt19937 rng(2);
   std::vector<std::pair<double, double>> goals;
   for (int i = 0; i < 6; ++i) goals.push_back(RandomFree(*b, &rng));

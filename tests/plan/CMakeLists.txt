@@ -1,1 +1,3 @@
-lcplan_test(plan_test SOURCES plan_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle TIMEOUT 200 SERIAL)
+lcplan_test(plan_test SOURCES plan_test.cc DEPS lcplan_plan lcplan_train lcplan_bundle TIMEOUT 200 SERIAL)
+lcplan_test(plan_learned_control_sampler_test SOURCES learned_control_sampler_test.cc
+            DEPS lcplan_plan lcplan_train)

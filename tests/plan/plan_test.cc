@@ -16,16 +16,16 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/plan/dirt.h"
+#include "core/plan/goal.h"
+#include "core/plan/planners.h"
+#include "core/plan/world_checker.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/ompl_space.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/learn/datagen.h"
-#include "lcplan/learn/train.h"
-#include "lcplan/map/bundle.h"
-#include "lcplan/plan/dirt.h"
-#include "lcplan/plan/goal.h"
-#include "lcplan/plan/planners.h"
 #include "lcplan/plan/problems.h"
-#include "lcplan/plan/world_checker.h"
+#include "lcplan/train/datagen.h"
+#include "lcplan/train/train.h"
 
 namespace lcplan::plan {
 namespace {
@@ -44,15 +44,15 @@ std::shared_ptr<const learn::Controller> LoadOrTrainController() {
     if (c.ok()) return *c;
   }
   const dynamics::Robot robot{dynamics::FirstOrderParams{}};
-  learn::DatagenOptions d;
+  train::DatagenOptions d;
   d.controls = 40000;
   d.probes = 2000;
   d.threads = 1;
-  auto data = learn::GenerateDataset(robot, d);
+  auto data = train::GenerateDataset(robot, d);
   EXPECT_TRUE(data.ok()) << data.status();
-  learn::TrainOptions t;
+  train::TrainOptions t;
   t.max_epochs = 15;
-  auto trained = learn::TrainController(*data, t);
+  auto trained = train::TrainController(*data, t);
   EXPECT_TRUE(trained.ok()) << trained.status();
   auto c = learn::Controller::FromProto(trained->model, "test-model");
   EXPECT_TRUE(c.ok()) << c.status();
@@ -67,7 +67,7 @@ const PlanWorld& MapWorld() {
     auto grid =
         map::LoadMovingAiMap(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/Berlin_0_256.map");
     EXPECT_TRUE(grid.ok()) << grid.status();
-    auto bundle = map::Bundle::Build(*std::move(grid), map::BundleOptions{});
+    auto bundle = bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
     EXPECT_TRUE(bundle.ok()) << bundle.status();
     auto* w = new PlanWorld;
     w->bundle = *bundle;

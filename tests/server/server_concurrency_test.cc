@@ -7,7 +7,7 @@
 
 #include "gtest/gtest.h"
 #include "server/convert.h"
-#include "server/in_process_server.h"
+#include "tests/support/loopback_server.h"
 
 #if defined(__SANITIZE_THREAD__)
 // gRPC, Abseil and Protobuf come precompiled from Debian, without TSan instrumentation: the
@@ -46,9 +46,9 @@ TEST(ServerConcurrencyTest, EightPlansAndAPredictStream) {
   options.max_inflight = 8;
   options.log_requests = false;
   auto started =
-      InProcessServer::Start(DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
+      LoopbackServer::Start(DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
   ASSERT_TRUE(started.ok()) << started.status();
-  InProcessServer& s = **started;
+  LoopbackServer& s = **started;
   const std::vector<plan::Problem> problems = s.Problems(8, 21, 6.0);
   ASSERT_EQ(problems.size(), 8u);
   const plan::PlanWorld world = s.World();

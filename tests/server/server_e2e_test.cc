@@ -22,9 +22,9 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/client_context.h"
 #include "gtest/gtest.h"
-#include "lcplan/map/bundle.h"
+#include "lcplan/bundle/bundle.h"
 #include "server/convert.h"
-#include "server/in_process_server.h"
+#include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
 namespace {
@@ -44,9 +44,9 @@ void SetDeadlineMs(grpc::ClientContext* ctx, double ms) {
                     std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
 }
 
-std::unique_ptr<InProcessServer> StartServer(ServerOptions options = {}) {
+std::unique_ptr<LoopbackServer> StartServer(ServerOptions options = {}) {
   options.log_requests = false;
-  auto s = InProcessServer::Start(DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
+  auto s = LoopbackServer::Start(DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
   EXPECT_TRUE(s.ok()) << s.status();
   return s.ok() ? *std::move(s) : nullptr;
 }
@@ -98,11 +98,11 @@ class ServerTest : public ::testing::Test {
     EXPECT_TRUE(s.ok()) << s.error_message();
   }
 
-  static InProcessServer* server_;
+  static LoopbackServer* server_;
   static std::vector<plan::Problem>* problems_;  // solvable by dirt_ma
   std::unique_ptr<v1::Planner::Stub> stub_;
 };
-InProcessServer* ServerTest::server_ = nullptr;
+LoopbackServer* ServerTest::server_ = nullptr;
 std::vector<plan::Problem>* ServerTest::problems_ = nullptr;
 
 TEST_F(ServerTest, HealthReportsServingAndLiveness) {
@@ -125,7 +125,7 @@ TEST_F(ServerTest, ListMapsReportsTheBundle) {
   ASSERT_TRUE(stub_->ListMaps(&ctx, {}, &response).ok());
   ASSERT_EQ(response.maps_size(), 1);
   const v1::MapInfo& m = response.maps(0);
-  const map::Bundle& bundle = *server_->World().bundle;
+  const bundle::Bundle& bundle = *server_->World().bundle;
   EXPECT_EQ(m.name(), server_->map());
   EXPECT_EQ(m.width_cells(), static_cast<uint32_t>(bundle.map().width()));
   EXPECT_EQ(m.height_cells(), static_cast<uint32_t>(bundle.map().height()));

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
-#include "lcplan/map/bundle.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/map/grid_map.h"
 #include "render.h"
 
@@ -75,18 +75,18 @@ int RunBundle(const BundleArgs& a) {
   Progress("parsing " + a.map_path);
   absl::StatusOr<map::GridMap> grid = map::ParseMovingAiMap(*text, a.map_path, a.resolution_m);
   if (!grid.ok()) return Fail(grid.status());
-  map::BundleOptions options;
+  bundle::BundleOptions options;
   options.radius_m = a.radius_m;
   options.source_file = std::filesystem::path(a.map_path).filename().string();
   options.source_sha256 = Sha256Hex(*text);
   Progress("building bundle of " + grid->name());
-  absl::StatusOr<std::shared_ptr<const map::Bundle>> bundle =
-      map::Bundle::Build(*std::move(grid), options);
+  absl::StatusOr<std::shared_ptr<const bundle::Bundle>> bundle =
+      bundle::Bundle::Build(*std::move(grid), options);
   if (!bundle.ok()) return Fail(bundle.status());
   Progress("writing " + a.output);
   if (absl::Status s = (*bundle)->Save(a.output); !s.ok()) return Fail(s);
   ProgressDone();
-  const map::Bundle& b = **bundle;
+  const bundle::Bundle& b = **bundle;
   const double elapsed = Seconds(t0);
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(a.output, ec);
@@ -128,10 +128,10 @@ struct RenderArgs {
 
 int RunRender(const RenderArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  map::BundleRuntimeOptions runtime;
+  bundle::BundleRuntimeOptions runtime;
   if (a.w >= 0.0) runtime.fields.w = a.w;
-  absl::StatusOr<std::shared_ptr<const map::Bundle>> bundle =
-      map::LoadBundle(a.bundle_path, runtime);
+  absl::StatusOr<std::shared_ptr<const bundle::Bundle>> bundle =
+      bundle::LoadBundle(a.bundle_path, runtime);
   if (!bundle.ok()) return Fail(bundle.status());
   RenderOptions o;
   o.panel_px = a.panel_px;

@@ -39,7 +39,7 @@ struct View {
   double WorldY(double py) const { return y1 - py / px_per_m; }
 };
 
-void DrawMap(const map::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
+void DrawMap(const bundle::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
   const map::GridMap& m = b.map();
   for (int py = 0; py < v.h; ++py) {
     for (int px = 0; px < v.w; ++px) {
@@ -54,7 +54,7 @@ void DrawMap(const map::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
   }
 }
 
-void DrawMedialAxis(const map::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
+void DrawMedialAxis(const bundle::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
   const auto& nodes = b.medial_axis().nodes();
   const double thick = std::clamp(v.px_per_m * b.resolution_m(), 1.5, 3.0);
   auto inside = [&](const medial::MedialNode& n) {
@@ -69,7 +69,7 @@ void DrawMedialAxis(const map::Bundle& b, const View& v, int ox, int oy, Canvas*
   }
 }
 
-void DrawArrows(const map::Bundle& b, const medial::AttractiveField* goal, Field field,
+void DrawArrows(const bundle::Bundle& b, const medial::AttractiveField* goal, Field field,
                 const View& v, int spacing, int ox, int oy, Canvas* c) {
   const double len = spacing * 0.8;
   const Rgb color = field == Field::kRepulsive    ? kRepulsive
@@ -122,7 +122,7 @@ const char kRenderLegend[] =
     "orange disc = goal. Arrows sit on a coarse lattice, one per lattice point in the robot's\n"
     "free space; a scale bar is at the bottom left of each panel.";
 
-absl::StatusOr<Canvas> RenderBundle(const map::Bundle& b, const RenderOptions& o) {
+absl::StatusOr<Canvas> RenderBundle(const bundle::Bundle& b, const RenderOptions& o) {
   const map::GridMap& m = b.map();
   View v{0.0, 0.0, m.width_m(), m.height_m(), 1.0, 0, 0};
   if (o.region) {

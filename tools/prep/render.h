@@ -6,8 +6,8 @@
 #include <optional>
 
 #include "absl/status/statusor.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/image/image.h"
-#include "lcplan/map/bundle.h"
 
 namespace lcplan::prep {
 
@@ -24,7 +24,8 @@ struct RenderOptions {
 
 // One panel per field, side by side, with titles and a legend. Errors: kInvalidArgument for a
 // region outside the map or a goal the vector fields reject.
-absl::StatusOr<image::Canvas> RenderBundle(const map::Bundle& bundle, const RenderOptions& options);
+absl::StatusOr<image::Canvas> RenderBundle(const bundle::Bundle& bundle,
+                                           const RenderOptions& options);
 
 // The colour key printed by `lcplan-prep render --help`.
 extern const char kRenderLegend[];

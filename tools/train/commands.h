@@ -6,9 +6,9 @@
 #include <string>
 
 #include "lcplan/dynamics/dynamics.h"
-#include "lcplan/learn/datagen.h"
-#include "lcplan/learn/eval.h"
-#include "lcplan/learn/train.h"
+#include "lcplan/train/datagen.h"
+#include "lcplan/train/eval.h"
+#include "lcplan/train/train.h"
 
 namespace lcplan::train {
 
@@ -22,7 +22,7 @@ struct DatagenArgs {
   std::string system;
   std::string output;
   bool json = false;
-  learn::DatagenOptions options;
+  train::DatagenOptions options;
 };
 void AddDatagenCommand(CLI::App& app, DatagenArgs& args);
 int RunDatagen(DatagenArgs& args);
@@ -34,7 +34,7 @@ struct TrainArgs {
   std::string curve_csv;
   std::string curve_png;
   bool json = false;
-  learn::TrainOptions options;
+  train::TrainOptions options;
 };
 void AddTrainCommand(CLI::App& app, TrainArgs& args);
 // command_line is recorded in the model's TrainingInfo.
@@ -45,7 +45,7 @@ struct EvalArgs {
   std::string data;
   std::string png_dir;
   bool json = false;
-  learn::EvalOptions options;
+  train::EvalOptions options;
 };
 void AddEvalCommand(CLI::App& app, EvalArgs& args);
 int RunEval(EvalArgs& args);

@@ -4,7 +4,7 @@
 #include "absl/strings/str_format.h"
 #include "commands.h"
 #include "lcplan/artifact/artifact.h"
-#include "lcplan/learn/datagen.h"
+#include "lcplan/train/datagen.h"
 #include "progress.h"
 
 namespace lcplan::train {
@@ -39,8 +39,8 @@ int RunDatagen(DatagenArgs& a) {
   const dynamics::Robot robot = DefaultRobot(system);
   ProgressBar bar("datagen");
   a.options.progress = [&](double f) { bar.Update(f); };
-  learn::DatagenStats stats;
-  absl::StatusOr<v1::ControlDataset> d = learn::GenerateDataset(robot, a.options, &stats);
+  train::DatagenStats stats;
+  absl::StatusOr<v1::ControlDataset> d = train::GenerateDataset(robot, a.options, &stats);
   bar.Finish();
   if (!d.ok()) {
     std::fprintf(stderr, "lcplan-train datagen: %s\n", std::string(d.status().message()).c_str());
@@ -55,7 +55,7 @@ int RunDatagen(DatagenArgs& a) {
   for (int i = 0; i < h.counts_size(); ++i) {
     counts += absl::StrFormat("%s%d", i ? "," : "", h.counts(i));
   }
-  const dynamics::Epsilon eps = learn::EffectiveEpsilon(robot, a.options);
+  const dynamics::Epsilon eps = train::EffectiveEpsilon(robot, a.options);
   if (a.json) {
     absl::PrintF(
         "{\"system\":\"%s\",\"output\":\"%s\",\"seed\":%d,\"threads\":%d,\"controls_compared\":%d,"

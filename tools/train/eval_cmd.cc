@@ -10,7 +10,7 @@
 #include "commands.h"
 #include "lcplan/artifact/artifact.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/learn/eval.h"
+#include "lcplan/train/eval.h"
 #include "plot.h"
 
 namespace lcplan::train {
@@ -21,7 +21,7 @@ constexpr double kPi = std::numbers::pi;
 // 500 target (blue) vs reached (red) end states joined by lines, in the start's body frame:
 // position, heading (on rings), and for second order wheel speeds. Like the paper's figure.
 absl::Status DrawPairs(const std::string& path, const learn::Controller& c,
-                       const std::vector<learn::EvalPair>& pairs) {
+                       const std::vector<train::EvalPair>& pairs) {
   const bool second = c.system() == dynamics::System::kSecondOrder;
   const int panels = second ? 3 : 2;
   image::Canvas canvas(40 + panels * 420, 480);
@@ -35,7 +35,7 @@ absl::Status DrawPairs(const std::string& path, const learn::Controller& c,
   const image::Rgb line = image::colors::kLightGray;
   Axes e(&canvas, 60, 50, 360, 360, -reach, reach, -reach, reach);
   Axes r(&canvas, 60 + 420, 50, 360, 360, -1.1, 1.1, -1.1, 1.1);
-  for (const learn::EvalPair& p : pairs) {
+  for (const train::EvalPair& p : pairs) {
     double tx, ty, rx, ry;
     body(p.start, p.target, &tx, &ty);
     body(p.start, p.reached, &rx, &ry);
@@ -45,7 +45,7 @@ absl::Status DrawPairs(const std::string& path, const learn::Controller& c,
     const double ra = dynamics::WrapAngle(p.reached.theta - p.start.theta);
     r.Segment(rad * std::cos(ta), rad * std::sin(ta), rad * std::cos(ra), rad * std::sin(ra), line);
   }
-  for (const learn::EvalPair& p : pairs) {
+  for (const train::EvalPair& p : pairs) {
     double tx, ty, rx, ry;
     body(p.start, p.target, &tx, &ty);
     body(p.start, p.reached, &rx, &ry);
@@ -62,10 +62,10 @@ absl::Status DrawPairs(const std::string& path, const learn::Controller& c,
   if (second) {
     const double v = c.robot().wheel_speed_max_mps() * 1.05;
     Axes vel(&canvas, 60 + 840, 50, 360, 360, -v, v, -v, v);
-    for (const learn::EvalPair& p : pairs) {
+    for (const train::EvalPair& p : pairs) {
       vel.Segment(p.target.v_left, p.target.v_right, p.reached.v_left, p.reached.v_right, line);
     }
-    for (const learn::EvalPair& p : pairs) {
+    for (const train::EvalPair& p : pairs) {
       vel.Point(p.target.v_left, p.target.v_right, image::colors::kBlue);
       vel.Point(p.reached.v_left, p.reached.v_right, image::colors::kRed);
     }
@@ -124,8 +124,8 @@ int RunEval(EvalArgs& a) {
       return 1;
     }
   }
-  absl::StatusOr<learn::EvalResult> r =
-      learn::EvaluateController(**c, have_data ? &data : nullptr, a.options);
+  absl::StatusOr<train::EvalResult> r =
+      train::EvaluateController(**c, have_data ? &data : nullptr, a.options);
   if (!r.ok()) {
     std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(r.status().message()).c_str());
     return 1;

@@ -7,18 +7,18 @@
 #include "absl/strings/str_format.h"
 #include "commands.h"
 #include "lcplan/artifact/artifact.h"
-#include "lcplan/learn/train.h"
+#include "lcplan/train/train.h"
 #include "plot.h"
 #include "progress.h"
 
 namespace lcplan::train {
 namespace {
 
-absl::Status WriteCurveCsv(const std::string& path, const std::vector<learn::EpochStats>& curve) {
+absl::Status WriteCurveCsv(const std::string& path, const std::vector<train::EpochStats>& curve) {
   std::ofstream out(path);
   out << "epoch,train_loss,validation_loss,validation_control_duration_mse,validation_state_mse,"
          "learning_rate,elapsed_s\n";
-  for (const learn::EpochStats& e : curve) {
+  for (const train::EpochStats& e : curve) {
     out << absl::StrFormat("%d,%.8g,%.8g,%.8g,%.8g,%.6g,%.3f\n", e.epoch, e.train_loss,
                            e.validation_loss, e.validation_control_duration_mse,
                            e.validation_state_mse, e.learning_rate, e.elapsed_s);
@@ -29,12 +29,12 @@ absl::Status WriteCurveCsv(const std::string& path, const std::vector<learn::Epo
 }
 
 // Losses on a log10 scale against the epoch.
-absl::Status WriteCurvePng(const std::string& path, const std::vector<learn::EpochStats>& curve,
+absl::Status WriteCurvePng(const std::string& path, const std::vector<train::EpochStats>& curve,
                            const std::string& title) {
   image::Canvas canvas(720, 480);
   double lo = 1e9, hi = -1e9;
   std::vector<double> epochs, train, val, cd, st;
-  for (const learn::EpochStats& e : curve) {
+  for (const train::EpochStats& e : curve) {
     epochs.push_back(e.epoch);
     const auto lg = [](double v) { return std::log10(std::max(v, 1e-8)); };
     train.push_back(lg(e.train_loss));
@@ -110,13 +110,13 @@ int RunTrain(TrainArgs& a, const std::string& command_line) {
   }
   a.options.command = command_line;
   ProgressBar bar("train");
-  a.options.on_epoch = [&](const learn::EpochStats& e) {
+  a.options.on_epoch = [&](const train::EpochStats& e) {
     bar.Update(static_cast<double>(e.epoch) / a.options.max_epochs,
                absl::StrFormat("epoch %d train %.4g val %.4g (cd %.4g state %.4g) lr %.2g", e.epoch,
                                e.train_loss, e.validation_loss, e.validation_control_duration_mse,
                                e.validation_state_mse, e.learning_rate));
   };
-  absl::StatusOr<learn::TrainResult> r = learn::TrainController(data, a.options);
+  absl::StatusOr<train::TrainResult> r = train::TrainController(data, a.options);
   bar.Finish();
   if (!r.ok()) {
     std::fprintf(stderr, "lcplan-train train: %s\n", std::string(r.status().message()).c_str());

@@ -7,18 +7,18 @@
 #include <string_view>
 
 #include "lcplan/artifact/artifact.h"
-#include "lcplan/map/bundle.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/v1/artifacts.pb.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::string_view bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (data[0] & 1) {
-    (void)lcplan::map::DecodeBundle(bytes, "fuzz.lcmap");
+    (void)lcplan::bundle::DecodeBundle(bytes, "fuzz.lcmap");
   } else {
     lcplan::v1::MapBundle proto;
     if (proto.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-      (void)lcplan::map::Bundle::FromProto(proto, "fuzz.lcmap");
+      (void)lcplan::bundle::Bundle::FromProto(proto, "fuzz.lcmap");
     }
   }
   return 0;

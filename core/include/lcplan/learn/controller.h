@@ -153,6 +153,13 @@ class Controller {
   uint64_t velocity_total_ = 0;
 };
 
+// Robot parameters <-> proto, as stored in model and dataset files. RobotFromProto checks them
+// (finite, positive track width / wheel speed / step, a step range within [1, 100000], a known
+// system; second order: positive wheel acceleration); kDataLoss naming `name` otherwise.
+v1::RobotParameters RobotToProto(const dynamics::Robot& robot);
+absl::StatusOr<dynamics::Robot> RobotFromProto(const v1::RobotParameters& params,
+                                               std::string_view name);
+
 }  // namespace lcplan::learn
 
 #endif  // LCPLAN_LEARN_CONTROLLER_H_

@@ -1,5 +1,5 @@
-// Portable random helpers for core/learn: the same numbers on every standard library (the
-// <random> distributions are implementation-defined, the engines are not).
+// Portable random helpers for core/learn and core/train: the same numbers on every standard
+// library (the <random> distributions are implementation-defined, the engines are not).
 #ifndef LCPLAN_LEARN_RANDOM_H_
 #define LCPLAN_LEARN_RANDOM_H_
 

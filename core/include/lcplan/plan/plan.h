@@ -35,9 +35,9 @@
 #include "absl/status/status.h"
 #include "lcplan/dynamics/dynamics.h"
 
-namespace lcplan::map {
+namespace lcplan::bundle {
 class Bundle;
-}  // namespace lcplan::map
+}  // namespace lcplan::bundle
 namespace lcplan::learn {
 class Controller;
 }  // namespace lcplan::learn
@@ -133,7 +133,7 @@ struct PlanResult {
 struct PlanWorld {
   // The map (grid, distance field, medial axis, ...). Required for Plan / ValidateTrajectory;
   // when null the world is an obstacle-free rectangle `free_extent_m` (tests, demos).
-  std::shared_ptr<const map::Bundle> bundle;
+  std::shared_ptr<const bundle::Bundle> bundle;
   // The learned controller; required by dirt_lc, dirt_ma and rrt_lc only (else ValidateQuery
   // fails with FAILED_PRECONDITION). Its robot must match `robot`.
   std::shared_ptr<const learn::Controller> controller;
@@ -164,6 +164,8 @@ struct PlannerInfo {
 };
 // The planners this library knows, in a fixed order.
 const std::vector<PlannerInfo>& ListPlanners();
+// The entry of ListPlanners() named `name`, or nullptr.
+const PlannerInfo* FindPlanner(const std::string& name);
 
 // Checks a query against the world without planning. INVALID_ARGUMENT naming the field for:
 // NaN/inf values, start outside the map or the robot's wheel-speed bounds, goal position outside

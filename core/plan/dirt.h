@@ -1,0 +1,109 @@
+// DIRT (Dominance-Informed Region Trees) with blossom expansion, as an OMPL planner over a
+// control::SpaceInformation made by dynamics::MakeSpaceInformation. It follows the authors'
+// ML4KP code (shared/reference/dirt_ompl.md §1.1), with the branch-and-bound test on the NEW
+// edge end's heuristic (ML4KP-devel's fix of the public release):
+//   - selection: greedy continuation from the last child if it improved on its parent's h;
+//     otherwise a uniform (x, y) sample, the active nodes whose dominance-informed region (a disc
+//     of radius r around the node's position) contains it, else those containing the sample's
+//     nearest node, else the nearest node; uniform among them.
+//   - expansion: a node's first selection generates `blossom` candidate edges (Expander, first =
+//     true); later selections generate one (first = false). Candidates stay stored with the node
+//     and are tried best-heuristic-first until one survives branch-and-bound (f = g + c + h(end) >
+//     best cost), pruning (its region inside a better node's) and the validity check of every step.
+//   - cost g = sum(steps) * step_s; h = SpecGoal::HeuristicS (admissible); f = g + h.
+//   - a new best solution prunes (branch and bound) every leaf with f > best, except the best path.
+// The problem's goal must be a SpecGoal. Solutions go to the ProblemDefinition as PathControl
+// (approximate: the node closest to the goal).
+//
+// Parameters (OMPL declareParam; names as in PlanQuery::params): blossom [1:64] 8, use_pruning
+// [0,1] 1, add_random_control [0,1] 0 (one extra uniform random edge in every expansion batch, for
+// probabilistic completeness), stop_at_first_solution [0,1] 0.
+// Progress properties: "iterations INTEGER", "best cost REAL", "tree size INTEGER".
+//
+// Thread-safety: one solve() at a time per instance; instances are independent. Deterministic:
+// the random source is seeded by the constructor's seed, and ptc is evaluated exactly once per
+// iteration, so the same seed and iteration cap give the same tree and solution.
+#ifndef LCPLAN_CORE_PLAN_DIRT_H_
+#define LCPLAN_CORE_PLAN_DIRT_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/SpaceInformation.h>
+
+#include "core/plan/expanders/expander.h"
+#include "lcplan/dynamics/dynamics.h"
+
+namespace lcplan::plan {
+
+struct DirtParams {
+  int blossom = 8;                  // edges generated at a node's first expansion, 1..64
+  bool use_pruning = true;          // drop/prune nodes whose region lies in a better node's
+  bool add_random_control = false;  // one extra random edge per expansion batch
+  bool stop_at_first_solution = false;
+};
+
+class Dirt : public ompl::base::Planner {
+ public:
+  // Called for every improved exact solution: the path, its cost (s) and the iteration.
+  using ImprovementFn =
+      std::function<void(const ompl::control::PathControl& path, double cost_s, std::uint64_t it)>;
+  // Validity of an edge given its step states (the first is the edge's start, already valid).
+  // The default checks every later state with the SpaceInformation's validity checker.
+  using EdgeValidFn = std::function<bool(const std::vector<dynamics::State>& states)>;
+
+  Dirt(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
+       std::unique_ptr<Expander> expander, std::uint64_t seed, const DirtParams& params = {});
+  ~Dirt() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  void SetImprovementCallback(ImprovementFn fn) { on_improvement_ = std::move(fn); }
+  void SetEdgeValidator(EdgeValidFn fn) { edge_valid_ = std::move(fn); }
+
+  const DirtParams& dirt_params() const { return params_; }
+  // Parameter accessors (declared as OMPL parameters in the constructor).
+  void SetBlossom(int blossom) { params_.blossom = blossom; }
+  int GetBlossom() const { return params_.blossom; }
+  void SetUsePruning(bool on) { params_.use_pruning = on; }
+  bool GetUsePruning() const { return params_.use_pruning; }
+  void SetAddRandomControl(bool on) { params_.add_random_control = on; }
+  bool GetAddRandomControl() const { return params_.add_random_control; }
+  void SetStopAtFirstSolution(bool on) { params_.stop_at_first_solution = on; }
+  bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
+  std::uint64_t iterations() const { return iterations_; }
+  std::size_t tree_size() const;
+  // Cost of the best exact solution, seconds; +inf when none.
+  double best_cost_s() const;
+
+  // Invariant checks for tests: every node's g equals its parent's g plus the edge's duration,
+  // h is the heuristic of its state, the best path (if any) is intact from the root, and every
+  // active node is in the neighbour structure. Returns false on the first violation.
+  bool CheckInvariants() const;
+  // The solution path's nodes as (g, h) pairs from the root, for admissibility checks.
+  std::vector<std::pair<double, double>> BestPathCosts() const;
+
+  // The tree (opaque; defined in dirt.cc).
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  const ompl::control::SpaceInformation* siC_;
+  dynamics::Robot robot_;
+  std::unique_ptr<Expander> expander_;
+  std::uint64_t seed_;
+  DirtParams params_;
+  ImprovementFn on_improvement_;
+  EdgeValidFn edge_valid_;
+  std::uint64_t iterations_ = 0;
+};
+
+}  // namespace lcplan::plan
+
+#endif  // LCPLAN_CORE_PLAN_DIRT_H_

@@ -1,0 +1,105 @@
+#include "core/plan/expanders/learned_expanders.h"
+
+#include <utility>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "lcplan/bundle/bundle.h"
+#include "lcplan/learn/controller.h"
+#include "lcplan/medial/vector_field.h"
+
+namespace lcplan::plan {
+
+LcSampleExpander::LcSampleExpander(std::shared_ptr<const learn::Controller> controller)
+    : controller_(std::move(controller)) {}
+
+LcSampleExpander::~LcSampleExpander() = default;
+
+void LcSampleExpander::Expand(const dynamics::State& from, int count, bool /*first*/, Rng& rng,
+                              std::vector<Edge>* out) {
+  for (int i = 0; i < count; ++i) {
+    const dynamics::State waypoint = controller_->SampleWaypoint(from, rng);
+    const learn::Prediction p = controller_->Predict(from, waypoint);
+    out->push_back({p.control, p.steps});
+  }
+}
+
+namespace {
+
+// lc_ma: the blossom's first edge towards the medial-axis waypoint, the rest lc_sample.
+class MedialExpander : public Expander {
+ public:
+  MedialExpander(std::shared_ptr<const learn::Controller> controller,
+                 std::shared_ptr<const bundle::Bundle> bundle,
+                 std::shared_ptr<const medial::AttractiveField> field, double w, bool forward_speed)
+      : controller_(controller),
+        bundle_(std::move(bundle)),
+        field_(std::move(field)),
+        w_(w),
+        forward_speed_(forward_speed),
+        sample_(std::move(controller)) {}
+
+  void Expand(const dynamics::State& from, int count, bool first, Rng& rng,
+              std::vector<Edge>* out) override {
+    int rest = count;
+    if (first) {
+      const medial::MedialWaypoint m = field_->Waypoint(from, controller_->reach_m(), w_);
+      if (m.stop != medial::WaypointStop::kNoDirection) {
+        dynamics::State waypoint;
+        waypoint.x = m.x_m;
+        waypoint.y = m.y_m;
+        waypoint.theta = m.heading_rad;
+        if (forward_speed_) {
+          waypoint.v_left = waypoint.v_right = controller_->robot().wheel_speed_max_mps();
+        } else {
+          controller_->SampleGoalWheelSpeeds(rng, &waypoint.v_left, &waypoint.v_right);
+        }
+        const learn::Prediction p = controller_->Predict(from, waypoint);
+        out->push_back({p.control, p.steps});
+        --rest;
+      }
+    }
+    if (rest > 0) sample_.Expand(from, rest, first, rng, out);
+  }
+
+ private:
+  std::shared_ptr<const learn::Controller> controller_;
+  std::shared_ptr<const bundle::Bundle> bundle_;  // keeps field_'s pointers alive
+  std::shared_ptr<const medial::AttractiveField> field_;
+  double w_;
+  bool forward_speed_;  // second order: aim at top forward speed, not a histogram sample
+  LcSampleExpander sample_;
+};
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
+                                                             const GoalSpec& goal,
+                                                             const PlanQuery& query) {
+  if (world.controller == nullptr) {
+    return absl::FailedPreconditionError("dirt_ma needs a learned controller");
+  }
+  if (world.bundle == nullptr) {
+    return absl::FailedPreconditionError("dirt_ma needs a map bundle (medial axis)");
+  }
+  double w = world.bundle->fields().options().w;
+  if (auto it = query.params.find("medial_weight"); it != query.params.end()) {
+    if (!absl::SimpleAtod(it->second, &w) || !(w >= 0.0 && w <= 1.0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("params[medial_weight]: '", it->second, "' is not in [0, 1]"));
+    }
+  }
+  // Default on: the medial edge is the exploitative one, so it asks to drive along the axis at
+  // top speed (the lc_sample edges keep the paper's histogram speeds).
+  bool forward_speed = true;
+  if (auto it = query.params.find("medial_forward_speed"); it != query.params.end()) {
+    forward_speed = it->second == "1" || it->second == "true";
+  }
+  absl::StatusOr<std::shared_ptr<const medial::AttractiveField>> field =
+      world.bundle->fields().ForGoal(goal.x_m, goal.y_m);
+  if (!field.ok()) return field.status();
+  return std::unique_ptr<Expander>(
+      new MedialExpander(world.controller, world.bundle, *std::move(field), w, forward_speed));
+}
+
+}  // namespace lcplan::plan

@@ -1,0 +1,43 @@
+// The learned expansion functions of DIRT (see expander.h): lc_sample and lc_ma.
+//
+// Ownership / thread-safety: as Expander; they share the immutable Controller (and medial data)
+// of the world and hold only scratch buffers.
+#ifndef LCPLAN_CORE_PLAN_EXPANDERS_LEARNED_EXPANDERS_H_
+#define LCPLAN_CORE_PLAN_EXPANDERS_LEARNED_EXPANDERS_H_
+
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/plan/expanders/expander.h"
+#include "lcplan/plan/plan.h"
+
+namespace lcplan::plan {
+
+// lc_sample: each edge is the controller's control and duration towards a waypoint sampled in
+// the reachable set of `from` (Controller::SampleWaypoint).
+class LcSampleExpander : public Expander {
+ public:
+  explicit LcSampleExpander(std::shared_ptr<const learn::Controller> controller);
+  ~LcSampleExpander() override;
+  void Expand(const dynamics::State& from, int count, bool first, Rng& rng,
+              std::vector<Edge>* out) override;
+
+ private:
+  std::shared_ptr<const learn::Controller> controller_;
+  std::vector<dynamics::State> from_, waypoints_;
+};
+
+// lc_ma for `goal`: the first blossom edge (first = true) goes towards the integrated medial-axis
+// waypoint of `from` (reach: the controller's reach_m; second order: goal wheel speeds at the top
+// forward speed, or a histogram sample with medial_forward_speed=0), the others and later single
+// expansions as lc_sample; when U_int vanishes the medial edge is an lc_sample one. Parameters
+// query.params["medial_weight"] (w of U_int; default the bundle's) and
+// ["medial_forward_speed"]. FAILED_PRECONDITION when the world has no controller or no bundle.
+absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
+                                                             const GoalSpec& goal,
+                                                             const PlanQuery& query);
+
+}  // namespace lcplan::plan
+
+#endif  // LCPLAN_CORE_PLAN_EXPANDERS_LEARNED_EXPANDERS_H_

@@ -1,0 +1,59 @@
+// The goal region of a GoalSpec as an OMPL goal, for our planners and OMPL's.
+//
+// isSatisfied() is GoalSatisfied() on the converted state; distanceGoal() is the distance to the
+// goal position, metres. sampleGoal() draws a state uniformly in the position disc (heading as set
+// or uniform, wheel speeds zero), valid under the SpaceInformation's checker: OMPL RRT's goal bias
+// uses it. An optional observer sees every satisfied test (the first one marks the first solution
+// of OMPL planners, which report no progress otherwise).
+//
+// Thread-safety: as OMPL goals; the observer is called on the planning thread.
+#ifndef LCPLAN_CORE_PLAN_GOAL_H_
+#define LCPLAN_CORE_PLAN_GOAL_H_
+
+#include <cstdint>
+#include <functional>
+
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/control/SpaceInformation.h>
+
+#include "lcplan/dynamics/dynamics.h"
+#include "lcplan/plan/plan.h"
+
+namespace lcplan::plan {
+
+class SpecGoal : public ompl::base::GoalSampleableRegion {
+ public:
+  SpecGoal(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
+           const GoalSpec& spec);
+
+  const GoalSpec& spec() const { return spec_; }
+  // Straight-line lower bound on the time to reach the goal from s, seconds:
+  // max(0, distance to the goal position - tolerance_m) / robot.max_speed_mps().
+  double HeuristicS(const dynamics::State& s) const;
+
+  // Called with every state that satisfies the goal in isSatisfied().
+  void SetObserver(std::function<void()> observer) { observer_ = std::move(observer); }
+  // Number of isSatisfied() calls so far (OMPL's control RRT and SST make one per added node).
+  std::uint64_t tests() const { return tests_; }
+
+  bool isSatisfied(const ompl::base::State* st, double* distance) const override;
+  bool isSatisfied(const ompl::base::State* st) const override { return isSatisfied(st, nullptr); }
+  double distanceGoal(const ompl::base::State* st) const override;
+  void sampleGoal(ompl::base::State* st) const override;
+  unsigned int maxSampleCount() const override;
+
+ private:
+  dynamics::Robot robot_;
+  GoalSpec spec_;
+  std::function<void()> observer_;
+  mutable ompl::RNG rng_;
+  mutable std::uint64_t tests_ = 0;
+};
+
+// max(0, distance - tolerance) / max speed, seconds.
+double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
+                          const dynamics::State& s);
+
+}  // namespace lcplan::plan
+
+#endif  // LCPLAN_CORE_PLAN_GOAL_H_

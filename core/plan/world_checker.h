@@ -1,0 +1,56 @@
+// Collision geometry of a PlanWorld for the planners: a disc robot of radius_m against the map
+// bundle's obstacles (or an obstacle-free rectangle when the world has no bundle).
+//
+// Thread-safety: immutable after construction; every method is const and thread-safe. The checker
+// borrows the world's bundle (keeps a shared_ptr to it).
+#ifndef LCPLAN_CORE_PLAN_WORLD_CHECKER_H_
+#define LCPLAN_CORE_PLAN_WORLD_CHECKER_H_
+
+#include <memory>
+#include <vector>
+
+#include "lcplan/dynamics/dynamics.h"
+#include "lcplan/dynamics/ompl_space.h"
+#include "lcplan/plan/plan.h"
+
+namespace lcplan::plan {
+
+class WorldChecker {
+ public:
+  explicit WorldChecker(const PlanWorld& world);
+
+  // The map's planar extent, metres (origin at the bottom-left corner).
+  const dynamics::Extent& extent() const { return extent_; }
+  double radius_m() const { return radius_m_; }
+  // True iff (x, y) lies inside the map's extent.
+  bool InMap(double x_m, double y_m) const;
+  // Distance from (x, y) to the nearest obstacle cell or the map border, metres (0 outside).
+  double ClearanceM(double x_m, double y_m) const;
+  // True iff a disc of radius_m + margin_m at (x, y) is free and inside the map.
+  bool DiscFree(double x_m, double y_m, double margin_m = 0.0) const;
+  // DiscFree(s.x, s.y, margin_m) and the state within the robot's bounds.
+  bool StateFree(const dynamics::Robot& robot, const dynamics::State& s,
+                 double margin_m = 0.0) const;
+  // True iff the disc is free along the polyline through `states` (positions), segments included.
+  bool PathFree(const std::vector<dynamics::State>& states) const;
+  // True iff (a) and (b) are in the same connected component of the free space for the disc
+  // (always true in an obstacle-free world).
+  bool SameComponent(double ax_m, double ay_m, double bx_m, double by_m) const;
+  // Shortest collision-free path length for the disc centre from a to b, metres; negative when
+  // none. The Euclidean distance in an obstacle-free world.
+  double ShortestPathM(double ax_m, double ay_m, double bx_m, double by_m) const;
+
+ private:
+  std::shared_ptr<const bundle::Bundle> bundle_;
+  dynamics::Extent extent_;
+  double radius_m_;
+};
+
+// The margin that makes step-endpoint checks safe: a step moves the robot at most
+// robot.max_speed_mps() * step_s, so if both ends of a step have clearance radius + half of that,
+// every point between them has clearance >= radius.
+double StepMarginM(const dynamics::Robot& robot);
+
+}  // namespace lcplan::plan
+
+#endif  // LCPLAN_CORE_PLAN_WORLD_CHECKER_H_

@@ -1,0 +1,359 @@
+#include "lcplan/train/train.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <numbers>
+
+#include "absl/strings/str_format.h"
+#include "lcplan/learn/controller.h"
+#include "lcplan/learn/random.h"
+#include "lcplan/train/datagen.h"
+#include "lcplan/train/diff_dynamics.h"
+#include "lcplan/train/network.h"
+
+namespace lcplan::train {
+
+using learn::MixSeed;
+using learn::RobotFromProto;
+using learn::UniformUnit;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The training problem: normalised inputs/targets and the state targets of every example.
+struct Problem {
+  dynamics::Robot robot{dynamics::FirstOrderParams{}};
+  int input_dim = 3;
+  int state_dim = 3;
+  std::vector<double> in_min, in_max, out_min, out_max;
+  Eigen::MatrixXd x;       // input_dim x n, normalised
+  Eigen::MatrixXd t;       // 3 x n, normalised
+  Eigen::MatrixXd target;  // state_dim x n: x, y, theta[, v_l, v_r] (physical)
+  Eigen::MatrixXd init;    // 2 x n: initial wheel speeds
+  // Scales of the state residual (normalised units).
+  std::vector<double> state_scale;
+};
+
+double Normalize(double v, double lo, double hi) {
+  return std::clamp(2.0 * (v - lo) / (hi - lo) - 1.0, -1.0, 1.0);
+}
+
+absl::StatusOr<Problem> MakeProblem(const v1::ControlDataset& data) {
+  absl::StatusOr<dynamics::Robot> robot = RobotFromProto(data.robot(), "dataset");
+  if (!robot.ok()) return absl::InvalidArgumentError(robot.status().message());
+  Problem p;
+  p.robot = *robot;
+  const bool second = p.robot.system() == dynamics::System::kSecondOrder;
+  p.input_dim = second ? 7 : 3;
+  p.state_dim = second ? 5 : 3;
+  const int n = data.steps_size();
+  const auto same = [&](int size) { return size == n; };
+  if (!same(data.control_left_size()) || !same(data.control_right_size()) ||
+      !same(data.end_x_m_size()) || !same(data.end_y_m_size()) ||
+      !same(data.end_theta_rad_size()) || !same(data.end_v_left_mps_size()) ||
+      !same(data.end_v_right_mps_size()) || !same(data.init_v_left_mps_size()) ||
+      !same(data.init_v_right_mps_size())) {
+    return absl::InvalidArgumentError("dataset: per-example fields have different lengths");
+  }
+  if (n < 16)
+    return absl::InvalidArgumentError(absl::StrFormat("dataset: %d examples, need 16", n));
+  double r_max = 1e-6;
+  for (int i = 0; i < n; ++i) r_max = std::max(r_max, std::hypot(data.end_x_m(i), data.end_y_m(i)));
+  const double v = p.robot.wheel_speed_max_mps(), m = p.robot.control_max();
+  p.in_min = {0.0, -kPi, -kPi};
+  p.in_max = {r_max, kPi, kPi};
+  if (second) {
+    for (int k = 0; k < 4; ++k) {
+      p.in_min.push_back(-v);
+      p.in_max.push_back(v);
+    }
+  }
+  p.out_min = {-m, -m, p.robot.timing().min_steps * p.robot.step_s()};
+  p.out_max = {m, m, p.robot.timing().max_steps * p.robot.step_s()};
+  p.state_scale = {2.0 / r_max, 2.0 / r_max, 1.0 / kPi};
+  if (second) {
+    p.state_scale.push_back(1.0 / v);
+    p.state_scale.push_back(1.0 / v);
+  }
+  p.x.resize(p.input_dim, n);
+  p.t.resize(3, n);
+  p.target.resize(p.state_dim, n);
+  p.init.resize(2, n);
+  double f[7];
+  for (int i = 0; i < n; ++i) {
+    ExampleFeatures(data, i, f);
+    for (int k = 0; k < p.input_dim; ++k) p.x(k, i) = Normalize(f[k], p.in_min[k], p.in_max[k]);
+    const double phys[3] = {data.control_left(i), data.control_right(i),
+                            data.steps(i) * p.robot.step_s()};
+    for (int k = 0; k < 3; ++k) p.t(k, i) = Normalize(phys[k], p.out_min[k], p.out_max[k]);
+    p.target(0, i) = data.end_x_m(i);
+    p.target(1, i) = data.end_y_m(i);
+    p.target(2, i) = data.end_theta_rad(i);
+    if (second) {
+      p.target(3, i) = data.end_v_left_mps(i);
+      p.target(4, i) = data.end_v_right_mps(i);
+    }
+    p.init(0, i) = data.init_v_left_mps(i);
+    p.init(1, i) = data.init_v_right_mps(i);
+  }
+  return p;
+}
+
+struct LossParts {
+  double control_duration = 0.0;
+  double state = 0.0;
+};
+
+// Loss of network outputs `out` (3 x B) for examples `idx`; if d_out is non-null, also dL/d(out)
+// of L = cd + state_weight * state.
+LossParts Loss(const Problem& p, const TrainOptions& o, const Eigen::MatrixXd& out,
+               const std::vector<int>& idx, Eigen::MatrixXd* d_out) {
+  const int b = static_cast<int>(idx.size());
+  const double wsum = o.output_weights[0] + o.output_weights[1] + o.output_weights[2];
+  LossParts loss;
+  if (d_out != nullptr) d_out->setZero(3, b);
+  const double half_t = 0.5 * (p.out_max[2] - p.out_min[2]),
+               mid_t = 0.5 * (p.out_max[2] + p.out_min[2]);
+  const double m = p.out_max[0];
+  for (int j = 0; j < b; ++j) {
+    const int i = idx[j];
+    for (int k = 0; k < 3; ++k) {
+      const double e = out(k, j) - p.t(k, i);
+      loss.control_duration += o.output_weights[k] * e * e / wsum;
+      if (d_out != nullptr) (*d_out)(k, j) += 2.0 * o.output_weights[k] * e / (wsum * b);
+    }
+    if (o.state_loss_weight <= 0.0) continue;
+    // The state the clamped prediction reaches, with d/d(u_l, u_r, T).
+    double oc[3];
+    bool inside[3];
+    for (int k = 0; k < 3; ++k) {
+      oc[k] = std::clamp(out(k, j), -1.0, 1.0);
+      inside[k] = out(k, j) > -1.0 && out(k, j) < 1.0;
+    }
+    const Dual3 ul(oc[0] * m, 3, 0), ur(oc[1] * m, 3, 1), tt(oc[2] * half_t + mid_t, 3, 2);
+    const StateT<Dual3> s = Reach<Dual3>(p.robot, ul, ur, tt, p.init(0, i), p.init(1, i));
+    const Dual3* parts[5] = {&s.x, &s.y, &s.theta, &s.v_left, &s.v_right};
+    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
+    for (int k = 0; k < p.state_dim; ++k) {
+      double diff = parts[k]->value() - p.target(k, i);
+      if (k == 2) diff = dynamics::WrapAngle(diff);
+      const double r = diff * p.state_scale[k];
+      loss.state += r * r / p.state_dim;
+      grad += (2.0 * r * p.state_scale[k] / p.state_dim) * parts[k]->derivatives();
+    }
+    if (d_out != nullptr) {
+      const double dphys[3] = {m, m, half_t};
+      for (int k = 0; k < 3; ++k) {
+        if (inside[k]) (*d_out)(k, j) += o.state_loss_weight * grad(k) * dphys[k] / b;
+      }
+    }
+  }
+  loss.control_duration /= b;
+  loss.state /= b;
+  return loss;
+}
+
+Eigen::MatrixXd Columns(const Eigen::MatrixXd& m, const std::vector<int>& idx) {
+  Eigen::MatrixXd out(m.rows(), static_cast<Eigen::Index>(idx.size()));
+  for (size_t j = 0; j < idx.size(); ++j) out.col(static_cast<Eigen::Index>(j)) = m.col(idx[j]);
+  return out;
+}
+
+void Shuffle(std::vector<int>& v, std::mt19937_64& rng) {
+  for (size_t i = v.size(); i > 1; --i) {
+    const size_t j = static_cast<size_t>(UniformUnit(rng) * static_cast<double>(i));
+    std::swap(v[i - 1], v[std::min(j, i - 1)]);
+  }
+}
+
+absl::Status CheckOptions(const TrainOptions& o) {
+  const auto bad = [](std::string_view what) {
+    return absl::InvalidArgumentError(absl::StrFormat("train options: %s", what));
+  };
+  if (o.max_epochs < 1) return bad("max_epochs must be >= 1");
+  if (o.batch_size < 2) return bad("batch_size must be >= 2 (batch norm)");
+  if (!(o.learning_rate > 0)) return bad("learning_rate must be > 0");
+  if (!(o.validation_share > 0 && o.validation_share < 0.9)) {
+    return bad("validation_share must be in (0, 0.9)");
+  }
+  for (int h : o.hidden) {
+    if (h < 1 || h > 64) return bad("hidden sizes must be in [1, 64]");
+  }
+  if (o.hidden.size() > 4) return bad("at most 4 hidden layers");
+  for (double w : o.output_weights) {
+    if (!(w >= 0)) return bad("output_weights must be >= 0");
+  }
+  if (!(o.state_loss_weight >= 0)) return bad("state_loss_weight must be >= 0");
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+void ExampleFeatures(const v1::ControlDataset& data, int i, double* f) {
+  f[0] = std::hypot(data.end_x_m(i), data.end_y_m(i));
+  f[1] = std::atan2(data.end_y_m(i), data.end_x_m(i));
+  f[2] = dynamics::WrapAngle(data.end_theta_rad(i));
+  if (data.robot().system() == v1::ROBOT_SYSTEM_SECOND_ORDER) {
+    f[3] = data.end_v_left_mps(i);
+    f[4] = data.end_v_right_mps(i);
+    f[5] = data.init_v_left_mps(i);
+    f[6] = data.init_v_right_mps(i);
+  }
+}
+
+double TrainingLoss(const v1::ControlDataset& data, const TrainOptions& options,
+                    const Eigen::MatrixXd& outputs, const std::vector<int>& indices,
+                    Eigen::MatrixXd* d_outputs, double* control_duration_mse, double* state_mse) {
+  absl::StatusOr<Problem> p = MakeProblem(data);
+  if (!p.ok()) return std::numeric_limits<double>::quiet_NaN();
+  const LossParts l = Loss(*p, options, outputs, indices, d_outputs);
+  if (control_duration_mse != nullptr) *control_duration_mse = l.control_duration;
+  if (state_mse != nullptr) *state_mse = l.state;
+  return l.control_duration + options.state_loss_weight * l.state;
+}
+
+std::vector<int> ValidationIndices(int n, uint64_t seed, double share) {
+  std::vector<int> perm(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) perm[i] = i;
+  std::mt19937_64 rng(MixSeed(seed, 101));
+  Shuffle(perm, rng);
+  const int n_val = std::max(1, static_cast<int>(std::lround(share * n)));
+  perm.resize(static_cast<size_t>(std::min(n_val, n)));
+  std::sort(perm.begin(), perm.end());
+  return perm;
+}
+
+absl::StatusOr<TrainResult> TrainController(const v1::ControlDataset& data,
+                                            const TrainOptions& options) {
+  if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  absl::StatusOr<Problem> problem = MakeProblem(data);
+  if (!problem.ok()) return problem.status();
+  const Problem& p = *problem;
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(p.x.cols());
+  std::vector<int> val = ValidationIndices(n, options.seed, options.validation_share);
+  std::vector<int> train;
+  {
+    std::vector<bool> is_val(static_cast<size_t>(n), false);
+    for (int i : val) is_val[i] = true;
+    for (int i = 0; i < n; ++i) {
+      if (!is_val[i]) train.push_back(i);
+    }
+  }
+  std::vector<int> hidden = options.hidden;
+  if (hidden.empty()) {
+    hidden = p.input_dim == 3 ? std::vector<int>{64, 16} : std::vector<int>{64, 32};
+  }
+  Mlp mlp(p.input_dim, hidden, 3, MixSeed(options.seed, 102));
+  std::mt19937_64 shuffle_rng(MixSeed(options.seed, 103));
+  const Eigen::MatrixXd x_val = Columns(p.x, val);
+
+  TrainResult result;
+  double lr = options.learning_rate, best = std::numeric_limits<double>::infinity();
+  int best_epoch = 0, since_best = 0, since_decay = 0;
+  std::vector<double> best_params = mlp.Parameters(), best_stats = mlp.RunningStats();
+  EpochStats best_stats_epoch;
+  for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
+    Shuffle(train, shuffle_rng);
+    double train_loss = 0.0;
+    const int batches = std::max(1, static_cast<int>(train.size()) / options.batch_size);
+    for (int bi = 0; bi < batches; ++bi) {
+      // The last batch takes the remainder, so every example is used and no batch has size 1.
+      const auto first = train.begin() + static_cast<long>(bi) * options.batch_size;
+      const auto last = bi + 1 == batches ? train.end() : first + options.batch_size;
+      const std::vector<int> idx(first, last);
+      const Eigen::MatrixXd out = mlp.Forward(Columns(p.x, idx), true);
+      Eigen::MatrixXd d_out;
+      const LossParts l = Loss(p, options, out, idx, &d_out);
+      train_loss += (l.control_duration + options.state_loss_weight * l.state) * idx.size();
+      mlp.ZeroGrad();
+      mlp.Backward(d_out);
+      mlp.AdamStep(lr);
+    }
+    EpochStats st;
+    st.epoch = epoch;
+    st.train_loss = train_loss / train.size();
+    const LossParts vl = Loss(p, options, mlp.Forward(x_val, false), val, nullptr);
+    st.validation_control_duration_mse = vl.control_duration;
+    st.validation_state_mse = vl.state;
+    st.validation_loss = vl.control_duration + options.state_loss_weight * vl.state;
+    st.learning_rate = lr;
+    st.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.curve.push_back(st);
+    if (options.on_epoch) options.on_epoch(st);
+    if (st.validation_loss < best) {
+      best = st.validation_loss;
+      best_epoch = epoch;
+      best_params = mlp.Parameters();
+      best_stats = mlp.RunningStats();
+      best_stats_epoch = st;
+      since_best = since_decay = 0;
+    } else {
+      ++since_best;
+      if (++since_decay >= options.plateau_epochs) {
+        lr = std::max(options.min_learning_rate, 0.5 * lr);
+        since_decay = 0;
+      }
+      if (since_best >= options.patience_epochs) break;
+    }
+  }
+  mlp.SetParameters(best_params);
+  mlp.SetRunningStats(best_stats);
+
+  v1::ControllerModel& model = result.model;
+  *model.mutable_robot() = data.robot();
+  const char* in_names[7] = {"delta_r_m",       "delta_phi_rad",    "delta_theta_rad",
+                             "v_goal_left_mps", "v_goal_right_mps", "v_init_left_mps",
+                             "v_init_right_mps"};
+  for (int k = 0; k < p.input_dim; ++k) {
+    model.add_input_names(in_names[k]);
+    model.add_input_min(p.in_min[k]);
+    model.add_input_max(p.in_max[k]);
+  }
+  const bool first = p.input_dim == 3;
+  const char* out_names[3] = {first ? "v_left_mps" : "a_left_mps2",
+                              first ? "v_right_mps" : "a_right_mps2", "duration_s"};
+  for (int k = 0; k < 3; ++k) {
+    model.add_output_names(out_names[k]);
+    model.add_output_min(p.out_min[k]);
+    model.add_output_max(p.out_max[k]);
+  }
+  for (v1::DenseLayer& l : mlp.Fold()) *model.add_layers() = std::move(l);
+  model.set_t_min_s(p.out_min[2]);
+  model.set_t_max_s(p.out_max[2]);
+  *model.mutable_velocity_histogram() = data.velocity_histogram();
+  *model.mutable_datagen() = data.info();
+  *model.mutable_reachable() = data.reachable();
+  v1::TrainingInfo* info = model.mutable_training();
+  info->set_seed(options.seed);
+  info->set_epochs(static_cast<uint32_t>(result.curve.size()));
+  info->set_batch_size(static_cast<uint32_t>(options.batch_size));
+  info->set_learning_rate(options.learning_rate);
+  info->set_train_examples(train.size());
+  info->set_validation_examples(val.size());
+  info->set_train_loss(best_stats_epoch.train_loss);
+  info->set_validation_loss(best_stats_epoch.validation_loss);
+  info->set_control_duration_mse(best_stats_epoch.validation_control_duration_mse);
+  info->set_state_mse(best_stats_epoch.validation_state_mse);
+  info->set_combined_mse(best_stats_epoch.validation_control_duration_mse +
+                         best_stats_epoch.validation_state_mse);
+  info->set_created_unix_s(static_cast<int64_t>(std::time(nullptr)));
+  info->set_command(options.command);
+  info->set_elapsed_s(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  info->set_state_loss_weight(options.state_loss_weight);
+  for (double w : options.output_weights) info->add_output_weights(w);
+  info->set_best_epoch(static_cast<uint32_t>(best_epoch));
+  for (int h : hidden) info->add_hidden_sizes(static_cast<uint32_t>(h));
+  info->set_validation_share(options.validation_share);
+  info->set_max_epochs(static_cast<uint32_t>(options.max_epochs));
+  info->set_dataset_examples(static_cast<uint64_t>(n));
+  return result;
+}
+
+}  // namespace lcplan::train

@@ -1,0 +1,142 @@
+#include "tests/support/loopback_server.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <random>
+#include <system_error>
+
+#include "absl/strings/str_format.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "server/convert.h"
+
+namespace lcplan::server {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string EnvOr(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? v : fallback;
+}
+
+absl::Status LinkArtifact(const fs::path& from, const fs::path& to, const char* how) {
+  if (!fs::exists(from)) {
+    return absl::NotFoundError(
+        absl::StrFormat("test artifact %s is missing (%s)", from.string(), how));
+  }
+  std::error_code ec;
+  fs::create_directories(to.parent_path(), ec);
+  fs::create_symlink(fs::absolute(from), to, ec);
+  if (ec) return absl::InternalError(absl::StrFormat("symlink %s: %s", to.string(), ec.message()));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+ArtifactChoice DefaultArtifacts(const std::string& source_dir, const std::string& binary_dir) {
+  return {EnvOr("LCPLAN_TEST_MODEL", "second_order"), EnvOr("LCPLAN_TEST_MAP", "Berlin_0_256"),
+          source_dir + "/models", binary_dir + "/maps"};
+}
+
+TempDir::TempDir() {
+  std::random_device rd;
+  for (;;) {
+    path_ = fs::temp_directory_path() / absl::StrFormat("lcplan-test-%08x", rd());
+    if (fs::create_directory(path_)) break;
+  }
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+absl::StatusOr<std::unique_ptr<LoopbackServer>> LoopbackServer::Start(
+    const ArtifactChoice& artifacts, ServerOptions options) {
+  std::unique_ptr<LoopbackServer> s(new LoopbackServer);
+  s->artifacts_ = artifacts;
+  s->dir_ = std::make_unique<TempDir>();
+  const fs::path models = s->dir_->path() / "models";
+  const fs::path maps = s->dir_->path() / "maps";
+  absl::Status linked = LinkArtifact(fs::path(artifacts.models_dir) / (artifacts.model + ".lcm"),
+                                     models / (artifacts.model + ".lcm"), "make models");
+  if (linked.ok()) {
+    linked = LinkArtifact(fs::path(artifacts.maps_dir) / (artifacts.map + ".lcmap"),
+                          maps / (artifacts.map + ".lcmap"), "make build bundles the maps");
+  }
+  if (!linked.ok()) return linked;
+  options.listen = "127.0.0.1:0";
+  options.models_dir = models.string();
+  options.maps_dir = maps.string();
+  absl::StatusOr<std::unique_ptr<LcplanServer>> started = LcplanServer::Start(options);
+  if (!started.ok()) return started.status();
+  s->server_ = *std::move(started);
+  s->channel_ = grpc::CreateChannel(s->address(), grpc::InsecureChannelCredentials());
+  return s;
+}
+
+std::string LoopbackServer::address() const {
+  return absl::StrFormat("127.0.0.1:%d", server_->port());
+}
+
+std::unique_ptr<v1::Planner::Stub> LoopbackServer::NewStub() const {
+  return v1::Planner::NewStub(channel_);
+}
+
+plan::PlanWorld LoopbackServer::World() const {
+  const server::Catalog& catalog = server_->catalog();
+  plan::PlanWorld world;
+  world.bundle = catalog.FindMap(artifacts_.map)->bundle;
+  world.controller = catalog.FindModel(artifacts_.model)->controller;
+  world.robot = world.controller->robot();
+  return world;
+}
+
+std::vector<plan::Problem> LoopbackServer::Problems(int count, std::uint64_t seed,
+                                                    double min_separation_m) const {
+  plan::ProblemOptions options;
+  options.min_separation_m = min_separation_m;
+  absl::StatusOr<std::vector<plan::Problem>> problems =
+      plan::GenerateProblems(World(), count, seed, options);
+  return problems.ok() ? *problems : std::vector<plan::Problem>{};
+}
+
+std::vector<plan::Problem> LoopbackServer::SolvableProblems(int count, std::uint64_t seed,
+                                                            double min_separation_m,
+                                                            const std::string& planner,
+                                                            double budget_ms) const {
+  std::vector<plan::Problem> solvable;
+  auto stub = NewStub();
+  for (const plan::Problem& p : Problems(4 * count, seed, min_separation_m)) {
+    if (static_cast<int>(solvable.size()) == count) break;
+    v1::PlanRequest request = Request(p, planner, budget_ms, seed);
+    request.set_stop_at_first_solution(true);
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    v1::PlanResponse response;
+    if (stub->Plan(&ctx, request, &response).ok() &&
+        response.outcome() == v1::OUTCOME_EXACT_SOLUTION) {
+      solvable.push_back(p);
+    }
+  }
+  return solvable;
+}
+
+v1::PlanRequest LoopbackServer::Request(const plan::Problem& problem, const std::string& planner,
+                                        double budget_ms, std::uint64_t seed) const {
+  v1::PlanRequest r;
+  r.set_map(artifacts_.map);
+  r.set_model(artifacts_.model);
+  r.set_planner(planner);
+  StateToProto(problem.start, World().robot, r.mutable_start());
+  r.mutable_goal()->set_x_m(problem.goal.x_m);
+  r.mutable_goal()->set_y_m(problem.goal.y_m);
+  r.mutable_goal()->set_tolerance_m(problem.goal.tolerance_m);
+  r.set_budget_ms(budget_ms);
+  r.set_seed(seed);
+  return r;
+}
+
+}  // namespace lcplan::server

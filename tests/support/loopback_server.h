@@ -1,0 +1,87 @@
+// A real lcplan-server for tests and benchmarks, started in this process and reached over
+// loopback TCP (127.0.0.1, a port the kernel picks), serving one shipped model
+// (models/<model>.lcm) and one bundle (<build>/maps/<map>.lcmap), plus helpers to make valid
+// planning requests on that map (plan::GenerateProblems).
+#ifndef LCPLAN_TESTS_SUPPORT_LOOPBACK_SERVER_H_
+#define LCPLAN_TESTS_SUPPORT_LOOPBACK_SERVER_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "grpcpp/channel.h"
+#include "lcplan/plan/plan.h"
+#include "lcplan/plan/problems.h"
+#include "lcplan/v1/planner.grpc.pb.h"
+#include "server/options.h"
+#include "server/server.h"
+
+namespace lcplan::server {
+
+// Which artifacts to serve. Defaults: $LCPLAN_TEST_MODEL or "second_order", $LCPLAN_TEST_MAP or
+// "Berlin_0_256", from `models_dir` and `maps_dir`.
+struct ArtifactChoice {
+  std::string model;
+  std::string map;
+  std::string models_dir;
+  std::string maps_dir;
+};
+ArtifactChoice DefaultArtifacts(const std::string& source_dir, const std::string& binary_dir);
+
+// A temporary directory removed (recursively) on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+class LoopbackServer {
+ public:
+  // Links the chosen artifacts into a temporary models/ and maps/ and starts a server with
+  // `options` (listen, models_dir and maps_dir are overwritten). Errors: a missing artifact
+  // (kNotFound naming it and how to build it) or a failed start.
+  static absl::StatusOr<std::unique_ptr<LoopbackServer>> Start(const ArtifactChoice& artifacts,
+                                                               ServerOptions options);
+
+  LcplanServer& server() { return *server_; }
+  std::string address() const;
+  std::shared_ptr<grpc::Channel> channel() const { return channel_; }
+  std::unique_ptr<v1::Planner::Stub> NewStub() const;
+  const std::string& model() const { return artifacts_.model; }
+  const std::string& map() const { return artifacts_.map; }
+  // The world the server plans in (for validating answers in tests).
+  plan::PlanWorld World() const;
+
+  // `count` seeded problems on the map with start-goal distance >= min_separation_m.
+  std::vector<plan::Problem> Problems(int count, std::uint64_t seed, double min_separation_m) const;
+  // Up to `count` problems (from candidates of Problems(4 * count, seed, min_separation_m)) that
+  // `planner` solves exactly within `budget_ms` when stopping at the first solution; some maps'
+  // problems start in pockets no planner leaves quickly, and tests need solvable ones.
+  std::vector<plan::Problem> SolvableProblems(int count, std::uint64_t seed,
+                                              double min_separation_m,
+                                              const std::string& planner = "dirt_ma",
+                                              double budget_ms = 1000) const;
+  // A request for `problem`.
+  v1::PlanRequest Request(const plan::Problem& problem, const std::string& planner,
+                          double budget_ms, std::uint64_t seed) const;
+
+ private:
+  LoopbackServer() = default;
+  ArtifactChoice artifacts_;
+  std::unique_ptr<TempDir> dir_;
+  std::unique_ptr<LcplanServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+};
+
+}  // namespace lcplan::server
+
+#endif  // LCPLAN_TESTS_SUPPORT_LOOPBACK_SERVER_H_

@@ -1,0 +1,5 @@
+lcplan_test(learn_network_test SOURCES network_test.cc DEPS lcplan_train)
+lcplan_test(learn_diff_dynamics_test SOURCES diff_dynamics_test.cc DEPS lcplan_train)
+lcplan_test(learn_datagen_test SOURCES datagen_test.cc DEPS lcplan_train)
+lcplan_test(learn_train_test SOURCES train_test.cc DEPS lcplan_train)
+lcplan_test(learn_shipped_models_test SOURCES shipped_models_test.cc DEPS lcplan_train)
