@@ -12,7 +12,6 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/control/PathControl.h>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/plan/dirt.h"
@@ -55,47 +54,6 @@ namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
 
-bool ParseBool(const std::string& v, bool* out) {
-  if (v == "1" || v == "true") {
-    *out = true;
-    return true;
-  }
-  if (v == "0" || v == "false") {
-    *out = false;
-    return true;
-  }
-  return false;
-}
-
-// Checks a parameter value against its type and OMPL range string ("lo:hi" or "lo:step:hi").
-absl::Status CheckParamValue(const ParamInfo& info, const std::string& value) {
-  const std::string field = absl::StrCat("params[", info.name, "]");
-  if (info.type == "bool") {
-    bool b;
-    if (!ParseBool(value, &b)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ": '", value, "' is not a boolean (0, 1, true, false)"));
-    }
-    return absl::OkStatus();
-  }
-  double v = 0.0;
-  if (!absl::SimpleAtod(value, &v) || !Finite(v)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ": '", value, "' is not a number"));
-  }
-  if (info.type == "int" && v != std::floor(v)) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ": '", value, "' is not an integer"));
-  }
-  const std::size_t first = info.range.find(':');
-  const std::size_t last = info.range.rfind(':');
-  double lo = 0.0, hi = 0.0;
-  if (first != std::string::npos && absl::SimpleAtod(info.range.substr(0, first), &lo) &&
-      absl::SimpleAtod(info.range.substr(last + 1), &hi) && (v < lo || v > hi)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ": ", value, " is outside [", lo, ", ", hi, "]"));
-  }
-  return absl::OkStatus();
-}
-
 absl::Status CheckState(const std::string& field, const dynamics::Robot& robot,
                         const dynamics::State& s) {
   const double v[] = {s.x, s.y, s.theta, s.v_left, s.v_right};
@@ -118,8 +76,8 @@ absl::Status CheckState(const std::string& field, const dynamics::Robot& robot,
 }  // namespace
 
 absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
-  const PlannerInfo* info = FindPlanner(query.planner);
-  if (info == nullptr) {
+  const PlannerEntry* entry = FindPlannerEntry(query.planner);
+  if (entry == nullptr) {
     std::string names;
     for (const PlannerInfo& p : ListPlanners())
       absl::StrAppend(&names, names.empty() ? "" : ", ", p.name);
@@ -130,16 +88,8 @@ absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
     return absl::InvalidArgumentError(
         absl::StrCat("blossom: ", query.blossom, " is outside 1..64"));
   }
-  for (const auto& [key, value] : query.params) {
-    const ParamInfo* param = nullptr;
-    for (const ParamInfo& p : info->params) {
-      if (p.name == key) param = &p;
-    }
-    if (param == nullptr) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("params: unknown parameter '", key, "' for planner ", query.planner));
-    }
-    if (absl::Status s = CheckParamValue(*param, value); !s.ok()) return s;
+  if (absl::StatusOr<ParamValues> params = ParseParams(*entry, query.params); !params.ok()) {
+    return params.status();
   }
   if (!Finite(query.budget_ms) || query.budget_ms <= 0.0) {
     return absl::InvalidArgumentError(
@@ -174,7 +124,7 @@ absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
       (!Finite(*g.wheel_speed_tolerance_mps) || *g.wheel_speed_tolerance_mps < 0.0)) {
     return absl::InvalidArgumentError("goal.wheel_speed_tolerance_mps: must be finite and >= 0");
   }
-  if (info->needs_controller) {
+  if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
       return absl::FailedPreconditionError(
           absl::StrCat("planner ", query.planner, " needs a learned controller"));

@@ -1,5 +1,7 @@
 #include "core/plan/planners.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <utility>
 
@@ -10,167 +12,299 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "core/plan/dirt.h"
+#include "core/plan/expanders/expander.h"
 #include "core/plan/expanders/learned_control_sampler.h"
 #include "core/plan/expanders/learned_expanders.h"
-#include "lcplan/learn/controller.h"
+#include "lcplan/medial/vector_field.h"
 
 namespace lcplan::plan {
 namespace ob = ompl::base;
 namespace oc = ompl::control;
 
+double ParamValues::Double(std::string_view name) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? 0.0 : it->second;
+}
+
 namespace {
 
-std::vector<ParamInfo> DirtParamsInfo(bool learned) {
-  std::vector<ParamInfo> p = {
-      {"use_pruning", "bool", "1", "0,1",
-       "drop / prune nodes whose dominance region lies inside a better node's"},
+using Type = ParamSpec::Type;
+
+// A parameter as OMPL's declareParam takes it: name, type, default, range string, description.
+ParamSpec Param(std::string name, Type type, double default_value, std::string range,
+                std::string description) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.type = type;
+  p.default_value = default_value;
+  p.range = std::move(range);
+  p.description = std::move(description);
+  if (type == Type::kBool) return p;
+  const std::size_t first = p.range.find(':');
+  const std::size_t last = p.range.rfind(':');
+  const bool parsed = first != std::string::npos &&
+                      absl::SimpleAtod(p.range.substr(0, first), &p.lo) &&
+                      absl::SimpleAtod(p.range.substr(last + 1), &p.hi);
+  if (!parsed) std::abort();  // a typo in the table below
+  return p;
+}
+
+const char* TypeName(Type type) {
+  switch (type) {
+    case Type::kBool:
+      return "bool";
+    case Type::kInt:
+      return "int";
+    case Type::kDouble:
+      return "double";
+  }
+  return "double";
+}
+
+std::string DefaultText(const ParamSpec& p) {
+  if (p.type == Type::kBool) return p.default_value != 0.0 ? "1" : "0";
+  return absl::StrCat(p.default_value);
+}
+
+// DIRT with an expander made by `expander` for the query.
+using ExpanderFactory = std::function<absl::StatusOr<std::unique_ptr<Expander>>(
+    const PlanWorld&, const PlanQuery&, const ParamValues&)>;
+PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
+  return [name = std::move(name), expander = std::move(expander)](
+             const PlanWorld& world, const PlanQuery& query, const ParamValues& params,
+             const oc::SpaceInformationPtr& si) -> absl::StatusOr<ob::PlannerPtr> {
+    absl::StatusOr<std::unique_ptr<Expander>> e = expander(world, query, params);
+    if (!e.ok()) return e.status();
+    DirtParams p;
+    p.blossom = query.blossom;
+    p.use_pruning = params.Bool("use_pruning");
+    p.add_random_control = params.Bool("add_random_control");
+    p.stop_at_first_solution = query.stop_at_first_solution;
+    auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
+    dirt->setName(name);
+    return dirt;
+  };
+}
+
+std::vector<ParamSpec> DirtParamSpecs(bool learned) {
+  std::vector<ParamSpec> p = {
+      Param("use_pruning", Type::kBool, 1, "0,1",
+            "drop / prune nodes whose dominance region lies inside a better node's"),
   };
   if (learned) {
-    p.push_back({"add_random_control", "bool", "0", "0,1",
-                 "add one uniform random edge to every expansion batch (probabilistic "
-                 "completeness)"});
+    p.push_back(Param("add_random_control", Type::kBool, 0, "0,1",
+                      "add one uniform random edge to every expansion batch (probabilistic "
+                      "completeness)"));
   }
   return p;
 }
 
-std::vector<PlannerInfo> BuildPlannerList() {
-  std::vector<PlannerInfo> list;
-  list.push_back({"dirt_rand", "DIRT with blossom, random controls and durations", false,
-                  DirtParamsInfo(false)});
-  list.push_back({"dirt_lc",
-                  "DIRT with blossom, learned controls towards waypoints sampled in the "
-                  "reachable set",
-                  true, DirtParamsInfo(true)});
-  auto ma = DirtParamsInfo(true);
-  ma.push_back({"medial_weight", "double", "0.3", "0.:0.05:1.",
-                "w of U_int = w U_rep + (1 - w) U_att for the medial-axis waypoint (default: "
-                "the bundle's, 0.3)"});
-  ma.push_back({"medial_forward_speed", "bool", "1", "0,1",
-                "second order: the medial-axis waypoint asks for top forward wheel speeds "
-                "instead of a sample of the dataset's velocity histogram"});
-  list.push_back({"dirt_ma",
-                  "DIRT with blossom, first blossom edge towards the medial-axis waypoint, the "
-                  "rest as dirt_lc",
-                  true, std::move(ma)});
-  list.push_back({"rrt_lc",
-                  "OMPL control RRT with the learned DirectedControlSampler",
-                  true,
-                  {{"goal_bias", "double", "0.05", "0.:.05:1.", "OMPL RRT goal bias"},
-                   {"random_fraction", "double", "0", "0.:0.05:1.",
-                    "share of sampleTo calls using a random control instead of the learned one"}}});
-  list.push_back({"sst",
-                  "OMPL 1.5.2 control SST, untouched (random controls, optimises path length)",
-                  false,
-                  {{"goal_bias", "double", "0.05", "0.:.05:1.", "OMPL SST goal bias"},
-                   {"selection_radius", "double", "0.2", "0.:.1:100.",
-                    "OMPL SST delta_BN, metres of the state-space distance"},
-                   {"pruning_radius", "double", "0.1", "0.:.1:100.",
-                    "OMPL SST delta_s, metres of the state-space distance"}}});
-  list.push_back({"rrt",
-                  "OMPL control RRT with SimpleDirectedControlSampler(k = blossom), untouched",
-                  false,
-                  {{"goal_bias", "double", "0.05", "0.:.05:1.", "OMPL RRT goal bias"}}});
+ParamSpec GoalBias(const char* planner) {
+  return Param("goal_bias", Type::kDouble, 0.05, "0.:.05:1.",
+               absl::StrCat("OMPL ", planner, " goal bias"));
+}
+
+absl::Status NeedsController(const PlanWorld& world, const char* what) {
+  if (world.controller != nullptr) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat(what, " needs a learned controller"));
+}
+
+PlannerEntry Entry(std::string name, std::string description, bool needs_controller,
+                   std::vector<ParamSpec> params, PlannerFactory make) {
+  PlannerEntry e;
+  e.info.name = std::move(name);
+  e.info.description = std::move(description);
+  e.info.needs_controller = needs_controller;
+  for (const ParamSpec& p : params) {
+    e.info.params.push_back({p.name, TypeName(p.type), DefaultText(p), p.range, p.description});
+  }
+  e.params = std::move(params);
+  e.make = std::move(make);
+  return e;
+}
+
+std::vector<PlannerEntry> BuildRegistry() {
+  std::vector<PlannerEntry> list;
+  list.push_back(Entry(
+      "dirt_rand", "DIRT with blossom, random controls and durations", false, DirtParamSpecs(false),
+      DirtFactory("dirt_rand",
+                  [](const PlanWorld& world, const PlanQuery&,
+                     const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
+                    return std::make_unique<RandomExpander>(world.robot);
+                  })));
+  list.push_back(Entry(
+      "dirt_lc",
+      "DIRT with blossom, learned controls towards waypoints sampled in the "
+      "reachable set",
+      true, DirtParamSpecs(true),
+      DirtFactory("dirt_lc",
+                  [](const PlanWorld& world, const PlanQuery&,
+                     const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
+                    if (absl::Status s = NeedsController(world, "expansion 'lc_sample'"); !s.ok()) {
+                      return s;
+                    }
+                    return std::make_unique<LcSampleExpander>(world.controller);
+                  })));
+  std::vector<ParamSpec> ma = DirtParamSpecs(true);
+  ma.push_back(Param("medial_weight", Type::kDouble, medial::VectorFieldOptions{}.w, "0.:0.05:1.",
+                     "w of U_int = w U_rep + (1 - w) U_att for the medial-axis waypoint"));
+  ma.push_back(Param("medial_forward_speed", Type::kBool, 1, "0,1",
+                     "second order: the medial-axis waypoint asks for top forward wheel speeds "
+                     "instead of a sample of the dataset's velocity histogram"));
+  list.push_back(Entry(
+      "dirt_ma",
+      "DIRT with blossom, first blossom edge towards the medial-axis waypoint, the "
+      "rest as dirt_lc",
+      true, std::move(ma),
+      DirtFactory("dirt_ma",
+                  [](const PlanWorld& world, const PlanQuery& query, const ParamValues& params) {
+                    return MakeMedialExpander(world, query.goal, params.Double("medial_weight"),
+                                              params.Bool("medial_forward_speed"));
+                  })));
+  list.push_back(
+      Entry("rrt_lc", "OMPL control RRT with the learned DirectedControlSampler", true,
+            {GoalBias("RRT"),
+             Param("random_fraction", Type::kDouble, 0, "0.:0.05:1.",
+                   "share of sampleTo calls using a random control instead of the learned one")},
+            [](const PlanWorld& world, const PlanQuery& query, const ParamValues& params,
+               const oc::SpaceInformationPtr& si) -> absl::StatusOr<ob::PlannerPtr> {
+              if (absl::Status s = NeedsController(world, "planner rrt_lc"); !s.ok()) return s;
+              LearnedDirectedControlSampler::Options options;
+              options.seed = query.seed;
+              options.random_fraction = params.Double("random_fraction");
+              si->setDirectedControlSamplerAllocator(
+                  MakeLearnedSamplerAllocator(world.controller, options));
+              auto rrt = std::make_shared<oc::RRT>(si);
+              rrt->setName("rrt_lc");
+              rrt->setGoalBias(params.Double("goal_bias"));
+              return rrt;
+            }));
+  list.push_back(Entry(
+      "sst", "OMPL 1.5.2 control SST, untouched (random controls, optimises path length)", false,
+      {GoalBias("SST"),
+       Param("selection_radius", Type::kDouble, 0.2, "0.:.1:100.",
+             "OMPL SST delta_BN, metres of the state-space distance"),
+       Param("pruning_radius", Type::kDouble, 0.1, "0.:.1:100.",
+             "OMPL SST delta_s, metres of the state-space distance")},
+      [](const PlanWorld&, const PlanQuery&, const ParamValues& params,
+         const oc::SpaceInformationPtr& si) -> absl::StatusOr<ob::PlannerPtr> {
+        auto sst = std::make_shared<oc::SST>(si);
+        sst->setName("sst");
+        sst->setGoalBias(params.Double("goal_bias"));
+        sst->setSelectionRadius(params.Double("selection_radius"));
+        sst->setPruningRadius(params.Double("pruning_radius"));
+        return sst;
+      }));
+  list.push_back(Entry("rrt",
+                       "OMPL control RRT with SimpleDirectedControlSampler(k = blossom), untouched",
+                       false, {GoalBias("RRT")},
+                       [](const PlanWorld&, const PlanQuery& query, const ParamValues& params,
+                          const oc::SpaceInformationPtr& si) -> absl::StatusOr<ob::PlannerPtr> {
+                         const unsigned k = static_cast<unsigned>(query.blossom);
+                         si->setDirectedControlSamplerAllocator([k](const oc::SpaceInformation* s) {
+                           return std::make_shared<oc::SimpleDirectedControlSampler>(s, k);
+                         });
+                         auto rrt = std::make_shared<oc::RRT>(si);
+                         rrt->setName("rrt");
+                         rrt->setGoalBias(params.Double("goal_bias"));
+                         return rrt;
+                       }));
   return list;
+}
+
+bool ParseBool(const std::string& v, double* out) {
+  if (v == "1" || v == "true") {
+    *out = 1.0;
+    return true;
+  }
+  if (v == "0" || v == "false") {
+    *out = 0.0;
+    return true;
+  }
+  return false;
+}
+
+absl::StatusOr<double> ParseValue(const ParamSpec& spec, const std::string& value) {
+  const std::string field = absl::StrCat("params[", spec.name, "]");
+  double v = 0.0;
+  if (spec.type == Type::kBool) {
+    if (!ParseBool(value, &v)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": '", value, "' is not a boolean (0, 1, true, false)"));
+    }
+    return v;
+  }
+  if (!absl::SimpleAtod(value, &v) || !std::isfinite(v)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": '", value, "' is not a number"));
+  }
+  if (spec.type == Type::kInt && v != std::floor(v)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": '", value, "' is not an integer"));
+  }
+  if (v < spec.lo || v > spec.hi) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": ", value, " is outside [", spec.lo, ", ", spec.hi, "]"));
+  }
+  return v;
 }
 
 }  // namespace
 
-const std::vector<PlannerInfo>& ListPlanners() {
-  static const std::vector<PlannerInfo>* const kList =
-      new std::vector<PlannerInfo>(BuildPlannerList());
-  return *kList;
+const std::vector<PlannerEntry>& PlannerRegistry() {
+  static const std::vector<PlannerEntry>* const kRegistry =
+      new std::vector<PlannerEntry>(BuildRegistry());
+  return *kRegistry;
 }
 
-const PlannerInfo* FindPlanner(const std::string& name) {
-  for (const PlannerInfo& p : ListPlanners()) {
-    if (p.name == name) return &p;
+const PlannerEntry* FindPlannerEntry(std::string_view name) {
+  for (const PlannerEntry& e : PlannerRegistry()) {
+    if (e.info.name == name) return &e;
   }
   return nullptr;
 }
 
-absl::StatusOr<std::unique_ptr<Expander>> MakeExpander(const std::string& name,
-                                                       const PlanWorld& world, const GoalSpec& goal,
-                                                       const PlanQuery& query) {
-  if (name == "random") return std::unique_ptr<Expander>(new RandomExpander(world.robot));
-  if (name != "lc_sample" && name != "lc_ma") {
-    return absl::InvalidArgumentError(absl::StrCat("unknown expansion function '", name, "'"));
-  }
-  if (world.controller == nullptr) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("expansion '", name, "' needs a learned controller"));
-  }
-  if (name == "lc_sample") {
-    return std::unique_ptr<Expander>(new LcSampleExpander(world.controller));
-  }
-  return MakeMedialExpander(world, goal, query);
+const std::vector<PlannerInfo>& ListPlanners() {
+  static const std::vector<PlannerInfo>* const kList = [] {
+    auto* list = new std::vector<PlannerInfo>;
+    for (const PlannerEntry& e : PlannerRegistry()) list->push_back(e.info);
+    return list;
+  }();
+  return *kList;
 }
 
-namespace {
+const PlannerInfo* FindPlanner(const std::string& name) {
+  const PlannerEntry* entry = FindPlannerEntry(name);
+  return entry == nullptr ? nullptr : &entry->info;
+}
 
-absl::Status ApplyParams(ob::Planner* planner, const PlanQuery& query, const PlannerInfo& info) {
-  for (const auto& [key, value] : query.params) {
-    bool known = false;
-    for (const ParamInfo& p : info.params) known = known || p.name == key;
-    if (!known) continue;  // consumed elsewhere (e.g. medial_weight, random_fraction)
-    if (!planner->params().hasParam(key)) continue;
-    if (!planner->params().setParam(key, value)) {
-      return absl::InvalidArgumentError(absl::StrCat("params[", key, "]: bad value '", value, "'"));
+absl::StatusOr<ParamValues> ParseParams(const PlannerEntry& entry,
+                                        const std::map<std::string, std::string>& given) {
+  ParamValues values;
+  for (const ParamSpec& p : entry.params) values.Set(p.name, p.default_value);
+  for (const auto& [key, value] : given) {
+    const ParamSpec* spec = nullptr;
+    for (const ParamSpec& p : entry.params) {
+      if (p.name == key) spec = &p;
     }
+    if (spec == nullptr) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("params: unknown parameter '", key, "' for planner ", entry.info.name));
+    }
+    absl::StatusOr<double> v = ParseValue(*spec, value);
+    if (!v.ok()) return v.status();
+    values.Set(key, *v);
   }
-  return absl::OkStatus();
+  return values;
 }
-
-}  // namespace
 
 absl::StatusOr<ob::PlannerPtr> MakePlanner(const PlanWorld& world, const PlanQuery& query,
                                            const oc::SpaceInformationPtr& si) {
-  const PlannerInfo* info = FindPlanner(query.planner);
-  if (info == nullptr) {
+  const PlannerEntry* entry = FindPlannerEntry(query.planner);
+  if (entry == nullptr) {
     return absl::InvalidArgumentError(absl::StrCat("planner: unknown '", query.planner, "'"));
   }
-  ob::PlannerPtr planner;
-  const std::string& name = query.planner;
-  if (name == "dirt_rand" || name == "dirt_lc" || name == "dirt_ma") {
-    const std::string expansion =
-        name == "dirt_rand" ? "random" : (name == "dirt_lc" ? "lc_sample" : "lc_ma");
-    absl::StatusOr<std::unique_ptr<Expander>> expander =
-        MakeExpander(expansion, world, query.goal, query);
-    if (!expander.ok()) return expander.status();
-    DirtParams params;
-    params.blossom = query.blossom;
-    params.stop_at_first_solution = query.stop_at_first_solution;
-    auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(expander), query.seed, params);
-    dirt->setName(name);
-    planner = dirt;
-  } else if (name == "rrt_lc") {
-    if (world.controller == nullptr) {
-      return absl::FailedPreconditionError("planner rrt_lc needs a learned controller");
-    }
-    LearnedDirectedControlSampler::Options options;
-    options.seed = query.seed;
-    if (auto it = query.params.find("random_fraction"); it != query.params.end()) {
-      if (!absl::SimpleAtod(it->second, &options.random_fraction) ||
-          !(options.random_fraction >= 0.0 && options.random_fraction <= 1.0)) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("params[random_fraction]: '", it->second, "' is not in [0, 1]"));
-      }
-    }
-    si->setDirectedControlSamplerAllocator(MakeLearnedSamplerAllocator(world.controller, options));
-    planner = std::make_shared<oc::RRT>(si);
-    planner->setName(name);
-  } else if (name == "rrt") {
-    const unsigned k = static_cast<unsigned>(query.blossom);
-    si->setDirectedControlSamplerAllocator([k](const oc::SpaceInformation* s) {
-      return std::make_shared<oc::SimpleDirectedControlSampler>(s, k);
-    });
-    planner = std::make_shared<oc::RRT>(si);
-    planner->setName(name);
-  } else if (name == "sst") {
-    planner = std::make_shared<oc::SST>(si);
-    planner->setName(name);
-  }
-  if (absl::Status s = ApplyParams(planner.get(), query, *info); !s.ok()) return s;
-  return planner;
+  absl::StatusOr<ParamValues> params = ParseParams(*entry, query.params);
+  if (!params.ok()) return params.status();
+  return entry->make(world, query, *params, si);
 }
 
 }  // namespace lcplan::plan

@@ -1,34 +1,82 @@
-// The planner factory: a planner by name + parameters over a SpaceInformation of the world's robot
-// (used by Plan(), the bench program and the experiments).
+// The planner registry: every planner of ListPlanners() (plan.h) once, with its typed parameters
+// (name, type, default, OMPL range string, description; OMPL declareParam style) and the factory
+// that builds it over a SpaceInformation of the world's robot. ListPlanners() and FindPlanner()
+// are views of this table; ValidateQuery parses a query's parameters against it (ParseParams) and
+// the factories read the parsed, typed values, so no parameter is parsed or range-checked twice.
 //
-// Names and parameters as ListPlanners() (plan.h). Parameters are applied through OMPL's
-// ParamSet (declareParam), so they can be listed and set like any OMPL planner's.
-//
-// Ownership: the returned planner keeps a shared_ptr to `si` and to the world's controller /
-// bundle pieces it needs; the SpaceInformation's DirectedControlSampler allocator is set for rrt
+// Ownership: a built planner keeps a shared_ptr to `si` and to the world's controller / bundle
+// pieces it needs; the SpaceInformation's DirectedControlSampler allocator is set for rrt
 // (k = blossom) and rrt_lc (learned), so use one SpaceInformation per planner.
-// Thread-safety: planners are independent objects; build one per thread / query.
+// Thread-safety: the registry is immutable (built on first use, thread-safe); planners are
+// independent objects, build one per thread / query.
 #ifndef LCPLAN_CORE_PLAN_PLANNERS_H_
 #define LCPLAN_CORE_PLAN_PLANNERS_H_
 
-#include <memory>
+#include <functional>
+#include <map>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <ompl/base/Planner.h>
 #include <ompl/control/SpaceInformation.h>
 
 #include "absl/status/statusor.h"
-#include "core/plan/expanders/expander.h"
 #include "lcplan/plan/plan.h"
 
 namespace lcplan::plan {
 
-// The expansion function `name` ("random", "lc_sample", "lc_ma") for `world` and `goal`.
-// FAILED_PRECONDITION when it needs a controller (or medial axis) the world lacks;
-// INVALID_ARGUMENT for an unknown name.
-absl::StatusOr<std::unique_ptr<Expander>> MakeExpander(const std::string& name,
-                                                       const PlanWorld& world, const GoalSpec& goal,
-                                                       const PlanQuery& query);
+// One declared planner parameter.
+struct ParamSpec {
+  enum class Type { kBool, kInt, kDouble };
+  std::string name;
+  Type type = Type::kDouble;
+  double default_value = 0.0;  // bool: 0 or 1
+  // OMPL range string: "0,1" for bool, "lo:hi" or "lo:step:hi" otherwise; values outside
+  // [lo, hi] are refused.
+  std::string range;
+  std::string description;
+  // [lo, hi] of `range` (bool: [0, 1]).
+  double lo = 0.0;
+  double hi = 1.0;
+};
+
+// The values of every declared parameter of one planner for one query: the query's value where it
+// gives one, else the default (ParseParams builds them; bool values are 0 or 1).
+class ParamValues {
+ public:
+  // REQUIRES: `name` is a declared parameter of the planner these values were parsed for.
+  double Double(std::string_view name) const;
+  bool Bool(std::string_view name) const { return Double(name) != 0.0; }
+  void Set(std::string name, double value) { values_[std::move(name)] = value; }
+
+ private:
+  std::map<std::string, double, std::less<>> values_;
+};
+
+// Builds the planner of an entry. REQUIRES: ValidateQuery(world, query).ok() and `params` parsed
+// for that entry. FAILED_PRECONDITION when the world lacks a piece the planner needs.
+using PlannerFactory = std::function<absl::StatusOr<ompl::base::PlannerPtr>(
+    const PlanWorld& world, const PlanQuery& query, const ParamValues& params,
+    const ompl::control::SpaceInformationPtr& si)>;
+
+struct PlannerEntry {
+  PlannerInfo info;  // the listing (info.params rendered from `params`)
+  std::vector<ParamSpec> params;
+  PlannerFactory make;
+};
+
+// The registry, in ListPlanners() order.
+const std::vector<PlannerEntry>& PlannerRegistry();
+// The entry named `name`, or nullptr.
+const PlannerEntry* FindPlannerEntry(std::string_view name);
+
+// Checks `given` (name -> value as text) against the entry's parameters and fills in defaults.
+// INVALID_ARGUMENT naming params[<name>] for an unknown name, a value that is not of the
+// parameter's type (bool: 0, 1, true, false; int: a whole number; double: a finite number) or one
+// outside its range.
+absl::StatusOr<ParamValues> ParseParams(const PlannerEntry& entry,
+                                        const std::map<std::string, std::string>& given);
 
 // The planner of query.planner with query.blossom, query.params (and the seed /
 // stop_at_first_solution for DIRT). REQUIRES: ValidateQuery(world, query).ok(); errors as

@@ -14,6 +14,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/util/Console.h>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/plan/dirt.h"
@@ -23,6 +24,7 @@
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/ompl_space.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/medial/vector_field.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/train.h"
@@ -433,6 +435,44 @@ TEST(ListPlanners, NamesAndParametersMatchTheFactory) {
     EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << p.name;
     EXPECT_NE(std::string(s.message()).find("no_such_param"), std::string::npos) << s;
   }
+}
+
+TEST(PlannerRegistry, ParsesTypedValuesWithDefaultsAndRangesStatedOnce) {
+  for (const PlannerEntry& entry : PlannerRegistry()) {
+    ASSERT_EQ(FindPlanner(entry.info.name), &entry.info);
+    ASSERT_EQ(entry.info.params.size(), entry.params.size());
+    // No value given: every parameter gets its listed default.
+    absl::StatusOr<ParamValues> defaults = ParseParams(entry, {});
+    ASSERT_TRUE(defaults.ok()) << defaults.status();
+    for (std::size_t i = 0; i < entry.params.size(); ++i) {
+      const ParamSpec& spec = entry.params[i];
+      double listed = 0.0;
+      ASSERT_TRUE(absl::SimpleAtod(entry.info.params[i].default_value, &listed));
+      EXPECT_EQ(defaults->Double(spec.name), listed) << entry.info.name << "." << spec.name;
+      if (spec.type == ParamSpec::Type::kBool) {
+        EXPECT_TRUE(ParseParams(entry, {{spec.name, "true"}})->Bool(spec.name));
+        EXPECT_FALSE(ParseParams(entry, {{spec.name, "0"}})->Bool(spec.name));
+        EXPECT_FALSE(ParseParams(entry, {{spec.name, "2"}}).ok());
+        continue;
+      }
+      // The range's ends are accepted, just outside them is refused, naming the parameter.
+      EXPECT_EQ(ParseParams(entry, {{spec.name, absl::StrCat(spec.hi)}})->Double(spec.name),
+                spec.hi);
+      EXPECT_EQ(ParseParams(entry, {{spec.name, absl::StrCat(spec.lo)}})->Double(spec.name),
+                spec.lo);
+      const absl::StatusOr<ParamValues> above =
+          ParseParams(entry, {{spec.name, absl::StrCat(spec.hi + 0.5)}});
+      EXPECT_EQ(above.status().code(), absl::StatusCode::kInvalidArgument);
+      EXPECT_NE(std::string(above.status().message()).find("params[" + spec.name + "]"),
+                std::string::npos)
+          << above.status();
+      EXPECT_FALSE(ParseParams(entry, {{spec.name, "nan"}}).ok());
+    }
+  }
+  // The medial weight's default is the vector fields' (one owner).
+  const PlannerEntry* ma = FindPlannerEntry("dirt_ma");
+  ASSERT_NE(ma, nullptr);
+  EXPECT_EQ(ParseParams(*ma, {})->Double("medial_weight"), medial::VectorFieldOptions{}.w);
 }
 
 }  // namespace

@@ -2,8 +2,6 @@
 
 #include <utility>
 
-#include "absl/strings/numbers.h"
-#include "absl/strings/str_cat.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/medial/vector_field.h"
@@ -75,31 +73,19 @@ class MedialExpander : public Expander {
 
 absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
                                                              const GoalSpec& goal,
-                                                             const PlanQuery& query) {
+                                                             double medial_weight,
+                                                             bool forward_speed) {
   if (world.controller == nullptr) {
     return absl::FailedPreconditionError("dirt_ma needs a learned controller");
   }
   if (world.bundle == nullptr) {
     return absl::FailedPreconditionError("dirt_ma needs a map bundle (medial axis)");
   }
-  double w = world.bundle->fields().options().w;
-  if (auto it = query.params.find("medial_weight"); it != query.params.end()) {
-    if (!absl::SimpleAtod(it->second, &w) || !(w >= 0.0 && w <= 1.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("params[medial_weight]: '", it->second, "' is not in [0, 1]"));
-    }
-  }
-  // Default on: the medial edge is the exploitative one, so it asks to drive along the axis at
-  // top speed (the lc_sample edges keep the paper's histogram speeds).
-  bool forward_speed = true;
-  if (auto it = query.params.find("medial_forward_speed"); it != query.params.end()) {
-    forward_speed = it->second == "1" || it->second == "true";
-  }
   absl::StatusOr<std::shared_ptr<const medial::AttractiveField>> field =
       world.bundle->fields().ForGoal(goal.x_m, goal.y_m);
   if (!field.ok()) return field.status();
-  return std::unique_ptr<Expander>(
-      new MedialExpander(world.controller, world.bundle, *std::move(field), w, forward_speed));
+  return std::unique_ptr<Expander>(new MedialExpander(
+      world.controller, world.bundle, *std::move(field), medial_weight, forward_speed));
 }
 
 }  // namespace lcplan::plan

@@ -29,14 +29,15 @@ class LcSampleExpander : public Expander {
 };
 
 // lc_ma for `goal`: the first blossom edge (first = true) goes towards the integrated medial-axis
-// waypoint of `from` (reach: the controller's reach_m; second order: goal wheel speeds at the top
-// forward speed, or a histogram sample with medial_forward_speed=0), the others and later single
-// expansions as lc_sample; when U_int vanishes the medial edge is an lc_sample one. Parameters
-// query.params["medial_weight"] (w of U_int; default the bundle's) and
-// ["medial_forward_speed"]. FAILED_PRECONDITION when the world has no controller or no bundle.
+// waypoint of `from` with weight `medial_weight` (w of U_int, in [0, 1]; reach: the controller's
+// reach_m; second order: goal wheel speeds at the top forward speed when `forward_speed`, else a
+// sample of the dataset's velocity histogram), the others and later single expansions as
+// lc_sample; when U_int vanishes the medial edge is an lc_sample one. FAILED_PRECONDITION when the
+// world has no controller or no bundle.
 absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
                                                              const GoalSpec& goal,
-                                                             const PlanQuery& query);
+                                                             double medial_weight,
+                                                             bool forward_speed);
 
 }  // namespace lcplan::plan
 
