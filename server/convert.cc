@@ -79,8 +79,7 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
   const v1::Goal& g = request.goal();
   for (auto [v, name] : {std::pair{g.x_m(), "goal.x_m"}, std::pair{g.y_m(), "goal.y_m"},
                          std::pair{g.tolerance_m(), "goal.tolerance_m"},
-                         std::pair{g.heading_tolerance_rad(), "goal.heading_tolerance_rad"},
-                         std::pair{request.budget_ms(), "budget_ms"}}) {
+                         std::pair{g.heading_tolerance_rad(), "goal.heading_tolerance_rad"}}) {
     absl::Status s = CheckFinite(v, name);
     if (!s.ok()) return s;
   }
@@ -103,11 +102,7 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
     }
     q.goal.wheel_speed_tolerance_mps = g.wheel_speed_tolerance_mps();
   }
-  if (!(request.budget_ms() > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("budget_ms must be > 0, got %g", request.budget_ms()));
-  }
-  q.budget_ms = request.budget_ms();
+  q.budget_ms = request.budget_ms();  // checked (finite, > 0) by plan::ValidQuery::Create
   q.max_iterations = request.max_iterations();
   q.seed = request.has_seed() ? request.seed() : seed;
   q.stop_at_first_solution = request.stop_at_first_solution();

@@ -1,6 +1,6 @@
 // Conversions between the lcplan.v1 messages and the core's plan / dynamics types. Request
 // conversions check what only the wire format can get wrong (vector sizes, NaN/inf) and name the
-// field; everything else is left to plan::ValidateQuery.
+// field; everything else is left to plan::ValidQuery::Create.
 //
 // Thread-safety: pure functions.
 #ifndef LCPLAN_SERVER_CONVERT_H_

@@ -107,13 +107,8 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     NextLocked(lock);  // must be the last use of `this`
   }
 
+  // `trajectory` is valid: plan::Plan checks every improvement before it reports it.
   void Offer(const plan::CostSample& sample, const plan::Trajectory& trajectory) {
-    absl::Status valid = plan::ValidateTrajectory(job_.world, trajectory, &job_.query.goal);
-    if (!valid.ok()) {
-      spdlog::error("PlanStream id={} improvement at iteration {} is invalid, not sent: {}",
-                    job_.request_id, sample.iteration, std::string(valid.message()));
-      return;
-    }
     v1::PlanProgress progress;
     SampleToProto(sample, progress.mutable_improvement()->mutable_sample());
     TrajectoryToProto(trajectory, job_.world.robot,
@@ -225,22 +220,23 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   job->world.controller = model->controller;
   job->world.robot = model->controller->robot();
   absl::StatusOr<plan::PlanQuery> query = QueryFromRequest(request, job->world.robot, NewSeed());
-  absl::Status valid = query.ok() ? plan::ValidateQuery(job->world, *query) : query.status();
+  absl::StatusOr<plan::ValidQuery> valid =
+      query.ok() ? plan::ValidQuery::Create(job->world, *std::move(query)) : query.status();
   if (!valid.ok()) {
     metrics_->Rejected(RejectReason::kInvalidArgument);
-    return ToGrpcStatus(valid);
+    return ToGrpcStatus(valid.status());
   }
-  job->query = *std::move(query);
+  job->query = *std::move(valid);
   job->budget =
-      ComputeBudget(job->query.budget_ms, options_.max_budget_ms, options_.deadline_margin_ms,
-                    ctx.deadline(), std::chrono::system_clock::now());
+      ComputeBudget(job->query->query().budget_ms, options_.max_budget_ms,
+                    options_.deadline_margin_ms, ctx.deadline(), std::chrono::system_clock::now());
   if (job->budget.budget_ms <= 0.0) {
     metrics_->Rejected(RejectReason::kDeadline);
     return ToGrpcStatus(absl::DeadlineExceededError(absl::StrFormat(
         "the client deadline leaves no time to plan (%.1f ms after the %.1f ms margin)",
         job->budget.budget_ms, options_.deadline_margin_ms)));
   }
-  job->query.budget_ms = job->budget.budget_ms;
+  job->query->LimitBudgetMs(job->budget.budget_ms);
   return grpc::Status::OK;
 }
 
@@ -251,24 +247,16 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
   const plan::CancelledFn cancelled = [this, &ctx] {
     return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled();
   };
-  const plan::PlanResult result = plan::Plan(job.world, job.query, cancelled, on_improvement);
+  // plan::Plan checks the trajectory it returns (plan.h), so it is not checked again here.
+  const plan::PlanResult result = plan::Plan(job.world, *job.query, cancelled, on_improvement);
   absl::Status status = absl::OkStatus();
-  if (!result.trajectory.empty()) {
-    const bool exact = result.outcome == plan::Outcome::kExactSolution;
-    absl::Status valid =
-        plan::ValidateTrajectory(job.world, result.trajectory, exact ? &job.query.goal : nullptr);
-    if (!valid.ok()) {
-      status = absl::InternalError(absl::StrCat(
-          "planner ", job.query.planner, " returned an invalid trajectory: ", valid.message()));
-    }
-  }
   if (status.ok() && ctx.IsCancelled()) {
     const bool expired = ctx.deadline() <= std::chrono::system_clock::now();
     status = expired ? absl::DeadlineExceededError("the client deadline passed while planning")
                      : absl::CancelledError("the client cancelled the call");
   }
   response->set_request_id(job.request_id);
-  response->set_seed(job.query.seed);
+  response->set_seed(job.query->query().seed);
   ResultToResponse(result, job.world.robot, job.budget.budget_ms, response);
   metrics_->PlanFinished(
       plan::OutcomeName(result.outcome), static_cast<double>(result.stats.iterations),

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "absl/functional/function_ref.h"
@@ -30,7 +31,7 @@ namespace lcplan::server {
 struct PlanJob {
   std::string request_id;
   plan::PlanWorld world;
-  plan::PlanQuery query;  // budget_ms is the effective budget
+  std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the effective budget
   EffectiveBudget budget;
   std::chrono::steady_clock::time_point received;
 };

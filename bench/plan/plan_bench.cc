@@ -364,12 +364,16 @@ int Main(int argc, char** argv) {
     }
     return q;
   };
+  std::vector<ValidQuery> queries;  // queries[i] is runs[i]'s
+  queries.reserve(runs.size());
   for (const Run& r : runs) {
-    if (absl::Status s = ValidateQuery(worlds[r.map], make_query(r)); !s.ok()) {
+    absl::StatusOr<ValidQuery> q = ValidQuery::Create(worlds[r.map], make_query(r));
+    if (!q.ok()) {
       std::fprintf(stderr, "error: %s / %s: %s\n", r.map.c_str(), r.planner.c_str(),
-                   std::string(s.message()).c_str());
+                   std::string(q.status().message()).c_str());
       return 1;
     }
+    queries.push_back(*std::move(q));
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -381,8 +385,8 @@ int Main(int argc, char** argv) {
     for (std::size_t i = next++; i < runs.size(); i = next++) {
       Run& r = runs[i];
       const PlanWorld& w = worlds[r.map];
-      const PlanQuery q = make_query(r);
-      r.result = Plan(w, q, nullptr, nullptr);
+      const PlanQuery& q = queries[i].query();
+      r.result = Plan(w, queries[i], nullptr, nullptr);
       r.valid = !r.result.trajectory.empty() &&
                 ValidateTrajectory(w, r.result.trajectory,
                                    r.result.outcome == Outcome::kExactSolution ? &q.goal : nullptr)

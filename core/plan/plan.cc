@@ -1,6 +1,7 @@
 #include "lcplan/plan/plan.h"
 
 #include <atomic>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -75,7 +76,7 @@ absl::Status CheckState(const std::string& field, const dynamics::Robot& robot,
 
 }  // namespace
 
-absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
+absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery query) {
   const PlannerEntry* entry = FindPlannerEntry(query.planner);
   if (entry == nullptr) {
     std::string names;
@@ -88,9 +89,8 @@ absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
     return absl::InvalidArgumentError(
         absl::StrCat("blossom: ", query.blossom, " is outside 1..64"));
   }
-  if (absl::StatusOr<ParamValues> params = ParseParams(*entry, query.params); !params.ok()) {
-    return params.status();
-  }
+  absl::StatusOr<ParamValues> params = ParseParams(*entry, query.params);
+  if (!params.ok()) return params.status();
   if (!Finite(query.budget_ms) || query.budget_ms <= 0.0) {
     return absl::InvalidArgumentError(
         absl::StrCat("budget_ms: must be finite and > 0, got ", query.budget_ms));
@@ -131,7 +131,16 @@ absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
     }
     if (absl::Status s = world.controller->CheckRobot(world.robot); !s.ok()) return s;
   }
-  return absl::OkStatus();
+  return ValidQuery(std::move(query), *std::move(params));
+}
+
+void ValidQuery::LimitBudgetMs(double budget_ms) {
+  assert(budget_ms > 0.0 && budget_ms <= query_.budget_ms);
+  query_.budget_ms = budget_ms;
+}
+
+absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
+  return ValidQuery::Create(world, query).status();
 }
 
 namespace {
@@ -147,6 +156,27 @@ Trajectory FromPath(const dynamics::Robot& robot, const oc::PathControl& path) {
     t.steps.push_back(static_cast<int>(std::lround(path.getControlDuration(i) / robot.step_s())));
   }
   return t;
+}
+
+// True iff a and b hold the same states, controls and durations, bit for bit.
+bool Same(const Trajectory& a, const Trajectory& b) {
+  if (a.states.size() != b.states.size() || a.controls.size() != b.controls.size() ||
+      a.steps != b.steps || a.step_s != b.step_s) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.states.size(); ++i) {
+    const dynamics::State &p = a.states[i], &q = b.states[i];
+    if (p.x != q.x || p.y != q.y || p.theta != q.theta || p.v_left != q.v_left ||
+        p.v_right != q.v_right) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < a.controls.size(); ++i) {
+    if (a.controls[i].left != b.controls[i].left || a.controls[i].right != b.controls[i].right) {
+      return false;
+    }
+  }
+  return true;
 }
 
 // The planning-time state shared by the termination condition and the callbacks.
@@ -170,8 +200,9 @@ struct Run {
 
 }  // namespace
 
-PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledFn& cancelled,
+PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const CancelledFn& cancelled,
                 const ImprovementFn& on_improvement) {
+  const PlanQuery& query = valid.query();
   Run run;
   run.start = Clock::now();
   run.deadline = run.start + std::chrono::duration_cast<Clock::duration>(
@@ -191,9 +222,6 @@ PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledF
     result.stats.elapsed_s = run.Elapsed();
     return result;
   };
-  if (absl::Status s = ValidateQuery(world, query); !s.ok()) {
-    return finish(Outcome::kNoSolution, std::string(s.message()));
-  }
   const WorldChecker checker(world);
   if (!checker.StateFree(robot, query.start)) {
     return finish(
@@ -222,7 +250,7 @@ PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledF
     return checker.StateFree(robot, dynamics::FromOmpl(robot, s), margin_m);
   });
   si->setStateValidityCheckingResolution(0.01);
-  absl::StatusOr<ob::PlannerPtr> planner = MakePlanner(world, query, si);
+  absl::StatusOr<ob::PlannerPtr> planner = MakePlanner(world, valid, si);
   if (!planner.ok()) return finish(Outcome::kNoSolution, std::string(planner.status().message()));
   si->setup();
 
@@ -239,6 +267,9 @@ PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledF
   pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
 
   std::optional<double> sample_first_time;
+  // The last improvement handed to on_improvement, checked before it was; the final trajectory is
+  // not checked again when it is that one.
+  std::optional<Trajectory> checked;
   if (dirt != nullptr) {
     dirt->SetEdgeValidator([&checker, &robot, margin_m](const std::vector<dynamics::State>& s) {
       for (std::size_t i = 1; i < s.size(); ++i) {
@@ -249,11 +280,13 @@ PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledF
     dirt->SetImprovementCallback(
         [&](const oc::PathControl& path, double /*cost_s*/, std::uint64_t /*iteration*/) {
           run.MarkFirstSolution();
-          const Trajectory t = FromPath(robot, path);
+          Trajectory t = FromPath(robot, path);
           const CostSample sample{run.Elapsed(), run.iterations, t.cost_s()};
           if (result.stats.cost_trace.empty()) sample_first_time = sample.time_s;
           result.stats.cost_trace.push_back(sample);
-          if (on_improvement) on_improvement(sample, t);
+          if (!on_improvement || !ValidateTrajectory(world, t, &query.goal).ok()) return;
+          on_improvement(sample, t);
+          checked = std::move(t);
         });
   }
   (*planner)->setProblemDefinition(pdef);
@@ -291,8 +324,11 @@ PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledF
       result.trajectory = FromPath(robot, *path);
       const bool exact = pdef->hasExactSolution();
       outcome = exact ? Outcome::kExactSolution : Outcome::kApproximateSolution;
-      if (absl::Status s =
-              ValidateTrajectory(world, result.trajectory, exact ? &query.goal : nullptr);
+      const bool already_checked =
+          exact && checked.has_value() && Same(*checked, result.trajectory);
+      if (absl::Status s = already_checked ? absl::OkStatus()
+                                           : ValidateTrajectory(world, result.trajectory,
+                                                                exact ? &query.goal : nullptr);
           !s.ok()) {
         result.trajectory = Trajectory{};
         result.trajectory.step_s = robot.step_s();

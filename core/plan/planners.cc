@@ -296,15 +296,14 @@ absl::StatusOr<ParamValues> ParseParams(const PlannerEntry& entry,
   return values;
 }
 
-absl::StatusOr<ob::PlannerPtr> MakePlanner(const PlanWorld& world, const PlanQuery& query,
+absl::StatusOr<ob::PlannerPtr> MakePlanner(const PlanWorld& world, const ValidQuery& query,
                                            const oc::SpaceInformationPtr& si) {
-  const PlannerEntry* entry = FindPlannerEntry(query.planner);
-  if (entry == nullptr) {
-    return absl::InvalidArgumentError(absl::StrCat("planner: unknown '", query.planner, "'"));
+  const PlannerEntry* entry = FindPlannerEntry(query.query().planner);
+  if (entry == nullptr) {  // not for a ValidQuery
+    return absl::InvalidArgumentError(
+        absl::StrCat("planner: unknown '", query.query().planner, "'"));
   }
-  absl::StatusOr<ParamValues> params = ParseParams(*entry, query.params);
-  if (!params.ok()) return params.status();
-  return entry->make(world, query, *params, si);
+  return entry->make(world, query.query(), query.params(), si);
 }
 
 }  // namespace lcplan::plan

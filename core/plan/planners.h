@@ -1,8 +1,9 @@
 // The planner registry: every planner of ListPlanners() (plan.h) once, with its typed parameters
 // (name, type, default, OMPL range string, description; OMPL declareParam style) and the factory
 // that builds it over a SpaceInformation of the world's robot. ListPlanners() and FindPlanner()
-// are views of this table; ValidateQuery parses a query's parameters against it (ParseParams) and
-// the factories read the parsed, typed values, so no parameter is parsed or range-checked twice.
+// are views of this table; ValidQuery::Create (plan.h) parses a query's parameters against it
+// (ParseParams) and the factories read the parsed, typed values, so no parameter is parsed or
+// range-checked twice.
 //
 // Ownership: a built planner keeps a shared_ptr to `si` and to the world's controller / bundle
 // pieces it needs; the SpaceInformation's DirectedControlSampler allocator is set for rrt
@@ -41,20 +42,7 @@ struct ParamSpec {
   double hi = 1.0;
 };
 
-// The values of every declared parameter of one planner for one query: the query's value where it
-// gives one, else the default (ParseParams builds them; bool values are 0 or 1).
-class ParamValues {
- public:
-  // REQUIRES: `name` is a declared parameter of the planner these values were parsed for.
-  double Double(std::string_view name) const;
-  bool Bool(std::string_view name) const { return Double(name) != 0.0; }
-  void Set(std::string name, double value) { values_[std::move(name)] = value; }
-
- private:
-  std::map<std::string, double, std::less<>> values_;
-};
-
-// Builds the planner of an entry. REQUIRES: ValidateQuery(world, query).ok() and `params` parsed
+// Builds the planner of an entry. REQUIRES: `query` validated against `world`, `params` parsed
 // for that entry. FAILED_PRECONDITION when the world lacks a piece the planner needs.
 using PlannerFactory = std::function<absl::StatusOr<ompl::base::PlannerPtr>(
     const PlanWorld& world, const PlanQuery& query, const ParamValues& params,
@@ -78,10 +66,10 @@ const PlannerEntry* FindPlannerEntry(std::string_view name);
 absl::StatusOr<ParamValues> ParseParams(const PlannerEntry& entry,
                                         const std::map<std::string, std::string>& given);
 
-// The planner of query.planner with query.blossom, query.params (and the seed /
-// stop_at_first_solution for DIRT). REQUIRES: ValidateQuery(world, query).ok(); errors as
-// ValidateQuery otherwise.
-absl::StatusOr<ompl::base::PlannerPtr> MakePlanner(const PlanWorld& world, const PlanQuery& query,
+// The planner of query.planner with query.blossom, the parsed parameters (and the seed /
+// stop_at_first_solution for DIRT). FAILED_PRECONDITION when the world lacks a piece the planner
+// needs (not possible for a query validated against `world`).
+absl::StatusOr<ompl::base::PlannerPtr> MakePlanner(const PlanWorld& world, const ValidQuery& query,
                                                    const ompl::control::SpaceInformationPtr& si);
 
 }  // namespace lcplan::plan

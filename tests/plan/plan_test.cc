@@ -102,6 +102,13 @@ PlanQuery QueryFor(const std::string& planner, const Problem& p, double budget_m
   return q;
 }
 
+// `q` validated against `w`; the test fails (and the call aborts) when it is not valid.
+ValidQuery Valid(const PlanWorld& w, const PlanQuery& q) {
+  absl::StatusOr<ValidQuery> v = ValidQuery::Create(w, q);
+  EXPECT_TRUE(v.ok()) << v.status();
+  return *std::move(v);
+}
+
 TEST(ValidateQuery, NamesTheBadField) {
   PlanWorld w;
   w.free_width_m = 10.0;
@@ -167,11 +174,11 @@ TEST(Plan, StartAndGoalInCollisionAreOutcomes) {
   q.start.x = bx;
   q.start.y = by;
   ASSERT_TRUE(ValidateQuery(w, q).ok());
-  EXPECT_EQ(Plan(w, q, nullptr, nullptr).outcome, Outcome::kStartInvalid);
+  EXPECT_EQ(Plan(w, Valid(w, q), nullptr, nullptr).outcome, Outcome::kStartInvalid);
   q = QueryFor("dirt_rand", p, 100, 1);
   q.goal.x_m = bx;
   q.goal.y_m = by;
-  EXPECT_EQ(Plan(w, q, nullptr, nullptr).outcome, Outcome::kGoalInvalid);
+  EXPECT_EQ(Plan(w, Valid(w, q), nullptr, nullptr).outcome, Outcome::kGoalInvalid);
 }
 
 // Each planner solves >= 90 % of 20 seeded problems on a 256 map within 1 s (first solution),
@@ -188,7 +195,7 @@ TEST_P(Statistical, SolvesNinetyPercentWithinOneSecond) {
     for (int i = next++; i < static_cast<int>(problems.size()); i = next++) {
       PlanQuery q = QueryFor(GetParam(), problems[i], 1000, 100 + i);
       q.stop_at_first_solution = true;
-      const PlanResult r = Plan(w, q, nullptr, nullptr);
+      const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
       if (r.outcome != Outcome::kExactSolution) {
         std::lock_guard<std::mutex> lock(mu);
         failures.push_back(
@@ -216,8 +223,8 @@ TEST(Determinism, SameSeedAndIterationCapGiveTheSameResult) {
     PlanQuery q = QueryFor(planner, MapProblems()[1], 60000, 42);
     q.max_iterations = 1500;
     PlanResult r1, r2;
-    std::thread t1([&] { r1 = Plan(w, q, nullptr, nullptr); });
-    std::thread t2([&] { r2 = Plan(w, q, nullptr, nullptr); });
+    std::thread t1([&] { r1 = Plan(w, Valid(w, q), nullptr, nullptr); });
+    std::thread t2([&] { r2 = Plan(w, Valid(w, q), nullptr, nullptr); });
     t1.join();
     t2.join();
     SCOPED_TRACE(planner);
@@ -233,7 +240,7 @@ TEST(Determinism, SameSeedAndIterationCapGiveTheSameResult) {
     }
     PlanQuery other = q;
     other.seed = 43;
-    const PlanResult r3 = Plan(w, other, nullptr, nullptr);
+    const PlanResult r3 = Plan(w, Valid(w, other), nullptr, nullptr);
     EXPECT_TRUE(r3.stats.tree_size != r1.stats.tree_size || r3.stats.cost_s != r1.stats.cost_s);
   }
 }
@@ -253,7 +260,7 @@ TEST(Cancellation, StopsWithinTenMilliseconds) {
       std::this_thread::sleep_for(std::chrono::milliseconds(40));
       flag = true;
     });
-    const PlanResult r = Plan(w, q, cancelled, nullptr);
+    const PlanResult r = Plan(w, Valid(w, q), cancelled, nullptr);
     const Clock::time_point returned = Clock::now();
     canceller.join();
     SCOPED_TRACE(planner);
@@ -279,7 +286,7 @@ TEST(Budget, EndsWithinBudgetPlusOneExpansion) {
         continue;  // keep the suite short: the anytime planners cover the long budget
       }
       const PlanQuery q = QueryFor(planner, MapProblems()[3], budget_ms, 9);
-      const PlanResult r = Plan(w, q, nullptr, nullptr);
+      const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
       SCOPED_TRACE(absl::StrCat(planner, " ", budget_ms, " ms"));
       // One expansion is well under a millisecond; the 25 ms margin covers it plus setup (the
       // goal's attractive field for dirt_ma), result assembly and scheduling noise on a loaded
@@ -307,7 +314,7 @@ TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
         return checker.StateFree(w.robot, dynamics::FromOmpl(w.robot, s), margin);
       });
       PlanQuery q = QueryFor(planner, p, 400, 11 + k);
-      auto base = MakePlanner(w, q, si);
+      auto base = MakePlanner(w, Valid(w, q), si);
       ASSERT_TRUE(base.ok()) << base.status();
       si->setup();
       auto* dirt = dynamic_cast<Dirt*>(base->get());
@@ -347,7 +354,7 @@ TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
   const PlanQuery q = QueryFor("dirt_lc", MapProblems()[8], 300, 5);
   std::vector<CostSample> seen;
   bool all_valid = true;
-  const PlanResult r = Plan(w, q, nullptr, [&](const CostSample& s, const Trajectory& t) {
+  const PlanResult r = Plan(w, Valid(w, q), nullptr, [&](const CostSample& s, const Trajectory& t) {
     seen.push_back(s);
     all_valid = all_valid && ValidateTrajectory(w, t, &q.goal).ok() && t.cost_s() == s.cost_s;
   });
@@ -364,7 +371,7 @@ TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
 TEST(ValidateTrajectory, RejectsTamperedTrajectories) {
   const PlanWorld& w = MapWorld();
   const PlanQuery q = QueryFor("dirt_rand", MapProblems()[9], 200, 5);
-  const PlanResult r = Plan(w, q, nullptr, nullptr);
+  const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
   ASSERT_EQ(r.outcome, Outcome::kExactSolution) << r.message;
   ASSERT_TRUE(ValidateTrajectory(w, r.trajectory, &q.goal).ok());
   Trajectory t = r.trajectory;

@@ -30,9 +30,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "lcplan/dynamics/dynamics.h"
 
 namespace lcplan::bundle {
@@ -167,26 +170,64 @@ const std::vector<PlannerInfo>& ListPlanners();
 // The entry of ListPlanners() named `name`, or nullptr.
 const PlannerInfo* FindPlanner(const std::string& name);
 
-// Checks a query against the world without planning. INVALID_ARGUMENT naming the field for:
-// NaN/inf values, start outside the map or the robot's wheel-speed bounds, goal position outside
-// the map, tolerances <= 0, budget_ms <= 0 or not finite, blossom outside 1..64, an unknown
-// planner, an unknown parameter for that planner or a value it cannot parse / outside its range.
-// FAILED_PRECONDITION when the planner needs a controller and the world has none, or the
-// controller's robot differs from world.robot. A start or goal in collision is NOT an error
-// (Plan reports it as an outcome).
+// The values of a planner's parameters for one query: every parameter ListPlanners() declares
+// for it, the query's value where it gives one, else the default (bool values are 0 or 1).
+class ParamValues {
+ public:
+  // The value of `name`; 0 for a name the planner does not declare.
+  double Double(std::string_view name) const;
+  bool Bool(std::string_view name) const { return Double(name) != 0.0; }
+  void Set(std::string name, double value) { values_[std::move(name)] = value; }
+
+ private:
+  std::map<std::string, double, std::less<>> values_;
+};
+
+// A query that passed validation against a world, with its planner's parameters parsed: what
+// Plan() takes, so a query is validated once, where it is made. Only Create() makes one. It
+// keeps no reference to the world; plan it in the world it was validated against.
+class ValidQuery {
+ public:
+  // Checks `query` against `world` without planning. INVALID_ARGUMENT naming the field for:
+  // NaN/inf values, start outside the map or the robot's wheel-speed bounds, goal position
+  // outside the map, tolerances <= 0, budget_ms <= 0 or not finite, blossom outside 1..64, an
+  // unknown planner, an unknown parameter for that planner or a value it cannot parse / outside
+  // its range. FAILED_PRECONDITION when the planner needs a controller and the world has none, or
+  // the controller's robot differs from world.robot. A start or goal in collision is NOT an error
+  // (Plan reports it as an outcome).
+  static absl::StatusOr<ValidQuery> Create(const PlanWorld& world, PlanQuery query);
+
+  const PlanQuery& query() const { return query_; }
+  // The planner's parameters, typed, defaults filled in.
+  const ParamValues& params() const { return params_; }
+  // Lowers the budget (e.g. to what the caller's deadline leaves).
+  // REQUIRES: 0 < budget_ms <= query().budget_ms.
+  void LimitBudgetMs(double budget_ms);
+
+ private:
+  ValidQuery(PlanQuery query, ParamValues params)
+      : query_(std::move(query)), params_(std::move(params)) {}
+  PlanQuery query_;
+  ParamValues params_;
+};
+
+// ValidQuery::Create(world, query).status().
 absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query);
 
 using CancelledFn = std::function<bool()>;
 using ImprovementFn = std::function<void(const CostSample&, const Trajectory&)>;
 
-// Plans. REQUIRES: ValidateQuery(world, query).ok() (otherwise returns kNoSolution with the
-// validation message). Stops at the first of: budget_ms of wall time, max_iterations, cancelled()
-// returning true (polled once per iteration, so within one expansion), the first exact solution if
-// stop_at_first_solution (DIRT/sst; rrt and rrt_lc always stop at their first solution).
-// on_improvement (may be empty) is called from the calling thread for every improved exact
-// solution. cancelled may be empty. Every returned non-empty trajectory passes
-// ValidateTrajectory(world, trajectory, exact ? &query.goal : nullptr).
-PlanResult Plan(const PlanWorld& world, const PlanQuery& query, const CancelledFn& cancelled,
+// Plans `query` in `world` (the world it was validated against). Stops at the first of:
+// budget_ms of wall time, max_iterations, cancelled() returning true (polled once per iteration,
+// so within one expansion), the first exact solution if stop_at_first_solution (DIRT/sst; rrt and
+// rrt_lc always stop at their first solution). on_improvement (may be empty) is called from the
+// calling thread for every improved exact solution. cancelled may be empty.
+// The promise: every returned non-empty trajectory passes ValidateTrajectory(world, trajectory,
+// exact ? &goal : nullptr), and every trajectory passed to on_improvement passes
+// ValidateTrajectory(world, trajectory, &goal); Plan checks each once, here, so callers need not
+// (a planner's trajectory that fails is dropped: not reported, or returned as kNoSolution with an
+// "internal error" message).
+PlanResult Plan(const PlanWorld& world, const ValidQuery& query, const CancelledFn& cancelled,
                 const ImprovementFn& on_improvement);
 
 // Checks a trajectory: sizes consistent, step_s equal to the robot's, every steps[i] >= 1, the
