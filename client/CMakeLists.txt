@@ -21,7 +21,8 @@ target_link_libraries(lcplan_health_grpc PUBLIC gRPC::grpc++ protobuf::libprotob
 add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc requests.cc stats.cc)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
-                                           lcplan_image lcplan_map Threads::Threads)
+                                           lcplan_image lcplan_map lcplan_stats
+                                           Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 
 lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client CLI11::CLI11)

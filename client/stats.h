@@ -19,11 +19,9 @@ struct Summary {
   double max = 0.0;
 };
 
-// Nearest-rank percentiles (p in [0, 100]): the smallest value with at least p % of the sample at
-// or below it. An empty sample gives all zeros.
+// Percentiles pNN = stats::QuantileOfSorted(sample, NN / 100) (linear interpolation between order
+// statistics, see lcplan/stats/quantile.h). An empty sample gives all zeros.
 Summary Summarize(std::vector<double> values);
-// Nearest-rank percentile of an already sorted, non-empty sample.
-double Percentile(const std::vector<double>& sorted, double p);
 
 }  // namespace lcplan::client
 

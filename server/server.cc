@@ -92,7 +92,7 @@ absl::Status LcplanServer::Init() {
 }
 
 void LcplanServer::Shutdown() {
-  std::lock_guard lock(shutdown_mu_);
+  absl::MutexLock lock(&shutdown_mu_);
   if (shut_down_) return;
   shut_down_ = true;
   if (server_ != nullptr) {

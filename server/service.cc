@@ -1,13 +1,14 @@
 #include "server/service.h"
 
-#include <mutex>
 #include <random>
 #include <utility>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/synchronization/mutex.h"
 #include "server/convert.h"
 #include "server/status.h"
 #include "spdlog/spdlog.h"
@@ -79,10 +80,10 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   }
 
   void OnWriteDone(bool ok) override {
-    std::unique_lock lock(mu_);
+    mu_.Lock();
     writing_ = false;
     if (!ok) write_failed_ = true;
-    NextLocked(lock);
+    UnlockAndNext();
   }
   void OnDone() override { delete this; }
 
@@ -100,11 +101,11 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     service_->Finished(Method::kPlanStream, status, job_.received,
                        [&] { return DescribePlan(*request_, job_, &response); });
     slot.Release();
-    std::unique_lock lock(mu_);
+    mu_.Lock();
     status_ = status;
     if (status.ok()) *final_.mutable_final() = std::move(response);
     done_ = true;
-    NextLocked(lock);  // must be the last use of `this`
+    UnlockAndNext();  // must be the last use of `this`
   }
 
   // `trajectory` is valid: plan::Plan checks every improvement before it reports it.
@@ -113,14 +114,14 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     SampleToProto(sample, progress.mutable_improvement()->mutable_sample());
     TrajectoryToProto(trajectory, job_.world.robot,
                       progress.mutable_improvement()->mutable_trajectory());
-    std::unique_lock lock(mu_);
+    mu_.Lock();
     pending_ = std::move(progress);
     has_pending_ = true;
-    NextLocked(lock);
+    UnlockAndNext();
   }
 
-  // Decides the next gRPC operation under the lock, starts it after unlocking.
-  void NextLocked(std::unique_lock<std::mutex>& lock) {
+  // Decides the next gRPC operation under the lock, releases it, then starts the operation.
+  void UnlockAndNext() ABSL_UNLOCK_FUNCTION(mu_) {
     enum { kNothing, kWrite, kWriteFinal, kFinish } op = kNothing;
     if (writing_ || finished_) {
       op = kNothing;
@@ -139,7 +140,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
         write_failed_ && status_.ok()
             ? grpc::Status(grpc::StatusCode::CANCELLED, "stream write failed")
             : status_;
-    lock.unlock();
+    mu_.Unlock();
     switch (op) {
       case kWrite:
         StartWrite(&current_);
@@ -160,16 +161,18 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   const v1::PlanRequest* const request_;
   PlanJob job_;  // written in the constructor, read-only afterwards
 
-  std::mutex mu_;
-  v1::PlanProgress current_;   // the message being written; touched only when !writing_
-  v1::PlanProgress pending_;   // guarded by mu_
-  v1::PlanProgress final_;     // guarded by mu_
-  grpc::Status status_;        // guarded by mu_
-  bool has_pending_ = false;   // guarded by mu_
-  bool writing_ = false;       // guarded by mu_
-  bool write_failed_ = false;  // guarded by mu_
-  bool done_ = false;          // guarded by mu_: the worker has finished
-  bool finished_ = false;      // guarded by mu_: Finish was started
+  absl::Mutex mu_;
+  // The message being written: set under mu_ when a write starts, read by gRPC until it is done.
+  v1::PlanProgress current_;
+  v1::PlanProgress pending_ ABSL_GUARDED_BY(mu_);
+  // Written under mu_ before the final write starts, read by gRPC after.
+  v1::PlanProgress final_;
+  grpc::Status status_ ABSL_GUARDED_BY(mu_);
+  bool has_pending_ ABSL_GUARDED_BY(mu_) = false;
+  bool writing_ ABSL_GUARDED_BY(mu_) = false;
+  bool write_failed_ ABSL_GUARDED_BY(mu_) = false;
+  bool done_ ABSL_GUARDED_BY(mu_) = false;      // the worker has finished
+  bool finished_ ABSL_GUARDED_BY(mu_) = false;  // Finish was started
 };
 
 }  // namespace

@@ -1,7 +1,8 @@
 #include "server/worker_pool.h"
 
-#include <chrono>
 #include <utility>
+
+#include "absl/time/time.h"
 
 namespace lcplan::server {
 
@@ -12,12 +13,11 @@ WorkerPool::WorkerPool(int threads) {
 
 WorkerPool::~WorkerPool() {
   {
-    std::unique_lock lock(mu_);
+    absl::MutexLock lock(&mu_);
     closed_ = true;
-    idle_cv_.wait(lock, [this] { return busy_ == 0; });
+    mu_.Await(absl::Condition(this, &WorkerPool::Idle));
     stopping_ = true;
   }
-  work_cv_.notify_all();
   for (std::thread& t : threads_) t.join();
 }
 
@@ -28,37 +28,31 @@ void WorkerPool::Slot::Release() {
 }
 
 void WorkerPool::ReleaseSlot() {
-  {
-    std::lock_guard lock(mu_);
-    --busy_;
-  }
-  idle_cv_.notify_all();
+  absl::MutexLock lock(&mu_);
+  --busy_;
 }
 
 bool WorkerPool::TrySubmit(Task task) {
-  {
-    std::lock_guard lock(mu_);
-    if (closed_ || busy_ >= capacity()) return false;
-    ++busy_;
-    tasks_.push_back(std::move(task));
-  }
-  work_cv_.notify_one();
+  absl::MutexLock lock(&mu_);
+  if (closed_ || busy_ >= capacity()) return false;
+  ++busy_;
+  tasks_.push_back(std::move(task));
   return true;
 }
 
 void WorkerPool::Close() {
-  std::lock_guard lock(mu_);
+  absl::MutexLock lock(&mu_);
   closed_ = true;
 }
 
 bool WorkerPool::WaitIdle(int timeout_ms) {
-  std::unique_lock lock(mu_);
-  return idle_cv_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
-                           [this] { return busy_ == 0; });
+  absl::MutexLock lock(&mu_);
+  return mu_.AwaitWithTimeout(absl::Condition(this, &WorkerPool::Idle),
+                              absl::Milliseconds(timeout_ms));
 }
 
 int WorkerPool::busy() const {
-  std::lock_guard lock(mu_);
+  absl::MutexLock lock(&mu_);
   return busy_;
 }
 
@@ -66,8 +60,8 @@ void WorkerPool::Run() {
   for (;;) {
     Task task;
     {
-      std::unique_lock lock(mu_);
-      work_cv_.wait(lock, [this] { return stopping_ || !tasks_.empty(); });
+      absl::MutexLock lock(&mu_);
+      mu_.Await(absl::Condition(this, &WorkerPool::HasWorkOrStopping));
       if (tasks_.empty()) return;  // stopping_ and nothing left
       task = std::move(tasks_.front());
       tasks_.pop_front();

@@ -9,12 +9,13 @@
 #ifndef LCPLAN_SERVER_WORKER_POOL_H_
 #define LCPLAN_SERVER_WORKER_POOL_H_
 
-#include <condition_variable>
 #include <deque>
 #include <functional>
-#include <mutex>
 #include <thread>
 #include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
 
 namespace lcplan::server {
 
@@ -56,14 +57,17 @@ class WorkerPool {
  private:
   void Run();
   void ReleaseSlot();
+  // Await conditions.
+  bool Idle() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return busy_ == 0; }
+  bool HasWorkOrStopping() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return stopping_ || !tasks_.empty();
+  }
 
-  mutable std::mutex mu_;
-  std::condition_variable work_cv_;   // tasks_ non-empty or stopping_
-  std::condition_variable idle_cv_;   // busy_ dropped
-  std::deque<Task> tasks_;            // guarded by mu_; at most capacity() long
-  int busy_ = 0;                      // guarded by mu_: slots taken
-  bool closed_ = false;               // guarded by mu_
-  bool stopping_ = false;             // guarded by mu_
+  mutable absl::Mutex mu_;
+  std::deque<Task> tasks_ ABSL_GUARDED_BY(mu_);  // at most capacity() long
+  int busy_ ABSL_GUARDED_BY(mu_) = 0;            // slots taken
+  bool closed_ ABSL_GUARDED_BY(mu_) = false;
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
   std::vector<std::thread> threads_;  // constant after construction
 };
 

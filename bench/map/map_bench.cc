@@ -1,4 +1,4 @@
-// Map preparation and query speed (Google Benchmark). Targets (issue 3): bundle of
+// Map preparation and query speed (Google Benchmark). Targets: bundle of
 // Berlin_0_1024 <= 2 s; per-goal attractive field on 1024^2 <= 50 ms; U_int query <= 20 us;
 // collision check of a 5 s trajectory <= 5 us.
 #include <benchmark/benchmark.h>

@@ -32,6 +32,7 @@
 #include "lcplan/learn/controller.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
+#include "lcplan/stats/quantile.h"
 
 namespace lcplan::plan {
 namespace {
@@ -98,13 +99,6 @@ std::string RunJson(const Args& a, const std::string& robot, const Run& r) {
       "}");
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 struct Summary {
   int runs = 0, solved = 0;
   double median_cost_s, median_ratio_lb, median_first_s, median_first_it, iterations_per_s;
@@ -126,10 +120,10 @@ Summary Summarise(const std::vector<const Run*>& runs) {
     if (st.first_solution_s) first_s.push_back(*st.first_solution_s);
     if (st.first_solution_iteration) first_it.push_back(*st.first_solution_iteration);
   }
-  s.median_cost_s = Median(cost);
-  s.median_ratio_lb = Median(ratio);
-  s.median_first_s = Median(first_s);
-  s.median_first_it = Median(first_it);
+  s.median_cost_s = stats::Median(cost);
+  s.median_ratio_lb = stats::Median(ratio);
+  s.median_first_s = stats::Median(first_s);
+  s.median_first_it = stats::Median(first_it);
   s.iterations_per_s = elapsed > 0 ? iterations / elapsed : 0;
   return s;
 }

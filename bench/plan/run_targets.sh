@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The target table of issue 5: Berlin/Boston/London _1_512, 10 problems each, 3 seeds, 2 s budget,
+# The planner target table: Berlin/Boston/London _1_512, 10 problems each, 3 seeds, 2 s budget,
 # blossom 8, all six planners, both robots; then bench/plan/target_table.py over the runs.
 # 3 maps x 10 problems x 3 seeds x 6 planners x 2 robots = 1080 runs of 2 s: about 36 min with
 # THREADS=1 (each run is single-threaded; more threads share the cores and cut iterations).

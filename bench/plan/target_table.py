@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""The target table of issue 5 from lcplan-plan-bench --json output.
+"""The planner target table from lcplan-plan-bench --json output.
 
 Usage: target_table.py RUNS.jsonl [RUNS2.jsonl ...] [--markdown OUT.md]
 
 Reads the per-run JSON lines (summary lines are skipped), groups them by robot and planner (all
 maps together) and prints, per robot, a table of: runs solved, median cost (s), median cost over
 the problem's geometric lower bound, median time and iterations to the first solution (over
-solved runs), iterations per second; then checks the issue's targets. Costs of different problems
+solved runs), iterations per second; then checks the targets. Costs of different problems
 are compared through cost / lower bound, so that maps and problems pool; "x beats y" compares
 those medians (cost), or the medians of first-solution time / iterations.
 

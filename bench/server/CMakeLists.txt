@@ -1,3 +1,3 @@
 # The service benchmarks: one program printing one JSON line.
 lcplan_executable(lcplan-bench-server SOURCES server_bench.cc
-                  DEPS lcplan_loopback_server lcplan_client CLI11::CLI11)
+                  DEPS lcplan_loopback_server lcplan_client lcplan_stats CLI11::CLI11)

@@ -1,4 +1,4 @@
-// lcplan-bench-server: the three service benchmarks of issue 6, on an in-process server on
+// lcplan-bench-server: the three service benchmarks, on an in-process server on
 // 127.0.0.1 driven by the client's load generator (client/load.h). Prints one JSON line.
 //
 //  1. predict_vs_noop: Predict RPC throughput vs a no-op RPC (ListModels) on the same server in
@@ -19,6 +19,7 @@
 #include "client/json.h"
 #include "client/load.h"
 #include "client/stats.h"
+#include "lcplan/stats/quantile.h"
 #include "server/convert.h"
 #include "tests/support/loopback_server.h"
 
@@ -92,11 +93,6 @@ double IterationsPerSecond(server::LoopbackServer& s,
   return total;
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 int Run(const Flags& f) {
   server::ServerOptions options;
   options.max_inflight = std::max(2, f.plan_concurrency);
@@ -156,7 +152,7 @@ int Run(const Flags& f) {
     one.push_back(IterationsPerSecond(s, {a}));
     two.push_back(IterationsPerSecond(s, {a, a}));
   }
-  const double one_ips = Median(one), two_ips = Median(two);
+  const double one_ips = stats::Median(one), two_ips = stats::Median(two);
 
   // 3. Budget overshoot.
   std::mt19937_64 rng(2026);

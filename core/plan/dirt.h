@@ -1,6 +1,6 @@
 // DIRT (Dominance-Informed Region Trees) with blossom expansion, as an OMPL planner over a
 // control::SpaceInformation made by dynamics::MakeSpaceInformation. It follows the authors'
-// ML4KP code (shared/reference/dirt_ompl.md §1.1), with the branch-and-bound test on the NEW
+// public ML4KP implementation of DIRT, with the branch-and-bound test on the NEW
 // edge end's heuristic (ML4KP-devel's fix of the public release):
 //   - selection: greedy continuation from the last child if it improved on its parent's h;
 //     otherwise a uniform (x, y) sample, the active nodes whose dominance-informed region (a disc

@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/learn/random.h"
+#include "lcplan/stats/quantile.h"
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/train.h"
 
@@ -22,11 +23,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
+// stats::Quantile, 0 for an empty sample.
+double Quantile(const std::vector<double>& v, double q) {
+  return v.empty() ? 0.0 : stats::Quantile(v, q);
 }
 
 absl::Status Validation(const Controller& c, const v1::ControlDataset& data, EvalResult* r) {

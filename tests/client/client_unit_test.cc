@@ -43,7 +43,7 @@ TEST(JsonWriterTest, NumbersRoundTrip) {
   EXPECT_EQ(json.str(), "[0.1,0.3333333333333333,12345.678]");
 }
 
-TEST(StatsTest, NearestRankPercentiles) {
+TEST(StatsTest, PercentilesInterpolateLinearly) {
   std::vector<double> v;
   for (int i = 1; i <= 1000; ++i) v.push_back(i);
   const Summary s = Summarize(v);
@@ -51,10 +51,11 @@ TEST(StatsTest, NearestRankPercentiles) {
   EXPECT_EQ(s.min, 1);
   EXPECT_EQ(s.max, 1000);
   EXPECT_DOUBLE_EQ(s.mean, 500.5);
-  EXPECT_EQ(s.p50, 500);
-  EXPECT_EQ(s.p90, 900);
-  EXPECT_EQ(s.p99, 990);
-  EXPECT_EQ(s.p999, 999);
+  EXPECT_DOUBLE_EQ(s.p50, 500.5);
+  EXPECT_DOUBLE_EQ(s.p90, 900.1);
+  EXPECT_DOUBLE_EQ(s.p99, 990.01);
+  EXPECT_DOUBLE_EQ(s.p999, 999.001);
+  EXPECT_DOUBLE_EQ(Summarize({1, 2, 3, 4}).p50, 2.5);
   EXPECT_EQ(Summarize({}).count, 0u);
   EXPECT_EQ(Summarize({7}).p99, 7);
 }

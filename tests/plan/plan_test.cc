@@ -290,7 +290,7 @@ TEST(Budget, EndsWithinBudgetPlusOneExpansion) {
       SCOPED_TRACE(absl::StrCat(planner, " ", budget_ms, " ms"));
       // One expansion is well under a millisecond; the 25 ms margin covers it plus setup (the
       // goal's attractive field for dirt_ma), result assembly and scheduling noise on a loaded
-      // machine. This is a wall-clock check (the issue asks for it).
+      // machine. The budget is wall time, so this is a wall-clock check.
       EXPECT_LE(r.stats.elapsed_s * 1000.0, budget_ms + 25.0);
       if (r.outcome != Outcome::kExactSolution) {
         EXPECT_GE(r.stats.elapsed_s * 1000.0, budget_ms);

@@ -1,5 +1,5 @@
 // Concurrency: 8 plans at once plus a stream of Predict calls, all on one in-process server.
-// Run under ThreadSanitizer with LCPLAN_SANITIZE=thread (see the report of issue 6).
+// Run under ThreadSanitizer with LCPLAN_SANITIZE=thread.
 #include <atomic>
 #include <chrono>
 #include <thread>

@@ -8,8 +8,8 @@
 //   rrt_lc     OMPL's control RRT with the learned controller as its DirectedControlSampler.
 //   sst        OMPL 1.5.2's control SST, untouched. Note: it samples plain random controls (not
 //              the DirectedControlSampler) and optimises path length (endpoint distance), not
-//              duration; its beaten witness representatives are never pruned (OMPL bug, see
-//              shared/reference/dirt_ompl.md §1.2). Reported cost_s is still the duration.
+//              duration; its beaten witness representatives are never pruned (a bug of
+//              OMPL 1.5.2's SST::solve). Reported cost_s is still the duration.
 //   rrt        OMPL's control RRT with SimpleDirectedControlSampler(k = blossom), untouched.
 //
 // Costs are durations: cost_s = sum(steps) * step_s (0.1 s). The straight-line bound and the DIRT

@@ -1,0 +1,1 @@
+lcplan_test(quantile_test SOURCES quantile_test.cc DEPS lcplan_stats)
