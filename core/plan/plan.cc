@@ -198,18 +198,134 @@ struct Run {
   }
 };
 
+// The outcome decided before planning, if any: a start or a goal in collision.
+std::optional<Outcome> EndpointOutcome(const WorldChecker& checker, const dynamics::Robot& robot,
+                                       const PlanQuery& query, std::string* message) {
+  if (!checker.StateFree(robot, query.start)) {
+    *message =
+        absl::StrFormat("start is %.3f m from an obstacle (radius %.3f m)",
+                        checker.ClearanceM(query.start.x, query.start.y), checker.radius_m());
+    return Outcome::kStartInvalid;
+  }
+  if (!checker.DiscFree(query.goal.x_m, query.goal.y_m)) {
+    *message =
+        absl::StrFormat("goal is %.3f m from an obstacle (radius %.3f m)",
+                        checker.ClearanceM(query.goal.x_m, query.goal.y_m), checker.radius_m());
+    return Outcome::kGoalInvalid;
+  }
+  return std::nullopt;
+}
+
+// The robot's state space over the map, valid where the disc (plus the step margin) is free.
+// Borrows `checker` and `robot`.
+oc::SpaceInformationPtr MakeSpace(const WorldChecker& checker, const dynamics::Robot& robot) {
+  oc::SpaceInformationPtr si = dynamics::MakeSpaceInformation(robot, checker.extent());
+  const double margin_m = StepMarginM(robot);
+  si->setStateValidityChecker([&checker, &robot, margin_m](const ob::State* s) {
+    return checker.StateFree(robot, dynamics::FromOmpl(robot, s), margin_m);
+  });
+  si->setStateValidityCheckingResolution(0.01);
+  return si;
+}
+
+ob::ProblemDefinitionPtr MakeProblem(const oc::SpaceInformationPtr& si,
+                                     const dynamics::Robot& robot, const dynamics::State& start,
+                                     const std::shared_ptr<SpecGoal>& goal) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(si);
+  dynamics::ToOmpl(robot, start, s.get());
+  pdef->addStartState(s);
+  pdef->setGoal(goal);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  return pdef;
+}
+
+// DIRT's improvements as they come: the cost trace, and on_improvement for each one that passes
+// ValidateTrajectory (the last of them kept, so that the final result is not checked again).
+struct Improvements {
+  std::vector<CostSample>* trace = nullptr;
+  std::optional<double> first_time_s;
+  std::optional<Trajectory> checked;
+};
+
+// Hooks DIRT to the world: edges checked step by step, improvements recorded in `out`.
+void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
+                const GoalSpec& goal, Run* run, const ImprovementFn& on_improvement,
+                Improvements* out) {
+  const dynamics::Robot& robot = world.robot;
+  const double margin_m = StepMarginM(robot);
+  dirt->SetEdgeValidator([&checker, &robot, margin_m](const std::vector<dynamics::State>& s) {
+    for (std::size_t i = 1; i < s.size(); ++i) {
+      if (!checker.StateFree(robot, s[i], margin_m)) return false;
+    }
+    return true;
+  });
+  dirt->SetImprovementCallback(
+      [&world, &goal, run, &on_improvement, out](const oc::PathControl& path, double /*cost_s*/,
+                                                 std::uint64_t /*iteration*/) {
+        run->MarkFirstSolution();
+        Trajectory t = FromPath(world.robot, path);
+        const CostSample sample{run->Elapsed(), run->iterations, t.cost_s()};
+        if (out->trace->empty()) out->first_time_s = sample.time_s;
+        out->trace->push_back(sample);
+        if (!on_improvement || !ValidateTrajectory(world, t, &goal).ok()) return;
+        on_improvement(sample, t);
+        out->checked = std::move(t);
+      });
+}
+
+// Stops at the cap, the deadline, a cancel, or the first solution when asked to; counts the
+// iterations that go on.
+ob::PlannerTerminationCondition Termination(Run* run, const CancelledFn& cancelled) {
+  return ob::PlannerTerminationCondition([run, &cancelled] {
+    if (run->max_iterations != 0 && run->iterations >= run->max_iterations) return true;
+    if (Clock::now() >= run->deadline) return true;
+    if (cancelled && cancelled()) {
+      run->cancelled = true;
+      return true;
+    }
+    if (run->stop_at_first && run->first_solution_s.has_value()) return true;
+    ++run->iterations;
+    return false;
+  });
+}
+
+// The problem's solution as the result's trajectory and outcome, checked once (skipped when it
+// is the last improvement, already checked); kNoSolution with an internal-error message when the
+// planner's trajectory fails the check.
+Outcome TakeSolution(const PlanWorld& world, const ob::ProblemDefinition& pdef,
+                     const GoalSpec& goal, const std::optional<Trajectory>& checked,
+                     PlanResult* result, std::string* message) {
+  if (!pdef.hasSolution()) return Outcome::kNoSolution;
+  const auto path = std::dynamic_pointer_cast<oc::PathControl>(pdef.getSolutionPath());
+  if (path == nullptr || path->getControlCount() == 0) return Outcome::kNoSolution;
+  result->trajectory = FromPath(world.robot, *path);
+  const bool exact = pdef.hasExactSolution();
+  const bool already_checked = exact && checked.has_value() && Same(*checked, result->trajectory);
+  if (absl::Status s = already_checked
+                           ? absl::OkStatus()
+                           : ValidateTrajectory(world, result->trajectory, exact ? &goal : nullptr);
+      !s.ok()) {
+    result->trajectory = Trajectory{};
+    result->trajectory.step_s = world.robot.step_s();
+    *message = absl::StrCat("internal error: the planner's trajectory is invalid: ", s.message());
+    return Outcome::kNoSolution;
+  }
+  return exact ? Outcome::kExactSolution : Outcome::kApproximateSolution;
+}
+
 }  // namespace
 
 PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const CancelledFn& cancelled,
                 const ImprovementFn& on_improvement) {
   const PlanQuery& query = valid.query();
+  const dynamics::Robot& robot = world.robot;
   Run run;
   run.start = Clock::now();
   run.deadline = run.start + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double, std::milli>(query.budget_ms));
   run.max_iterations = query.max_iterations;
   run.stop_at_first = query.stop_at_first_solution;
-  const dynamics::Robot& robot = world.robot;
 
   PlanResult result;
   result.trajectory.step_s = robot.step_s();
@@ -222,18 +338,12 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
     result.stats.elapsed_s = run.Elapsed();
     return result;
   };
+
+  // 1. Outcomes that need no planning.
   const WorldChecker checker(world);
-  if (!checker.StateFree(robot, query.start)) {
-    return finish(
-        Outcome::kStartInvalid,
-        absl::StrFormat("start is %.3f m from an obstacle (radius %.3f m)",
-                        checker.ClearanceM(query.start.x, query.start.y), checker.radius_m()));
-  }
-  if (!checker.DiscFree(query.goal.x_m, query.goal.y_m)) {
-    return finish(
-        Outcome::kGoalInvalid,
-        absl::StrFormat("goal is %.3f m from an obstacle (radius %.3f m)",
-                        checker.ClearanceM(query.goal.x_m, query.goal.y_m), checker.radius_m()));
+  std::string message;
+  if (std::optional<Outcome> o = EndpointOutcome(checker, robot, query, &message)) {
+    return finish(*o, std::move(message));
   }
   if (GoalSatisfied(query.goal, query.start)) {
     result.trajectory.states = {query.start};
@@ -244,105 +354,42 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
     return finish(Outcome::kExactSolution, "the start satisfies the goal");
   }
 
-  oc::SpaceInformationPtr si = dynamics::MakeSpaceInformation(robot, checker.extent());
-  const double margin_m = StepMarginM(robot);
-  si->setStateValidityChecker([&checker, &robot, margin_m](const ob::State* s) {
-    return checker.StateFree(robot, dynamics::FromOmpl(robot, s), margin_m);
-  });
-  si->setStateValidityCheckingResolution(0.01);
+  // 2. The planner and its problem.
+  oc::SpaceInformationPtr si = MakeSpace(checker, robot);
   absl::StatusOr<ob::PlannerPtr> planner = MakePlanner(world, valid, si);
   if (!planner.ok()) return finish(Outcome::kNoSolution, std::string(planner.status().message()));
   si->setup();
-
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  {
-    ob::ScopedState<> start(si);
-    dynamics::ToOmpl(robot, query.start, start.get());
-    pdef->addStartState(start);
-  }
   auto goal = std::make_shared<SpecGoal>(si, robot, query.goal);
   auto* dirt = dynamic_cast<Dirt*>(planner->get());
   if (dirt == nullptr) goal->SetObserver([&run] { run.MarkFirstSolution(); });
-  pdef->setGoal(goal);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-
-  std::optional<double> sample_first_time;
-  // The last improvement handed to on_improvement, checked before it was; the final trajectory is
-  // not checked again when it is that one.
-  std::optional<Trajectory> checked;
+  const ob::ProblemDefinitionPtr pdef = MakeProblem(si, robot, query.start, goal);
+  Improvements improvements;
+  improvements.trace = &result.stats.cost_trace;
   if (dirt != nullptr) {
-    dirt->SetEdgeValidator([&checker, &robot, margin_m](const std::vector<dynamics::State>& s) {
-      for (std::size_t i = 1; i < s.size(); ++i) {
-        if (!checker.StateFree(robot, s[i], margin_m)) return false;
-      }
-      return true;
-    });
-    dirt->SetImprovementCallback(
-        [&](const oc::PathControl& path, double /*cost_s*/, std::uint64_t /*iteration*/) {
-          run.MarkFirstSolution();
-          Trajectory t = FromPath(robot, path);
-          const CostSample sample{run.Elapsed(), run.iterations, t.cost_s()};
-          if (result.stats.cost_trace.empty()) sample_first_time = sample.time_s;
-          result.stats.cost_trace.push_back(sample);
-          if (!on_improvement || !ValidateTrajectory(world, t, &query.goal).ok()) return;
-          on_improvement(sample, t);
-          checked = std::move(t);
-        });
+    AttachDirt(dirt, world, checker, query.goal, &run, on_improvement, &improvements);
   }
   (*planner)->setProblemDefinition(pdef);
   (*planner)->setup();
 
-  const ob::PlannerTerminationCondition ptc([&run, &cancelled] {
-    if (run.max_iterations != 0 && run.iterations >= run.max_iterations) return true;
-    if (Clock::now() >= run.deadline) return true;
-    if (cancelled && cancelled()) {
-      run.cancelled = true;
-      return true;
-    }
-    if (run.stop_at_first && run.first_solution_s.has_value()) return true;
-    ++run.iterations;
-    return false;
-  });
-  const ob::PlannerStatus status = (*planner)->solve(ptc);
+  // 3. Solve.
+  const ob::PlannerStatus status = (*planner)->solve(Termination(&run, cancelled));
 
+  // 4. Statistics and the solution.
   result.stats.iterations = run.iterations;
-  result.stats.first_solution_s = sample_first_time ? sample_first_time : run.first_solution_s;
+  result.stats.first_solution_s =
+      improvements.first_time_s ? improvements.first_time_s : run.first_solution_s;
   result.stats.first_solution_iteration = run.first_solution_iteration;
-  if (dirt != nullptr) {
-    result.stats.tree_size = dirt->tree_size();
-  } else {
-    // OMPL's RRT and SST test the goal exactly once per node they add (and 1.5.2 SST never
-    // deletes nodes, see plan.h), so this counts the tree without the cost of getPlannerData.
-    result.stats.tree_size = 1 + goal->tests();
-  }
-
-  Outcome outcome = Outcome::kNoSolution;
-  std::string message = absl::StrCat("planner status: ", status.asString());
-  if (pdef->hasSolution()) {
-    const auto path = std::dynamic_pointer_cast<oc::PathControl>(pdef->getSolutionPath());
-    if (path != nullptr && path->getControlCount() > 0) {
-      result.trajectory = FromPath(robot, *path);
-      const bool exact = pdef->hasExactSolution();
-      outcome = exact ? Outcome::kExactSolution : Outcome::kApproximateSolution;
-      const bool already_checked =
-          exact && checked.has_value() && Same(*checked, result.trajectory);
-      if (absl::Status s = already_checked ? absl::OkStatus()
-                                           : ValidateTrajectory(world, result.trajectory,
-                                                                exact ? &query.goal : nullptr);
-          !s.ok()) {
-        result.trajectory = Trajectory{};
-        result.trajectory.step_s = robot.step_s();
-        outcome = Outcome::kNoSolution;
-        message =
-            absl::StrCat("internal error: the planner's trajectory is invalid: ", s.message());
-      }
-    }
-  }
+  // OMPL's RRT and SST test the goal exactly once per node they add (and 1.5.2 SST never deletes
+  // nodes, see plan.h), so 1 + tests counts their tree without the cost of getPlannerData.
+  result.stats.tree_size = dirt != nullptr ? dirt->tree_size() : 1 + goal->tests();
+  message = absl::StrCat("planner status: ", status.asString());
+  Outcome outcome = TakeSolution(world, *pdef, query.goal, improvements.checked, &result, &message);
   if (!result.trajectory.empty()) {
     const dynamics::State& end = result.trajectory.states.back();
     result.stats.goal_distance_m = std::hypot(end.x - query.goal.x_m, end.y - query.goal.y_m);
     result.stats.cost_s = result.trajectory.cost_s();
     if (outcome == Outcome::kExactSolution && dirt == nullptr) {
+      // OMPL's planners report no improvements: their one solution is the trace.
       result.stats.cost_trace.push_back({run.first_solution_s.value_or(run.Elapsed()),
                                          run.first_solution_iteration.value_or(0),
                                          result.stats.cost_s});
