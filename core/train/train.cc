@@ -228,6 +228,118 @@ std::vector<int> ValidationIndices(int n, uint64_t seed, double share) {
   return perm;
 }
 
+namespace {
+
+// The examples not in `val`, in order.
+std::vector<int> Complement(int n, const std::vector<int>& val) {
+  std::vector<bool> is_val(static_cast<size_t>(n), false);
+  for (int i : val) is_val[i] = true;
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i) {
+    if (!is_val[i]) out.push_back(i);
+  }
+  return out;
+}
+
+// One pass over `train` (shuffled first) in mini-batches, one Adam step each; the mean training
+// loss per example.
+double TrainEpoch(const Problem& p, const TrainOptions& options, double learning_rate,
+                  std::mt19937_64& shuffle_rng, std::vector<int>& train, Mlp& mlp) {
+  Shuffle(train, shuffle_rng);
+  double train_loss = 0.0;
+  const int batches = std::max(1, static_cast<int>(train.size()) / options.batch_size);
+  for (int bi = 0; bi < batches; ++bi) {
+    // The last batch takes the remainder, so every example is used and no batch has size 1.
+    const auto first = train.begin() + static_cast<long>(bi) * options.batch_size;
+    const auto last = bi + 1 == batches ? train.end() : first + options.batch_size;
+    const std::vector<int> idx(first, last);
+    const Eigen::MatrixXd out = mlp.Forward(Columns(p.x, idx), true);
+    Eigen::MatrixXd d_out;
+    const LossParts l = Loss(p, options, out, idx, &d_out);
+    train_loss += (l.control_duration + options.state_loss_weight * l.state) * idx.size();
+    mlp.ZeroGrad();
+    mlp.Backward(d_out);
+    mlp.AdamStep(learning_rate);
+  }
+  return train_loss / train.size();
+}
+
+// Early stopping and learning-rate decay on the validation loss; keeps the best epoch's weights.
+class BestEpoch {
+ public:
+  BestEpoch(const TrainOptions& options, const Mlp& mlp)
+      : options_(options),
+        learning_rate_(options.learning_rate),
+        params_(mlp.Parameters()),
+        running_stats_(mlp.RunningStats()) {}
+
+  double learning_rate() const { return learning_rate_; }
+  int epoch() const { return epoch_; }
+  const EpochStats& stats() const { return stats_; }
+
+  // Records epoch `st` of `mlp`; false when training should stop (patience exhausted).
+  bool Update(const EpochStats& st, const Mlp& mlp) {
+    if (st.validation_loss < best_) {
+      best_ = st.validation_loss;
+      epoch_ = st.epoch;
+      params_ = mlp.Parameters();
+      running_stats_ = mlp.RunningStats();
+      stats_ = st;
+      since_best_ = since_decay_ = 0;
+      return true;
+    }
+    ++since_best_;
+    if (++since_decay_ >= options_.plateau_epochs) {
+      learning_rate_ = std::max(options_.min_learning_rate, 0.5 * learning_rate_);
+      since_decay_ = 0;
+    }
+    return since_best_ < options_.patience_epochs;
+  }
+  // Puts the best epoch's weights back into `mlp`.
+  void Restore(Mlp& mlp) const {
+    mlp.SetParameters(params_);
+    mlp.SetRunningStats(running_stats_);
+  }
+
+ private:
+  const TrainOptions& options_;
+  double learning_rate_;
+  double best_ = std::numeric_limits<double>::infinity();
+  int epoch_ = 0, since_best_ = 0, since_decay_ = 0;
+  std::vector<double> params_, running_stats_;
+  EpochStats stats_;
+};
+
+// The inference model: normalisation ranges, folded layers and the dataset's metadata.
+void WriteModel(const Problem& p, const v1::ControlDataset& data, const Mlp& mlp,
+                v1::ControllerModel* model) {
+  *model->mutable_robot() = data.robot();
+  const char* in_names[7] = {"delta_r_m",       "delta_phi_rad",    "delta_theta_rad",
+                             "v_goal_left_mps", "v_goal_right_mps", "v_init_left_mps",
+                             "v_init_right_mps"};
+  for (int k = 0; k < p.input_dim; ++k) {
+    model->add_input_names(in_names[k]);
+    model->add_input_min(p.in_min[k]);
+    model->add_input_max(p.in_max[k]);
+  }
+  const bool first = p.input_dim == 3;
+  const char* out_names[3] = {first ? "v_left_mps" : "a_left_mps2",
+                              first ? "v_right_mps" : "a_right_mps2", "duration_s"};
+  for (int k = 0; k < 3; ++k) {
+    model->add_output_names(out_names[k]);
+    model->add_output_min(p.out_min[k]);
+    model->add_output_max(p.out_max[k]);
+  }
+  for (v1::DenseLayer& l : mlp.Fold()) *model->add_layers() = std::move(l);
+  model->set_t_min_s(p.out_min[2]);
+  model->set_t_max_s(p.out_max[2]);
+  *model->mutable_velocity_histogram() = data.velocity_histogram();
+  *model->mutable_datagen() = data.info();
+  *model->mutable_reachable() = data.reachable();
+}
+
+}  // namespace
+
 absl::StatusOr<TrainResult> TrainController(const v1::ControlDataset& data,
                                             const TrainOptions& options) {
   if (absl::Status s = CheckOptions(options); !s.ok()) return s;
@@ -235,16 +347,14 @@ absl::StatusOr<TrainResult> TrainController(const v1::ControlDataset& data,
   if (!problem.ok()) return problem.status();
   const Problem& p = *problem;
   const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+
+  // 1. The split and the network.
   const int n = static_cast<int>(p.x.cols());
-  std::vector<int> val = ValidationIndices(n, options.seed, options.validation_share);
-  std::vector<int> train;
-  {
-    std::vector<bool> is_val(static_cast<size_t>(n), false);
-    for (int i : val) is_val[i] = true;
-    for (int i = 0; i < n; ++i) {
-      if (!is_val[i]) train.push_back(i);
-    }
-  }
+  const std::vector<int> val = ValidationIndices(n, options.seed, options.validation_share);
+  std::vector<int> train = Complement(n, val);
   std::vector<int> hidden = options.hidden;
   if (hidden.empty()) {
     hidden = p.input_dim == 3 ? std::vector<int>{64, 16} : std::vector<int>{64, 32};
@@ -253,102 +363,46 @@ absl::StatusOr<TrainResult> TrainController(const v1::ControlDataset& data,
   std::mt19937_64 shuffle_rng(MixSeed(options.seed, 103));
   const Eigen::MatrixXd x_val = Columns(p.x, val);
 
+  // 2. Epochs until the validation loss stops improving.
   TrainResult result;
-  double lr = options.learning_rate, best = std::numeric_limits<double>::infinity();
-  int best_epoch = 0, since_best = 0, since_decay = 0;
-  std::vector<double> best_params = mlp.Parameters(), best_stats = mlp.RunningStats();
-  EpochStats best_stats_epoch;
+  BestEpoch best(options, mlp);
   for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
-    Shuffle(train, shuffle_rng);
-    double train_loss = 0.0;
-    const int batches = std::max(1, static_cast<int>(train.size()) / options.batch_size);
-    for (int bi = 0; bi < batches; ++bi) {
-      // The last batch takes the remainder, so every example is used and no batch has size 1.
-      const auto first = train.begin() + static_cast<long>(bi) * options.batch_size;
-      const auto last = bi + 1 == batches ? train.end() : first + options.batch_size;
-      const std::vector<int> idx(first, last);
-      const Eigen::MatrixXd out = mlp.Forward(Columns(p.x, idx), true);
-      Eigen::MatrixXd d_out;
-      const LossParts l = Loss(p, options, out, idx, &d_out);
-      train_loss += (l.control_duration + options.state_loss_weight * l.state) * idx.size();
-      mlp.ZeroGrad();
-      mlp.Backward(d_out);
-      mlp.AdamStep(lr);
-    }
     EpochStats st;
     st.epoch = epoch;
-    st.train_loss = train_loss / train.size();
+    st.learning_rate = best.learning_rate();
+    st.train_loss = TrainEpoch(p, options, st.learning_rate, shuffle_rng, train, mlp);
     const LossParts vl = Loss(p, options, mlp.Forward(x_val, false), val, nullptr);
     st.validation_control_duration_mse = vl.control_duration;
     st.validation_state_mse = vl.state;
     st.validation_loss = vl.control_duration + options.state_loss_weight * vl.state;
-    st.learning_rate = lr;
-    st.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    st.elapsed_s = elapsed_s();
     result.curve.push_back(st);
     if (options.on_epoch) options.on_epoch(st);
-    if (st.validation_loss < best) {
-      best = st.validation_loss;
-      best_epoch = epoch;
-      best_params = mlp.Parameters();
-      best_stats = mlp.RunningStats();
-      best_stats_epoch = st;
-      since_best = since_decay = 0;
-    } else {
-      ++since_best;
-      if (++since_decay >= options.plateau_epochs) {
-        lr = std::max(options.min_learning_rate, 0.5 * lr);
-        since_decay = 0;
-      }
-      if (since_best >= options.patience_epochs) break;
-    }
+    if (!best.Update(st, mlp)) break;
   }
-  mlp.SetParameters(best_params);
-  mlp.SetRunningStats(best_stats);
+  best.Restore(mlp);
 
-  v1::ControllerModel& model = result.model;
-  *model.mutable_robot() = data.robot();
-  const char* in_names[7] = {"delta_r_m",       "delta_phi_rad",    "delta_theta_rad",
-                             "v_goal_left_mps", "v_goal_right_mps", "v_init_left_mps",
-                             "v_init_right_mps"};
-  for (int k = 0; k < p.input_dim; ++k) {
-    model.add_input_names(in_names[k]);
-    model.add_input_min(p.in_min[k]);
-    model.add_input_max(p.in_max[k]);
-  }
-  const bool first = p.input_dim == 3;
-  const char* out_names[3] = {first ? "v_left_mps" : "a_left_mps2",
-                              first ? "v_right_mps" : "a_right_mps2", "duration_s"};
-  for (int k = 0; k < 3; ++k) {
-    model.add_output_names(out_names[k]);
-    model.add_output_min(p.out_min[k]);
-    model.add_output_max(p.out_max[k]);
-  }
-  for (v1::DenseLayer& l : mlp.Fold()) *model.add_layers() = std::move(l);
-  model.set_t_min_s(p.out_min[2]);
-  model.set_t_max_s(p.out_max[2]);
-  *model.mutable_velocity_histogram() = data.velocity_histogram();
-  *model.mutable_datagen() = data.info();
-  *model.mutable_reachable() = data.reachable();
-  v1::TrainingInfo* info = model.mutable_training();
+  // 3. The model and how it was made.
+  WriteModel(p, data, mlp, &result.model);
+  const EpochStats& b = best.stats();
+  v1::TrainingInfo* info = result.model.mutable_training();
   info->set_seed(options.seed);
   info->set_epochs(static_cast<uint32_t>(result.curve.size()));
   info->set_batch_size(static_cast<uint32_t>(options.batch_size));
   info->set_learning_rate(options.learning_rate);
   info->set_train_examples(train.size());
   info->set_validation_examples(val.size());
-  info->set_train_loss(best_stats_epoch.train_loss);
-  info->set_validation_loss(best_stats_epoch.validation_loss);
-  info->set_control_duration_mse(best_stats_epoch.validation_control_duration_mse);
-  info->set_state_mse(best_stats_epoch.validation_state_mse);
-  info->set_combined_mse(best_stats_epoch.validation_control_duration_mse +
-                         best_stats_epoch.validation_state_mse);
+  info->set_train_loss(b.train_loss);
+  info->set_validation_loss(b.validation_loss);
+  info->set_control_duration_mse(b.validation_control_duration_mse);
+  info->set_state_mse(b.validation_state_mse);
+  info->set_combined_mse(b.validation_control_duration_mse + b.validation_state_mse);
   info->set_created_unix_s(static_cast<int64_t>(std::time(nullptr)));
   info->set_command(options.command);
-  info->set_elapsed_s(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  info->set_elapsed_s(elapsed_s());
   info->set_state_loss_weight(options.state_loss_weight);
   for (double w : options.output_weights) info->add_output_weights(w);
-  info->set_best_epoch(static_cast<uint32_t>(best_epoch));
+  info->set_best_epoch(static_cast<uint32_t>(best.epoch()));
   for (int h : hidden) info->add_hidden_sizes(static_cast<uint32_t>(h));
   info->set_validation_share(options.validation_share);
   info->set_max_epochs(static_cast<uint32_t>(options.max_epochs));
