@@ -22,7 +22,7 @@ SCEN="$ROOT/data/maps/$MAP.map.scen"
 fail() { echo "demo: $*" >&2; exit 1; }
 
 # Refuse clearly, never fake: every piece must be real and present.
-[ -x "$SERVER" ] || fail "$SERVER is missing: it is built once the planner (core/plan), maps and learned-controller modules exist (make build)"
+[ -x "$SERVER" ] || fail "$SERVER is missing (make build builds it)"
 [ -x "$CLIENT" ] || fail "$CLIENT is missing (make build)"
 [ -f "$ROOT/models/$MODEL.lcm" ] || fail "models/$MODEL.lcm is missing: train the controller models first (make models)"
 [ -f "$BUILD_DIR/maps/$MAP.lcmap" ] || fail "$BUILD_DIR/maps/$MAP.lcmap is missing: make build bundles data/maps/*.map (deploy/bundle-maps.sh)"
