@@ -89,12 +89,16 @@ std::string RunJson(const Args& a, const std::string& robot, const Run& r) {
       ",\"cost_s\":", solved ? Num(s.cost_s) : "null",
       ",\"first_solution_s\":", s.first_solution_s ? Num(*s.first_solution_s) : "null",
       ",\"first_solution_iteration\":", Opt(s.first_solution_iteration),
+      ",\"first_solution_cost_s\":",
+      s.cost_trace.empty() ? "null" : Num(s.cost_trace.front().cost_s),
       ",\"iterations\":", s.iterations, ",\"tree_size\":", s.tree_size,
       ",\"elapsed_s\":", Num(s.elapsed_s), ",\"iterations_per_s\":", Num(ips),
       ",\"improvements\":", s.cost_trace.size(), ",\"goal_distance_m\":", Num(s.goal_distance_m),
       ",\"straight_line_bound_s\":", Num(s.straight_line_bound_s),
       ",\"lower_bound_s\":", Num(r.problem.lower_bound_s),
-      ",\"shortest_path_m\":", Num(r.problem.shortest_path_m), ",\"cost_over_lower_bound\":",
+      ",\"shortest_path_m\":", Num(r.problem.shortest_path_m),
+      ",\"bottleneck_clearance_m\":", Num(r.problem.bottleneck_clearance_m),
+      ",\"cost_over_lower_bound\":",
       solved && r.problem.lower_bound_s > 0 ? Num(s.cost_s / r.problem.lower_bound_s) : "null",
       "}");
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #if defined(__x86_64__)
@@ -261,6 +262,8 @@ absl::Status Controller::Init(std::string_view name) {
     if (velocity_total_ == 0) return Invalid(name, "velocity_histogram: all counts are zero");
   }
 
+  if (absl::Status s = InitWaypointGroups(name); !s.ok()) return s;
+
   // Reachable region.
   const v1::ReachableRegion& r = model_.reachable();
   const uint64_t cells = uint64_t{r.bins_r()} * r.bins_phi() * r.bins_theta();
@@ -280,6 +283,76 @@ absl::Status Controller::Init(std::string_view name) {
     region_cumulative_.push_back(total);
   }
   return absl::OkStatus();
+}
+
+absl::Status Controller::InitWaypointGroups(std::string_view name) {
+  const int n = model_.waypoint_groups_size();
+  if (n == 0) return absl::OkStatus();
+  if (robot_.system() != dynamics::System::kSecondOrder) {
+    return Invalid(name, "waypoint_groups: only second-order models have them");
+  }
+  const double v = robot_.wheel_speed_max_mps();
+  for (int i = 0; i < n; ++i) {
+    const v1::WaypointGroup& g = model_.waypoint_groups(i);
+    const bool finite = std::all_of(g.end_states().begin(), g.end_states().end(),
+                                    [](float x) { return std::isfinite(x); });
+    if (g.end_states_size() == 0 || g.end_states_size() % 5 != 0 || !finite ||
+        !(std::abs(g.init_v_left_mps()) <= v) || !(std::abs(g.init_v_right_mps()) <= v)) {
+      return Invalid(name, absl::StrFormat("waypoint_groups %d: want initial wheel speeds within "
+                                           "+-%g m/s and a non-empty list of finite 5-value end "
+                                           "states",
+                                           i, v));
+    }
+  }
+  group_grid_side_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
+  group_grid_.assign(static_cast<size_t>(group_grid_side_) * group_grid_side_, {});
+  for (int i = 0; i < n; ++i) {
+    const v1::WaypointGroup& g = model_.waypoint_groups(i);
+    group_grid_[GroupCell(g.init_v_left_mps(), g.init_v_right_mps())].push_back(i);
+  }
+  return absl::OkStatus();
+}
+
+size_t Controller::GroupCell(double v_left_mps, double v_right_mps) const {
+  return static_cast<size_t>(GroupAxisCell(v_right_mps)) * group_grid_side_ +
+         GroupAxisCell(v_left_mps);
+}
+
+int Controller::GroupAxisCell(double v_mps) const {
+  const double v = robot_.wheel_speed_max_mps();
+  const double c = std::floor((v_mps + v) / (2.0 * v) * group_grid_side_);
+  // NaN goes to cell 0.
+  return std::isnan(c) ? 0 : static_cast<int>(std::clamp(c, 0.0, group_grid_side_ - 1.0));
+}
+
+int Controller::NearestWaypointGroup(double v_left_mps, double v_right_mps) const {
+  if (group_grid_side_ == 0) return -1;
+  const double cell_mps = 2.0 * robot_.wheel_speed_max_mps() / group_grid_side_;
+  const int cx = GroupAxisCell(v_left_mps), cy = GroupAxisCell(v_right_mps);
+  int best = -1;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  // Rings of cells around the query's cell; a group in ring k + 1 is at least k cells away.
+  for (int k = 0; k <= group_grid_side_; ++k) {
+    if (best >= 0 && best_d2 <= (k - 1) * cell_mps * (k - 1) * cell_mps) break;
+    for (int y = cy - k; y <= cy + k; ++y) {
+      for (int x = cx - k; x <= cx + k; ++x) {
+        if (std::max(std::abs(x - cx), std::abs(y - cy)) != k) continue;
+        if (x < 0 || y < 0 || x >= group_grid_side_ || y >= group_grid_side_) continue;
+        for (int i : group_grid_[static_cast<size_t>(y) * group_grid_side_ + x]) {
+          const v1::WaypointGroup& g = model_.waypoint_groups(i);
+          const double dl = g.init_v_left_mps() - v_left_mps;
+          const double dr = g.init_v_right_mps() - v_right_mps;
+          const double d2 = dl * dl + dr * dr;
+          if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+            best_d2 = d2;
+            best = i;
+          }
+        }
+      }
+    }
+  }
+  // Non-finite speeds: every distance is NaN; fall back to the first group.
+  return best >= 0 ? best : 0;
 }
 
 absl::Status Controller::CheckRobot(const dynamics::Robot& robot) const {
@@ -451,6 +524,7 @@ void Controller::SampleGoalWheelSpeeds(std::mt19937_64& rng, double* v_left_mps,
 
 dynamics::State Controller::SampleWaypoint(const dynamics::State& from,
                                            std::mt19937_64& rng) const {
+  if (group_grid_side_ > 0) return SampleGroupWaypoint(from, rng);
   const v1::ReachableRegion& r = model_.reachable();
   const double u = UniformUnit(rng) * region_cumulative_.back();
   const size_t k =
@@ -473,6 +547,54 @@ dynamics::State Controller::SampleWaypoint(const dynamics::State& from,
   w.theta = dynamics::WrapAngle(from.theta + dtheta);
   SampleGoalWheelSpeeds(rng, &w.v_left, &w.v_right);
   return w;
+}
+
+dynamics::State Controller::NearestReachable(const dynamics::State& from,
+                                             const dynamics::State& target) const {
+  if (group_grid_side_ == 0) return target;
+  const v1::WaypointGroup& g =
+      model_.waypoint_groups(NearestWaypointGroup(from.v_left, from.v_right));
+  const double c = std::cos(from.theta), s = std::sin(from.theta);
+  // The target in from's body frame.
+  const double dx = target.x - from.x, dy = target.y - from.y;
+  const double tx = c * dx + s * dy, ty = -s * dx + c * dy;
+  const double tt = dynamics::WrapAngle(target.theta - from.theta);
+  const double inv_e = 1.0 / std::max(model_.datagen().epsilon_e_m(), 1e-6);
+  const double inv_r = 1.0 / std::max(model_.datagen().epsilon_r_rad(), 1e-6);
+  const float* e = g.end_states().data();
+  const int count = g.end_states_size() / 5;
+  int best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < count; ++k) {
+    const float* q = e + 5 * k;
+    const double cost =
+        std::hypot(q[0] - tx, q[1] - ty) * inv_e + std::abs(dynamics::WrapAngle(q[2] - tt)) * inv_r;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = k;
+    }
+  }
+  return FromBody(from, e + 5 * best);
+}
+
+dynamics::State Controller::FromBody(const dynamics::State& from, const float* e) {
+  const double c = std::cos(from.theta), s = std::sin(from.theta);
+  dynamics::State w;
+  w.x = from.x + c * e[0] - s * e[1];
+  w.y = from.y + s * e[0] + c * e[1];
+  w.theta = dynamics::WrapAngle(from.theta + e[2]);
+  w.v_left = e[3];
+  w.v_right = e[4];
+  return w;
+}
+
+dynamics::State Controller::SampleGroupWaypoint(const dynamics::State& from,
+                                                std::mt19937_64& rng) const {
+  const v1::WaypointGroup& g =
+      model_.waypoint_groups(NearestWaypointGroup(from.v_left, from.v_right));
+  const int count = g.end_states_size() / 5;
+  const int k = std::min(count - 1, static_cast<int>(UniformUnit(rng) * count));
+  return FromBody(from, g.end_states().data() + 5 * k);
 }
 
 }  // namespace lcplan::learn

@@ -1,6 +1,8 @@
 #include "lcplan/map/distance_field.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -10,6 +12,76 @@ namespace {
 
 int64_t FloorDiv(int64_t n, int64_t d) {  // d > 0
   return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
+
+// Cells whose nearest obstacle centre is more than this many cells away get the safe bound
+// (centre distance - half the cell diagonal) instead of the exact distance to the squares: they
+// are metres from any gap a robot must squeeze through.
+constexpr int kExactCells = 32;
+// A square whose centre is at distance d is at least d - sqrt(2) / 2 away and the nearest centre's
+// square at most D - 1 / 2: only centres within D + (sqrt(2) - 1) / 2 can hold the nearest square.
+constexpr double kAnnulusCells = 0.20710678118654757;
+
+struct Offset {
+  int dx = 0;
+  int dy = 0;
+  double square_distance = 0.0;  // cells, from the origin cell's centre to the offset cell
+};
+
+// Integer offsets within kExactCells + 1 cells, ordered by centre distance, and for each squared
+// centre distance the first offset at or beyond it. Built once, immutable.
+struct OffsetTable {
+  std::vector<Offset> offsets;
+  std::vector<int64_t> d2;
+  std::vector<size_t> first_at;  // indexed by squared distance
+  OffsetTable() {
+    const int m = kExactCells + 1;
+    for (int dy = -m; dy <= m; ++dy) {
+      for (int dx = -m; dx <= m; ++dx) {
+        const int64_t q = int64_t{dx} * dx + int64_t{dy} * dy;
+        if (q > int64_t{m} * m) continue;
+        const double ex = std::max(std::abs(dx) - 0.5, 0.0), ey = std::max(std::abs(dy) - 0.5, 0.0);
+        offsets.push_back({dx, dy, std::hypot(ex, ey)});
+        d2.push_back(q);
+      }
+    }
+    std::vector<size_t> order(offsets.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return d2[a] < d2[b]; });
+    std::vector<Offset> o;
+    std::vector<int64_t> q;
+    for (size_t i : order) {
+      o.push_back(offsets[i]);
+      q.push_back(d2[i]);
+    }
+    offsets = std::move(o);
+    d2 = std::move(q);
+    first_at.assign(static_cast<size_t>(m) * m + 2, offsets.size());
+    for (size_t i = offsets.size(); i-- > 0;) first_at[d2[i]] = i;
+    for (size_t k = first_at.size() - 1; k-- > 0;)
+      first_at[k] = std::min(first_at[k], first_at[k + 1]);
+  }
+};
+
+const OffsetTable& Offsets() {
+  static const OffsetTable table;
+  return table;
+}
+
+// Distance, in cells, from the centre of free cell (col, row) to the nearest blocked or outside
+// square, given the squared distance d2 > 0 to the nearest blocked/outside cell CENTRE.
+double SquareClearanceCells(const GridMap& map, int col, int row, int64_t d2) {
+  const double d = std::sqrt(static_cast<double>(d2));
+  if (d > kExactCells) return d - std::sqrt(0.5);
+  const OffsetTable& t = Offsets();
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = t.first_at[d2]; i < t.offsets.size(); ++i) {
+    if (static_cast<double>(t.d2[i]) > (d + kAnnulusCells) * (d + kAnnulusCells) + 1e-9) break;
+    const Offset& o = t.offsets[i];
+    const int c = col + o.dx, r = row + o.dy;
+    if (!map.InBounds(c, r) || map.IsBlocked(c, r)) best = std::min(best, o.square_distance);
+  }
+  return best;
 }
 
 }  // namespace
@@ -87,7 +159,7 @@ DistanceField DistanceField::Compute(const GridMap& map) {
         f.clearance_m_[cell] =
             d2 == 0
                 ? 0.0f
-                : static_cast<float>((std::sqrt(static_cast<double>(d2)) - 0.5) * f.resolution_m_);
+                : static_cast<float>(SquareClearanceCells(map, u - 1, row, d2) * f.resolution_m_);
       }
       if (u == t[q]) --q;
     }

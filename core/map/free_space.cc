@@ -1,5 +1,6 @@
 #include "lcplan/map/free_space.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -149,6 +150,75 @@ absl::StatusOr<double> FreeSpace::ShortestPathLengthM(double ax_m, double ay_m, 
     }
   }
   return absl::NotFoundError("no grid path between start and goal");
+}
+
+namespace {
+
+// Union-find over cell indices (path halving, union by size).
+class DisjointSets {
+ public:
+  explicit DisjointSets(size_t n) : parent_(n), size_(n, 1) {
+    for (size_t i = 0; i < n; ++i) parent_[i] = static_cast<uint32_t>(i);
+  }
+  uint32_t Find(uint32_t x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void Union(uint32_t a, uint32_t b) {
+    a = Find(a);
+    b = Find(b);
+    if (a == b) return;
+    if (size_[a] < size_[b]) std::swap(a, b);
+    parent_[b] = a;
+    size_[a] += size_[b];
+  }
+
+ private:
+  std::vector<uint32_t> parent_;
+  std::vector<uint32_t> size_;
+};
+
+}  // namespace
+
+absl::StatusOr<double> BottleneckClearanceM(const DistanceField& field, double ax_m, double ay_m,
+                                            double bx_m, double by_m) {
+  const int w = field.width(), h = field.height();
+  const double res = field.resolution_m();
+  const auto cell_of = [&](double x, double y, const char* which) -> absl::StatusOr<uint32_t> {
+    const double cx = x / res, cy = y / res;
+    if (!(cx >= 0.0 && cy >= 0.0 && cx < w && cy < h)) {
+      return absl::InvalidArgumentError(absl::StrCat(which, " is outside the map"));
+    }
+    const uint32_t i = static_cast<uint32_t>(static_cast<int>(cy) * w + static_cast<int>(cx));
+    if (field.clearance_m(i) <= 0.0f) {
+      return absl::InvalidArgumentError(absl::StrCat(which, " is in a blocked cell"));
+    }
+    return i;
+  };
+  absl::StatusOr<uint32_t> a = cell_of(ax_m, ay_m, "a"), b = cell_of(bx_m, by_m, "b");
+  if (!a.ok()) return a.status();
+  if (!b.ok()) return b.status();
+  // Add cells from the widest down; the clearance at which a and b first join is the answer.
+  std::vector<uint32_t> order;
+  for (uint32_t i = 0; i < static_cast<uint32_t>(w) * h; ++i) {
+    if (field.clearance_m(i) > 0.0f) order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    const float cx = field.clearance_m(x), cy = field.clearance_m(y);
+    return cx != cy ? cx > cy : x < y;
+  });
+  DisjointSets sets(static_cast<size_t>(w) * h);
+  std::vector<uint8_t> added(static_cast<size_t>(w) * h, 0);
+  for (uint32_t i : order) {
+    added[i] = 1;
+    const int c = static_cast<int>(i % w), r = static_cast<int>(i / w);
+    if (c > 0 && added[i - 1]) sets.Union(i, i - 1);
+    if (c + 1 < w && added[i + 1]) sets.Union(i, i + 1);
+    if (r > 0 && added[i - w]) sets.Union(i, i - w);
+    if (r + 1 < h && added[i + w]) sets.Union(i, i + w);
+    if (added[*a] && added[*b] && sets.Find(*a) == sets.Find(*b)) return field.clearance_m(i);
+  }
+  return 0.0;  // a and b lie in different components of the free cells
 }
 
 }  // namespace lcplan::map

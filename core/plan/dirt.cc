@@ -411,8 +411,12 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
         const State end = robot_.Propagate(n->x, e.control, e.steps);
         n->pending.push_back({e, end, m.goal->HeuristicS(end)});
       }
+      // back() is tried first: exploitative edges, then the rest by lowest h(end).
       std::stable_sort(n->pending.begin(), n->pending.end(),
-                       [](const Candidate& a, const Candidate& b) { return a.h > b.h; });
+                       [](const Candidate& a, const Candidate& b) {
+                         if (a.edge.exploit != b.edge.exploit) return b.edge.exploit;
+                         return a.h > b.h;
+                       });
     }
     while (!n->pending.empty()) {
       const Candidate c = n->pending.back();
@@ -457,7 +461,7 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
           }
         }
       }
-      if (v->h < n->h) {
+      if (v->h < n->h || c.edge.exploit) {
         m.child_ext = true;
         m.sel = v;
       }

@@ -2,7 +2,8 @@
 // control::SpaceInformation made by dynamics::MakeSpaceInformation. It follows the authors'
 // public ML4KP implementation of DIRT, with the branch-and-bound test on the NEW
 // edge end's heuristic (ML4KP-devel's fix of the public release):
-//   - selection: greedy continuation from the last child if it improved on its parent's h;
+//   - selection: greedy continuation from the last child if it improved on its parent's h (or
+//     came from an exploit edge, see below);
 //     otherwise a uniform (x, y) sample, the active nodes whose dominance-informed region (a disc
 //     of radius r around the node's position) contains it, else those containing the sample's
 //     nearest node, else the nearest node; uniform among them.
@@ -10,6 +11,9 @@
 //     true); later selections generate one (first = false). Candidates stay stored with the node
 //     and are tried best-heuristic-first until one survives branch-and-bound (f = g + c + h(end) >
 //     best cost), pruning (its region inside a better node's) and the validity check of every step.
+//     Edges marked exploit (lc_ma's medial-axis edge) are tried before the others: the
+//     exploitative first propagation of the blossom follows the medial axis's cost-to-go around
+//     obstacles, where the Euclidean h would send the tree into dead ends.
 //   - cost g = sum(steps) * step_s; h = SpecGoal::HeuristicS (admissible); f = g + h.
 //   - a new best solution prunes (branch and bound) every leaf with f > best, except the best path.
 // The problem's goal must be a SpecGoal. Solutions go to the ProblemDefinition as PathControl

@@ -151,6 +151,10 @@ std::vector<PlannerEntry> BuildRegistry() {
   ma.push_back(Param("medial_forward_speed", Type::kBool, 1, "0,1",
                      "second order: the medial-axis waypoint asks for top forward wheel speeds "
                      "instead of a sample of the dataset's velocity histogram"));
+  ma.push_back(Param("medial_reachable", Type::kBool, 1, "0,1",
+                     "second order: aim at the state nearest to the medial-axis waypoint that the "
+                     "robot reaches from its current wheel speeds (the model's waypoint groups), "
+                     "with that state's wheel speeds; 0: the waypoint itself"));
   list.push_back(Entry(
       "dirt_ma",
       "DIRT with blossom, first blossom edge towards the medial-axis waypoint, the "
@@ -159,7 +163,8 @@ std::vector<PlannerEntry> BuildRegistry() {
       DirtFactory("dirt_ma",
                   [](const PlanWorld& world, const PlanQuery& query, const ParamValues& params) {
                     return MakeMedialExpander(world, query.goal, params.Double("medial_weight"),
-                                              params.Bool("medial_forward_speed"));
+                                              params.Bool("medial_forward_speed"),
+                                              params.Bool("medial_reachable"));
                   })));
   list.push_back(
       Entry("rrt_lc", "OMPL control RRT with the learned DirectedControlSampler", true,

@@ -1,19 +1,32 @@
 #include "lcplan/plan/problems.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "absl/strings/str_format.h"
 #include "core/plan/world_checker.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/map/free_space.h"
 
 namespace lcplan::plan {
 
 namespace {
 
-// Completes a candidate problem with its lower bound; false when start and goal are not
-// connected.
-bool Complete(const WorldChecker& checker, const dynamics::Robot& robot, Problem* p) {
+// Completes a candidate problem with its bottleneck clearance and lower bound; false when start
+// and goal are not connected at the effective clearance.
+bool Complete(const PlanWorld& world, const WorldChecker& checker, const ProblemOptions& options,
+              Problem* p) {
+  p->bottleneck_clearance_m = std::numeric_limits<double>::infinity();
+  if (world.bundle != nullptr) {
+    const absl::StatusOr<double> b = map::BottleneckClearanceM(
+        world.bundle->distance_field(), p->start.x, p->start.y, p->goal.x_m, p->goal.y_m);
+    const double needed =
+        checker.radius_m() + options.clearance_margin_cells * world.bundle->resolution_m();
+    if (!b.ok() || *b < needed) return false;
+    p->bottleneck_clearance_m = *b;
+  }
+  const dynamics::Robot& robot = world.robot;
   const double len = checker.ShortestPathM(p->start.x, p->start.y, p->goal.x_m, p->goal.y_m);
   if (len < 0.0) return false;
   p->shortest_path_m = len;
@@ -52,7 +65,7 @@ absl::StatusOr<std::vector<Problem>> GenerateProblems(const PlanWorld& world, in
       continue;
     }
     if (!checker.SameComponent(p.start.x, p.start.y, p.goal.x_m, p.goal.y_m)) continue;
-    if (!Complete(checker, world.robot, &p)) continue;
+    if (!Complete(world, checker, options, &p)) continue;
     p.index = static_cast<int>(out.size());
     out.push_back(p);
   }
@@ -85,7 +98,7 @@ absl::StatusOr<std::vector<Problem>> ProblemsFromScenarios(
     if (!checker.DiscFree(p.start.x, p.start.y, margin) ||
         !checker.DiscFree(p.goal.x_m, p.goal.y_m) ||
         !checker.SameComponent(p.start.x, p.start.y, p.goal.x_m, p.goal.y_m) ||
-        !Complete(checker, world.robot, &p)) {
+        !Complete(world, checker, options, &p)) {
       continue;
     }
     p.index = static_cast<int>(out.size());

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <utility>
 
 #include "absl/strings/str_format.h"
 #include "lcplan/learn/controller.h"
@@ -41,6 +43,26 @@ struct Problem {
 
 double Normalize(double v, double lo, double hi) {
   return std::clamp(2.0 * (v - lo) / (hi - lo) - 1.0, -1.0, 1.0);
+}
+
+// Second order: the dataset's end states grouped by initial wheel speeds, in order of first
+// appearance (datagen writes one origin after another). Nothing for first order.
+void AddWaypointGroups(const v1::ControlDataset& data, v1::ControllerModel* model) {
+  if (data.robot().system() != v1::ROBOT_SYSTEM_SECOND_ORDER) return;
+  std::map<std::pair<double, double>, v1::WaypointGroup*> groups;
+  for (int i = 0; i < data.steps_size(); ++i) {
+    const std::pair<double, double> init{data.init_v_left_mps(i), data.init_v_right_mps(i)};
+    v1::WaypointGroup*& g = groups[init];
+    if (g == nullptr) {
+      g = model->add_waypoint_groups();
+      g->set_init_v_left_mps(init.first);
+      g->set_init_v_right_mps(init.second);
+    }
+    for (double v : {data.end_x_m(i), data.end_y_m(i), data.end_theta_rad(i),
+                     data.end_v_left_mps(i), data.end_v_right_mps(i)}) {
+      g->add_end_states(static_cast<float>(v));
+    }
+  }
 }
 
 absl::StatusOr<Problem> MakeProblem(const v1::ControlDataset& data) {
@@ -336,6 +358,7 @@ void WriteModel(const Problem& p, const v1::ControlDataset& data, const Mlp& mlp
   *model->mutable_velocity_histogram() = data.velocity_histogram();
   *model->mutable_datagen() = data.info();
   *model->mutable_reachable() = data.reachable();
+  AddWaypointGroups(data, model);
 }
 
 }  // namespace

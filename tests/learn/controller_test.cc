@@ -284,6 +284,74 @@ TEST_P(LearnControllerTest, WaypointsLieInTheReachableRegionDeterministically) {
   }
 }
 
+// Second order: the model carries the dataset's end states per initial wheel-speed pair; every
+// sampled waypoint is one of the nearest group's end states, mapped to the world frame.
+TEST_P(LearnControllerTest, SecondOrderWaypointsComeFromTheNearestSpeedGroup) {
+  auto c = Controller_();
+  if (!GetParam()) {
+    EXPECT_EQ(c->model().waypoint_groups_size(), 0);
+    EXPECT_EQ(c->NearestWaypointGroup(0.1, 0.2), -1);
+    return;
+  }
+  const auto& groups = c->model().waypoint_groups();
+  ASSERT_EQ(groups.size(), 16);  // TestDataset's origins
+  std::mt19937_64 rng(9);
+  for (int i = 0; i < 500; ++i) {
+    const dynamics::State from{UniformIn(rng, -5, 5), UniformIn(rng, -5, 5), UniformIn(rng, -3, 3),
+                               UniformIn(rng, -0.7, 0.7), UniformIn(rng, -0.7, 0.7)};
+    // Nearest group by brute force.
+    int best = 0;
+    for (int g = 1; g < groups.size(); ++g) {
+      const auto d2 = [&](int k) {
+        return std::pow(groups[k].init_v_left_mps() - from.v_left, 2) +
+               std::pow(groups[k].init_v_right_mps() - from.v_right, 2);
+      };
+      if (d2(g) < d2(best)) best = g;
+    }
+    ASSERT_EQ(c->NearestWaypointGroup(from.v_left, from.v_right), best) << "state " << i;
+    const dynamics::State w = c->SampleWaypoint(from, rng);
+    // Back to the body frame: one of the group's end states.
+    const double dx = w.x - from.x, dy = w.y - from.y;
+    const double bx = std::cos(from.theta) * dx + std::sin(from.theta) * dy;
+    const double by = -std::sin(from.theta) * dx + std::cos(from.theta) * dy;
+    const auto& e = groups[best].end_states();
+    bool found = false;
+    for (int k = 0; k + 4 < e.size() && !found; k += 5) {
+      found = std::abs(e[k] - bx) < 1e-5 && std::abs(e[k + 1] - by) < 1e-5 &&
+              std::abs(dynamics::WrapAngle(e[k + 2] - (w.theta - from.theta))) < 1e-5 &&
+              e[k + 3] == static_cast<float>(w.v_left) && e[k + 4] == static_cast<float>(w.v_right);
+    }
+    ASSERT_TRUE(found) << "state " << i;
+  }
+}
+
+TEST_P(LearnControllerTest, BadWaypointGroupsAreRejected) {
+  const std::string path = TempPath("groups.lcm");
+  const auto load = [&](const v1::ControllerModel& m) {
+    EXPECT_TRUE(artifact::WriteArtifact(path, m).ok());
+    return Controller::Load(path).status();
+  };
+  v1::ControllerModel m = model();
+  if (!GetParam()) {
+    v1::WaypointGroup* g = m.add_waypoint_groups();
+    for (int k = 0; k < 5; ++k) g->add_end_states(0.f);
+  } else {
+    m.mutable_waypoint_groups(3)->set_end_states(7, std::numeric_limits<float>::quiet_NaN());
+  }
+  absl::Status s = load(m);
+  EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss) << s;
+  EXPECT_NE(s.message().find("waypoint_groups"), std::string::npos) << s;
+  if (GetParam()) {
+    v1::ControllerModel odd = model();
+    odd.mutable_waypoint_groups(0)->add_end_states(0.f);
+    EXPECT_EQ(load(odd).code(), absl::StatusCode::kDataLoss);
+    v1::ControllerModel fast = model();
+    fast.mutable_waypoint_groups(0)->set_init_v_left_mps(0.8);
+    EXPECT_EQ(load(fast).code(), absl::StatusCode::kDataLoss);
+  }
+  std::filesystem::remove(path);
+}
+
 TEST_P(LearnControllerTest, RejectsAnotherRobot) {
   auto c = Controller_();
   dynamics::FirstOrderParams fo;

@@ -15,21 +15,23 @@ using dynamics::Control;
 using dynamics::Robot;
 using dynamics::State;
 
-// Exact clearance(p) of the obstacle model: distance to the nearest blocked/ring cell centre
-// minus half a cell, by scanning a window that must contain that centre.
+// Exact clearance(p): distance to the nearest blocked or outside-the-map square, by scanning a
+// window that must contain it (the stored clearance is within sqrt(2) / 2 cells of the truth).
 double ExactClearance(const GridMap& m, const DistanceField& f, double x, double y) {
   const double res = m.resolution_m();
   int col = 0, row = 0;
   if (!m.WorldToCell(x, y, &col, &row)) return -1.0;
-  const int reach = static_cast<int>(std::ceil(f.clearance_m(col, row) / res + 2.0));
+  const int reach = static_cast<int>(std::ceil(f.clearance_m(col, row) / res + 3.0));
   double best = std::numeric_limits<double>::infinity();
   for (int r = row - reach; r <= row + reach; ++r) {
     for (int c = col - reach; c <= col + reach; ++c) {
-      if (c < -1 || r < -1 || c > m.width() || r > m.height() || !m.IsBlocked(c, r)) continue;
-      best = std::min(best, std::hypot(x - (c + 0.5) * res, y - (r + 0.5) * res));
+      if (!m.IsBlocked(c, r)) continue;
+      const double ex = std::max(std::abs(x - (c + 0.5) * res) - 0.5 * res, 0.0);
+      const double ey = std::max(std::abs(y - (r + 0.5) * res) - 0.5 * res, 0.0);
+      best = std::min(best, std::hypot(ex, ey));
     }
   }
-  return best - 0.5 * res;
+  return best;
 }
 
 class CollisionTest : public ::testing::Test {

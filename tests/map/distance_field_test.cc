@@ -29,6 +29,21 @@ int64_t BruteForce(const GridMap& m, int col, int row) {
   return best;
 }
 
+// Distance, in cells, from the cell's centre to the nearest blocked or ring SQUARE, by brute
+// force over every cell.
+double BruteForceSquares(const GridMap& m, int col, int row) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int r = -1; r <= m.height(); ++r) {
+    for (int c = -1; c <= m.width(); ++c) {
+      if (!m.IsBlocked(c, r)) continue;
+      const double ex = std::max(std::abs(c - col) - 0.5, 0.0);
+      const double ey = std::max(std::abs(r - row) - 0.5, 0.0);
+      best = std::min(best, std::hypot(ex, ey));
+    }
+  }
+  return best;
+}
+
 TEST(DistanceFieldTest, EqualsBruteForceOnRandomGrids) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 60; ++trial) {
@@ -45,11 +60,32 @@ TEST(DistanceFieldTest, EqualsBruteForceOnRandomGrids) {
         // The feature is a blocked (or ring) cell at that distance.
         const Cell fc = f.nearest_obstacle(c, r);
         EXPECT_TRUE(m.IsBlocked(fc.col, fc.row));
-        const double expect_m = expect == 0 ? 0.0 : (std::sqrt(double(expect)) - 0.5) * 0.1;
-        EXPECT_NEAR(f.clearance_m(c, r), expect_m, 1e-6);
+        // Clearance is the exact distance to the nearest blocked square (corners included).
+        const double expect_m = expect == 0 ? 0.0 : BruteForceSquares(m, c, r) * 0.1;
+        ASSERT_NEAR(f.clearance_m(c, r), expect_m, 1e-6)
+            << "trial " << trial << " cell " << c << "," << r;
       }
     }
   }
+}
+
+// A lone blocked cell: diagonal neighbours-but-one see its corner, not an inscribed disc.
+TEST(DistanceFieldTest, CornersAreSquares) {
+  std::vector<uint8_t> cells(21 * 21, 0);
+  cells[10 * 21 + 10] = 1;
+  const GridMap m = *GridMap::Create("corner", 21, 21, 0.1, std::move(cells));
+  const DistanceField f = DistanceField::Compute(m);
+  EXPECT_NEAR(f.clearance_m(12, 12), std::hypot(0.15, 0.15), 1e-6);  // corner at (1.5, 1.5) cells
+  EXPECT_NEAR(f.clearance_m(13, 10), 0.25, 1e-6);                    // face
+  EXPECT_LT(f.clearance_m(12, 12), (std::sqrt(8.0) - 0.5) * 0.1 - 0.01);
+}
+
+// Far from every obstacle the stored value is the safe bound, never above the truth.
+TEST(DistanceFieldTest, FarCellsGetALowerBound) {
+  const GridMap m = *GridMap::Create("open", 81, 81, 0.1, std::vector<uint8_t>(81 * 81, 0));
+  const DistanceField f = DistanceField::Compute(m);
+  EXPECT_LE(f.clearance_m(40, 40), 4.05 + 1e-6);  // truth: 40.5 cells to the outside
+  EXPECT_GE(f.clearance_m(40, 40), 4.1 - std::sqrt(0.5) * 0.1 - 1e-6);
 }
 
 TEST(DistanceFieldTest, BorderCountsAsBlocked) {

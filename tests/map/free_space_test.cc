@@ -1,6 +1,10 @@
 #include "lcplan/map/free_space.h"
 
+#include <cmath>
+#include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gtest/gtest.h"
 
@@ -24,6 +28,71 @@ TEST(FreeSpaceTest, ComponentsOfTwoRooms) {
   EXPECT_EQ(point.LabelAt(0.85, 0.15), FreeSpace::kNotFree);  // the wall
   EXPECT_EQ(point.ShortestPathLengthM(0.85, 0.15, 0.35, 0.35).status().code(),
             absl::StatusCode::kInvalidArgument);
+}
+
+// Independent check: a and b joined by 4-connected cells of centre clearance >= t (BFS).
+bool ConnectedAt(const DistanceField& f, int ac, int ar, int bc, int br, float t) {
+  const int w = f.width(), h = f.height();
+  std::vector<uint8_t> seen(static_cast<size_t>(w) * h, 0);
+  std::vector<std::pair<int, int>> stack{{ac, ar}};
+  if (f.clearance_m(ac, ar) < t) return false;
+  seen[static_cast<size_t>(ar) * w + ac] = 1;
+  while (!stack.empty()) {
+    const auto [c, r] = stack.back();
+    stack.pop_back();
+    if (c == bc && r == br) return true;
+    const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int nc = c + dc[k], nr = r + dr[k];
+      if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
+      const size_t i = static_cast<size_t>(nr) * w + nc;
+      if (seen[i] || f.clearance_m(nc, nr) < t) continue;
+      seen[i] = 1;
+      stack.push_back({nc, nr});
+    }
+  }
+  return false;
+}
+
+TEST(FreeSpaceTest, BottleneckOfACorridor) {
+  // Two 20x20 rooms joined by a 5-cell wide, 10-cell long corridor: its centre cells have
+  // clearance 2.5 cells to the corridor walls.
+  const int w = 50, h = 20;
+  std::vector<uint8_t> cells(static_cast<size_t>(w) * h, 0);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 20; c < 30; ++c) cells[static_cast<size_t>(r) * w + c] = (r < 8 || r > 12);
+  }
+  const GridMap m = *GridMap::Create("corridor", w, h, 0.1, cells);
+  const DistanceField f = DistanceField::Compute(m);
+  auto b = BottleneckClearanceM(f, 1.0, 1.0, 4.0, 1.0);
+  ASSERT_TRUE(b.ok()) << b.status();
+  EXPECT_NEAR(*b, 0.25, 1e-6);
+  EXPECT_EQ(BottleneckClearanceM(f, 2.05, 0.15, 4.0, 1.0).status().code(),
+            absl::StatusCode::kInvalidArgument);  // a in the wall
+  EXPECT_EQ(BottleneckClearanceM(f, 1.0, 1.0, 9.0, 1.0).status().code(),
+            absl::StatusCode::kInvalidArgument);  // b outside the map
+}
+
+TEST(FreeSpaceTest, BottleneckIsTheWidestPathsNarrowestPoint) {
+  std::mt19937 rng(13);
+  std::bernoulli_distribution blocked(0.3);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int w = 24, h = 18;
+    std::vector<uint8_t> cells(static_cast<size_t>(w) * h);
+    for (auto& c : cells) c = blocked(rng);
+    cells[0] = cells[cells.size() - 1] = 0;
+    const GridMap m = *GridMap::Create("random", w, h, 0.1, cells);
+    const DistanceField f = DistanceField::Compute(m);
+    auto b = BottleneckClearanceM(f, 0.05, 0.05, (w - 0.5) * 0.1, (h - 0.5) * 0.1);
+    ASSERT_TRUE(b.ok()) << b.status();
+    if (*b == 0.0) {
+      EXPECT_FALSE(ConnectedAt(f, 0, 0, w - 1, h - 1, 1e-9f)) << "trial " << trial;
+      continue;
+    }
+    EXPECT_TRUE(ConnectedAt(f, 0, 0, w - 1, h - 1, static_cast<float>(*b))) << "trial " << trial;
+    EXPECT_FALSE(ConnectedAt(f, 0, 0, w - 1, h - 1, std::nextafter(static_cast<float>(*b), 1.f)))
+        << "trial " << trial;
+  }
 }
 
 TEST(FreeSpaceTest, StraightPathLengthIsExact) {

@@ -1,3 +1,5 @@
 lcplan_test(plan_test SOURCES plan_test.cc DEPS lcplan_plan lcplan_train lcplan_bundle TIMEOUT 200 SERIAL)
 lcplan_test(plan_learned_control_sampler_test SOURCES learned_control_sampler_test.cc
             DEPS lcplan_plan lcplan_train)
+lcplan_test(plan_dead_end_test SOURCES dead_end_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle
+            TIMEOUT 200)

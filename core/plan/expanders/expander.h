@@ -6,8 +6,9 @@
 //              [min_steps, max_steps]                                          -> dirt_rand
 //   lc_sample  a waypoint sampled in the current state's reachable set, the learned controller's
 //              control and duration towards it                                 -> dirt_lc
-//   lc_ma      the first blossom edge towards the integrated medial-axis waypoint (U_int), the rest
-//              as lc_sample; later single expansions as lc_sample              -> dirt_ma
+//   lc_ma      the first blossom edge towards the integrated medial-axis waypoint (U_int), marked
+//              exploit (tried first, followed greedily), the rest as lc_sample; later single
+//              expansions as lc_sample                                          -> dirt_ma
 //
 // Ownership / thread-safety: an Expander belongs to one planner instance (one Plan() call) and is
 // used from one thread; it may keep scratch buffers. Everything it reads from the world (map,
@@ -29,6 +30,10 @@ using Rng = std::mt19937_64;
 struct Edge {
   dynamics::Control control;
   int steps = 1;
+  // The exploitative edge of a blossom (lc_ma's medial-axis edge): DIRT tries it before the
+  // others (which it tries best heuristic first) and continues from its child greedily, so the
+  // tree follows the medial axis towards the goal while the other edges explore.
+  bool exploit = false;
 };
 
 class Expander {

@@ -29,12 +29,14 @@ class MedialExpander : public Expander {
  public:
   MedialExpander(std::shared_ptr<const learn::Controller> controller,
                  std::shared_ptr<const bundle::Bundle> bundle,
-                 std::shared_ptr<const medial::AttractiveField> field, double w, bool forward_speed)
+                 std::shared_ptr<const medial::AttractiveField> field, double w, bool forward_speed,
+                 bool reachable)
       : controller_(controller),
         bundle_(std::move(bundle)),
         field_(std::move(field)),
         w_(w),
         forward_speed_(forward_speed),
+        reachable_(reachable),
         sample_(std::move(controller)) {}
 
   void Expand(const dynamics::State& from, int count, bool first, Rng& rng,
@@ -52,8 +54,9 @@ class MedialExpander : public Expander {
         } else {
           controller_->SampleGoalWheelSpeeds(rng, &waypoint.v_left, &waypoint.v_right);
         }
+        if (reachable_) waypoint = controller_->NearestReachable(from, waypoint);
         const learn::Prediction p = controller_->Predict(from, waypoint);
-        out->push_back({p.control, p.steps});
+        out->push_back({p.control, p.steps, /*exploit=*/true});
         --rest;
       }
     }
@@ -66,6 +69,7 @@ class MedialExpander : public Expander {
   std::shared_ptr<const medial::AttractiveField> field_;
   double w_;
   bool forward_speed_;  // second order: aim at top forward speed, not a histogram sample
+  bool reachable_;      // project the waypoint onto what the current speeds reach
   LcSampleExpander sample_;
 };
 
@@ -74,7 +78,7 @@ class MedialExpander : public Expander {
 absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
                                                              const GoalSpec& goal,
                                                              double medial_weight,
-                                                             bool forward_speed) {
+                                                             bool forward_speed, bool reachable) {
   if (world.controller == nullptr) {
     return absl::FailedPreconditionError("dirt_ma needs a learned controller");
   }
@@ -85,7 +89,8 @@ absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& wo
       world.bundle->fields().ForGoal(goal.x_m, goal.y_m);
   if (!field.ok()) return field.status();
   return std::unique_ptr<Expander>(new MedialExpander(
-      world.controller, world.bundle, *std::move(field), medial_weight, forward_speed));
+      world.controller, world.bundle, *std::move(field), medial_weight, forward_speed,
+      reachable));
 }
 
 }  // namespace lcplan::plan

@@ -31,13 +31,15 @@ class LcSampleExpander : public Expander {
 // lc_ma for `goal`: the first blossom edge (first = true) goes towards the integrated medial-axis
 // waypoint of `from` with weight `medial_weight` (w of U_int, in [0, 1]; reach: the controller's
 // reach_m; second order: goal wheel speeds at the top forward speed when `forward_speed`, else a
-// sample of the dataset's velocity histogram), the others and later single expansions as
-// lc_sample; when U_int vanishes the medial edge is an lc_sample one. FAILED_PRECONDITION when the
-// world has no controller or no bundle.
+// sample of the dataset's velocity histogram; then, when `reachable` and the model has waypoint
+// groups, projected onto the nearest state the robot reaches from its current wheel speeds,
+// Controller::NearestReachable) and is marked exploit (DIRT tries it first and follows it
+// greedily); the others and later single expansions are lc_sample; when U_int vanishes the medial
+// edge is an lc_sample one. FAILED_PRECONDITION when the world has no controller or no bundle.
 absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
                                                              const GoalSpec& goal,
                                                              double medial_weight,
-                                                             bool forward_speed);
+                                                             bool forward_speed, bool reachable);
 
 }  // namespace lcplan::plan
 

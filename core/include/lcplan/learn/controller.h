@@ -111,12 +111,29 @@ class Controller {
   void Features(const dynamics::State& from, const dynamics::State& waypoint,
                 std::span<double> features) const;
 
-  // Samples a waypoint in the reachable set of `from` (sample-based expansion): a body-frame
-  // (delta_r, delta_phi, delta_theta) uniform over the area of the dataset's reachable region
-  // (a cell of model().reachable(), chosen with probability proportional to its area, then a
-  // point uniform in it), mapped to the world frame; for second order, goal wheel speeds from
-  // SampleGoalWheelSpeeds(). First order: v_left = v_right = 0. Thread-safe; uses only `rng`.
+  // Samples a waypoint in the reachable set of `from` (sample-based expansion), mapped from the
+  // body frame of `from` to the world frame. Thread-safe; uses only `rng`.
+  //   Second order with waypoint groups (model().waypoint_groups()): the group whose initial
+  //   wheel speeds are nearest to from's, then one of its end states uniformly (position,
+  //   heading AND wheel speeds together): a state the dataset reached from (nearly) the current
+  //   speeds with its fastest control, so the network is asked inside its training data.
+  //   Otherwise: a body-frame (delta_r, delta_phi, delta_theta) uniform over the area of the
+  //   dataset's reachable region (a cell of model().reachable(), chosen with probability
+  //   proportional to its area, then a point uniform in it); second order without groups: goal
+  //   wheel speeds from SampleGoalWheelSpeeds(). First order: v_left = v_right = 0.
   dynamics::State SampleWaypoint(const dynamics::State& from, std::mt19937_64& rng) const;
+
+  // Second order with waypoint groups: of the end states of from's nearest speed group (see
+  // SampleWaypoint), the one nearest to `target` by d_E / eps_E + d_R / eps_R (the dataset's
+  // epsilon), in the world frame, with its wheel speeds: `target` projected onto what the robot
+  // can reach from its current speeds. Otherwise `target` itself. Thread-safe.
+  dynamics::State NearestReachable(const dynamics::State& from,
+                                   const dynamics::State& target) const;
+
+  // Second order with waypoint groups: the index into model().waypoint_groups() of the group
+  // whose initial wheel speeds are nearest (Euclidean, m/s) to (v_left_mps, v_right_mps); -1
+  // without groups.
+  int NearestWaypointGroup(double v_left_mps, double v_right_mps) const;
 
   // Goal wheel speeds (m/s) drawn from the dataset's 2-D velocity histogram by the paper's bucket
   // walk: u uniform in [0, total count), subtract bucket counts in order until the remainder
@@ -133,6 +150,12 @@ class Controller {
   absl::Status Init(std::string_view name);
   Prediction Decode(const float* outputs) const;
   void NormalizeInputs(const double* features, float* inputs) const;
+  absl::Status InitWaypointGroups(std::string_view name);
+  int GroupAxisCell(double v_mps) const;
+  size_t GroupCell(double v_left_mps, double v_right_mps) const;
+  dynamics::State SampleGroupWaypoint(const dynamics::State& from, std::mt19937_64& rng) const;
+  // A body-frame end state (5 values) of a waypoint group, in the world frame of `from`.
+  static dynamics::State FromBody(const dynamics::State& from, const float* end_state);
 
   v1::ControllerModel model_;
   dynamics::Robot robot_{dynamics::FirstOrderParams{}};
@@ -151,6 +174,10 @@ class Controller {
   // Velocity histogram counts (second order).
   std::vector<uint64_t> velocity_counts_;
   uint64_t velocity_total_ = 0;
+  // Waypoint groups (second order): a square grid over initial wheel speeds
+  // [-v_max, v_max]^2, group_grid_side_ cells a side, each listing the groups inside it.
+  int group_grid_side_ = 0;
+  std::vector<std::vector<int>> group_grid_;
 };
 
 // Robot parameters <-> proto, as stored in model and dataset files. RobotFromProto checks them

@@ -1,14 +1,15 @@
 // Exact Euclidean distance transform of a GridMap (Meijster et al. 2000, linear in cells) and its
 // feature transform (the nearest obstacle cell of every cell).
 //
-// Obstacle model (used by every clearance in lcplan): each blocked cell is a disc of diameter
-// resolution_m inscribed in the cell, and the map's border is blocked — the ring of cells just
-// outside the map counts as blocked cells. So, for a point p,
-//     clearance(p) = (distance from p to the nearest blocked or outside cell CENTRE) - res / 2,
-// which is exact for straight walls of cells (and for the map edge) and cuts a lone convex cell
-// corner by at most (sqrt(2) - 1) / 2 * res (0.02 m at 0.1 m/cell). clearance is 1-Lipschitz.
-// The field stores clearance at every free cell's centre (0 in blocked cells), in metres, and the
-// exact squared centre distance in cells (an integer).
+// Obstacle model (used by every clearance in lcplan): each blocked cell is its full square, and
+// everything outside the map is blocked. So, for a point p,
+//     clearance(p) = Euclidean distance from p to the nearest blocked or outside square,
+// which is 1-Lipschitz. The field stores clearance at every free cell's centre (0 in blocked
+// cells), in metres: exact wherever the nearest obstacle centre is within 32 cells (found among the
+// squares whose centres lie within (sqrt(2) - 1) / 2 cells of the nearest centre, which must hold
+// the nearest square), and the safe lower bound (centre distance - sqrt(2) / 2 cells) farther out.
+// The feature transform keeps the nearest blocked/outside cell CENTRE (exact squared centre
+// distance in cells, an integer), which the medial axis uses.
 //
 // Thread-safety: immutable after construction; share freely.
 #ifndef LCPLAN_MAP_DISTANCE_FIELD_H_

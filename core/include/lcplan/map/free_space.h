@@ -56,6 +56,15 @@ class FreeSpace {
   std::vector<int64_t> component_sizes_;
 };
 
+// The bottleneck clearance between two points: the largest c such that a 4-connected chain of
+// cells whose centre clearance is >= c joins the cell of a to the cell of b (the narrowest point
+// of the widest path), metres. A chain at c >= radius + resolution_m / 2 is a path every point of
+// which a disc of that radius clears (each point is within half a cell of a chain centre).
+// Errors: kInvalidArgument when a or b lies outside the map or in a blocked cell (naming which).
+// O(cells log cells).
+absl::StatusOr<double> BottleneckClearanceM(const DistanceField& field, double ax_m, double ay_m,
+                                            double bx_m, double by_m);
+
 }  // namespace lcplan::map
 
 #endif  // LCPLAN_MAP_FREE_SPACE_H_
