@@ -32,6 +32,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "core/plan/expanders/expander.h"
+#include "core/plan/expanders/learned_expanders.h"
 #include "core/plan/planners.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
@@ -67,6 +69,27 @@ double Median(std::vector<double> v) {
 const char* SpeedClass(const State& s) {
   const double v = 0.5 * (s.v_left + s.v_right);
   return v < 0.25 ? "slow" : v < 0.5 ? "mid" : "fast";
+}
+
+// dirt_ma's parameters at their registry defaults.
+plan::ParamValues MedialDefaults() {
+  return *plan::ParseParams(*plan::FindPlannerEntry("dirt_ma"), {});
+}
+
+// The expansion function `name` for `goal`, with dirt_ma's registry defaults for lc_ma.
+absl::StatusOr<std::unique_ptr<plan::Expander>> MakeExpansion(const std::string& name,
+                                                              const plan::PlanWorld& world,
+                                                              const plan::GoalSpec& goal) {
+  if (name == "random") return std::make_unique<plan::RandomExpander>(world.robot);
+  if (name == "lc_sample") return std::make_unique<plan::LcSampleExpander>(world.controller);
+  if (name != "lc_ma") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown expansion '", name, "' (random, lc_sample, lc_ma)"));
+  }
+  const plan::ParamValues defaults = MedialDefaults();
+  return plan::MakeMedialExpander(world, goal, defaults.Double("medial_weight"),
+                                  defaults.Bool("medial_forward_speed"),
+                                  defaults.Bool("medial_reachable"));
 }
 
 // The waypoint and edge a learned expansion aims at, exactly as the expanders build them.
@@ -108,6 +131,7 @@ int Main(int argc, char** argv) {
   const bool second = robot.system() == dynamics::System::kSecondOrder;
   const dynamics::Epsilon eps = dynamics::PaperEpsilon(robot);
   const std::vector<std::string> expansions = absl::StrSplit(a.expansions, ',', absl::SkipEmpty());
+  const double medial_w = MedialDefaults().Double("medial_weight");
   // [expansion][speed class]
   std::map<std::string, std::map<std::string, Sums>> sums;
 
@@ -134,9 +158,7 @@ int Main(int argc, char** argv) {
       std::vector<std::unique_ptr<plan::Expander>> expanders;
       std::vector<std::shared_ptr<const medial::AttractiveField>> fields;
       for (const plan::Problem& pr : *problems) {
-        plan::PlanQuery q;
-        q.goal = pr.goal;
-        auto e = plan::MakeExpander(ex, world, pr.goal, q);
+        auto e = MakeExpansion(ex, world, pr.goal);
         if (!e.ok()) {
           std::fprintf(stderr, "error: %s\n", std::string(e.status().message()).c_str());
           return 1;
@@ -204,7 +226,7 @@ int Main(int argc, char** argv) {
           Aimed aim;
           if (ex == "lc_ma" && j == 0 && fields[k] != nullptr) {
             const medial::MedialWaypoint m =
-                fields[k]->Waypoint(s, (*controller)->reach_m(), (*bundle)->fields().options().w);
+                fields[k]->Waypoint(s, (*controller)->reach_m(), medial_w);
             if (m.stop == medial::WaypointStop::kNoDirection) continue;
             aim.waypoint.x = m.x_m;
             aim.waypoint.y = m.y_m;

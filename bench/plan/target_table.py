@@ -98,6 +98,61 @@ def targets_for(s):
     return t
 
 
+def learned_vs_random_targets(runs, s, robot):
+    """The learned-controls claims as paired medians (same map, problem and seed, both solved)."""
+    t = []
+    if not all(p in s for p in ("dirt_ma", "dirt_lc", "dirt_rand")):
+        return t
+    ma, lc, rnd = s["dirt_ma"], s["dirt_lc"], s["dirt_rand"]
+
+    def paired(a, b, key):
+        return paired_ratio(runs, a, b, key)
+
+    if robot == "second_order":
+        r, n = paired("dirt_lc", "dirt_rand", "cost_s")
+        check(t, "paired dirt_lc / dirt_rand cost <= 0.85", r <= 0.85, f"{r:.3f}, {n} pairs")
+        r, n = paired("dirt_lc", "dirt_rand", "first_solution_iteration")
+        check(t, "dirt_lc needs fewer iterations to its first solution (paired)", r < 1.0,
+              f"{r:.3f}, {n} pairs")
+        r, n = paired("dirt_ma", "dirt_rand", "cost_s")
+        check(t, "paired dirt_ma / dirt_rand cost <= 0.80", r <= 0.80, f"{r:.3f}, {n} pairs")
+        for key in ("cost_s", "first_solution_s", "first_solution_iteration"):
+            r, n = paired("dirt_ma", "dirt_lc", key)
+            check(t, f"dirt_ma <= dirt_lc on {key} (paired)", r <= 1.0, f"{r:.3f}, {n} pairs")
+        check(t, "dirt_ma median cost <= 1.25 x lower bound", ma["cost_lb"] <= 1.25,
+              f'{ma["cost_lb"]:.3f} x')
+    else:
+        r, n = paired("dirt_ma", "dirt_rand", "cost_s")
+        check(t, "paired dirt_ma / dirt_rand cost <= 0.5", r <= 0.5, f"{r:.3f}, {n} pairs")
+        check(t, "dirt_ma median cost <= 1.15 x lower bound", ma["cost_lb"] <= 1.15,
+              f'{ma["cost_lb"]:.3f} x')
+    check(t, "dirt_ma solves at least as many as dirt_lc and dirt_rand",
+          ma["solved"] >= lc["solved"] and ma["solved"] >= rnd["solved"],
+          f'{ma["solved"]} vs {lc["solved"]}, {rnd["solved"]}')
+    return t
+
+
+NARROW_M = 0.4  # plan::kNarrowBottleneckM
+
+
+def narrow_open_table(runs):
+    """Solved share and median cost / LB split by the problem's bottleneck clearance."""
+    out = ["| planner | narrow solved | narrow cost / LB | open solved | open cost / LB |",
+           "|---|---|---|---|---|"]
+    for p in PLANNERS + sorted(set(runs) - set(PLANNERS)):
+        if p not in runs:
+            continue
+        cells = []
+        for narrow in (True, False):
+            rs = [r for r in runs[p] if r.get("bottleneck_clearance_m") is not None and
+                  (r["bottleneck_clearance_m"] < NARROW_M) == narrow]
+            solved = [r for r in rs if r["solved"]]
+            cells.append(f"{len(solved)}/{len(rs)}")
+            cells.append(f'{median([r["cost_over_lower_bound"] for r in solved]):.3f}')
+        out.append(f"| {p} | " + " | ".join(cells) + " |")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+", help="lcplan-plan-bench --json output files")
@@ -139,6 +194,16 @@ def main():
         out.append("")
         for name, ok, detail in targets_for(s):
             out.append(f'- {"PASS" if ok else "MISS"}: {name} ({detail})')
+        learned = learned_vs_random_targets(by_robot[robot], s, robot)
+        if learned:
+            out.append("")
+            out.append("Learned vs random controls (paired):")
+            for name, ok, detail in learned:
+                out.append(f'- {"PASS" if ok else "MISS"}: {name} ({detail})')
+        out.append("")
+        out.append(f"Narrow (bottleneck clearance < {NARROW_M} m) and open problems:")
+        out.append("")
+        out.extend(narrow_open_table(by_robot[robot]))
         out.append("")
         out.append("Paired medians (same map, problem and seed, both solved):")
         for a, b in [("dirt_ma", "dirt_lc"), ("dirt_ma", "dirt_rand"), ("dirt_lc", "dirt_rand"),

@@ -81,6 +81,7 @@ void Bundle::ToProto(v1::MapBundle* p) const {
   p->set_radius_m(options_.radius_m);
   p->set_occupancy(std::string(map_.occupancy().begin(), map_.occupancy().end()));
   p->mutable_clearance_m()->Add(field_.clearance().begin(), field_.clearance().end());
+  p->set_obstacle_model(v1::OBSTACLE_MODEL_SQUARES);
   p->mutable_repulsive_x()->Add(repulsive_.x.begin(), repulsive_.x.end());
   p->mutable_repulsive_y()->Add(repulsive_.y.begin(), repulsive_.y.end());
   v1::MedialAxis* ma = p->mutable_medial_axis();
@@ -117,6 +118,12 @@ absl::Status Bundle::Save(const std::string& path) const {
 absl::StatusOr<std::shared_ptr<const Bundle>> Bundle::FromProto(
     const v1::MapBundle& p, std::string_view source, const BundleRuntimeOptions& runtime) {
   if (p.name().empty()) return Malformed(source, "field name is empty");
+  if (p.obstacle_model() != v1::OBSTACLE_MODEL_SQUARES) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        Sv(source), ": obstacle_model ", static_cast<int>(p.obstacle_model()),
+        " is not squares (a bundle from an older lcplan-prep, whose clearances treat blocked cells "
+        "as inscribed discs); rebuild it with `lcplan-prep bundle`"));
+  }
   const uint32_t w = p.width_cells(), h = p.height_cells();
   if (w < 1 || h < 1 || w > static_cast<uint32_t>(kMaxMapDimensionCells) ||
       h > static_cast<uint32_t>(kMaxMapDimensionCells)) {

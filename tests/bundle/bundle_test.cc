@@ -160,5 +160,17 @@ TEST_F(BundleTest, MalformedContentsAreRejected) {
   }
 }
 
+// Bundles from before the square obstacle model carry clearances that are too large at corners.
+TEST_F(BundleTest, OldObstacleModelIsRefusedWithAHint) {
+  v1::MapBundle old;
+  bundle_->ToProto(&old);
+  EXPECT_EQ(old.obstacle_model(), v1::OBSTACLE_MODEL_SQUARES);
+  old.clear_obstacle_model();
+  absl::Status s = DecodeBundle(artifact::EncodeArtifact(old), "old.lcmap").status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kFailedPrecondition) << s;
+  EXPECT_THAT(Msg(s), HasSubstr("old.lcmap"));
+  EXPECT_THAT(Msg(s), HasSubstr("rebuild it"));
+}
+
 }  // namespace
 }  // namespace lcplan::bundle

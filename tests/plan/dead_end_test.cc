@@ -66,7 +66,9 @@ TEST_P(DeadEnd, DirtMaGetsAroundTheCup) {
     q.max_iterations = kIterations;
     q.stop_at_first_solution = true;
     q.seed = static_cast<std::uint64_t>(seed);
-    const PlanResult r = Plan(world, q, nullptr, nullptr);
+    absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+    ASSERT_TRUE(valid.ok()) << valid.status();
+    const PlanResult r = Plan(world, *valid, nullptr, nullptr);
     if (r.outcome == Outcome::kExactSolution) {
       ++solved;
     } else {

@@ -18,6 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } else {
     lcplan::v1::MapBundle proto;
     if (proto.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+      // Past the obstacle-model check, so the fuzzer reaches the field validation.
+      proto.set_obstacle_model(lcplan::v1::OBSTACLE_MODEL_SQUARES);
       (void)lcplan::bundle::Bundle::FromProto(proto, "fuzz.lcmap");
     }
   }

@@ -1,7 +1,7 @@
 // Collision checking of a disc robot against a DistanceField.
 //
 // Validity: a robot at p is valid iff clearance(p) >= radius_m, with clearance as defined in
-// distance_field.h (blocked cells are inscribed discs, the map border is blocked, outside the map
+// distance_field.h (blocked cells are full squares, the map border is blocked, outside the map
 // is invalid). The checker never calls a colliding point valid:
 //   * Position: clearance is 1-Lipschitz, so for each of the four cell centres c around p,
 //     clearance(c) - |p - c| <= clearance(p); L(p) is the largest of the four and the position is
