@@ -5,7 +5,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench fuzz models clean format
+.PHONY: all deps configure build test demo bench fuzz models image image-test clean format
 
 all: build
 
@@ -34,6 +34,14 @@ fuzz: deps
 	  -DLCPLAN_BUILD_BENCHMARKS=OFF > /dev/null
 	@cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target lcplan-fuzzers
 	@bash tests/fuzz/run.sh $(BUILD_DIR)-fuzz
+
+# The server's container image (docker, buildah or podman; deploy/image.sh says how), and its
+# test: the image's entrypoint serving a plan, a prediction and /metrics, then SIGTERM -> exit 0.
+image:
+	@bash deploy/image.sh build
+
+image-test: build
+	@BUILD_DIR=$(BUILD_DIR) bash deploy/image.sh test
 
 models: deps build
 	@bash deploy/make-models.sh $(BUILD_DIR)

@@ -1,8 +1,19 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages that building, testing and the demo of lcplan need.
-# Idempotent: does nothing (and needs no network) when every package is already present.
-# Used by `make test`, `make demo`, CI and the Dockerfile.
+# Installs the Debian 12 packages that building, testing and the demo of lcplan need, and the npm
+# packages the deployment checks run with (deploy/check/, pinned by its package-lock.json).
+# Idempotent: does nothing (and needs no network) when everything is already present.
+# Used by `make test`, `make demo`, CI and the Dockerfile (`--build-only`: what a build needs).
+#
+# Usage: deploy/install-deps.sh [--build-only]
 set -euo pipefail
+
+BUILD_ONLY=0
+case "${1:-}" in
+  "") ;;
+  --build-only) BUILD_ONLY=1 ;;
+  *) echo "usage: $0 [--build-only]" >&2; exit 2 ;;
+esac
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config curl
@@ -16,6 +27,10 @@ PACKAGES=(
   # python3-grpc-tools imports pkg_resources without depending on the package that has it.
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )
+# Only the tests and the deployment checks need these: certificates for the TLS tests (openssl),
+# promtool (prometheus), node + npm for the manifest checks in deploy/check/.
+TEST_PACKAGES=(openssl prometheus nodejs npm)
+if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -24,13 +39,22 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${#missing[@]} missing package(s): ${missing[*]}" >&2
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${#missing[@]} missing package(s): ${missing[*]}" >&2
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The npm packages of the manifest checks, exactly as package-lock.json pins them; reinstalled
+# only when the lock file changed since the last install.
+CHECK_DIR="$ROOT/deploy/check"
+if [ "$BUILD_ONLY" -eq 0 ] && [ -f "$CHECK_DIR/package-lock.json" ]; then
+  stamp="$CHECK_DIR/node_modules/.package-lock.json"
+  if [ ! -f "$stamp" ] || [ "$CHECK_DIR/package-lock.json" -nt "$stamp" ]; then
+    echo "install-deps: npm ci in deploy/check" >&2
+    (cd "$CHECK_DIR" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+fi

@@ -5,7 +5,9 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <cctype>
 #include <cstdio>
+#include <string>
 #include <thread>
 
 #include <ompl/util/Console.h>
@@ -56,6 +58,18 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_flag("!--no-request-log", o.log_requests, "do not log one line per request");
 }
 
+// Every option taking a value also reads LCPLAN_<NAME> (--max-inflight: LCPLAN_MAX_INFLIGHT) when
+// it is not on the command line, so a container image sets its defaults in the environment and
+// any flag given to it still wins.
+void AddEnvironmentNames(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    if (opt->get_expected_min() == 0 || opt->get_lnames().empty()) continue;  // flags, --help
+    std::string name = "LCPLAN_" + opt->get_lnames().front();
+    for (char& c : name) c = c == '-' ? '_' : static_cast<char>(std::toupper(c));
+    opt->envname(name);
+  }
+}
+
 // OMPL's messages join the server's log, warnings and errors only: its per-plan info lines would
 // drown the one line per request. Installed for the object's lifetime (RAII).
 class OmplToSpdlog : public ompl::msg::OutputHandler {
@@ -84,6 +98,7 @@ int main(int argc, char** argv) {
   CLI::App app{"lcplan-server: kinodynamic planning over gRPC (lcplan.v1.Planner)"};
   lcplan::server::ServerOptions options;
   AddFlags(app, options);
+  AddEnvironmentNames(app);
   CLI11_PARSE(app, argc, argv);
   // Logs go to stderr; stdout stays free for results.
   spdlog::set_default_logger(spdlog::stderr_color_mt("lcplan-server"));

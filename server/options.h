@@ -31,9 +31,11 @@ struct ServerOptions {
   // The shortest client ping interval tolerated without data (keep <= clients' keepalive time).
   int min_client_ping_interval_ms = 30000;
   // Connections are closed (GOAWAY) after this age, plus a grace for in-flight calls, so clients
-  // re-resolve and spread over new replicas (gRFC A9).
-  int max_connection_age_ms = 300000;
-  int max_connection_age_grace_ms = 30000;
+  // re-resolve and spread over new replicas (gRFC A9). 30 s: a replica the autoscaler adds gets
+  // traffic within about one scaling period. The grace outlasts max_budget_ms, so recycling a
+  // connection never cuts an admitted plan short.
+  int max_connection_age_ms = 30000;
+  int max_connection_age_grace_ms = 70000;
   // Largest request accepted, bytes (a 4096-query Predict is ~0.5 MB).
   int max_receive_message_bytes = 8 * 1024 * 1024;
   // Largest Predict batch.
