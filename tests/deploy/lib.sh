@@ -1,0 +1,65 @@
+# Helpers for the shell tests in tests/deploy (sourced). Every server listens on 127.0.0.1 only,
+# with a port the kernel picks (read back from its log), and is killed when the test exits.
+# Needs: BIN (build/bin), ROOT (source tree), WORK (a scratch directory).
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+SERVER_PIDS=()
+stop_all_servers() {
+  local pid
+  for pid in "${SERVER_PIDS[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+}
+trap stop_all_servers EXIT
+
+# A directory with the given artifacts linked in: artifact_dir NAME FILE...
+artifact_dir() {
+  local dir="$WORK/$1"
+  shift
+  mkdir -p "$dir"
+  local f
+  for f in "$@"; do
+    [ -f "$f" ] || fail "missing test artifact $f (make build bundles the maps)"
+    ln -sf "$f" "$dir/"
+  done
+  echo "$dir"
+}
+
+# start_server NAME FLAG...: starts lcplan-server with 127.0.0.1:0 ports, waits until its log
+# shows the gRPC port (and the metrics port), sets PORT, MPORT, PID and LOG for NAME.
+start_server() {
+  local name=$1
+  shift
+  LOG="$WORK/$name.log"
+  "$BIN/lcplan-server" --listen 127.0.0.1:0 --metrics-listen 127.0.0.1:0 "$@" >"$LOG" 2>&1 &
+  PID=$!
+  SERVER_PIDS+=("$PID")
+  PORT=""
+  MPORT=""
+  local _
+  for _ in $(seq 1 1200); do
+    PORT="$(sed -n 's/.*listening on port \([0-9][0-9]*\).*/\1/p' "$LOG" | head -n 1)"
+    MPORT="$(sed -n 's/.*metrics on port \([0-9][0-9]*\).*/\1/p' "$LOG" | head -n 1)"
+    [ -n "$PORT" ] && [ -n "$MPORT" ] && return 0
+    kill -0 "$PID" 2>/dev/null || { cat "$LOG" >&2; fail "lcplan-server $name exited at start-up"; }
+    sleep 0.1
+  done
+  cat "$LOG" >&2
+  fail "lcplan-server $name did not become SERVING in 120 s"
+}
+
+# stop_server PID: SIGTERM, and the exit code must be 0.
+stop_server() {
+  kill -TERM "$1"
+  local code=0
+  wait "$1" || code=$?
+  [ "$code" -eq 0 ] || fail "lcplan-server (pid $1) exited with $code after SIGTERM"
+}
+
+# metric PORT REGEX: the value of the first /metrics sample line matching REGEX (0 if none).
+metric() {
+  curl -fsS "http://127.0.0.1:$1/metrics" | grep -E "^$2 " | head -n 1 \
+    | awk '{printf "%d\n", $NF} END {if (NR == 0) print 0}'
+}
