@@ -18,8 +18,15 @@ add_library(lcplan_health_grpc STATIC ${HEALTH_SRCS})
 target_include_directories(lcplan_health_grpc SYSTEM PUBLIC ${HEALTH_GEN_DIR})
 target_link_libraries(lcplan_health_grpc PUBLIC gRPC::grpc++ protobuf::libprotobuf)
 
+# The default service config is deploy/service-config.json, compiled in (reconfigured on change).
+set(SERVICE_CONFIG_JSON ${PROJECT_SOURCE_DIR}/deploy/service-config.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SERVICE_CONFIG_JSON})
+file(READ ${SERVICE_CONFIG_JSON} LCPLAN_SERVICE_CONFIG_JSON)
+configure_file(default_service_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/client/default_service_config.h
+               @ONLY)
+
 add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc requests.cc stats.cc)
-target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
                                            lcplan_image lcplan_map lcplan_stats
                                            Threads::Threads)

@@ -1,11 +1,14 @@
 #include "client/channel.h"
 
+#include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "client/default_service_config.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
+#include "grpcpp/support/validate_service_config.h"
 
 namespace lcplan::client {
 namespace {
@@ -32,7 +35,43 @@ bool IsIpv4Literal(const std::string& host) {
   return dots == 3;
 }
 
+// The whole file, or false with *error naming the flag and the file.
+bool ReadFile(const char* flag, const std::string& path, std::string* out, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || text.str().empty()) {
+    *error = std::string(flag) + " " + path + ": cannot read the file (or it is empty)";
+    return false;
+  }
+  *out = text.str();
+  return true;
+}
+
+std::shared_ptr<grpc::ChannelCredentials> Credentials(const ChannelOptions& o, std::string* error) {
+  if (o.tls_ca.empty() && o.tls_cert.empty() && o.tls_key.empty()) {
+    return grpc::InsecureChannelCredentials();
+  }
+  if (o.tls_ca.empty()) {
+    *error = "--tls-cert/--tls-key need --tls-ca (the CA that signed the server's certificate)";
+    return nullptr;
+  }
+  if (o.tls_cert.empty() != o.tls_key.empty()) {
+    *error = "--tls-cert and --tls-key go together (mutual TLS)";
+    return nullptr;
+  }
+  grpc::SslCredentialsOptions ssl;
+  if (!ReadFile("--tls-ca", o.tls_ca, &ssl.pem_root_certs, error)) return nullptr;
+  if (!o.tls_cert.empty() && (!ReadFile("--tls-cert", o.tls_cert, &ssl.pem_cert_chain, error) ||
+                              !ReadFile("--tls-key", o.tls_key, &ssl.pem_private_key, error))) {
+    return nullptr;
+  }
+  return grpc::SslCredentials(ssl);
+}
+
 }  // namespace
+
+const char* DefaultServiceConfig() { return kDefaultServiceConfig; }
 
 std::string ChannelTarget(const std::string& servers, std::string* error) {
   const std::vector<std::string> parts = Split(servers, ',');
@@ -68,15 +107,32 @@ std::string ChannelTarget(const std::string& servers, std::string* error) {
   return (v6 ? "ipv6:" : "ipv4:") + target;
 }
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers, std::string* error) {
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
+                                           const ChannelOptions& options, std::string* error) {
   const std::string target = ChannelTarget(servers, error);
   if (target.empty()) return nullptr;
   grpc::ChannelArguments args;
-  args.SetLoadBalancingPolicyName("round_robin");
+  if (options.service_config != "none") {
+    std::string json = kDefaultServiceConfig;
+    if (!options.service_config.empty() &&
+        !ReadFile("--service-config", options.service_config, &json, error)) {
+      return nullptr;
+    }
+    const std::string invalid = grpc::experimental::ValidateServiceConfigJSON(json);
+    if (!invalid.empty()) {
+      *error = "--service-config " +
+               (options.service_config.empty() ? std::string("(built in)") : options.service_config) +
+               ": " + invalid;
+      return nullptr;
+    }
+    args.SetServiceConfigJSON(json);
+  }
+  std::shared_ptr<grpc::ChannelCredentials> credentials = Credentials(options, error);
+  if (credentials == nullptr) return nullptr;
   args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, 60000);
   args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
-  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  return grpc::CreateCustomChannel(target, credentials, args);
 }
 
 }  // namespace lcplan::client

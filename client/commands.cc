@@ -41,7 +41,7 @@ double DeadlineMs(const CommonFlags& common, double fallback) {
 }
 
 std::unique_ptr<v1::Planner::Stub> Stub(const CommonFlags& common, std::string* error) {
-  std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, error);
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, common.channel, error);
   return channel ? v1::Planner::NewStub(channel) : nullptr;
 }
 
@@ -105,7 +105,11 @@ std::string PlanJson(const v1::PlanResponse& response, double latency_ms) {
 
 int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
   std::string error;
-  std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, &error);
+  // Health asks the server itself: no service config, so client-side health checking cannot
+  // turn a NOT_SERVING answer into an unroutable call.
+  ChannelOptions direct = common.channel;
+  direct.service_config = "none";
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, direct, &error);
   if (!channel) return Usage(error);
   auto stub = grpc::health::v1::Health::NewStub(channel);
   const auto give_up = std::chrono::steady_clock::now() +

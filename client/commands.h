@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "client/channel.h"
 #include "client/load.h"
 #include "client/requests.h"
 
@@ -17,6 +18,7 @@ struct CommonFlags {
   std::string server = "127.0.0.1:50051";  // see channel.h
   bool json = false;                       // one JSON object per line on stdout
   double deadline_ms = 0.0;                // 0: a per-command default
+  ChannelOptions channel;                  // service config and TLS, see channel.h
 };
 
 struct HealthFlags {

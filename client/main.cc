@@ -15,6 +15,14 @@ void AddCommon(CLI::App* cmd, CommonFlags* common) {
   cmd->add_flag("--json", common->json, "one JSON object per line on stdout");
   cmd->add_option("--deadline-ms", common->deadline_ms,
                   "RPC deadline, ms (default: 10000; plans: budget + 10000)");
+  cmd->add_option("--service-config", common->channel.service_config,
+                  "gRPC service config JSON file (default: deploy/service-config.json as built "
+                  "in: round_robin, retries; none: no service config)");
+  cmd->add_option("--tls-ca", common->channel.tls_ca,
+                  "TLS: PEM CA that signed the server's certificate (default: plaintext)");
+  cmd->add_option("--tls-cert", common->channel.tls_cert,
+                  "mutual TLS: PEM client certificate chain (with --tls-key)");
+  cmd->add_option("--tls-key", common->channel.tls_key, "mutual TLS: PEM client private key");
 }
 
 void AddPlanFlags(CLI::App* cmd, lcplan::client::PlanFlags* p) {

@@ -244,6 +244,11 @@ cmd_test() {
     --waypoint 11,10.5,0.3,0.2,0.2)" || fail "Predict failed"
   echo "image.sh: predict: $(echo "$out" | head -c 300)" >&2
 
+  if [ -n "$SERVER_PID" ]; then
+    local child
+    child="$(pgrep -P "$SERVER_PID" | head -n 1 || true)"
+    [ -n "$child" ] && echo "image.sh: server memory: $(grep VmRSS "/proc/$child/status" | tr -s ' ')" >&2
+  fi
   local metrics
   metrics="$(curl -fsS "http://127.0.0.1:$mport/metrics")" || fail "scraping /metrics failed"
   for series in 'grpc_server_handled_total{.*grpc_code="OK".*grpc_method="Plan".*} 1' \

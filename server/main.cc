@@ -41,20 +41,31 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
                  "kept back from the client deadline for sending the answer, ms")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--keepalive-time-ms", o.keepalive_time_ms)->capture_default_str();
-  app.add_option("--keepalive-timeout-ms", o.keepalive_timeout_ms)->capture_default_str();
-  app.add_option("--min-client-ping-interval-ms", o.min_client_ping_interval_ms)
+  app.add_option("--keepalive-time-ms", o.keepalive_time_ms,
+                 "keepalive ping interval to idle clients, ms")
+      ->capture_default_str();
+  app.add_option("--keepalive-timeout-ms", o.keepalive_timeout_ms, "wait for the ping's ack, ms")
+      ->capture_default_str();
+  app.add_option("--min-client-ping-interval-ms", o.min_client_ping_interval_ms,
+                 "shortest client ping interval tolerated, ms")
       ->capture_default_str();
   app.add_option("--max-connection-age-ms", o.max_connection_age_ms,
                  "connections are recycled after this age so clients re-resolve")
       ->capture_default_str();
-  app.add_option("--max-connection-age-grace-ms", o.max_connection_age_grace_ms)
+  app.add_option("--max-connection-age-grace-ms", o.max_connection_age_grace_ms,
+                 "calls on a recycled connection may finish for this long, ms")
       ->capture_default_str();
   app.add_option("--max-predict-queries", o.max_predict_queries, "largest Predict batch")
       ->capture_default_str();
   app.add_option("--shutdown-grace-ms", o.shutdown_grace_ms,
                  "on SIGTERM/SIGINT, time running plans get to finish before they are cancelled")
       ->capture_default_str();
+  app.add_option("--tls-cert", o.tls_cert_file,
+                 "TLS on the gRPC port: PEM certificate chain file (with --tls-key; default: "
+                 "plaintext; metrics stay plaintext HTTP)");
+  app.add_option("--tls-key", o.tls_key_file, "TLS: PEM private key file of --tls-cert");
+  app.add_option("--tls-client-ca", o.tls_client_ca_file,
+                 "mutual TLS: PEM CA file; clients must present a certificate it signed");
   app.add_flag("!--no-request-log", o.log_requests, "do not log one line per request");
 }
 

@@ -43,6 +43,12 @@ struct ServerOptions {
   // Graceful drain on SIGTERM/SIGINT: in-flight plans may finish for this long, then they are
   // cancelled and the server stops, milliseconds.
   int shutdown_grace_ms = 10000;
+  // TLS on the gRPC port: PEM certificate chain and private key files (both or neither; neither
+  // is plaintext). With tls_client_ca as well, clients must present a certificate that CA signed
+  // (mutual TLS). The metrics port stays plaintext HTTP.
+  std::string tls_cert_file;
+  std::string tls_key_file;
+  std::string tls_client_ca_file;
   // Log one line per request (spdlog, info level).
   bool log_requests = true;
 };

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <exception>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "absl/strings/str_format.h"
@@ -27,6 +29,47 @@ void ApplyChannelArgs(const ServerOptions& o, grpc::ServerBuilder* b) {
   b->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, o.max_connection_age_ms);
   b->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, o.max_connection_age_grace_ms);
   b->SetMaxReceiveMessageSize(o.max_receive_message_bytes);
+}
+
+absl::StatusOr<std::string> ReadPem(const char* flag, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || text.str().empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s %s: cannot read the file (or it is empty)", flag, path));
+  }
+  return text.str();
+}
+
+// Plaintext, TLS (certificate + key) or mutual TLS (and a client CA that must have signed the
+// client's certificate). Errors name the flag and the file.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& o) {
+  if (o.tls_cert_file.empty() && o.tls_key_file.empty()) {
+    if (!o.tls_client_ca_file.empty()) {
+      return absl::InvalidArgumentError("--tls-client-ca needs --tls-cert and --tls-key");
+    }
+    return grpc::InsecureServerCredentials();
+  }
+  if (o.tls_cert_file.empty() || o.tls_key_file.empty()) {
+    return absl::InvalidArgumentError("--tls-cert and --tls-key go together");
+  }
+  grpc::SslServerCredentialsOptions ssl;
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  absl::StatusOr<std::string> cert = ReadPem("--tls-cert", o.tls_cert_file);
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key = ReadPem("--tls-key", o.tls_key_file);
+  if (!key.ok()) return key.status();
+  pair.cert_chain = *std::move(cert);
+  pair.private_key = *std::move(key);
+  ssl.pem_key_cert_pairs.push_back(std::move(pair));
+  if (!o.tls_client_ca_file.empty()) {
+    absl::StatusOr<std::string> ca = ReadPem("--tls-client-ca", o.tls_client_ca_file);
+    if (!ca.ok()) return ca.status();
+    ssl.pem_root_certs = *std::move(ca);
+    ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(ssl);
 }
 
 }  // namespace
@@ -60,10 +103,13 @@ absl::Status LcplanServer::Init() {
     metrics_port_ = exposer_->GetListeningPorts().empty() ? 0 : exposer_->GetListeningPorts()[0];
   }
 
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options_);
+  if (!credentials.ok()) return credentials.status();
+
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options_.listen, grpc::InsecureServerCredentials(), &port_);
+  builder.AddListeningPort(options_.listen, *credentials, &port_);
   ApplyChannelArgs(options_, &builder);
   builder.RegisterService(service_.get());
   server_ = builder.BuildAndStart();
@@ -74,8 +120,13 @@ absl::Status LcplanServer::Init() {
   }
   grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
   health->SetServingStatus(kServiceName, false);
-  spdlog::info("listening on port {} ({} planner workers), loading models from {} and maps from {}",
-               port_, workers, options_.models_dir, options_.maps_dir);
+  spdlog::info(
+      "listening on port {} ({}, {} planner workers), loading models from {} and maps from {}",
+      port_,
+      options_.tls_cert_file.empty()          ? "plaintext"
+      : options_.tls_client_ca_file.empty() ? "TLS"
+                                              : "mutual TLS",
+      workers, options_.models_dir, options_.maps_dir);
 
   const auto load_start = std::chrono::steady_clock::now();
   absl::StatusOr<std::unique_ptr<const Catalog>> catalog =

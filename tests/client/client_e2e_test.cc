@@ -188,7 +188,8 @@ TEST_F(ClientTest, RpcErrorIsOneStderrLineWithTheCodeName) {
   EXPECT_THAT(r.err, StartsWith("INVALID_ARGUMENT: start.x_m is NaN"));
   r = RunCli("plan " + Server() + " " + PlanArgs(200, "astar"));
   EXPECT_THAT(r.err, StartsWith("INVALID_ARGUMENT"));
-  r = RunCli("maps --server 127.0.0.1:1 --deadline-ms 300");
+  // The deadline outlasts the service config's retries (5 attempts, at most 1.5 s of backoff).
+  r = RunCli("maps --server 127.0.0.1:1 --deadline-ms 3000");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, StartsWith("UNAVAILABLE"));
 }

@@ -1,0 +1,38 @@
+# Deployment tests: offline checks of the manifests, compose file, Prometheus config and gRPC
+# service config (each proven to bite on a broken copy), TLS, the Python example client, the
+# README's flags table, and scale-out over three servers. All loopback (127.0.0.1), all bounded.
+set(DEPLOY_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
+
+foreach(mode manifests prometheus broken)
+  add_test(NAME deploy_check_${mode}_test
+           COMMAND bash ${DEPLOY_TESTS}/deploy_check_test.sh ${PROJECT_SOURCE_DIR} ${mode})
+  set_tests_properties(deploy_check_${mode}_test PROPERTIES TIMEOUT 120 LABELS deploy)
+endforeach()
+
+if(TARGET lcplan-server AND TARGET lcplan)
+  set(BIN_DIR $<TARGET_FILE_DIR:lcplan-server>)
+  add_test(NAME deploy_tls_test
+           COMMAND bash ${DEPLOY_TESTS}/tls_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(deploy_tls_test PROPERTIES TIMEOUT 180 LABELS deploy)
+
+  add_test(NAME deploy_python_example_test
+           COMMAND bash ${DEPLOY_TESTS}/python_example_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(deploy_python_example_test PROPERTIES TIMEOUT 180 LABELS deploy)
+endif()
+
+if(TARGET lcplan-server)
+  add_test(NAME deploy_readme_flags_test
+           COMMAND /usr/bin/python3 ${DEPLOY_TESTS}/readme_flags_test.py
+                   $<TARGET_FILE:lcplan-server> ${PROJECT_SOURCE_DIR}/README.md)
+  set_tests_properties(deploy_readme_flags_test PROPERTIES TIMEOUT 30 LABELS deploy)
+endif()
+
+if(TARGET lcplan-server AND TARGET lcplan)
+  # Three servers and a load run: its timing needs the cores to itself.
+  add_test(NAME deploy_scale_out_test
+           COMMAND bash ${DEPLOY_TESTS}/scale_out_test.sh $<TARGET_FILE_DIR:lcplan-server>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(deploy_scale_out_test PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE LABELS deploy)
+endif()

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# examples/python/lcplan_client.py against a real lcplan-server on 127.0.0.1: it must list the
+# map and model, answer a Predict and plan the Berlin problem to an exact solution, using
+# deploy/service-config.json (a broken service config must stop it, naming the file).
+# Usage: python_example_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
+set -euo pipefail
+BIN="$(cd "$1" && pwd)"
+ROOT="$(cd "$2" && pwd)"
+BUILD_MAPS="$(cd "$3" && pwd)"
+WORK="$(mktemp -d)"
+# shellcheck source=lib.sh
+. "$ROOT/tests/deploy/lib.sh"
+trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+
+MODELS="$(artifact_dir models "$ROOT/models/second_order.lcm")"
+MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_1_512.lcmap")"
+start_server example --models "$MODELS" --maps "$MAPS" --max-inflight 2
+SERVER=$PID
+EXAMPLE="$ROOT/examples/python/lcplan_client.py"
+
+/usr/bin/python3 "$EXAMPLE" --target "127.0.0.1:$PORT" --budget-ms 3000 >"$WORK/out.json"
+cat "$WORK/out.json"
+/usr/bin/python3 - "$WORK/out.json" <<'PY'
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+assert lines[0] == {"maps": ["Berlin_1_512"]}, lines[0]
+assert lines[1] == {"models": ["second_order"]}, lines[1]
+p = lines[2]["predict"]
+assert len(p["control"]) == 2 and 0.5 - 1e-9 <= p["duration_s"] <= 5.0 + 1e-9, p
+plan = lines[3]["plan"]
+assert plan["outcome"] == "OUTCOME_EXACT_SOLUTION", plan
+assert plan["cost_s"] > 0 and plan["states"] >= 2, plan
+PY
+
+echo '{"methodConfig": [{"name": [{"service": "lcplan.v1.Planner"}], "retryPolicy": {"maxAttempts": "many"}}]' \
+  >"$WORK/broken.json"
+if /usr/bin/python3 "$EXAMPLE" --target "127.0.0.1:$PORT" --service-config "$WORK/broken.json" \
+  >"$WORK/broken.out" 2>&1; then
+  fail "the example accepted a broken service config"
+fi
+grep -q 'JSON\|Expecting' "$WORK/broken.out" || { cat "$WORK/broken.out" >&2; fail "no error naming the broken JSON"; }
+stop_server "$SERVER"
+echo "python_example_test: passed"

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# TLS and mutual TLS on the gRPC port, with certificates made here by openssl (a CA, a server
+# certificate for 127.0.0.1/localhost, a client certificate, and a second "rogue" CA with its own
+# client certificate):
+#   - a TLS server refuses a plaintext client, and a client that trusts another CA refuses it;
+#     a client with --tls-ca of the right CA gets SERVING and a Predict answer;
+#   - a mutual-TLS server refuses a TLS client with no certificate and one whose certificate the
+#     rogue CA signed, and serves the client whose certificate its CA signed;
+#   - the metrics port stays plaintext HTTP; a half-given TLS flag pair is refused, naming it.
+# Usage: tls_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
+set -euo pipefail
+BIN="$(cd "$1" && pwd)"
+ROOT="$(cd "$2" && pwd)"
+BUILD_MAPS="$(cd "$3" && pwd)"
+WORK="$(mktemp -d)"
+trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+# shellcheck source=lib.sh
+. "$ROOT/tests/deploy/lib.sh"
+trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+
+cd "$WORK"
+make_ca() {  # NAME
+  openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj "/CN=$1 test CA" \
+    -keyout "$1.key" -out "$1.pem" 2>/dev/null
+}
+make_cert() {  # NAME CA EXT
+  openssl req -newkey rsa:2048 -nodes -subj "/CN=$1" -keyout "$1.key" -out "$1.csr" 2>/dev/null
+  printf '%s\n' "$3" >"$1.ext"
+  openssl x509 -req -in "$1.csr" -CA "$2.pem" -CAkey "$2.key" -CAcreateserial -days 2 \
+    -extfile "$1.ext" -out "$1.pem" 2>/dev/null
+}
+make_ca ca
+make_ca rogue
+make_cert server ca "subjectAltName=IP:127.0.0.1,DNS:localhost
+extendedKeyUsage=serverAuth"
+make_cert client ca "extendedKeyUsage=clientAuth"
+make_cert rogue-client rogue "extendedKeyUsage=clientAuth"
+
+MODELS="$(artifact_dir models "$ROOT/models/second_order.lcm")"
+MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_0_256.lcmap")"
+health() {  # ADDR CLIENT-FLAGS...: exit code of `lcplan health`
+  local addr=$1
+  shift
+  "$BIN/lcplan" health --server "$addr" --deadline-ms 3000 "$@" >"$WORK/health.out" 2>&1
+}
+expect_refused() {  # WHAT ADDR FLAGS...
+  local what=$1
+  shift
+  if health "$@"; then fail "$what: the call succeeded"; fi
+  grep -q 'UNAVAILABLE' "$WORK/health.out" || { cat "$WORK/health.out" >&2; fail "$what: not UNAVAILABLE"; }
+  echo "ok: $what refused ($(head -c 160 "$WORK/health.out"))"
+}
+
+# Half-given flags are refused at start-up, naming them.
+if "$BIN/lcplan-server" --listen 127.0.0.1:0 --models "$MODELS" --maps "$MAPS" \
+  --tls-cert server.pem >"$WORK/half.log" 2>&1; then
+  fail "--tls-cert without --tls-key was accepted"
+fi
+grep -q -- '--tls-cert and --tls-key go together' "$WORK/half.log" || { cat "$WORK/half.log" >&2; fail "no message naming --tls-key"; }
+if "$BIN/lcplan-server" --listen 127.0.0.1:0 --models "$MODELS" --maps "$MAPS" \
+  --tls-cert server.pem --tls-key missing.key >"$WORK/missing.log" 2>&1; then
+  fail "an unreadable --tls-key was accepted"
+fi
+grep -q -- '--tls-key missing.key: cannot read' "$WORK/missing.log" || { cat "$WORK/missing.log" >&2; fail "no message naming the missing key file"; }
+echo "ok: half-given and unreadable TLS files refused, named"
+
+# TLS.
+start_server tls --models "$MODELS" --maps "$MAPS" --tls-cert server.pem --tls-key server.key
+TLS_PID=$PID
+ADDR="127.0.0.1:$PORT"
+grep -q "listening on port $PORT (TLS" "$LOG" || fail "the TLS server does not say it is TLS"
+expect_refused "plaintext client of a TLS server" "$ADDR"
+expect_refused "client trusting another CA" "$ADDR" --tls-ca rogue.pem
+health "$ADDR" --tls-ca ca.pem || { cat "$WORK/health.out" >&2; fail "TLS client with the right CA refused"; }
+"$BIN/lcplan" predict --server "$ADDR" --tls-ca ca.pem --json --model second_order \
+  --state 10,10,0,0,0 --waypoint 11,10.5,0.3,0.2,0.2 | grep -q '"duration_s"' \
+  || fail "Predict over TLS failed"
+curl -fsS "http://127.0.0.1:$MPORT/metrics" | grep -q '^lcplan_inflight_plans' \
+  || fail "metrics are not plaintext HTTP on the TLS server"
+echo "ok: TLS server serves a TLS client (health, Predict), metrics over plain HTTP"
+stop_server "$TLS_PID"
+
+# Mutual TLS.
+start_server mtls --models "$MODELS" --maps "$MAPS" --tls-cert server.pem --tls-key server.key \
+  --tls-client-ca ca.pem
+MTLS_PID=$PID
+ADDR="127.0.0.1:$PORT"
+grep -q "listening on port $PORT (mutual TLS" "$LOG" || fail "the mTLS server does not say it is mutual TLS"
+expect_refused "plaintext client of an mTLS server" "$ADDR"
+expect_refused "TLS client without a certificate" "$ADDR" --tls-ca ca.pem
+expect_refused "client certificate of another CA" "$ADDR" --tls-ca ca.pem \
+  --tls-cert rogue-client.pem --tls-key rogue-client.key
+health "$ADDR" --tls-ca ca.pem --tls-cert client.pem --tls-key client.key \
+  || { cat "$WORK/health.out" >&2; fail "mTLS client with the right certificate refused"; }
+echo "ok: mTLS server serves only a client whose certificate its CA signed"
+stop_server "$MTLS_PID"
+
+# The client refuses half-given flags before dialling.
+if "$BIN/lcplan" health --server "$ADDR" --tls-cert client.pem >"$WORK/c.out" 2>&1; then
+  fail "client --tls-cert without --tls-ca accepted"
+fi
+grep -q -- '--tls-ca' "$WORK/c.out" || fail "client error does not name --tls-ca"
+echo "tls_test: all passed"
