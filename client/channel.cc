@@ -120,9 +120,10 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
     }
     const std::string invalid = grpc::experimental::ValidateServiceConfigJSON(json);
     if (!invalid.empty()) {
-      *error = "--service-config " +
-               (options.service_config.empty() ? std::string("(built in)") : options.service_config) +
-               ": " + invalid;
+      *error =
+          "--service-config " +
+          (options.service_config.empty() ? std::string("(built in)") : options.service_config) +
+          ": " + invalid;
       return nullptr;
     }
     args.SetServiceConfigJSON(json);

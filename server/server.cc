@@ -123,9 +123,9 @@ absl::Status LcplanServer::Init() {
   spdlog::info(
       "listening on port {} ({}, {} planner workers), loading models from {} and maps from {}",
       port_,
-      options_.tls_cert_file.empty()          ? "plaintext"
+      options_.tls_cert_file.empty()        ? "plaintext"
       : options_.tls_client_ca_file.empty() ? "TLS"
-                                              : "mutual TLS",
+                                            : "mutual TLS",
       workers, options_.models_dir, options_.maps_dir);
 
   const auto load_start = std::chrono::steady_clock::now();

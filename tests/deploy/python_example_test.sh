@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # examples/python/lcplan_client.py against a real lcplan-server on 127.0.0.1: it must list the
 # map and model, answer a Predict and plan the Berlin problem to an exact solution, using
-# deploy/service-config.json (a broken service config must stop it, naming the file).
+# deploy/service-config.json; a broken service config must stop it and the C++ client (which
+# must name the file).
 # Usage: python_example_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
 BIN="$(cd "$1" && pwd)"
@@ -39,5 +40,16 @@ if /usr/bin/python3 "$EXAMPLE" --target "127.0.0.1:$PORT" --service-config "$WOR
   fail "the example accepted a broken service config"
 fi
 grep -q 'JSON\|Expecting' "$WORK/broken.out" || { cat "$WORK/broken.out" >&2; fail "no error naming the broken JSON"; }
+# The C++ client refuses the same broken file, naming it, and takes a valid one or none.
+code=0
+"$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config "$WORK/broken.json" \
+  >"$WORK/c.out" 2>&1 || code=$?
+[ "$code" -eq 2 ] || { cat "$WORK/c.out" >&2; fail "lcplan with a broken service config exited $code, not 2"; }
+grep -qF -- "--service-config $WORK/broken.json:" "$WORK/c.out" \
+  || { cat "$WORK/c.out" >&2; fail "lcplan's error does not name the broken service config"; }
+"$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config "$ROOT/deploy/service-config.json" \
+  | grep -q Berlin_1_512 || fail "lcplan with deploy/service-config.json failed"
+"$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config none | grep -q Berlin_1_512 \
+  || fail "lcplan --service-config none failed"
 stop_server "$SERVER"
 echo "python_example_test: passed"
