@@ -14,7 +14,7 @@ ARG RUNTIME_BASE=debian:bookworm-slim
 FROM ${BUILD_BASE} AS build
 WORKDIR /src
 COPY deploy/install-deps.sh deploy/install-deps.sh
-RUN bash deploy/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
+RUN bash deploy/install-deps.sh --build-only && apt-get clean && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN make build BUILD_DIR=/src/build \
       CMAKE_FLAGS="-DLCPLAN_BUILD_TESTS=OFF -DLCPLAN_BUILD_BENCHMARKS=OFF" \
@@ -28,7 +28,7 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 libompl16 libcivetweb1 libprometheus-cpp-core1.0 \
       libprometheus-cpp-pull1.0 libspdlog1.10 libfmt9 libpng16-16 zlib1g libabsl20220623 libssl3 \
       tini \
-    && rm -rf /var/lib/apt/lists/* \
+    && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
     && groupadd --system --gid 10001 lcplan \
     && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
          --shell /usr/sbin/nologin lcplan

@@ -15,7 +15,8 @@
 #
 # `build` needs the base images debian:bookworm and debian:bookworm-slim. Without a registry,
 # `base` makes them from Debian's packages: mmdebstrap bookworm (build stage) and its minbase
-# variant without docs, man pages and locales (runtime stage), imported under those names.
+# variant with merged /usr, without docs, man pages and locales (runtime stage), imported under
+# those names.
 #
 # `test` with docker runs the container; with podman or buildah (where containers may not start,
 # e.g. in an unprivileged sandbox) it mounts the image's root filesystem and runs the image's
@@ -74,11 +75,12 @@ qualified() {
   esac
 }
 
-has_image() {
+has_image() {  # NAME as given (buildah/podman resolve a short name to localhost/...), or qualified
   case "$TOOL" in
     docker) docker image inspect "$1" >/dev/null 2>&1 ;;
-    buildah) tool inspect --type image "$(qualified "$1")" >/dev/null 2>&1 ;;
-    podman) tool image exists "$(qualified "$1")" ;;
+    buildah) tool inspect --type image "$1" >/dev/null 2>&1 \
+      || tool inspect --type image "$(qualified "$1")" >/dev/null 2>&1 ;;
+    podman) tool image exists "$1" || tool image exists "$(qualified "$1")" ;;
   esac
 }
 
@@ -114,7 +116,9 @@ cmd_base() {
     if [ "$name" = "$BUILD_BASE" ]; then
       mmdebstrap --quiet bookworm "$tmp/base.tar"
     else
-      mmdebstrap --quiet --variant=minbase \
+      # merged-usr hook: /usr merged by the usr-is-merged package, not usrmerge (which would
+      # pull perl into the image).
+      mmdebstrap --quiet --variant=minbase --hook-dir=/usr/share/mmdebstrap/hooks/merged-usr \
         --dpkgopt='path-exclude=/usr/share/doc/*' --dpkgopt='path-exclude=/usr/share/man/*' \
         --dpkgopt='path-exclude=/usr/share/locale/*' --dpkgopt='path-exclude=/usr/share/info/*' \
         bookworm "$tmp/base.tar"
@@ -171,9 +175,11 @@ cleanup() {
 
 # Image config field as JSON (Entrypoint, Cmd, Env, User), read from the image itself.
 image_config() {
+  local pick='import json, sys; print(json.dumps(CONFIG.get(sys.argv[1])))'
   case "$TOOL" in
-    docker) docker image inspect --format "{{json .Config.$1}}" "$IMAGE" ;;
-    *) tool inspect --type image --format "{{json .OCIv1.Config.$1}}" "$IMAGE" ;;
+    docker) docker image inspect "$IMAGE" | python3 -c "${pick/CONFIG/json.load(sys.stdin)[0][\"Config\"]}" "$1" ;;
+    podman) tool image inspect "$IMAGE" | python3 -c "${pick/CONFIG/json.load(sys.stdin)[0][\"Config\"]}" "$1" ;;
+    buildah) tool inspect --type image "$IMAGE" | python3 -c "${pick/CONFIG/json.load(sys.stdin)[\"OCIv1\"][\"config\"]}" "$1" ;;
   esac
 }
 
