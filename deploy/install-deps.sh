@@ -28,8 +28,12 @@ PACKAGES=(
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )
 # Only the tests and the deployment checks need these: certificates for the TLS tests (openssl),
-# promtool (prometheus), node + npm for the manifest checks in deploy/check/.
-TEST_PACKAGES=(openssl prometheus nodejs npm)
+# promtool (prometheus), node + npm for the manifest checks in deploy/check/ (Debian's nodejs and
+# npm, unless a node >= 18 with npm is installed already, e.g. from another repository, whose
+# nodejs package conflicts with Debian's npm).
+TEST_PACKAGES=(openssl prometheus)
+node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"
+if ! command -v npm >/dev/null || [ "$node_major" -lt 18 ]; then TEST_PACKAGES+=(nodejs npm); fi
 if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
 
 missing=()
