@@ -244,11 +244,11 @@ cmd_test() {
   out="$("$CLIENT" plan --server "$addr" --json --map Berlin_1_512 --model second_order \
     --planner dirt_ma --blossom 8 --start 28.35,48.65,-1.75,0,0 --goal 21.45,11.15 \
     --budget-ms 3000 --seed 1)" || fail "Plan on Berlin_1_512 failed"
-  echo "$out" | grep -q '"outcome"' || fail "Plan answer has no outcome: $out"
-  echo "image.sh: plan: $(echo "$out" | head -c 300)" >&2
+  grep -q '"outcome"' <<<"$out" || fail "Plan answer has no outcome: $out"
+  echo "image.sh: plan: ${out:0:300}" >&2
   out="$("$CLIENT" predict --server "$addr" --json --model second_order --state 10,10,0,0,0 \
     --waypoint 11,10.5,0.3,0.2,0.2)" || fail "Predict failed"
-  echo "image.sh: predict: $(echo "$out" | head -c 300)" >&2
+  echo "image.sh: predict: ${out:0:300}" >&2
 
   if [ -n "$SERVER_PID" ]; then
     local child
@@ -260,7 +260,7 @@ cmd_test() {
   for series in 'grpc_server_handled_total{.*grpc_code="OK".*grpc_method="Plan".*} 1' \
     'grpc_server_handled_total{.*grpc_code="OK".*grpc_method="Predict".*} 1' \
     'lcplan_inflight_plans 0'; do
-    echo "$metrics" | grep -Eq "^${series}\$" \
+    grep -Eq "^${series}\$" <<<"$metrics" \
       || fail "/metrics lacks a sample matching /$series/"
   done
 

@@ -59,7 +59,10 @@ stop_server() {
 }
 
 # metric PORT REGEX: the value of the first /metrics sample line matching REGEX (0 if none).
+# The whole scrape is read before matching, so no reader exits early (pipefail-safe).
 metric() {
-  curl -fsS "http://127.0.0.1:$1/metrics" | grep -E "^$2 " | head -n 1 \
-    | awk '{printf "%d\n", $NF} END {if (NR == 0) print 0}'
+  local text
+  text="$(curl -fsS "http://127.0.0.1:$1/metrics")" || { echo 0; return 0; }
+  awk -v re="^$2 " '$0 ~ re && !done {printf "%d\n", $NF; done = 1} END {if (!done) print 0}' \
+    <<<"$text"
 }

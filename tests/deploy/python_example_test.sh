@@ -47,9 +47,11 @@ code=0
 [ "$code" -eq 2 ] || { cat "$WORK/c.out" >&2; fail "lcplan with a broken service config exited $code, not 2"; }
 grep -qF -- "--service-config $WORK/broken.json:" "$WORK/c.out" \
   || { cat "$WORK/c.out" >&2; fail "lcplan's error does not name the broken service config"; }
-"$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config "$ROOT/deploy/service-config.json" \
-  | grep -q Berlin_1_512 || fail "lcplan with deploy/service-config.json failed"
-"$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config none | grep -q Berlin_1_512 \
+out="$("$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config "$ROOT/deploy/service-config.json")" \
+  || fail "lcplan with deploy/service-config.json failed"
+grep -q Berlin_1_512 <<<"$out" || fail "lcplan with deploy/service-config.json: no Berlin_1_512 in $out"
+out="$("$BIN/lcplan" maps --server "127.0.0.1:$PORT" --service-config none)" \
   || fail "lcplan --service-config none failed"
+grep -q Berlin_1_512 <<<"$out" || fail "lcplan --service-config none: no Berlin_1_512 in $out"
 stop_server "$SERVER"
 echo "python_example_test: passed"

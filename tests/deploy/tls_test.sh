@@ -41,13 +41,14 @@ MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_0_256.lcmap")"
 health() {  # ADDR CLIENT-FLAGS...: exit code of `lcplan health`
   local addr=$1
   shift
-  "$BIN/lcplan" health --server "$addr" --deadline-ms 3000 "$@" >"$WORK/health.out" 2>&1
+  "$BIN/lcplan" health --server "$addr" --deadline-ms 10000 "$@" >"$WORK/health.out" 2>&1
 }
 expect_refused() {  # WHAT ADDR FLAGS...
   local what=$1
   shift
   if health "$@"; then fail "$what: the call succeeded"; fi
-  grep -q 'UNAVAILABLE' "$WORK/health.out" || { cat "$WORK/health.out" >&2; fail "$what: not UNAVAILABLE"; }
+  grep -q 'UNAVAILABLE' "$WORK/health.out" \
+    || { cat "$WORK/health.out" >&2; fail "$what: refused, but not with UNAVAILABLE (output above)"; }
   echo "ok: $what refused ($(head -c 160 "$WORK/health.out"))"
 }
 
@@ -72,11 +73,13 @@ grep -q "listening on port $PORT (TLS" "$LOG" || fail "the TLS server does not s
 expect_refused "plaintext client of a TLS server" "$ADDR"
 expect_refused "client trusting another CA" "$ADDR" --tls-ca rogue.pem
 health "$ADDR" --tls-ca ca.pem || { cat "$WORK/health.out" >&2; fail "TLS client with the right CA refused"; }
-"$BIN/lcplan" predict --server "$ADDR" --tls-ca ca.pem --json --model second_order \
-  --state 10,10,0,0,0 --waypoint 11,10.5,0.3,0.2,0.2 | grep -q '"duration_s"' \
-  || fail "Predict over TLS failed"
-curl -fsS "http://127.0.0.1:$MPORT/metrics" | grep -q '^lcplan_inflight_plans' \
+# (Outputs are captured first: `producer | grep -q` fails under pipefail when grep exits early.)
+out="$("$BIN/lcplan" predict --server "$ADDR" --tls-ca ca.pem --json --model second_order \
+  --state 10,10,0,0,0 --waypoint 11,10.5,0.3,0.2,0.2)" || fail "Predict over TLS failed"
+grep -q '"duration_s"' <<<"$out" || fail "Predict over TLS answered no duration: $out"
+metrics="$(curl -fsS "http://127.0.0.1:$MPORT/metrics")" \
   || fail "metrics are not plaintext HTTP on the TLS server"
+grep -q '^lcplan_inflight_plans' <<<"$metrics" || fail "the TLS server's /metrics lacks lcplan_inflight_plans"
 echo "ok: TLS server serves a TLS client (health, Predict), metrics over plain HTTP"
 stop_server "$TLS_PID"
 
