@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "tests/support/connected_at.h"
 
 namespace lcplan::map {
 namespace {
@@ -30,29 +31,7 @@ TEST(FreeSpaceTest, ComponentsOfTwoRooms) {
             absl::StatusCode::kInvalidArgument);
 }
 
-// Independent check: a and b joined by 4-connected cells of centre clearance >= t (BFS).
-bool ConnectedAt(const DistanceField& f, int ac, int ar, int bc, int br, float t) {
-  const int w = f.width(), h = f.height();
-  std::vector<uint8_t> seen(static_cast<size_t>(w) * h, 0);
-  std::vector<std::pair<int, int>> stack{{ac, ar}};
-  if (f.clearance_m(ac, ar) < t) return false;
-  seen[static_cast<size_t>(ar) * w + ac] = 1;
-  while (!stack.empty()) {
-    const auto [c, r] = stack.back();
-    stack.pop_back();
-    if (c == bc && r == br) return true;
-    const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
-    for (int k = 0; k < 4; ++k) {
-      const int nc = c + dc[k], nr = r + dr[k];
-      if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
-      const size_t i = static_cast<size_t>(nr) * w + nc;
-      if (seen[i] || f.clearance_m(nc, nr) < t) continue;
-      seen[i] = 1;
-      stack.push_back({nc, nr});
-    }
-  }
-  return false;
-}
+using lcplan::testing::ConnectedAt;
 
 TEST(FreeSpaceTest, BottleneckOfACorridor) {
   // Two 20x20 rooms joined by a 5-cell wide, 10-cell long corridor: its centre cells have

@@ -29,6 +29,7 @@
 #include "lcplan/plan/problems.h"
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/train.h"
+#include "tests/support/connected_at.h"
 
 namespace lcplan::plan {
 namespace {
@@ -393,33 +394,6 @@ TEST(ValidateTrajectory, RejectsTamperedTrajectories) {
   EXPECT_FALSE(ValidateTrajectory(w, r.trajectory, &far).ok());
 }
 
-// Independent check: a and b joined by 4-connected cells of centre clearance >= t_m (BFS).
-bool ConnectedAt(const map::DistanceField& f, double ax, double ay, double bx, double by,
-                 double t_m) {
-  const int w = f.width(), h = f.height();
-  const double res = f.resolution_m();
-  const int ac = static_cast<int>(ax / res), ar = static_cast<int>(ay / res);
-  const int bc = static_cast<int>(bx / res), br = static_cast<int>(by / res);
-  std::vector<uint8_t> seen(static_cast<size_t>(w) * h, 0);
-  std::vector<std::pair<int, int>> stack;
-  if (f.clearance_m(ac, ar) >= t_m) stack.push_back({ac, ar});
-  while (!stack.empty()) {
-    const auto [c, r] = stack.back();
-    stack.pop_back();
-    if (c == bc && r == br) return true;
-    const int dc[4] = {1, -1, 0, 0}, dr[4] = {0, 0, 1, -1};
-    for (int k = 0; k < 4; ++k) {
-      const int nc = c + dc[k], nr = r + dr[k];
-      if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
-      const size_t i = static_cast<size_t>(nr) * w + nc;
-      if (seen[i] || f.clearance_m(nc, nr) < t_m) continue;
-      seen[i] = 1;
-      stack.push_back({nc, nr});
-    }
-  }
-  return false;
-}
-
 // London_1_512 has corridors narrower than the effective clearance: the generator must refuse
 // every problem through them (it used to emit problems no planner solves).
 TEST(Problems, NeverEmitsProblemsClosedByTheCheckersMargins) {
@@ -434,8 +408,8 @@ TEST(Problems, NeverEmitsProblemsClosedByTheCheckersMargins) {
   const double needed = (*bundle)->radius_m() + std::sqrt(0.5) * (*bundle)->resolution_m();
   for (const Problem& p : *problems) {
     EXPECT_GE(p.bottleneck_clearance_m, needed) << "problem " << p.index;
-    EXPECT_TRUE(ConnectedAt((*bundle)->distance_field(), p.start.x, p.start.y, p.goal.x_m,
-                            p.goal.y_m, needed))
+    EXPECT_TRUE(lcplan::testing::ConnectedAtPoints((*bundle)->distance_field(), p.start.x,
+                                                   p.start.y, p.goal.x_m, p.goal.y_m, needed))
         << "problem " << p.index;
   }
   // Without the check the same draws do include such problems (the map does have them).
@@ -463,8 +437,8 @@ TEST(Problems, GeneratedProblemsMeetTheirContract) {
     // independently: a 4-connected chain of cells whose every point the checker accepts.
     const double needed = checker.radius_m() + std::sqrt(0.5) * w.bundle->resolution_m();
     EXPECT_GE(p.bottleneck_clearance_m, needed);
-    EXPECT_TRUE(ConnectedAt(w.bundle->distance_field(), p.start.x, p.start.y, p.goal.x_m,
-                            p.goal.y_m, needed));
+    EXPECT_TRUE(lcplan::testing::ConnectedAtPoints(w.bundle->distance_field(), p.start.x, p.start.y,
+                                                   p.goal.x_m, p.goal.y_m, needed));
   }
   ProblemOptions o;
   o.min_separation_m = 10.0;
