@@ -1,4 +1,5 @@
-// lcplan-bench-edges: how good are the edges each expansion function proposes?
+// lcplan-bench-edges: how good are the edges each expansion function proposes? (Default: both
+// shipped models, so `make bench` runs it as it is.)
 //
 // Over many random tree-like states on a map (position uniform in free space, heading uniform,
 // second order: wheel speeds uniform in the robot's bounds) with a goal from the seeded problem
@@ -101,7 +102,7 @@ struct Aimed {
 struct Args {
   std::string maps_dir = "build/maps";
   std::string maps = "Berlin_1_512,Boston_1_512,London_1_512";
-  std::string model;
+  std::string models = "models/first_order.lcm,models/second_order.lcm";
   std::string expansions = "random,lc_sample,lc_ma";
   int blossom = 8;
   int states = 2000;
@@ -109,20 +110,31 @@ struct Args {
   bool json = false;
 };
 
+int RunModel(const Args& a, const std::string& model_path);
+
 int Main(int argc, char** argv) {
   Args a;
   CLI::App app{"lcplan-bench-edges: edge quality of DIRT's expansion functions"};
   app.add_option("--maps", a.maps_dir, "directory of NAME.lcmap bundles");
   app.add_option("--map", a.maps, "map names, comma separated");
-  app.add_option("--model", a.model, "controller model (.lcm); fixes the robot")->required();
+  app.add_option("--model", a.models,
+                 "controller models (.lcm), comma separated; each fixes a robot");
   app.add_option("--expansions", a.expansions, "expansion functions, comma separated");
   app.add_option("--blossom", a.blossom, "edges per blossom")->check(CLI::Range(1, 64));
   app.add_option("--states", a.states, "random states per map")->check(CLI::Range(1, 1000000));
   app.add_option("--seed", a.seed, "seed of states and expansions");
   app.add_flag("--json", a.json, "one JSON line per expansion function and speed class");
   CLI11_PARSE(app, argc, argv);
+  const std::vector<std::string> models = absl::StrSplit(a.models, ',', absl::SkipEmpty());
+  for (const std::string& m : models) {
+    if (int rc = RunModel(a, m); rc != 0) return rc;
+  }
+  return 0;
+}
 
-  auto controller = learn::Controller::Load(a.model);
+// The report for one model (its robot) over every map.
+int RunModel(const Args& a, const std::string& model_path) {
+  auto controller = learn::Controller::Load(model_path);
   if (!controller.ok()) {
     std::fprintf(stderr, "error: %s\n", std::string(controller.status().message()).c_str());
     return 1;
@@ -249,6 +261,8 @@ int Main(int argc, char** argv) {
 
   const std::string robot_name(dynamics::SystemName(robot.system()));
   if (!a.json) {
+    std::printf("%s (%s), %d states per map, blossom %d\n", robot_name.c_str(), model_path.c_str(),
+                a.states, a.blossom);
     std::printf("%-10s %-6s %7s %9s %9s %8s %8s %8s %9s %9s %9s\n", "expansion", "speed", "edges",
                 "reach_eps", "reach_pos", "dur_s", "prog_mps", "valid", "best_eff", "best_dur",
                 "end_speed");
