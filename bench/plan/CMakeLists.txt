@@ -4,6 +4,6 @@ lcplan_executable(lcplan-plan-bench
 
 lcplan_executable(lcplan-bench-edges
   SOURCES edge_quality.cc
-  DEPS lcplan_plan lcplan_bundle lcplan_learn CLI11::CLI11 absl::strings absl::str_format)
+  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_stats CLI11::CLI11 absl::strings absl::str_format)
 # It measures the plan module's expansion functions themselves (private, like the tests do).
 target_include_directories(lcplan-bench-edges PRIVATE ${PROJECT_SOURCE_DIR})

@@ -41,6 +41,7 @@
 #include "lcplan/learn/random.h"
 #include "lcplan/medial/vector_field.h"
 #include "lcplan/plan/problems.h"
+#include "lcplan/stats/quantile.h"
 
 namespace lcplan {
 namespace {
@@ -59,13 +60,6 @@ struct Sums {
     pos_err.insert(pos_err.end(), o.pos_err.begin(), o.pos_err.end());
   }
 };
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 const char* SpeedClass(const State& s) {
   const double v = 0.5 * (s.v_left + s.v_right);
@@ -284,12 +278,12 @@ int RunModel(const Args& a, const std::string& model_path) {
             "\"reach_eps\":%.4f,\"reach_pos_median_m\":%.4f,\"duration_mean_s\":%.3f,"
             "\"progress_mean_mps\":%.4f,\"valid_share\":%.4f,\"best_efficiency\":%.4f,"
             "\"best_duration_mean_s\":%.3f,\"best_end_speed_mps\":%.4f}\n",
-            robot_name.c_str(), ex.c_str(), cls.c_str(), s->edges, reach, Median(s->pos_err),
+            robot_name.c_str(), ex.c_str(), cls.c_str(), s->edges, reach, stats::Median(s->pos_err),
             s->duration_s / n, s->progress_mps / n, s->valid / n, s->best_eff / c,
             s->best_dur_s / c, s->end_speed / c);
       } else {
         std::printf("%-10s %-6s %7ld %9.3f %9.3f %8.2f %8.3f %8.3f %9.3f %9.2f %9.3f\n", ex.c_str(),
-                    cls.c_str(), s->edges, reach, Median(s->pos_err), s->duration_s / n,
+                    cls.c_str(), s->edges, reach, stats::Median(s->pos_err), s->duration_s / n,
                     s->progress_mps / n, s->valid / n, s->best_eff / c, s->best_dur_s / c,
                     s->end_speed / c);
       }

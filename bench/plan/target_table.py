@@ -132,6 +132,20 @@ def learned_vs_random_targets(runs, s, robot):
     return t
 
 
+def best_known_over(runs, planner):
+    """Median over `planner`'s solved runs of (best cost any run found for that problem) / its cost:
+    how close any planner could get relative to `planner` on these problems and budgets."""
+    best = {}
+    for rs in runs.values():
+        for r in rs:
+            if r["solved"]:
+                k = (r["map"], r["problem"])
+                best[k] = min(best.get(k, float("inf")), r["cost_s"])
+    ratios = [best[(r["map"], r["problem"])] / r["cost_s"] for r in runs.get(planner, [])
+              if r["solved"]]
+    return median(ratios), len(ratios)
+
+
 NARROW_M = 0.4  # plan::kNarrowBottleneckM
 
 
@@ -204,6 +218,10 @@ def main():
         out.append(f"Narrow (bottleneck clearance < {NARROW_M} m) and open problems:")
         out.append("")
         out.extend(narrow_open_table(by_robot[robot]))
+        out.append("")
+        best, n_best = best_known_over(by_robot[robot], "dirt_rand")
+        out.append(f"Best cost any run found for the problem / dirt_rand's cost: median {best:.3f} "
+                   f"({n_best} dirt_rand runs)")
         out.append("")
         out.append("Paired medians (same map, problem and seed, both solved):")
         for a, b in [("dirt_ma", "dirt_lc"), ("dirt_ma", "dirt_rand"), ("dirt_lc", "dirt_rand"),
