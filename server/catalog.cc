@@ -1,6 +1,7 @@
 #include "server/catalog.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <system_error>
 #include <vector>
@@ -13,9 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Regular files in `dir` ending in `suffix`, sorted.
-absl::StatusOr<std::vector<fs::path>> ListArtifacts(const std::string& dir,
-                                                    const std::string& suffix, const char* flag) {
+// Regular files in `dir` ending in `suffix`, sorted; possibly none.
+absl::StatusOr<std::vector<fs::path>> ListFiles(const std::string& dir, const std::string& suffix,
+                                                const char* flag) {
   std::error_code ec;
   fs::directory_iterator it(dir, ec);
   if (ec) {
@@ -27,10 +28,31 @@ absl::StatusOr<std::vector<fs::path>> ListArtifacts(const std::string& dir,
     if (e.is_regular_file() && e.path().extension() == suffix) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) {
+  return files;
+}
+
+// ListFiles, and at least one file.
+absl::StatusOr<std::vector<fs::path>> ListArtifacts(const std::string& dir,
+                                                    const std::string& suffix, const char* flag) {
+  absl::StatusOr<std::vector<fs::path>> files = ListFiles(dir, suffix, flag);
+  if (files.ok() && files->empty()) {
     return absl::FailedPreconditionError(absl::StrFormat("%s %s: no *%s files", flag, dir, suffix));
   }
   return files;
+}
+
+// Size and modification time; zero when they cannot be read (the load then reports the error).
+FileStamp StampOf(const fs::path& path) {
+  std::error_code ec;
+  FileStamp stamp;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec) stamp.size_bytes = size;
+  const fs::file_time_type mtime = fs::last_write_time(path, ec);
+  if (!ec) {
+    stamp.mtime_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(mtime.time_since_epoch()).count();
+  }
+  return stamp;
 }
 
 v1::ModelInfo DescribeModel(const std::string& name, const learn::Controller& c) {
@@ -70,6 +92,46 @@ v1::MapInfo DescribeMap(const std::string& name, const bundle::Bundle& b) {
   return info;
 }
 
+absl::StatusOr<ModelEntry> LoadModel(const fs::path& path) {
+  const FileStamp stamp = StampOf(path);
+  absl::StatusOr<std::shared_ptr<const learn::Controller>> c = learn::Controller::Load(path);
+  if (!c.ok()) return c.status();
+  return ModelEntry{*c, DescribeModel(path.stem().string(), **c), stamp};
+}
+
+absl::StatusOr<MapEntry> LoadMap(const fs::path& path) {
+  const FileStamp stamp = StampOf(path);
+  absl::StatusOr<std::shared_ptr<const bundle::Bundle>> b = bundle::LoadBundle(path);
+  if (!b.ok()) return b.status();
+  return MapEntry{*b, DescribeMap(path.stem().string(), **b), stamp};
+}
+
+// One directory's part of a rescan: `next` gets every listed file's entry (reused from `previous`
+// when its stamp is unchanged, else loaded; a failed load keeps the previous entry, if any).
+template <typename Entry, typename LoadFn>
+void RescanPart(const std::vector<fs::path>& files, const std::map<std::string, Entry>& previous,
+                LoadFn load, std::map<std::string, Entry>* next,
+                std::vector<absl::Status>* failures, RescanResult* result) {
+  for (const fs::path& path : files) {
+    const std::string name = path.stem().string();
+    auto old = previous.find(name);
+    if (old != previous.end() && old->second.stamp == StampOf(path)) {
+      (*next)[name] = old->second;
+      ++result->unchanged;
+      continue;
+    }
+    absl::StatusOr<Entry> entry = load(path);
+    if (entry.ok()) {
+      (*next)[name] = *std::move(entry);
+      ++result->loaded;
+      continue;
+    }
+    failures->push_back(entry.status());
+    if (old != previous.end()) (*next)[name] = old->second;
+  }
+  for (const auto& [name, entry] : previous) result->removed += next->count(name) == 0 ? 1 : 0;
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<const Catalog>> Catalog::Load(const std::string& models_dir,
@@ -78,20 +140,33 @@ absl::StatusOr<std::unique_ptr<const Catalog>> Catalog::Load(const std::string& 
   absl::StatusOr<std::vector<fs::path>> models = ListArtifacts(models_dir, ".lcm", "--models");
   if (!models.ok()) return models.status();
   for (const fs::path& path : *models) {
-    absl::StatusOr<std::shared_ptr<const learn::Controller>> c = learn::Controller::Load(path);
-    if (!c.ok()) return c.status();
-    const std::string name = path.stem().string();
-    catalog->models_[name] = {*c, DescribeModel(name, **c)};
+    absl::StatusOr<ModelEntry> entry = LoadModel(path);
+    if (!entry.ok()) return entry.status();
+    catalog->models_[path.stem().string()] = *std::move(entry);
   }
   absl::StatusOr<std::vector<fs::path>> maps = ListArtifacts(maps_dir, ".lcmap", "--maps");
   if (!maps.ok()) return maps.status();
   for (const fs::path& path : *maps) {
-    absl::StatusOr<std::shared_ptr<const bundle::Bundle>> b = bundle::LoadBundle(path);
-    if (!b.ok()) return b.status();
-    const std::string name = path.stem().string();
-    catalog->maps_[name] = {*b, DescribeMap(name, **b)};
+    absl::StatusOr<MapEntry> entry = LoadMap(path);
+    if (!entry.ok()) return entry.status();
+    catalog->maps_[path.stem().string()] = *std::move(entry);
   }
   return std::unique_ptr<const Catalog>(std::move(catalog));
+}
+
+RescanResult Catalog::Rescan(const Catalog& previous, const std::string& models_dir,
+                             const std::string& maps_dir) {
+  RescanResult result;
+  absl::StatusOr<std::vector<fs::path>> models = ListFiles(models_dir, ".lcm", "--models");
+  absl::StatusOr<std::vector<fs::path>> maps = ListFiles(maps_dir, ".lcmap", "--maps");
+  if (!models.ok()) result.directory_failures.push_back(models.status());
+  if (!maps.ok()) result.directory_failures.push_back(maps.status());
+  if (!result.directory_failures.empty()) return result;
+  std::shared_ptr<Catalog> next(new Catalog);
+  RescanPart(*models, previous.models_, LoadModel, &next->models_, &result.model_failures, &result);
+  RescanPart(*maps, previous.maps_, LoadMap, &next->maps_, &result.map_failures, &result);
+  result.catalog = std::move(next);
+  return result;
 }
 
 const MapEntry* Catalog::FindMap(const std::string& name) const {

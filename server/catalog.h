@@ -1,13 +1,18 @@
 // What the server has loaded: every controller model (*.lcm) and map bundle (*.lcmap) of two
-// directories, named by file stem, with the facts ListModels / ListMaps report.
+// directories, named by file stem, with the facts ListModels / ListMaps report. Load() builds the
+// start-up catalog (strict); Rescan() builds the next one from the directories' current content,
+// reusing the previous catalog's unchanged artifacts (the reload on SIGHUP).
 //
-// Thread-safety: immutable after Load(); share freely.
+// Thread-safety: a Catalog is immutable once built; share it freely (the server hands out
+// shared_ptr snapshots, so a plan keeps the artifacts it started with across reloads).
 #ifndef LCPLAN_SERVER_CATALOG_H_
 #define LCPLAN_SERVER_CATALOG_H_
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "lcplan/bundle/bundle.h"
@@ -16,14 +21,39 @@
 
 namespace lcplan::server {
 
+// What identifies a file's version: a rescan reloads a file whose size or modification time
+// changed since it was loaded.
+struct FileStamp {
+  std::uintmax_t size_bytes = 0;
+  std::int64_t mtime_ns = 0;
+  bool operator==(const FileStamp&) const = default;
+};
+
 struct MapEntry {
   std::shared_ptr<const bundle::Bundle> bundle;
   v1::MapInfo info;
+  FileStamp stamp;
 };
 
 struct ModelEntry {
   std::shared_ptr<const learn::Controller> controller;
   v1::ModelInfo info;
+  FileStamp stamp;
+};
+
+class Catalog;
+
+// What a Rescan() found. `catalog` is null only when a directory could not be read (then
+// `failures` holds that error and the previous catalog should stay).
+struct RescanResult {
+  std::shared_ptr<const Catalog> catalog;
+  int loaded = 0;     // new or changed artifacts loaded
+  int unchanged = 0;  // reused from the previous catalog
+  int removed = 0;    // in the previous catalog, no longer in the directory
+  // Each names the file. A file that fails keeps its previous version (if there was one).
+  std::vector<absl::Status> model_failures;
+  std::vector<absl::Status> map_failures;
+  std::vector<absl::Status> directory_failures;
 };
 
 class Catalog {
@@ -34,6 +64,15 @@ class Catalog {
   // (kFailedPrecondition naming the directory).
   static absl::StatusOr<std::unique_ptr<const Catalog>> Load(const std::string& models_dir,
                                                              const std::string& maps_dir);
+
+  // The catalog of the directories' current content: every artifact whose file is unchanged
+  // (FileStamp) is shared with `previous`, new and changed files are loaded and validated as
+  // Load() does; a file that fails to load is skipped (its previous version, if any, stays); a
+  // file gone from its directory is dropped. A directory with no artifact gives an empty part
+  // (not an error); an unreadable directory gives a null catalog. Slow (loads files): call it off
+  // the request path.
+  static RescanResult Rescan(const Catalog& previous, const std::string& models_dir,
+                             const std::string& maps_dir);
 
   // nullptr when unknown.
   const MapEntry* FindMap(const std::string& name) const;

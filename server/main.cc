@@ -1,7 +1,8 @@
 // lcplan-server: the planning service. See server/server.h and `lcplan-server --help`.
 //
-// Signals: SIGTERM and SIGINT are blocked in every thread and taken by a sigwait thread, which
-// runs the graceful drain (LcplanServer::Shutdown); no gRPC call ever runs in a signal handler.
+// Signals: SIGTERM, SIGINT and SIGHUP are blocked in every thread and taken by sigwait on the main
+// thread: SIGHUP asks for an artifact reload (run on the reload thread), SIGTERM / SIGINT run the
+// graceful drain (LcplanServer::Shutdown); nothing ever runs in a signal handler.
 #include <pthread.h>
 #include <signal.h>
 
@@ -29,6 +30,10 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--models", o.models_dir, "directory of controller models (*.lcm)")
       ->capture_default_str();
   app.add_option("--maps", o.maps_dir, "directory of map bundles (*.lcmap)")->capture_default_str();
+  app.add_option("--reload-interval-s", o.reload_interval_s,
+                 "also re-scan --models and --maps every this many seconds (0: only on SIGHUP)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--max-inflight", o.max_inflight,
                  "plans at once (= planner worker threads); more get RESOURCE_EXHAUSTED. "
                  "0: hardware threads")
@@ -115,12 +120,13 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("lcplan-server"));
   const OmplToSpdlog ompl_log;
 
-  // Block the stop signals before any thread exists, so every thread inherits the mask.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  // Block the handled signals before any thread exists, so every thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   auto server = lcplan::server::LcplanServer::Start(options);
   if (!server.ok()) {
@@ -128,7 +134,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
+  while (sigwait(&signals, &signal_number) != 0 || signal_number == SIGHUP) {
+    if (signal_number != SIGHUP) continue;
+    spdlog::info("SIGHUP: reloading models and maps");
+    (*server)->RequestReload();
+  }
   spdlog::info("{}: draining", signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
   (*server)->Shutdown();
   return 0;

@@ -30,6 +30,7 @@ constexpr std::array<std::string_view, kNumCodes> kCanonicalNames = {
     "DATA_LOSS", "UNAUTHENTICATED"};
 constexpr std::array<std::string_view, 5> kRejectNames = {"capacity", "draining", "deadline",
                                                           "invalid_argument", "not_found"};
+constexpr std::array<std::string_view, 3> kArtifactKinds = {"model", "map", "directory"};
 constexpr std::array<std::string_view, 6> kOutcomeNames = {"exact_solution", "approximate_solution",
                                                            "no_solution",    "start_invalid",
                                                            "goal_invalid",   "cancelled"};
@@ -129,6 +130,25 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                    .Help("Plan and PlanStream calls being planned now.")
                    .Register(*registry_)
                    .Add({});
+  reloads_ = &BuildCounter()
+                  .Name("lcplan_artifact_reloads_total")
+                  .Help("Re-scans of the model and map directories (SIGHUP or interval).")
+                  .Register(*registry_)
+                  .Add({});
+  auto& failures = BuildCounter()
+                       .Name("lcplan_artifact_reload_failures_total")
+                       .Help("Artifacts (or directories) a re-scan could not load, by kind.")
+                       .Register(*registry_);
+  for (size_t k = 0; k < kArtifactKinds.size(); ++k) {
+    reload_failures_[k] = &failures.Add({{"kind", std::string(kArtifactKinds[k])}});
+  }
+  auto& loaded = BuildGauge()
+                     .Name("lcplan_artifacts_loaded")
+                     .Help("Models and maps being served, by kind.")
+                     .Register(*registry_);
+  for (size_t k = 0; k < loaded_.size(); ++k) {
+    loaded_[k] = &loaded.Add({{"kind", std::string(kArtifactKinds[k])}});
+  }
 }
 
 void ServiceMetrics::RpcStarted(Method method) { started_[static_cast<int>(method)]->Increment(); }
@@ -153,6 +173,28 @@ void ServiceMetrics::PlanFinished(std::string_view outcome, double iterations,
 }
 
 void ServiceMetrics::PredictServed(double seconds) { predict_->Observe(seconds); }
+
+void ServiceMetrics::ArtifactsReloaded(double model_failures, double map_failures,
+                                       double directory_failures) {
+  reloads_->Increment();
+  reload_failures_[0]->Increment(model_failures);
+  reload_failures_[1]->Increment(map_failures);
+  reload_failures_[2]->Increment(directory_failures);
+}
+
+void ServiceMetrics::ArtifactsLoaded(double models, double maps) {
+  loaded_[0]->Set(models);
+  loaded_[1]->Set(maps);
+}
+
+double ServiceMetrics::reload_count() const { return reloads_->Value(); }
+
+double ServiceMetrics::reload_failure_count(std::string_view kind) const {
+  for (size_t k = 0; k < kArtifactKinds.size(); ++k) {
+    if (kArtifactKinds[k] == kind) return reload_failures_[k]->Value();
+  }
+  return 0.0;
+}
 
 double ServiceMetrics::handled_count(Method method, grpc::StatusCode code) const {
   return handled_[static_cast<int>(method)][CodeIndex(code)]->Value();

@@ -52,10 +52,18 @@ class ServiceMetrics {
   void PlanFinished(std::string_view outcome, double iterations,
                     std::optional<double> first_solution_s, std::optional<double> cost_s);
   void PredictServed(double seconds);
+  // One artifact rescan (lcplan_artifact_reloads_total) and its failures by kind
+  // (lcplan_artifact_reload_failures_total{kind="model"|"map"|"directory"}).
+  void ArtifactsReloaded(double model_failures, double map_failures, double directory_failures);
+  // The artifacts being served now (lcplan_artifacts_loaded{kind="model"|"map"}).
+  void ArtifactsLoaded(double models, double maps);
   prometheus::Gauge& inflight_plans() { return *inflight_; }
 
   double handled_count(Method method, grpc::StatusCode code) const;
   double rejected_count(RejectReason reason) const;
+  double reload_count() const;
+  // kind: "model", "map" or "directory"; 0 for anything else.
+  double reload_failure_count(std::string_view kind) const;
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
@@ -69,6 +77,9 @@ class ServiceMetrics {
   prometheus::Histogram* cost_ = nullptr;
   prometheus::Histogram* predict_ = nullptr;
   prometheus::Gauge* inflight_ = nullptr;
+  prometheus::Counter* reloads_ = nullptr;
+  std::array<prometheus::Counter*, 3> reload_failures_{};  // model, map, directory
+  std::array<prometheus::Gauge*, 2> loaded_{};             // model, map
 };
 
 }  // namespace lcplan::server

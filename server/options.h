@@ -13,9 +13,13 @@ struct ServerOptions {
   // Prometheus /metrics listen address; empty disables the HTTP exposer (the registry still
   // exists, so tests can serialise it).
   std::string metrics_listen = "";
-  // Directories scanned (non-recursively) at start-up for *.lcm models and *.lcmap bundles.
+  // Directories scanned (non-recursively) at start-up (and on reload) for *.lcm models and *.lcmap
+  // bundles.
   std::string models_dir = "models";
   std::string maps_dir = "build/maps";
+  // Both directories are re-scanned on SIGHUP and, when this is > 0, every reload_interval_s
+  // seconds: new and changed artifacts are loaded, removed ones dropped (CatalogReloader).
+  double reload_interval_s = 0.0;
   // Admission control: at most this many Plan/PlanStream calls at once; the worker pool has
   // exactly this many threads, so an admitted plan never waits for a thread. 0 = the number of
   // hardware threads.

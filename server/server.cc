@@ -132,11 +132,17 @@ absl::Status LcplanServer::Init() {
   absl::StatusOr<std::unique_ptr<const Catalog>> catalog =
       Catalog::Load(options_.models_dir, options_.maps_dir);
   if (!catalog.ok()) return catalog.status();
-  catalog_ = *std::move(catalog);
-  service_->SetCatalog(catalog_.get());
+  std::shared_ptr<const Catalog> loaded = *std::move(catalog);
+  service_->SetCatalog(loaded);
+  metrics_->ArtifactsLoaded(loaded->models().size(), loaded->maps().size());
+  reloader_ = std::make_unique<CatalogReloader>(
+      options_.models_dir, options_.maps_dir, options_.reload_interval_s, loaded, metrics_.get(),
+      [service = service_.get()](std::shared_ptr<const Catalog> next) {
+        service->SetCatalog(std::move(next));
+      });
   health->SetServingStatus(kServiceName, true);
   spdlog::info("SERVING: {} models, {} maps loaded in {:.2f} s; metrics on port {}",
-               catalog_->models().size(), catalog_->maps().size(),
+               loaded->models().size(), loaded->maps().size(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count(),
                metrics_port_);
   return absl::OkStatus();
@@ -146,6 +152,7 @@ void LcplanServer::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
   if (shut_down_) return;
   shut_down_ = true;
+  if (reloader_ != nullptr) reloader_->Stop();  // no rescan from here on
   if (server_ != nullptr) {
     server_->GetHealthCheckService()->Shutdown();  // every name NOT_SERVING, at once
     service_->StartDrain();

@@ -1,5 +1,6 @@
 // lcplan-server as a library: loads the catalog, serves lcplan.v1.Planner with health checking,
-// reflection, keepalive / max-connection-age, Prometheus metrics, and drains gracefully.
+// reflection, keepalive / max-connection-age, Prometheus metrics, reloads artifacts on request
+// without a restart (health stays SERVING), and drains gracefully.
 // main.cc adds flags and signal handling; tests start it in-process on 127.0.0.1:0.
 //
 // Thread-safety: Shutdown() may be called from any thread, once or more (later calls wait for
@@ -17,6 +18,7 @@
 #include "server/catalog.h"
 #include "server/metrics.h"
 #include "server/options.h"
+#include "server/reloader.h"
 #include "server/service.h"
 #include "server/worker_pool.h"
 
@@ -43,7 +45,13 @@ class LcplanServer {
   int port() const { return port_; }
   int metrics_port() const { return metrics_port_; }
   ServiceMetrics& metrics() { return *metrics_; }
-  const Catalog& catalog() const { return *catalog_; }
+  // The catalog being served now (a snapshot: it stays valid while held, across reloads).
+  std::shared_ptr<const Catalog> catalog() const { return reloader_->current(); }
+  // Re-scans --models and --maps now, on the calling thread, and swaps the result in (see
+  // CatalogReloader); returns what the rescan found. RequestReload() does the same on the
+  // reload thread and returns at once (what SIGHUP does).
+  RescanResult Reload() { return reloader_->ReloadNow(); }
+  void RequestReload() { reloader_->Request(); }
   const ServerOptions& options() const { return options_; }
 
   // Graceful stop: NOT_SERVING at once, new plans refused (UNAVAILABLE), running plans get up
@@ -58,10 +66,10 @@ class LcplanServer {
   const ServerOptions options_;
   std::unique_ptr<ServiceMetrics> metrics_;
   std::unique_ptr<WorkerPool> pool_;
-  std::unique_ptr<const Catalog> catalog_;
   std::unique_ptr<PlannerService> service_;
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<CatalogReloader> reloader_;  // set once the first catalog has loaded
   int port_ = 0;
   int metrics_port_ = 0;
   absl::Mutex shutdown_mu_;

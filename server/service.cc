@@ -203,7 +203,7 @@ grpc::Status PlannerService::TrySubmit(WorkerPool::Task task) {
 grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
                                      const v1::PlanRequest& request, PlanJob* job) {
   job->request_id = request.request_id().empty() ? NewRequestId() : request.request_id();
-  const Catalog* catalog = catalog_.load();
+  const std::shared_ptr<const Catalog> catalog = catalog_.load();
   if (catalog == nullptr || draining_.load()) {
     metrics_->Rejected(RejectReason::kDraining);
     return Unavailable();
@@ -315,7 +315,7 @@ grpc::ServerWriteReactor<v1::PlanProgress>* PlannerService::PlanStream(
 
 grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
                                        v1::PredictResponse* response) {
-  const Catalog* catalog = catalog_.load();
+  const std::shared_ptr<const Catalog> catalog = catalog_.load();
   if (catalog == nullptr || draining_.load()) return Unavailable();
   const ModelEntry* model = catalog->FindModel(request.model());
   if (model == nullptr) {
@@ -380,7 +380,7 @@ grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* 
                                                    v1::ListMapsResponse* response) {
   const Clock::time_point received = Clock::now();
   metrics_->RpcStarted(Method::kListMaps);
-  const Catalog* catalog = catalog_.load();
+  const std::shared_ptr<const Catalog> catalog = catalog_.load();
   grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
   if (catalog != nullptr) {
     for (const auto& [name, entry] : catalog->maps()) *response->add_maps() = entry.info;
@@ -397,7 +397,7 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
                                                      v1::ListModelsResponse* response) {
   const Clock::time_point received = Clock::now();
   metrics_->RpcStarted(Method::kListModels);
-  const Catalog* catalog = catalog_.load();
+  const std::shared_ptr<const Catalog> catalog = catalog_.load();
   grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
   if (catalog != nullptr) {
     for (const auto& [name, entry] : catalog->models()) *response->add_models() = entry.info;

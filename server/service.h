@@ -40,9 +40,10 @@ class PlannerService final : public v1::Planner::CallbackService {
  public:
   PlannerService(const ServerOptions& options, ServiceMetrics* metrics, WorkerPool* pool);
 
-  // Until a catalog is set every RPC but liveness answers UNAVAILABLE ("loading").
-  // REQUIRES: `catalog` outlives the service.
-  void SetCatalog(const Catalog* catalog) { catalog_.store(catalog); }
+  // Until a catalog is set every RPC but liveness answers UNAVAILABLE ("loading"). Swaps
+  // atomically: each call uses the catalog current when it started (a plan keeps its artifacts,
+  // shared, until it finishes), later calls see the new one.
+  void SetCatalog(std::shared_ptr<const Catalog> catalog) { catalog_.store(std::move(catalog)); }
   // New plans are refused with UNAVAILABLE; running ones continue.
   void StartDrain() { draining_.store(true); }
   // Running planners stop at their next iteration (outcome CANCELLED).
@@ -91,7 +92,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   const ServerOptions options_;
   ServiceMetrics* const metrics_;
   WorkerPool* const pool_;
-  std::atomic<const Catalog*> catalog_{nullptr};
+  std::atomic<std::shared_ptr<const Catalog>> catalog_;
   std::atomic<bool> draining_{false};
   std::atomic<bool> cancel_all_{false};
   std::atomic<std::uint64_t> counter_{0};

@@ -2,6 +2,8 @@
 lcplan_test(server_base_test SOURCES server_base_test.cc DEPS lcplan_server_base TIMEOUT 60)
 lcplan_test(server_e2e_test SOURCES server_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 120 SERIAL)
+lcplan_test(server_reload_test SOURCES server_reload_test.cc
+            DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 120)
 lcplan_test(server_concurrency_test SOURCES server_concurrency_test.cc
             DEPS lcplan_loopback_server TIMEOUT 300)
 
@@ -14,3 +16,13 @@ add_test(NAME server_python_client_test
                  --maps ${PROJECT_BINARY_DIR}/maps
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_python_client_test PROPERTIES TIMEOUT 120)
+
+# SIGHUP reloads the program's artifacts: a bundle added to --maps, then a corrupt model.
+add_test(NAME server_reload_sighup_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reload_sighup_test.py
+                 --server $<TARGET_FILE:lcplan-server>
+                 --proto-dir ${PROJECT_SOURCE_DIR}/proto
+                 --models ${PROJECT_SOURCE_DIR}/models
+                 --maps ${PROJECT_BINARY_DIR}/maps
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_reload_sighup_test PROPERTIES TIMEOUT 120)

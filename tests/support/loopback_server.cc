@@ -1,6 +1,7 @@
 #include "tests/support/loopback_server.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <random>
 #include <system_error>
@@ -85,13 +86,33 @@ std::unique_ptr<v1::Planner::Stub> LoopbackServer::NewStub() const {
   return v1::Planner::NewStub(channel_);
 }
 
-plan::PlanWorld LoopbackServer::World() const {
-  const server::Catalog& catalog = server_->catalog();
+plan::PlanWorld LoopbackServer::World() const { return World(artifacts_.map, artifacts_.model); }
+
+plan::PlanWorld LoopbackServer::World(const std::string& map, const std::string& model) const {
+  const std::shared_ptr<const server::Catalog> catalog = server_->catalog();
   plan::PlanWorld world;
-  world.bundle = catalog.FindMap(artifacts_.map)->bundle;
-  world.controller = catalog.FindModel(artifacts_.model)->controller;
-  world.robot = world.controller->robot();
+  if (const MapEntry* m = catalog->FindMap(map); m != nullptr) world.bundle = m->bundle;
+  if (const ModelEntry* c = catalog->FindModel(model); c != nullptr) {
+    world.controller = c->controller;
+    world.robot = c->controller->robot();
+  }
   return world;
+}
+
+plan::Trajectory TrajectoryFromProto(const v1::Trajectory& t, const dynamics::Robot& robot) {
+  plan::Trajectory back;
+  back.step_s = t.step_s();
+  for (const v1::State& s : t.states()) {
+    absl::StatusOr<dynamics::State> state = StateFromProto(s, robot, "state");
+    back.states.push_back(state.ok() ? *state : dynamics::State{});
+  }
+  for (int i = 0; i < t.controls_size(); ++i) {
+    const v1::Control& u = t.controls(i);
+    back.controls.push_back(
+        {u.values_size() > 0 ? u.values(0) : 0.0, u.values_size() > 1 ? u.values(1) : 0.0});
+    back.steps.push_back(static_cast<int>(std::lround(t.durations_s(i) / t.step_s())));
+  }
+  return back;
 }
 
 std::vector<plan::Problem> LoopbackServer::Problems(int count, std::uint64_t seed,

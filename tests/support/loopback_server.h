@@ -44,6 +44,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// A trajectory from the wire format (steps from durations / step_s), for plan::ValidateTrajectory.
+plan::Trajectory TrajectoryFromProto(const v1::Trajectory& t, const dynamics::Robot& robot);
+
 class LoopbackServer {
  public:
   // Links the chosen artifacts into a temporary models/ and maps/ and starts a server with
@@ -60,6 +63,9 @@ class LoopbackServer {
   const std::string& map() const { return artifacts_.map; }
   // The world the server plans in (for validating answers in tests).
   plan::PlanWorld World() const;
+  // The same for any loaded map and model (the server's current catalog); a null bundle or
+  // controller when that one is not loaded.
+  plan::PlanWorld World(const std::string& map, const std::string& model) const;
 
   // `count` seeded problems on the map with start-goal distance >= min_separation_m.
   std::vector<plan::Problem> Problems(int count, std::uint64_t seed, double min_separation_m) const;
