@@ -39,6 +39,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # OMPL 1.5.2's config exports variables, not targets: wrap them once.
 add_library(lcplan_ompl INTERFACE)

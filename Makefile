@@ -43,8 +43,11 @@ image:
 image-test: build
 	@BUILD_DIR=$(BUILD_DIR) bash deploy/image.sh test
 
+# `make models` reproduces the shipped models; `make models ROBOT=robots/mine.yaml` trains one
+# model for that robot file instead (models/mine.lcm).
+ROBOT ?=
 models: deps build
-	@bash deploy/make-models.sh $(BUILD_DIR)
+	@ROBOT=$(ROBOT) bash deploy/make-models.sh $(BUILD_DIR)
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

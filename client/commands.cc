@@ -231,6 +231,10 @@ int RunModels(const CommonFlags& common) {
           .Uint(m.parameters())
           .Key("validation_loss")
           .Number(m.validation_loss())
+          .Key("footprint_radius_m")
+          .Number(m.footprint_radius_m())
+          .Key("robot_name")
+          .String(m.robot_name())
           .EndObject();
     }
     PrintLine(json.EndArray().EndObject().str());
@@ -240,11 +244,11 @@ int RunModels(const CommonFlags& common) {
     char line[512];
     std::snprintf(line, sizeof(line),
                   "%-14s %-12s track %.2f m  |v| <= %.2f m/s  control in [%g, %g]  step %.2f s  "
-                  "t in [%.1f, %.1f] s  %u parameters  validation loss %.4g",
+                  "t in [%.1f, %.1f] s  footprint r %.2f m  %u parameters  validation loss %.4g",
                   m.name().c_str(), m.system().c_str(), m.track_width_m(), m.wheel_speed_max_mps(),
                   m.control_min_size() ? m.control_min(0) : 0.0,
                   m.control_max_size() ? m.control_max(0) : 0.0, m.step_s(), m.t_min_s(),
-                  m.t_max_s(), m.parameters(), m.validation_loss());
+                  m.t_max_s(), m.footprint_radius_m(), m.parameters(), m.validation_loss());
     PrintLine(line);
   }
   return 0;

@@ -23,7 +23,7 @@ PACKAGES=(
   prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev
-  libpng-dev
+  libpng-dev libyaml-cpp-dev
   # python3-grpc-tools imports pkg_resources without depending on the package that has it.
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )

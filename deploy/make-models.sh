@@ -5,6 +5,10 @@
 # BUILD_DIR/models/. Takes a few minutes on a 2-core machine.
 #
 #   bash deploy/make-models.sh [BUILD_DIR]     (default BUILD_DIR = build; `make models` runs this)
+#
+# With ROBOT=FILE (a robot file, see robots/), trains one model for that robot instead, with the
+# default datagen and training options and seed 1: models/<file stem>.lcm, its curves and eval in
+# models/eval/ (`make models ROBOT=FILE` runs this).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${1:-build}"
@@ -24,6 +28,19 @@ run() {
 }
 
 start=$(date +%s)
+if [[ -n "${ROBOT:-}" ]]; then
+  name=$(basename "${ROBOT%.*}")
+  run "${TRAIN}" datagen --robot "${ROBOT}" --seed 1 -o "${WORK}/${name}.lcd" --json \
+    > "${EVAL}/${name}.datagen.json"
+  run "${TRAIN}" train --data "${WORK}/${name}.lcd" --robot "${ROBOT}" --seed 1 \
+    -o "${OUT}/${name}.lcm" --curve-csv "${EVAL}/${name}.curve.csv" \
+    --curve-png "${EVAL}/${name}.curve.png" --json > "${EVAL}/${name}.train.json"
+  run "${TRAIN}" eval --model "${OUT}/${name}.lcm" --data "${WORK}/${name}.lcd" \
+    --png-dir "${EVAL}" --json > "${EVAL}/${name}.eval.json"
+  cat "${EVAL}/${name}.eval.json"
+  echo "make-models: done in $(( $(date +%s) - start )) s: ${OUT}/${name}.lcm" >&2
+  exit 0
+fi
 # Per robot: datagen options, train options. Seeds are fixed. Second order uses the paper's ε;
 # first order halves them (ε_E 0.05 m, ε_R π/12): 4x the kept data, median reach error 0.05 m
 # instead of 0.11 m with the paper's ε, combined MSE still < 0.01 (core/train/README.md).

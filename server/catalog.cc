@@ -73,6 +73,8 @@ v1::ModelInfo DescribeModel(const std::string& name, const learn::Controller& c)
   info.set_t_max_s(c.t_max_s());
   info.set_parameters(c.parameter_count());
   info.set_validation_loss(c.training().validation_loss());
+  info.set_footprint_radius_m(c.footprint_radius_m());
+  info.set_robot_name(c.model().robot().name());
   return info;
 }
 

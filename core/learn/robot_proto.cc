@@ -18,6 +18,10 @@ v1::RobotParameters RobotToProto(const dynamics::Robot& robot) {
   return p;
 }
 
+double FootprintRadiusM(const v1::RobotParameters& params) {
+  return params.footprint_radius_m() > 0 ? params.footprint_radius_m() : kLegacyFootprintRadiusM;
+}
+
 namespace {
 absl::Status Invalid(std::string_view name, std::string_view what) {
   return absl::DataLossError(absl::StrFormat("%s: invalid robot parameters: %s", name, what));
@@ -30,6 +34,9 @@ absl::StatusOr<dynamics::Robot> RobotFromProto(const v1::RobotParameters& p,
                       std::isfinite(p.wheel_accel_max_mps2()) && std::isfinite(p.step_s());
   if (!finite || p.track_width_m() <= 0 || p.wheel_speed_max_mps() <= 0 || p.step_s() <= 0) {
     return Invalid(name, "track_width_m, wheel_speed_max_mps and step_s must be > 0");
+  }
+  if (!std::isfinite(p.footprint_radius_m()) || p.footprint_radius_m() < 0) {
+    return Invalid(name, "footprint_radius_m must be finite and >= 0");
   }
   if (p.min_steps() < 1 || p.max_steps() < p.min_steps() || p.max_steps() > 100000) {
     return Invalid(name, absl::StrFormat("bad step range [%d, %d]", p.min_steps(), p.max_steps()));

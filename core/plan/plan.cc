@@ -1,5 +1,6 @@
 #include "lcplan/plan/plan.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <chrono>
@@ -19,6 +20,7 @@
 #include "core/plan/goal.h"
 #include "core/plan/planners.h"
 #include "core/plan/world_checker.h"
+#include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/ompl_space.h"
 #include "lcplan/learn/controller.h"
 
@@ -76,6 +78,23 @@ absl::Status CheckState(const std::string& field, const dynamics::Robot& robot,
 
 }  // namespace
 
+namespace {
+
+// The bundle's free space, medial axis and collision checker are built for one disc radius; a
+// model trained for another footprint would get trajectories that are wrong for it.
+absl::Status CheckFootprint(const PlanWorld& world) {
+  if (world.bundle == nullptr || world.controller == nullptr) return absl::OkStatus();
+  const double model_m = world.controller->footprint_radius_m();
+  const double bundle_m = world.bundle->radius_m();
+  if (std::abs(model_m - bundle_m) <= 1e-9 * std::max(1.0, bundle_m)) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrFormat(
+      "footprint: the model's robot is a disc of radius %g m but the map bundle was prepared for "
+      "radius %g m (bundle the map again with lcplan-prep bundle --radius-m %g)",
+      model_m, bundle_m, model_m));
+}
+
+}  // namespace
+
 absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery query) {
   const PlannerEntry* entry = FindPlannerEntry(query.planner);
   if (entry == nullptr) {
@@ -124,6 +143,7 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
       (!Finite(*g.wheel_speed_tolerance_mps) || *g.wheel_speed_tolerance_mps < 0.0)) {
     return absl::InvalidArgumentError("goal.wheel_speed_tolerance_mps: must be finite and >= 0");
   }
+  if (absl::Status s = CheckFootprint(world); !s.ok()) return s;
   if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
       return absl::FailedPreconditionError(

@@ -4,6 +4,8 @@ lcplan_test(server_e2e_test SOURCES server_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 120 SERIAL)
 lcplan_test(server_reload_test SOURCES server_reload_test.cc
             DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 120)
+lcplan_test(server_other_robot_test SOURCES other_robot_test.cc
+            DEPS lcplan_loopback_server lcplan_train TIMEOUT 300)
 lcplan_test(server_concurrency_test SOURCES server_concurrency_test.cc
             DEPS lcplan_loopback_server TIMEOUT 300)
 

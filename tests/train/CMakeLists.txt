@@ -3,3 +3,4 @@ lcplan_test(learn_diff_dynamics_test SOURCES diff_dynamics_test.cc DEPS lcplan_t
 lcplan_test(learn_datagen_test SOURCES datagen_test.cc DEPS lcplan_train)
 lcplan_test(learn_train_test SOURCES train_test.cc DEPS lcplan_train)
 lcplan_test(learn_shipped_models_test SOURCES shipped_models_test.cc DEPS lcplan_train)
+lcplan_test(train_robot_file_test SOURCES robot_file_test.cc DEPS lcplan_train)

@@ -8,18 +8,14 @@
 #include "lcplan/dynamics/dynamics.h"
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/eval.h"
+#include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
 
 namespace lcplan::train {
 
-// The robot with core/dynamics' default parameters.
-inline dynamics::Robot DefaultRobot(dynamics::System system) {
-  return system == dynamics::System::kFirstOrder ? dynamics::Robot(dynamics::FirstOrderParams{})
-                                                 : dynamics::Robot(dynamics::SecondOrderParams{});
-}
-
 struct DatagenArgs {
   std::string system;
+  std::string robot_file;
   std::string output;
   bool json = false;
   train::DatagenOptions options;
@@ -29,6 +25,7 @@ int RunDatagen(DatagenArgs& args);
 
 struct TrainArgs {
   std::string data;
+  std::string robot_file;
   std::string output;
   std::string hidden;
   std::string curve_csv;

@@ -79,6 +79,9 @@ void AddTrainCommand(CLI::App& app, TrainArgs& a) {
   CLI::App* cmd = app.add_subcommand("train", "Train the controller network on a dataset");
   cmd->add_option("--data", a.data, "dataset file from datagen (*.lcd)")->required();
   cmd->add_option("-o,--output", a.output, "model file to write (*.lcm)")->required();
+  cmd->add_option("--robot", a.robot_file,
+                  "robot file the dataset must have been generated for (checked; fills in the "
+                  "footprint of datasets written before they recorded it)");
   cmd->add_option("--seed", a.options.seed, "random seed (split, init, shuffling)");
   cmd->add_option("--epochs", a.options.max_epochs, "maximum epochs");
   cmd->add_option("--batch", a.options.batch_size, "minibatch size");
@@ -99,6 +102,14 @@ int RunTrain(TrainArgs& a, const std::string& command_line) {
   if (absl::Status s = artifact::ReadArtifact(a.data, &data); !s.ok()) {
     std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
     return 1;
+  }
+  if (!a.robot_file.empty()) {
+    absl::StatusOr<RobotDescription> robot = LoadRobotFile(a.robot_file);
+    absl::Status s = robot.ok() ? AdoptDatasetRobot(*robot, a.data, &data) : robot.status();
+    if (!s.ok()) {
+      std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
+      return 1;
+    }
   }
   try {
     if (!a.hidden.empty()) a.options.hidden = ParseHidden(a.hidden);

@@ -39,6 +39,12 @@ inline constexpr int kMaxLayerWidth = 64;
 // Most layers inference supports.
 inline constexpr int kMaxLayers = 6;
 
+// The footprint radius of a model or dataset file without one (footprint_radius_m == 0): the
+// robots trained before files carried it had a 0.3 m disc.
+inline constexpr double kLegacyFootprintRadiusM = 0.3;
+// The footprint radius `params` record, metres (kLegacyFootprintRadiusM when unset).
+double FootprintRadiusM(const v1::RobotParameters& params);
+
 // One prediction.
 struct Prediction {
   // The control, clamped to the robot's bounds: wheel speeds (m/s, first order) or wheel
@@ -73,6 +79,8 @@ class Controller {
   // OK iff `robot` has the same system and parameters (track width, bounds, step, duration range;
   // 1e-9 relative tolerance) as the model's robot; else kFailedPrecondition naming the field.
   absl::Status CheckRobot(const dynamics::Robot& robot) const;
+  // The robot's disc footprint radius, metres (FootprintRadiusM of the file's robot).
+  double footprint_radius_m() const { return FootprintRadiusM(model_.robot()); }
 
   // Duration range of predictions: whole steps, and the same in seconds.
   int min_steps() const { return min_steps_; }
@@ -182,7 +190,8 @@ class Controller {
 
 // Robot parameters <-> proto, as stored in model and dataset files. RobotFromProto checks them
 // (finite, positive track width / wheel speed / step, a step range within [1, 100000], a known
-// system; second order: positive wheel acceleration); kDataLoss naming `name` otherwise.
+// system; second order: positive wheel acceleration; a footprint radius that is finite and >= 0);
+// kDataLoss naming `name` otherwise.
 v1::RobotParameters RobotToProto(const dynamics::Robot& robot);
 absl::StatusOr<dynamics::Robot> RobotFromProto(const v1::RobotParameters& params,
                                                std::string_view name);

@@ -193,7 +193,8 @@ class ValidQuery {
   // outside the map, tolerances <= 0, budget_ms <= 0 or not finite, blossom outside 1..64, an
   // unknown planner, an unknown parameter for that planner or a value it cannot parse / outside
   // its range. FAILED_PRECONDITION when the planner needs a controller and the world has none, or
-  // the controller's robot differs from world.robot. A start or goal in collision is NOT an error
+  // the controller's robot differs from world.robot, or the controller's footprint radius differs
+  // from the bundle's radius_m (whatever the planner). A start or goal in collision is NOT an error
   // (Plan reports it as an outcome).
   static absl::StatusOr<ValidQuery> Create(const PlanWorld& world, PlanQuery query);
 
