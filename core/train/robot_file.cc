@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -174,7 +175,14 @@ absl::Status AdoptDatasetRobot(const RobotDescription& robot, std::string_view s
         absl::StrFormat("%s: generated for a robot with %s %s, the robot file %s says %s", source,
                         field, a, robot.name, b));
   };
-  const auto num = [](double v) { return absl::StrFormat("%.17g", v); };
+  const auto num = [](double v) {  // the shortest text that reads back as v
+    std::string text;
+    for (int digits : {6, 15, 17}) {
+      text = absl::StrFormat("%.*g", digits, v);
+      if (std::strtod(text.c_str(), nullptr) == v) break;
+    }
+    return text;
+  };
   if (have->system() != want.system()) {
     return differs("system", v1::RobotSystem_Name(have->system()),
                    v1::RobotSystem_Name(want.system()));
