@@ -35,19 +35,20 @@ endfunction()
 # lcplan_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [SERIAL]): one GoogleTest
 # executable, registered with ctest test by test (gtest_discover_tests), run from the source tree
 # so tests can read data/maps and models/. Tests may include private headers and test support by
-# their path from the repository root ("core/plan/dirt.h", "tests/support/loopback_server.h"). SERIAL: its tests never run alongside other tests
-# (ctest RUN_SERIAL), for tests that measure budgets and latencies against the wall clock.
+# their path from the repository root ("core/plan/dirt.h", "tests/support/loopback_server.h").
+# TIMEOUT: seconds each test may run (default 300). SERIAL: its tests never run alongside other
+# tests (ctest RUN_SERIAL), for tests that measure budgets and latencies against the wall clock.
 function(lcplan_test name)
   cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   set(props TIMEOUT ${ARG_TIMEOUT})
   if(ARG_SERIAL)
     list(APPEND props RUN_SERIAL TRUE)
   endif()
   if(ARG_LABELS)
     list(APPEND props LABELS "${ARG_LABELS}")
-  endif()
-  if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 300)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
