@@ -140,6 +140,45 @@ void TrajectoryToProto(const plan::Trajectory& trajectory, const dynamics::Robot
   for (int steps : trajectory.steps) proto->add_durations_s(steps * trajectory.step_s);
 }
 
+absl::StatusOr<plan::Trajectory> TrajectoryFromProto(const v1::Trajectory& proto,
+                                                     const dynamics::Robot& robot,
+                                                     std::string_view field) {
+  if (!(proto.step_s() > 0.0) || !std::isfinite(proto.step_s())) {
+    return absl::InvalidArgumentError(absl::StrFormat("%s.step_s is %g", field, proto.step_s()));
+  }
+  if (proto.controls_size() != proto.durations_s_size() ||
+      (proto.controls_size() > 0 && proto.states_size() != proto.controls_size() + 1)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s has %d states, %d controls and %d durations", field,
+                        proto.states_size(), proto.controls_size(), proto.durations_s_size()));
+  }
+  plan::Trajectory t;
+  t.step_s = proto.step_s();
+  for (int i = 0; i < proto.states_size(); ++i) {
+    absl::StatusOr<dynamics::State> s =
+        StateFromProto(proto.states(i), robot, absl::StrFormat("%s.states[%d]", field, i));
+    if (!s.ok()) return s.status();
+    t.states.push_back(*s);
+  }
+  for (int i = 0; i < proto.controls_size(); ++i) {
+    const v1::Control& c = proto.controls(i);
+    if (c.values_size() != 2 || !std::isfinite(c.values(0)) || !std::isfinite(c.values(1))) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s.controls[%d] is not two finite values", field, i));
+    }
+    const double steps = proto.durations_s(i) / t.step_s;
+    const double whole = std::round(steps);
+    if (!std::isfinite(steps) || whole < 1 || std::abs(steps - whole) > 1e-6) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s.durations_s[%d] = %g s is not a whole number of %g s steps", field, i,
+                          proto.durations_s(i), t.step_s));
+    }
+    t.controls.push_back({c.values(0), c.values(1)});
+    t.steps.push_back(static_cast<int>(whole));
+  }
+  return t;
+}
+
 void SampleToProto(const plan::CostSample& sample, v1::CostSample* proto) {
   proto->set_time_s(sample.time_s);
   proto->set_iteration(sample.iteration);

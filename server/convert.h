@@ -44,6 +44,12 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
 v1::Outcome OutcomeToProto(plan::Outcome outcome);
 void TrajectoryToProto(const plan::Trajectory& trajectory, const dynamics::Robot& robot,
                        v1::Trajectory* proto);
+// The inverse of TrajectoryToProto: states of robot.state_dim() finite entries, two values per
+// control, one duration per control that is a whole number (>= 1) of step_s. INVALID_ARGUMENT
+// naming `field` (e.g. "trajectory") and the bad entry otherwise.
+absl::StatusOr<plan::Trajectory> TrajectoryFromProto(const v1::Trajectory& proto,
+                                                     const dynamics::Robot& robot,
+                                                     std::string_view field);
 void SampleToProto(const plan::CostSample& sample, v1::CostSample* proto);
 // Fills outcome, trajectory, statistics and message (not request_id / seed).
 void ResultToResponse(const plan::PlanResult& result, const dynamics::Robot& robot,

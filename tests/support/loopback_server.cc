@@ -1,15 +1,19 @@
 #include "tests/support/loopback_server.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <system_error>
 
 #include "absl/strings/str_format.h"
 #include "grpcpp/client_context.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
+#include "prometheus/metric_family.h"
 #include "server/convert.h"
 
 namespace lcplan::server {
@@ -124,18 +128,16 @@ std::vector<plan::Problem> LoopbackServer::Problems(int count, std::uint64_t see
   return problems.ok() ? *problems : std::vector<plan::Problem>{};
 }
 
-std::vector<plan::Problem> LoopbackServer::SolvableProblems(int count, std::uint64_t seed,
+std::vector<plan::Problem> LoopbackServer::SolvableProblems(int count, std::uint64_t problem_seed,
                                                             double min_separation_m,
-                                                            const std::string& planner,
-                                                            double budget_ms) const {
+                                                            const PlanChoice& choice) const {
   std::vector<plan::Problem> solvable;
   auto stub = NewStub();
-  for (const plan::Problem& p : Problems(4 * count, seed, min_separation_m)) {
+  for (const plan::Problem& p : Problems(4 * count, problem_seed, min_separation_m)) {
     if (static_cast<int>(solvable.size()) == count) break;
-    v1::PlanRequest request = Request(p, planner, budget_ms, seed);
-    request.set_stop_at_first_solution(true);
+    const v1::PlanRequest request = Request(p, choice);
     grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
     v1::PlanResponse response;
     if (stub->Plan(&ctx, request, &response).ok() &&
         response.outcome() == v1::OUTCOME_EXACT_SOLUTION) {
@@ -143,6 +145,65 @@ std::vector<plan::Problem> LoopbackServer::SolvableProblems(int count, std::uint
     }
   }
   return solvable;
+}
+
+v1::PlanRequest LoopbackServer::Request(const plan::Problem& problem,
+                                        const PlanChoice& choice) const {
+  v1::PlanRequest r = Request(problem, choice.planner, kLongBudgetMs, choice.seed);
+  r.set_max_iterations(choice.max_iterations);
+  r.set_stop_at_first_solution(choice.stop_at_first_solution);
+  return r;
+}
+
+double LoopbackServer::MetricValue(const std::string& family,
+                                   const std::map<std::string, std::string>& labels) const {
+  double sum = 0;
+  for (const prometheus::MetricFamily& f : server_->metrics().registry()->Collect()) {
+    if (f.name != family) continue;
+    for (const prometheus::ClientMetric& m : f.metric) {
+      std::size_t matched = 0;
+      for (const prometheus::ClientMetric::Label& l : m.label) {
+        const auto it = labels.find(l.name);
+        if (it != labels.end() && it->second == l.value) ++matched;
+      }
+      if (matched != labels.size()) continue;
+      switch (f.type) {
+        case prometheus::MetricType::Counter:
+          sum += m.counter.value;
+          break;
+        case prometheus::MetricType::Gauge:
+          sum += m.gauge.value;
+          break;
+        case prometheus::MetricType::Histogram:
+          sum += static_cast<double>(m.histogram.sample_count);
+          break;
+        default:
+          break;
+      }
+    }
+  }
+  return sum;
+}
+
+void WriteFile(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteCorruptCopy(const fs::path& from, const fs::path& to, long offset) {
+  std::string bytes = ReadFile(from);
+  if (bytes.empty()) return;
+  const long n = static_cast<long>(bytes.size());
+  const long at = std::clamp(offset < 0 ? n + offset : offset, 0L, n - 1);
+  bytes[at] = static_cast<char>(~bytes[at]);
+  WriteFile(to, bytes);
 }
 
 v1::PlanRequest LoopbackServer::Request(const plan::Problem& problem, const std::string& planner,

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,25 @@ class TempDir {
 // A trajectory from the wire format (steps from durations / step_s), for plan::ValidateTrajectory.
 plan::Trajectory TrajectoryFromProto(const v1::Trajectory& t, const dynamics::Robot& robot);
 
+// How a test plans: the planner, its seed and an iteration cap that ends the search long before
+// the budget (kLongBudgetMs) would.
+inline constexpr double kLongBudgetMs = 60000;
+struct PlanChoice {
+  std::string planner = "dirt_ma";
+  std::uint64_t seed = 1;
+  std::uint64_t max_iterations = 2000;
+  bool stop_at_first_solution = false;
+};
+
+// Writes `bytes` to `path` (binary), replacing the file.
+void WriteFile(const std::filesystem::path& path, const std::string& bytes);
+// The bytes of `path` ("" when it cannot be read).
+std::string ReadFile(const std::filesystem::path& path);
+// A copy of the file `from` at `to` with the byte at `offset` (from the end when negative)
+// inverted: a corrupt artifact whose framing is intact.
+void WriteCorruptCopy(const std::filesystem::path& from, const std::filesystem::path& to,
+                      long offset);
+
 class LoopbackServer {
  public:
   // Links the chosen artifacts into a temporary models/ and maps/ and starts a server with
@@ -69,16 +89,25 @@ class LoopbackServer {
 
   // `count` seeded problems on the map with start-goal distance >= min_separation_m.
   std::vector<plan::Problem> Problems(int count, std::uint64_t seed, double min_separation_m) const;
-  // Up to `count` problems (from candidates of Problems(4 * count, seed, min_separation_m)) that
-  // `planner` solves exactly within `budget_ms` when stopping at the first solution; some maps'
-  // problems start in pockets no planner leaves quickly, and tests need solvable ones.
-  std::vector<plan::Problem> SolvableProblems(int count, std::uint64_t seed,
+  // Up to `count` problems (from candidates of Problems(4 * count, problem_seed,
+  // min_separation_m)) that `choice` solves exactly (some maps' problems start in pockets no
+  // planner leaves quickly). The search is ended by choice.max_iterations under kLongBudgetMs, so
+  // for a deterministic planner (DIRT) a request Request(problem, choice) solves the problem again
+  // on any machine, however loaded.
+  std::vector<plan::Problem> SolvableProblems(int count, std::uint64_t problem_seed,
                                               double min_separation_m,
-                                              const std::string& planner = "dirt_ma",
-                                              double budget_ms = 1000) const;
-  // A request for `problem`.
+                                              const PlanChoice& choice = {}) const;
+  // A request for `problem` with a wall-clock budget.
   v1::PlanRequest Request(const plan::Problem& problem, const std::string& planner,
                           double budget_ms, std::uint64_t seed) const;
+  // A request for `problem` ended by choice.max_iterations (budget kLongBudgetMs).
+  v1::PlanRequest Request(const plan::Problem& problem, const PlanChoice& choice) const;
+
+  // The current value of the metric series of `family` whose labels include all of `labels`,
+  // summed over the matching series (counters and gauges: the value; histograms: the sample
+  // count), read from the server's registry as /metrics would show it.
+  double MetricValue(const std::string& family,
+                     const std::map<std::string, std::string>& labels = {}) const;
 
  private:
   LoopbackServer() = default;
