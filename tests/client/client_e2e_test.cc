@@ -57,6 +57,10 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// The plans whose result matters: dirt_ma, seed 4, ended by an iteration cap (never by the wall
+// clock); the fixture's problem is chosen with exactly this choice.
+const server::PlanChoice kChoice{"dirt_ma", 4, 1500};
+
 class ClientTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -67,7 +71,7 @@ class ClientTest : public ::testing::Test {
         server::DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR), options);
     ASSERT_TRUE(s.ok()) << s.status();
     server_ = s->release();
-    const std::vector<plan::Problem> solvable = server_->SolvableProblems(1, 17, 8.0);
+    const std::vector<plan::Problem> solvable = server_->SolvableProblems(1, 17, 8.0, kChoice);
     ASSERT_EQ(solvable.size(), 1u) << "no solvable problem on " << server_->map();
     problem_ = new plan::Problem(solvable[0]);
   }
@@ -94,12 +98,18 @@ class ClientTest : public ::testing::Test {
     if (server_->World().robot.state_dim() == 5) start += ",0,0";
     return absl::StrFormat(
         "--map %s --model %s --planner %s --start %s --goal %.6f,%.6f "
-        "--budget-ms %g --seed 4",
-        server_->map(), server_->model(), planner, start, p.goal.x_m, p.goal.y_m, budget_ms);
+        "--budget-ms %g --seed %d",
+        server_->map(), server_->model(), planner, start, p.goal.x_m, p.goal.y_m, budget_ms,
+        kChoice.seed);
+  }
+  // Plan flags of kChoice: its planner, seed and iteration cap, under a long budget.
+  std::string CappedPlanArgs() const {
+    return PlanArgs(server::kLongBudgetMs, kChoice.planner) +
+           absl::StrFormat(" --max-iterations %d", kChoice.max_iterations);
   }
 
   static server::LoopbackServer* server_;
-  static plan::Problem* problem_;  // solvable by dirt_ma
+  static plan::Problem* problem_;  // solvable by kChoice
 };
 server::LoopbackServer* ClientTest::server_ = nullptr;
 plan::Problem* ClientTest::problem_ = nullptr;
@@ -130,7 +140,7 @@ TEST_F(ClientTest, MapsAndModels) {
 }
 
 TEST_F(ClientTest, PlanJsonHasTheDocumentedFields) {
-  const std::string args = PlanArgs(500);
+  const std::string args = CappedPlanArgs();
   const CliResult r = RunCli("plan --json " + Server() + " " + args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   SCOPED_TRACE(args);
@@ -146,7 +156,7 @@ TEST_F(ClientTest, PlanJsonHasTheDocumentedFields) {
 TEST_F(ClientTest, PlanPngIsWritten) {
   server::TempDir dir;
   const auto png = dir.path() / "plan.png";
-  const CliResult r = RunCli("plan " + Server() + " " + PlanArgs(300) + " --map-dir " +
+  const CliResult r = RunCli("plan " + Server() + " " + CappedPlanArgs() + " --map-dir " +
                              LCPLAN_SOURCE_DIR + "/data/maps --png " + png.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string bytes = ReadAll(png);
@@ -155,7 +165,7 @@ TEST_F(ClientTest, PlanPngIsWritten) {
 }
 
 TEST_F(ClientTest, StreamPrintsImprovementsThenTheFinal) {
-  const CliResult r = RunCli("stream --json " + Server() + " " + PlanArgs(800));
+  const CliResult r = RunCli("stream --json " + Server() + " " + CappedPlanArgs());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> lines = Lines(r.out);
   ASSERT_GE(lines.size(), 2u);

@@ -1,6 +1,8 @@
 // End-to-end tests of lcplan-server, in-process on 127.0.0.1:0, one test per RPC behaviour and
 // one per row of the status-code table. Uses the shipped model and a bundled map
-// (tests/server/test_support.h).
+// (tests/support/loopback_server.h). Tests that need a solution end the search with an iteration
+// cap (PlanChoice), never with a wall-clock budget, so their results do not depend on the
+// machine's speed.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -13,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -25,19 +28,19 @@
 #include "lcplan/bundle/bundle.h"
 #include "server/convert.h"
 #include "tests/support/loopback_server.h"
+#include "tests/support/timing.h"
 
 namespace lcplan::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using lcplan::testing::MeasureWithRetryMs;
+using lcplan::testing::MsSince;
+using lcplan::testing::ThresholdMs;
 using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double MsSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 void SetDeadlineMs(grpc::ClientContext* ctx, double ms) {
   ctx->set_deadline(std::chrono::system_clock::now() +
@@ -59,6 +62,23 @@ double WaitFor(const std::function<bool()>& pred, double timeout_ms) {
   return MsSince(t0);
 }
 
+// The fixture's plans: dirt_ma with seed 11 and a 1500-iteration cap; its problems are chosen
+// with exactly this choice.
+const PlanChoice kChoice{"dirt_ma", 11, 1500};
+
+// The value of a server metric series (tests/support/loopback_server.h).
+double Metric(const LoopbackServer& s, const std::string& family,
+              const std::map<std::string, std::string>& labels = {}) {
+  return s.MetricValue(family, labels);
+}
+double HandledPlans(const LoopbackServer& s, const char* go_code) {
+  return Metric(s, "grpc_server_handled_total", {{"grpc_method", "Plan"}, {"grpc_code", go_code}});
+}
+double Outcomes(const LoopbackServer& s, const char* outcome = nullptr) {
+  if (outcome == nullptr) return Metric(s, "lcplan_plan_outcomes_total");
+  return Metric(s, "lcplan_plan_outcomes_total", {{"outcome", outcome}});
+}
+
 class ServerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -66,7 +86,7 @@ class ServerTest : public ::testing::Test {
     options.max_inflight = 2;
     server_ = StartServer(options).release();
     if (server_ != nullptr)
-      problems_ = new std::vector<plan::Problem>(server_->SolvableProblems(4, 7, 8.0));
+      problems_ = new std::vector<plan::Problem>(server_->SolvableProblems(4, 7, 8.0, kChoice));
   }
   static void TearDownTestSuite() {
     delete server_;
@@ -99,7 +119,7 @@ class ServerTest : public ::testing::Test {
   }
 
   static LoopbackServer* server_;
-  static std::vector<plan::Problem>* problems_;  // solvable by dirt_ma
+  static std::vector<plan::Problem>* problems_;  // solvable by kChoice
   std::unique_ptr<v1::Planner::Stub> stub_;
 };
 LoopbackServer* ServerTest::server_ = nullptr;
@@ -200,11 +220,12 @@ TEST_F(ServerTest, PredictAnswersEveryQueryWithTheReachedState) {
 }
 
 TEST_F(ServerTest, PlanReturnsAValidExactTrajectory) {
-  v1::PlanRequest request = Request("dirt_ma", 1000);
+  const v1::PlanRequest request = server_->Request((*problems_)[0], kChoice);
   v1::PlanResponse response;
-  const grpc::Status status = Plan(request, &response);
+  const grpc::Status status = Plan(request, &response, 120000);
   ASSERT_TRUE(status.ok()) << status.error_message();
-  EXPECT_EQ(response.seed(), 11u);
+  EXPECT_EQ(response.seed(), kChoice.seed);
+  EXPECT_EQ(response.statistics().iterations(), kChoice.max_iterations);
   EXPECT_FALSE(response.request_id().empty());
   ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
   const v1::Trajectory& t = response.trajectory();
@@ -214,22 +235,191 @@ TEST_F(ServerTest, PlanReturnsAValidExactTrajectory) {
   double cost = 0;
   for (double d : t.durations_s()) cost += d;
   EXPECT_NEAR(response.statistics().cost_s(), cost, 1e-6);
-  EXPECT_DOUBLE_EQ(response.statistics().effective_budget_ms(), 1000);
+  EXPECT_DOUBLE_EQ(response.statistics().effective_budget_ms(), kLongBudgetMs);
   EXPECT_TRUE(response.statistics().has_first_solution_s());
   EXPECT_GE(response.statistics().cost_s(), response.statistics().straight_line_bound_s());
   // Re-check the trajectory with the core validator, from the wire format.
   const plan::PlanWorld world = server_->World();
-  plan::Trajectory back;
-  back.step_s = t.step_s();
-  for (const v1::State& s : t.states()) back.states.push_back(*StateFromProto(s, world.robot, "s"));
-  for (int i = 0; i < t.controls_size(); ++i) {
-    back.controls.push_back({t.controls(i).values(0), t.controls(i).values(1)});
-    back.steps.push_back(static_cast<int>(std::lround(t.durations_s(i) / t.step_s())));
-  }
+  const absl::StatusOr<plan::Trajectory> back = TrajectoryFromProto(t, world.robot, "trajectory");
+  ASSERT_TRUE(back.ok()) << back.status();
   plan::GoalSpec goal = (*problems_)[0].goal;
-  EXPECT_TRUE(plan::ValidateTrajectory(world, back, &goal).ok());
+  EXPECT_TRUE(plan::ValidateTrajectory(world, *back, &goal).ok());
   const auto& trace = response.statistics().cost_trace();
   for (int i = 1; i < trace.size(); ++i) EXPECT_LT(trace[i].cost_s(), trace[i - 1].cost_s());
+}
+
+// planner.proto: an unset seed is chosen by the server and reported; the same seed and iteration
+// cap give the same trajectory. Promised for the DIRT planners (plan.h: OMPL's sst, rrt and rrt_lc
+// draw from OMPL's process-wide seed sequence and are not repeatable).
+TEST_F(ServerTest, ReplayingTheServerChosenSeedGivesTheSameTrajectory) {
+  for (const char* planner : {"dirt_rand", "dirt_lc", "dirt_ma"}) {
+    SCOPED_TRACE(planner);
+    v1::PlanRequest request = server_->Request((*problems_)[2], PlanChoice{planner, 0, 600});
+    request.clear_seed();
+    v1::PlanResponse first, second, replay, other;
+    ASSERT_TRUE(Plan(request, &first, 120000).ok());
+    ASSERT_TRUE(Plan(request, &second, 120000).ok());
+    EXPECT_NE(first.seed(), second.seed()) << "the server picks a new seed per call";
+    request.set_seed(first.seed());
+    ASSERT_TRUE(Plan(request, &replay, 120000).ok());
+    EXPECT_EQ(replay.seed(), first.seed());
+    EXPECT_EQ(replay.outcome(), first.outcome());
+    EXPECT_EQ(replay.statistics().iterations(), 600u);
+    EXPECT_EQ(replay.statistics().iterations(), first.statistics().iterations());
+    EXPECT_EQ(replay.statistics().tree_size(), first.statistics().tree_size());
+    EXPECT_EQ(replay.statistics().cost_s(), first.statistics().cost_s());
+    EXPECT_EQ(replay.statistics().cost_trace_size(), first.statistics().cost_trace_size());
+    EXPECT_TRUE(
+        google::protobuf::util::MessageDifferencer::Equals(replay.trajectory(), first.trajectory()))
+        << "first: " << first.trajectory().ShortDebugString()
+        << "\nreplay: " << replay.trajectory().ShortDebugString();
+    // The seed matters: another one gives another search.
+    request.set_seed(first.seed() + 1);
+    ASSERT_TRUE(Plan(request, &other, 120000).ok());
+    EXPECT_NE(other.statistics().tree_size() * 1e6 + other.statistics().cost_s(),
+              first.statistics().tree_size() * 1e6 + first.statistics().cost_s());
+  }
+}
+
+// A goal heading and (second order) a wheel-speed tolerance are met by the end state of every
+// exact solution, checked here from the wire format.
+TEST_F(ServerTest, GoalHeadingAndWheelSpeedTolerancesAreMet) {
+  const dynamics::Robot robot = server_->World().robot;
+  const bool second = robot.state_dim() == 5;
+  constexpr double kHeadingTolRad = 0.5, kWheelTolMps = 0.35;
+  int exact = 0;
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(::testing::Message() << "problem " << k);
+    const plan::Problem& p = (*problems_)[k];
+    // The heading of the straight line from start to goal: reachable, and not the start's.
+    const double theta = std::atan2(p.goal.y_m - p.start.y, p.goal.x_m - p.start.x);
+    v1::PlanRequest request = server_->Request(p, PlanChoice{"dirt_ma", 5, 20000});
+    request.mutable_goal()->set_theta_rad(theta);
+    request.mutable_goal()->set_heading_tolerance_rad(kHeadingTolRad);
+    if (second) request.mutable_goal()->set_wheel_speed_tolerance_mps(kWheelTolMps);
+    request.set_stop_at_first_solution(true);
+    v1::PlanResponse response;
+    ASSERT_TRUE(Plan(request, &response, 120000).ok());
+    if (response.outcome() != v1::OUTCOME_EXACT_SOLUTION) continue;
+    ++exact;
+    const v1::State& end = response.trajectory().states(response.trajectory().states_size() - 1);
+    EXPECT_LE(std::hypot(end.values(0) - p.goal.x_m, end.values(1) - p.goal.y_m),
+              request.goal().tolerance_m() + 1e-9);
+    EXPECT_LE(std::abs(std::remainder(end.values(2) - theta, 2 * M_PI)), kHeadingTolRad + 1e-9)
+        << "end heading " << end.values(2) << ", goal " << theta;
+    if (second) {
+      EXPECT_LE(std::abs(end.values(3)), kWheelTolMps + 1e-9) << "end v_left";
+      EXPECT_LE(std::abs(end.values(4)), kWheelTolMps + 1e-9) << "end v_right";
+    }
+  }
+  EXPECT_GE(exact, 1) << "no problem solved with the goal tolerances";
+}
+
+TEST_F(ServerTest, PredictAnswersExactlyTheLargestBatch) {
+  const dynamics::Robot robot = server_->World().robot;
+  v1::PredictRequest request;
+  request.set_model(server_->model());
+  for (int i = 0; i < 4096; ++i) {
+    v1::PredictQuery* q = request.add_queries();
+    dynamics::State from = (*problems_)[i % 4].start;
+    StateToProto(from, robot, q->mutable_state());
+    from.x += 0.5 + 0.001 * i;
+    StateToProto(from, robot, q->mutable_waypoint());
+  }
+  grpc::ClientContext ctx;
+  SetDeadlineMs(&ctx, 30000);
+  v1::PredictResponse response;
+  const grpc::Status status = stub_->Predict(&ctx, request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(response.predictions_size(), 4096);
+  // Each answer belongs to its own query: the reached state is its control from its start.
+  for (int i : {0, 1, 2047, 4095}) {
+    const v1::Prediction& p = response.predictions(i);
+    const int steps = static_cast<int>(std::lround(p.duration_s() / robot.step_s()));
+    const dynamics::State reached = robot.Propagate(
+        (*problems_)[i % 4].start, {p.control().values(0), p.control().values(1)}, steps);
+    EXPECT_DOUBLE_EQ(p.reached().values(0), reached.x) << i;
+    EXPECT_DOUBLE_EQ(p.reached().values(1), reached.y) << i;
+  }
+}
+
+// A stream whose search ends (one iteration) before any solution: no improvement, one final
+// message with the outcome, status OK.
+TEST_F(ServerTest, StreamWithoutASolutionSendsOnlyTheFinal) {
+  const v1::PlanRequest request = server_->Request((*problems_)[0], PlanChoice{"dirt_ma", 3, 1});
+  grpc::ClientContext ctx;
+  SetDeadlineMs(&ctx, 30000);
+  auto reader = stub_->PlanStream(&ctx, request);
+  int improvements = 0, finals = 0;
+  v1::PlanResponse final_response;
+  v1::PlanProgress progress;
+  while (reader->Read(&progress)) {
+    improvements += progress.has_improvement();
+    if (progress.has_final()) {
+      final_response = progress.final();
+      ++finals;
+    }
+  }
+  const grpc::Status status = reader->Finish();
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(improvements, 0);
+  ASSERT_EQ(finals, 1);
+  EXPECT_EQ(final_response.statistics().iterations(), 1u);
+  EXPECT_NE(final_response.outcome(), v1::OUTCOME_EXACT_SOLUTION);
+  EXPECT_NE(final_response.outcome(), v1::OUTCOME_UNSPECIFIED);
+  EXPECT_FALSE(final_response.statistics().has_first_solution_s());
+}
+
+// TrajectoryFromProto inverts TrajectoryToProto exactly, for both robots, and names what is wrong
+// in a malformed trajectory.
+TEST(ConvertTest, TrajectoryFromProtoInvertsTrajectoryToProto) {
+  for (const dynamics::Robot& robot : {dynamics::Robot(dynamics::FirstOrderParams{}),
+                                       dynamics::Robot(dynamics::SecondOrderParams{})}) {
+    SCOPED_TRACE(dynamics::SystemName(robot.system()));
+    plan::Trajectory t;
+    t.step_s = robot.step_s();
+    t.states.push_back({1.0, 2.0, 0.5, 0.0, 0.0});
+    const dynamics::Control controls[] = {{0.1, -0.2}, {0.2, 0.2}};
+    for (const dynamics::Control& u : controls) {
+      t.controls.push_back(u);
+      t.steps.push_back(7 + static_cast<int>(t.steps.size()));
+      t.states.push_back(robot.Propagate(t.states.back(), u, t.steps.back()));
+    }
+    v1::Trajectory wire;
+    TrajectoryToProto(t, robot, &wire);
+    const absl::StatusOr<plan::Trajectory> back = TrajectoryFromProto(wire, robot, "trajectory");
+    ASSERT_TRUE(back.ok()) << back.status();
+    EXPECT_EQ(back->step_s, t.step_s);
+    EXPECT_EQ(back->steps, t.steps);
+    ASSERT_EQ(back->states.size(), t.states.size());
+    for (std::size_t i = 0; i < t.states.size(); ++i) {
+      const bool second = robot.state_dim() == 5;
+      EXPECT_EQ(back->states[i].x, t.states[i].x);
+      EXPECT_EQ(back->states[i].theta, t.states[i].theta);
+      EXPECT_EQ(back->states[i].v_left, second ? t.states[i].v_left : 0.0);
+      EXPECT_EQ(back->states[i].v_right, second ? t.states[i].v_right : 0.0);
+    }
+    for (std::size_t i = 0; i < t.controls.size(); ++i) {
+      EXPECT_EQ(back->controls[i].left, t.controls[i].left);
+      EXPECT_EQ(back->controls[i].right, t.controls[i].right);
+    }
+    v1::Trajectory bad = wire;
+    bad.set_durations_s(1, bad.durations_s(1) + 0.5 * robot.step_s());
+    EXPECT_THAT(std::string(TrajectoryFromProto(bad, robot, "t").status().message()),
+                HasSubstr("t.durations_s[1]"));
+    bad = wire;
+    bad.mutable_states(2)->add_values(0);
+    EXPECT_THAT(std::string(TrajectoryFromProto(bad, robot, "t").status().message()),
+                HasSubstr("t.states[2]"));
+    bad = wire;
+    bad.mutable_controls(0)->set_values(1, kNaN);
+    EXPECT_THAT(std::string(TrajectoryFromProto(bad, robot, "t").status().message()),
+                HasSubstr("t.controls[0]"));
+    bad = wire;
+    bad.add_durations_s(1.0);
+    EXPECT_EQ(TrajectoryFromProto(bad, robot, "t").status().code(),
+              absl::StatusCode::kInvalidArgument);
+  }
 }
 
 // ---- The status-code table: one row per bad input; the server still serves after each. ----
@@ -247,11 +437,18 @@ TEST_P(BadPlanTest, IsRefusedWithItsCodeAndTheServerStillServes) {
   v1::PlanRequest request = Request("dirt_ma", 200);
   GetParam().mutate(&request);
   v1::PlanResponse response;
-  const Clock::time_point t0 = Clock::now();
-  const grpc::Status status = Plan(request, &response);
+  grpc::Status status;
+  const double limit_ms = ThresholdMs(150);
+  const double ms = MeasureWithRetryMs(
+      [&] {
+        const Clock::time_point t0 = Clock::now();
+        status = Plan(request, &response);
+        return MsSince(t0);
+      },
+      limit_ms);
   EXPECT_EQ(status.error_code(), GetParam().code) << status.error_message();
   EXPECT_THAT(status.error_message(), HasSubstr(GetParam().message_part));
-  EXPECT_LT(MsSince(t0), 150) << "refused without planning";
+  EXPECT_LT(ms, limit_ms) << "refused without planning";
   ExpectStillServes();
 }
 
@@ -354,53 +551,76 @@ TEST_F(ServerTest, StartOrGoalInCollisionIsAnOutcome) {
 
 // ---- Budgets and deadlines. ----
 
+// Wall-clock checks (tests/support/timing.h: slack factor, one retry); longer budgets are the
+// benchmarks' (bench/).
 TEST_F(ServerTest, ResponseArrivesWithinBudgetPlus20Ms) {
-  for (double budget : {50.0, 200.0, 1000.0}) {
+  for (double budget : {50.0, 200.0}) {
     v1::PlanRequest request = Request("dirt_ma", budget);
     v1::PlanResponse response;
-    double latency = 0;
-    // One retry: the machine is shared, a single descheduling must not fail the suite.
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      const Clock::time_point t0 = Clock::now();
-      ASSERT_TRUE(Plan(request, &response).ok());
-      latency = MsSince(t0);
-      if (latency <= budget + 20) break;
-    }
-    EXPECT_LE(latency, budget + 20) << "budget " << budget;
+    const double limit_ms = budget + ThresholdMs(20);
+    const double latency = MeasureWithRetryMs(
+        [&] {
+          const Clock::time_point t0 = Clock::now();
+          EXPECT_TRUE(Plan(request, &response).ok());
+          return MsSince(t0);
+        },
+        limit_ms);
+    EXPECT_LE(latency, limit_ms) << "budget " << budget;
     EXPECT_DOUBLE_EQ(response.statistics().effective_budget_ms(), budget);
-    EXPECT_LE(response.statistics().elapsed_s() * 1e3, budget + 20);
+    EXPECT_LE(response.statistics().elapsed_s() * 1e3, limit_ms);
   }
 }
 
 TEST_F(ServerTest, DeadlineShorterThanBudgetCutsTheBudget) {
   v1::PlanRequest request = Request("dirt_ma", 5000);
   v1::PlanResponse response;
-  double latency = 0;
-  for (int attempt = 0; attempt < 2; ++attempt) {  // one retry, as above
-    const Clock::time_point t0 = Clock::now();
-    const grpc::Status status = Plan(request, &response, /*deadline_ms=*/300);
-    latency = MsSince(t0);
-    ASSERT_TRUE(status.ok()) << status.error_message();
-    if (latency <= 300 + 20) break;
-  }
-  EXPECT_LE(latency, 300 + 20);
+  const double limit_ms = 300 + ThresholdMs(20);
+  const double latency = MeasureWithRetryMs(
+      [&] {
+        const Clock::time_point t0 = Clock::now();
+        const grpc::Status status = Plan(request, &response, /*deadline_ms=*/300);
+        EXPECT_TRUE(status.ok()) << status.error_message();
+        return MsSince(t0);
+      },
+      limit_ms);
+  EXPECT_LE(latency, limit_ms);
   // gRPC sends the deadline as a timeout rounded up to whole units, hence the 2 ms slack.
   EXPECT_LE(response.statistics().effective_budget_ms(), 300 - 10 + 2);
   EXPECT_GT(response.statistics().effective_budget_ms(), 200);
 }
 
+// The client sees DEADLINE_EXCEEDED whatever the server does; the server's counters show that it
+// refused the call itself (handled with DeadlineExceeded, rejected for the deadline) and that no
+// plan ran.
 TEST_F(ServerTest, DeadlineInsideTheMarginIsDeadlineExceededAtOnce) {
   const double before = server_->server().metrics().rejected_count(RejectReason::kDeadline);
+  const double handled_before = HandledPlans(*server_, "DeadlineExceeded");
+  const double outcomes_before = Outcomes(*server_);
   v1::PlanRequest request = Request("dirt_ma", 5000);
   v1::PlanResponse response;
-  const Clock::time_point t0 = Clock::now();
-  const grpc::Status status = Plan(request, &response, /*deadline_ms=*/8);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
-  EXPECT_LE(MsSince(t0), 8 + 20);
+  int calls = 0;
+  const double limit_ms = 8 + ThresholdMs(20);
+  const double ms = MeasureWithRetryMs(
+      [&] {
+        ++calls;
+        const Clock::time_point t0 = Clock::now();
+        const grpc::Status status = Plan(request, &response, /*deadline_ms=*/8);
+        EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+        return MsSince(t0);
+      },
+      limit_ms);
+  EXPECT_LE(ms, limit_ms);
   WaitFor(
-      [&] { return server_->server().metrics().rejected_count(RejectReason::kDeadline) > before; },
+      [&] {
+        return server_->server().metrics().rejected_count(RejectReason::kDeadline) >=
+                   before + calls &&
+               HandledPlans(*server_, "DeadlineExceeded") >= handled_before + calls;
+      },
       1000);
-  EXPECT_EQ(server_->server().metrics().rejected_count(RejectReason::kDeadline), before + 1);
+  EXPECT_EQ(server_->server().metrics().rejected_count(RejectReason::kDeadline), before + calls);
+  EXPECT_EQ(HandledPlans(*server_, "DeadlineExceeded"), handled_before + calls);
+  EXPECT_EQ(Outcomes(*server_), outcomes_before) << "no plan ran";
+  EXPECT_EQ(server_->server().metrics().inflight_plans().Value(), 0);
   ExpectStillServes();
 }
 
@@ -431,18 +651,27 @@ double CancelMidPlan(v1::Planner::Stub* stub, const v1::PlanRequest& request,
   return freed_ms;
 }
 
+// The client sees CANCELLED after TryCancel whatever the server does; the server's counters show
+// that the plan stopped as cancelled (outcome and handled code) and freed its slot.
 TEST_F(ServerTest, CancellationFreesTheWorkerWithin20Ms) {
   prometheus::Gauge& inflight = server_->server().metrics().inflight_plans();
   for (const char* planner : {"dirt_ma", "dirt_lc", "dirt_rand", "sst"}) {
-    double freed_ms = 0;
-    // One retry: the machine is shared, a single descheduling must not fail the suite.
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      grpc::Status status;
-      freed_ms = CancelMidPlan(stub_.get(), Request(planner, 10000), inflight, &status);
-      EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << planner;
-      if (freed_ms <= 20) break;
-    }
-    EXPECT_LE(freed_ms, 20) << planner;
+    const double limit_ms = ThresholdMs(20);
+    const double freed_ms = MeasureWithRetryMs(
+        [&] {
+          const double cancelled_before = Outcomes(*server_, "cancelled");
+          const double handled_before = HandledPlans(*server_, "Canceled");
+          grpc::Status status;
+          const double ms = CancelMidPlan(stub_.get(), Request(planner, 10000), inflight, &status);
+          EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << planner;
+          WaitFor([&] { return HandledPlans(*server_, "Canceled") > handled_before; }, 2000);
+          EXPECT_EQ(Outcomes(*server_, "cancelled"), cancelled_before + 1) << planner;
+          EXPECT_EQ(HandledPlans(*server_, "Canceled"), handled_before + 1) << planner;
+          EXPECT_EQ(inflight.Value(), 0) << planner;
+          return ms;
+        },
+        limit_ms);
+    EXPECT_LE(freed_ms, limit_ms) << planner;
   }
   ExpectStillServes();
 }
@@ -450,9 +679,9 @@ TEST_F(ServerTest, CancellationFreesTheWorkerWithin20Ms) {
 // ---- Streaming. ----
 
 TEST_F(ServerTest, StreamCostsDecreaseAndTheLastEqualsTheFinal) {
-  v1::PlanRequest request = server_->Request((*problems_)[1], "dirt_ma", 1500, 5);
+  const v1::PlanRequest request = server_->Request((*problems_)[1], kChoice);
   grpc::ClientContext ctx;
-  SetDeadlineMs(&ctx, 30000);
+  SetDeadlineMs(&ctx, 120000);
   auto reader = stub_->PlanStream(&ctx, request);
   std::vector<v1::Improvement> improvements;
   v1::PlanResponse final_response;
@@ -544,14 +773,22 @@ TEST(ServerLifecycleTest, OverCapacityIsResourceExhaustedAtOnce) {
   stub->async()->Plan(&slow_ctx, &request, &slow_response, [&](grpc::Status) { slow_done = true; });
   WaitFor([&] { return s->server().metrics().inflight_plans().Value() >= 1; }, 5000);
 
-  grpc::ClientContext ctx;
-  SetDeadlineMs(&ctx, 30000);
-  v1::PlanResponse response;
-  const Clock::time_point t0 = Clock::now();
-  const grpc::Status status = stub->Plan(&ctx, request, &response);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_LT(MsSince(t0), 100);
-  EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), 1);
+  int calls = 0;
+  const double limit_ms = ThresholdMs(100);
+  const double ms = MeasureWithRetryMs(
+      [&] {
+        ++calls;
+        grpc::ClientContext ctx;
+        SetDeadlineMs(&ctx, 30000);
+        v1::PlanResponse response;
+        const Clock::time_point t0 = Clock::now();
+        const grpc::Status status = stub->Plan(&ctx, request, &response);
+        EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+        return MsSince(t0);
+      },
+      limit_ms);
+  EXPECT_LT(ms, limit_ms);
+  EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), calls);
   slow_ctx.TryCancel();
   WaitFor([&] { return slow_done.load(); }, 5000);
   EXPECT_TRUE(slow_done.load());
@@ -559,7 +796,7 @@ TEST(ServerLifecycleTest, OverCapacityIsResourceExhaustedAtOnce) {
 
 TEST(ServerLifecycleTest, ShutdownDrainsThenCancels) {
   ServerOptions options;
-  options.shutdown_grace_ms = 300;
+  options.shutdown_grace_ms = 600;
   auto s = StartServer(options);
   ASSERT_NE(s, nullptr);
   auto stub = s->NewStub();
@@ -592,30 +829,306 @@ TEST(ServerLifecycleTest, ShutdownDrainsThenCancels) {
                hresp.status() == grpc::health::v1::HealthCheckResponse::NOT_SERVING;
       },
       1000);
-  EXPECT_LT(MsSince(t0), 200) << "NOT_SERVING at once";
+  EXPECT_LT(MsSince(t0), ThresholdMs(200)) << "NOT_SERVING at once";
   grpc::ClientContext late;
   SetDeadlineMs(&late, 5000);
   v1::PlanResponse late_response;
-  EXPECT_EQ(stub->Plan(&late, request, &late_response).error_code(), grpc::StatusCode::UNAVAILABLE);
+  const grpc::Status late_status = stub->Plan(&late, request, &late_response);
+  EXPECT_EQ(late_status.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_THAT(late_status.error_message(), HasSubstr("draining"));
+  // Streams and Predict are refused too while the server drains (by the server, not for want of
+  // a connection: the message says why).
+  {
+    grpc::ClientContext sctx;
+    SetDeadlineMs(&sctx, 5000);
+    auto reader = stub->PlanStream(&sctx, request);
+    v1::PlanProgress progress;
+    EXPECT_FALSE(reader->Read(&progress));
+    const grpc::Status st = reader->Finish();
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAVAILABLE);
+    EXPECT_THAT(st.error_message(), HasSubstr("draining"));
+  }
+  {
+    grpc::ClientContext pctx;
+    SetDeadlineMs(&pctx, 5000);
+    v1::PredictRequest predict;
+    predict.set_model(s->model());
+    v1::PredictQuery* q = predict.add_queries();
+    StateToProto(problems[0].start, s->World().robot, q->mutable_state());
+    StateToProto(problems[0].start, s->World().robot, q->mutable_waypoint());
+    v1::PredictResponse predicted;
+    const grpc::Status st = stub->Predict(&pctx, predict, &predicted);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::UNAVAILABLE);
+    EXPECT_THAT(st.error_message(), HasSubstr("draining"));
+  }
   stopper.join();
   const double stop_ms = MsSince(t0);
-  EXPECT_GE(stop_ms, 250) << "in-flight plans get the grace period";
-  EXPECT_LT(stop_ms, 3000);
+  EXPECT_GE(stop_ms, 550) << "in-flight plans get the grace period";
+  EXPECT_LT(stop_ms, ThresholdMs(3000));
   WaitFor([&] { return done.load(); }, 5000);
   ASSERT_TRUE(done.load());
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(response.outcome(), v1::OUTCOME_CANCELLED) << "cancelled after the grace period";
 }
 
+// A plan that ends (its iteration cap) inside the grace period finishes normally: OK with its
+// own outcome, not cancelled, and the shutdown returns when it is done, long before the grace.
+TEST(ServerLifecycleTest, ShutdownLetsAPlanFinishInsideTheGrace) {
+  ServerOptions options;
+  options.shutdown_grace_ms = 60000;
+  auto s = StartServer(options);
+  ASSERT_NE(s, nullptr);
+  auto stub = s->NewStub();
+  const auto problems = s->Problems(1, 3, 8.0);
+  ASSERT_EQ(problems.size(), 1u);
+  const v1::PlanRequest request = s->Request(problems[0], PlanChoice{"dirt_ma", 1, 20000});
+  grpc::ClientContext ctx;
+  SetDeadlineMs(&ctx, 120000);
+  v1::PlanResponse response;
+  std::atomic<bool> done{false};
+  grpc::Status status;
+  stub->async()->Plan(&ctx, &request, &response, [&](grpc::Status st) {
+    status = st;
+    done = true;
+  });
+  WaitFor([&] { return s->server().metrics().inflight_plans().Value() >= 1; }, 5000);
+  ASSERT_FALSE(done.load()) << "the plan must still run when the shutdown starts";
+  const Clock::time_point t0 = Clock::now();
+  s->server().Shutdown();
+  EXPECT_LT(MsSince(t0), 30000) << "the shutdown waits for the plan, not for the grace";
+  WaitFor([&] { return done.load(); }, 5000);
+  ASSERT_TRUE(done.load());
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_NE(response.outcome(), v1::OUTCOME_CANCELLED);
+  EXPECT_EQ(response.statistics().iterations(), 20000u) << "the plan ran to its cap";
+}
+
+// PlanStream takes a planner slot like Plan: at --max-inflight 1 a running stream refuses both;
+// Predict, ListMaps and ListModels do not need a slot and are answered at capacity.
+TEST(ServerLifecycleTest, StreamsTakeASlotAndPredictAndListsAreAnsweredAtCapacity) {
+  ServerOptions options;
+  options.max_inflight = 1;
+  auto s = StartServer(options);
+  ASSERT_NE(s, nullptr);
+  auto stub = s->NewStub();
+  const auto problems = s->Problems(1, 3, 8.0);
+  ASSERT_EQ(problems.size(), 1u);
+  const v1::PlanRequest request = s->Request(problems[0], "dirt_ma", 30000, 1);
+  grpc::ClientContext stream_ctx;
+  SetDeadlineMs(&stream_ctx, 60000);
+  std::atomic<bool> stream_done{false};
+  std::thread streamer([&] {
+    auto reader = stub->PlanStream(&stream_ctx, request);
+    v1::PlanProgress progress;
+    while (reader->Read(&progress)) {
+    }
+    reader->Finish();
+    stream_done = true;
+  });
+  WaitFor([&] { return s->server().metrics().inflight_plans().Value() >= 1; }, 5000);
+  ASSERT_EQ(s->server().metrics().inflight_plans().Value(), 1);
+
+  v1::PlanResponse response;
+  grpc::ClientContext plan_ctx;
+  SetDeadlineMs(&plan_ctx, 5000);
+  EXPECT_EQ(stub->Plan(&plan_ctx, request, &response).error_code(),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 5000);
+    auto reader = stub->PlanStream(&ctx, request);
+    v1::PlanProgress progress;
+    EXPECT_FALSE(reader->Read(&progress));
+    EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), 2);
+  {
+    v1::PredictRequest predict;
+    predict.set_model(s->model());
+    v1::PredictQuery* q = predict.add_queries();
+    StateToProto(problems[0].start, s->World().robot, q->mutable_state());
+    StateToProto(problems[0].start, s->World().robot, q->mutable_waypoint());
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 5000);
+    v1::PredictResponse predicted;
+    const grpc::Status st = stub->Predict(&ctx, predict, &predicted);
+    EXPECT_TRUE(st.ok()) << st.error_message();
+    EXPECT_EQ(predicted.predictions_size(), 1);
+  }
+  {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 5000);
+    v1::ListMapsResponse maps;
+    EXPECT_TRUE(stub->ListMaps(&ctx, {}, &maps).ok());
+    EXPECT_EQ(maps.maps_size(), 1);
+  }
+  {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 5000);
+    v1::ListModelsResponse models;
+    EXPECT_TRUE(stub->ListModels(&ctx, {}, &models).ok());
+    EXPECT_EQ(models.models_size(), 1);
+  }
+  EXPECT_FALSE(stream_done.load()) << "the stream held the slot throughout";
+  stream_ctx.TryCancel();
+  streamer.join();
+}
+
+// The slot is free before the reply: a client planning back to back at --max-inflight 1 is never
+// refused, with Plan or PlanStream.
+TEST(ServerLifecycleTest, BackToBackPlansAtMaxInflightOneAreNeverRefused) {
+  ServerOptions options;
+  options.max_inflight = 1;
+  auto s = StartServer(options);
+  ASSERT_NE(s, nullptr);
+  auto stub = s->NewStub();
+  const auto problems = s->Problems(1, 3, 8.0);
+  ASSERT_EQ(problems.size(), 1u);
+  const v1::PlanRequest request = s->Request(problems[0], PlanChoice{"dirt_rand", 1, 20});
+  for (int i = 0; i < 30; ++i) {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 30000);
+    grpc::Status status;
+    if (i % 2 == 0) {
+      v1::PlanResponse response;
+      status = stub->Plan(&ctx, request, &response);
+    } else {
+      auto reader = stub->PlanStream(&ctx, request);
+      v1::PlanProgress progress;
+      while (reader->Read(&progress)) {
+      }
+      status = reader->Finish();
+    }
+    EXPECT_TRUE(status.ok()) << "call " << i << ": " << status.error_code() << " "
+                             << status.error_message();
+  }
+  EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), 0);
+}
+
+// The counters add up: every started RPC is handled with exactly one code, and every plan that
+// ran (not refused) has exactly one outcome.
+TEST(ServerLifecycleTest, MetricsAddUp) {
+  ServerOptions options;
+  options.max_inflight = 1;
+  auto s = StartServer(options);
+  ASSERT_NE(s, nullptr);
+  auto stub = s->NewStub();
+  const auto problems = s->Problems(2, 3, 8.0);
+  ASSERT_EQ(problems.size(), 2u);
+  int plans_run = 0;
+  auto plan = [&](const v1::PlanRequest& r, bool runs) {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 30000);
+    v1::PlanResponse response;
+    stub->Plan(&ctx, r, &response);
+    plans_run += runs;
+  };
+  plan(s->Request(problems[0], PlanChoice{"dirt_ma", 1, 200}), true);
+  plan(s->Request(problems[1], PlanChoice{"dirt_rand", 2, 1}), true);
+  v1::PlanRequest bad = s->Request(problems[0], PlanChoice{});
+  bad.set_map("Atlantis");
+  plan(bad, false);
+  bad = s->Request(problems[0], PlanChoice{});
+  bad.set_budget_ms(-1);
+  plan(bad, false);
+  {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 30000);
+    auto reader = stub->PlanStream(&ctx, s->Request(problems[1], PlanChoice{"dirt_lc", 3, 100}));
+    v1::PlanProgress progress;
+    while (reader->Read(&progress)) {
+    }
+    reader->Finish();
+    ++plans_run;
+  }
+  for (int i = 0; i < 3; ++i) {
+    grpc::ClientContext ctx;
+    v1::ListMapsResponse maps;
+    stub->ListMaps(&ctx, {}, &maps);
+  }
+  {
+    grpc::ClientContext ctx;
+    v1::PredictRequest predict;
+    predict.set_model("nope");
+    v1::PredictResponse predicted;
+    stub->Predict(&ctx, predict, &predicted);
+  }
+  // Handled is counted just before the reply; wait until every call is.
+  const double started = Metric(*s, "grpc_server_started_total");
+  EXPECT_EQ(started, 9);
+  WaitFor([&] { return Metric(*s, "grpc_server_handled_total") >= started; }, 2000);
+  EXPECT_EQ(Metric(*s, "grpc_server_handled_total"), started);
+  for (const char* method : {"Plan", "PlanStream", "Predict", "ListMaps", "ListModels"}) {
+    EXPECT_EQ(Metric(*s, "grpc_server_handled_total", {{"grpc_method", method}}),
+              Metric(*s, "grpc_server_started_total", {{"grpc_method", method}}))
+        << method;
+    EXPECT_EQ(Metric(*s, "grpc_server_handling_seconds", {{"grpc_method", method}}),
+              Metric(*s, "grpc_server_started_total", {{"grpc_method", method}}))
+        << method;
+  }
+  EXPECT_EQ(Outcomes(*s), plans_run);
+  EXPECT_EQ(Metric(*s, "lcplan_plan_iterations"), plans_run);
+  EXPECT_EQ(Metric(*s, "lcplan_rejected_total"), 2);
+  EXPECT_EQ(Metric(*s, "lcplan_inflight_plans"), 0);
+}
+
+// Start-up refuses what it cannot serve, naming the file or directory: an empty models or maps
+// directory, a map bundle with a flipped byte, a model with a flipped byte (its checksum).
+TEST(ServerLifecycleTest, StartUpRefusesEmptyDirectoriesAndCorruptArtifacts) {
+  const ArtifactChoice artifacts = DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR);
+  const std::filesystem::path model =
+      std::filesystem::path(artifacts.models_dir) / (artifacts.model + ".lcm");
+  const std::filesystem::path bundle =
+      std::filesystem::path(artifacts.maps_dir) / (artifacts.map + ".lcmap");
+  ASSERT_TRUE(std::filesystem::exists(model)) << model;
+  ASSERT_TRUE(std::filesystem::exists(bundle)) << bundle;
+  struct Case {
+    const char* name;
+    bool with_model, with_map, corrupt_model, corrupt_map;
+    const char* message_part;
+  };
+  const Case cases[] = {
+      {"no models", false, true, false, false, "no *.lcm files"},
+      {"no maps", true, false, false, false, "no *.lcmap files"},
+      {"corrupt model", true, true, true, false, "broken.lcm"},
+      {"corrupt map", true, true, false, true, "broken.lcmap"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    TempDir dir;
+    const std::filesystem::path models = dir.path() / "models", maps = dir.path() / "maps";
+    std::filesystem::create_directories(models);
+    std::filesystem::create_directories(maps);
+    if (c.with_model) {
+      if (c.corrupt_model) {
+        WriteCorruptCopy(model, models / "broken.lcm", -5);
+      } else {
+        std::filesystem::copy_file(model, models / "m.lcm");
+      }
+    }
+    if (c.with_map) {
+      if (c.corrupt_map) {
+        WriteCorruptCopy(bundle, maps / "broken.lcmap", -5);
+      } else {
+        std::filesystem::copy_file(bundle, maps / "b.lcmap");
+      }
+    }
+    ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.log_requests = false;
+    options.models_dir = models.string();
+    options.maps_dir = maps.string();
+    auto started = LcplanServer::Start(options);
+    ASSERT_FALSE(started.ok());
+    EXPECT_THAT(std::string(started.status().message()), HasSubstr(c.message_part));
+  }
+}
+
 TEST(ServerLifecycleTest, BadArtifactStopsStartUpNamingTheFile) {
   TempDir dir;
   std::filesystem::create_directories(dir.path() / "models");
   std::filesystem::create_directories(dir.path() / "maps");
-  const std::string bad = (dir.path() / "models" / "broken.lcm").string();
-  {
-    std::ofstream out(bad);
-    out << "not an artifact";
-  }
+  WriteFile(dir.path() / "models" / "broken.lcm", "not an artifact");
   ServerOptions options;
   options.listen = "127.0.0.1:0";
   options.models_dir = (dir.path() / "models").string();
