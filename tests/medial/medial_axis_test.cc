@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -122,6 +123,52 @@ TEST(MedialAxisTest, SpursArePrunedByTheRule) {
   EXPECT_GT(pruned.node_count(), raw.node_count() / 4);
   // Moderate size: a few percent of the free cells.
   EXPECT_LT(pruned.node_count(), m.free_cells() / 10);
+
+  // The rule itself, walked here on the unpruned graph: every spur (an end node, then nodes of
+  // degree 2, up to the first node of degree >= 3) shorter than min_spur_length_m +
+  // spur_clearance_factor * clearance(junction) is gone, every longer one is kept whole (unless
+  // its whole piece went, step 5).
+  const MedialOptions rule;
+  std::vector<std::vector<uint32_t>> adj(raw.node_count());
+  for (const MedialEdge& e : raw.edges()) {
+    adj[e.from].push_back(e.to);
+    adj[e.to].push_back(e.from);
+  }
+  std::set<uint32_t> kept_cells;
+  for (const MedialNode& n : pruned.nodes()) kept_cells.insert(n.cell);
+  auto kept = [&](uint32_t node) { return kept_cells.count(raw.nodes()[node].cell) > 0; };
+  auto cell_distance_m = [&](uint32_t a, uint32_t b) {
+    const int w = m.width();
+    const int ca = raw.nodes()[a].cell, cb = raw.nodes()[b].cell;
+    return std::hypot(ca % w - cb % w, ca / w - cb / w) * m.resolution_m();
+  };
+  int short_spurs = 0, long_spurs = 0;
+  for (uint32_t end = 0; end < raw.node_count(); ++end) {
+    if (adj[end].size() != 1) continue;
+    std::vector<uint32_t> chain{end};
+    uint32_t prev = end, cur = adj[end][0];
+    double length_m = cell_distance_m(prev, cur);
+    for (std::size_t guard = 0; adj[cur].size() == 2 && cur != end && guard < raw.node_count();
+         ++guard) {
+      chain.push_back(cur);
+      const uint32_t next = adj[cur][0] == prev ? adj[cur][1] : adj[cur][0];
+      length_m += cell_distance_m(cur, next);
+      prev = cur;
+      cur = next;
+    }
+    if (adj[cur].size() < 3) continue;  // an isolated chain or a loop, not a spur
+    const double limit_m =
+        rule.min_spur_length_m + rule.spur_clearance_factor * f.clearance_m(raw.nodes()[cur].cell);
+    if (length_m < limit_m) {
+      ++short_spurs;
+      for (uint32_t n : chain) EXPECT_FALSE(kept(n)) << "short spur, node " << n;
+    } else if (kept(cur)) {
+      ++long_spurs;
+      for (uint32_t n : chain) EXPECT_TRUE(kept(n)) << "long spur, node " << n;
+    }
+  }
+  EXPECT_GT(short_spurs, 10);
+  EXPECT_GT(long_spurs, 10);
 }
 
 TEST(MedialAxisTest, FromPartsValidates) {

@@ -10,16 +10,14 @@
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "lcplan/bundle/bundle.h"
+#include "tests/support/shipped_maps.h"
 
 namespace lcplan::medial {
 namespace {
 
 std::shared_ptr<const bundle::Bundle> Build(const std::string& name) {
-  absl::StatusOr<map::GridMap> m =
-      map::LoadMovingAiMap(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/" + name + ".map");
-  EXPECT_TRUE(m.ok()) << m.status();
   absl::StatusOr<std::shared_ptr<const bundle::Bundle>> b =
-      bundle::Bundle::Build(*std::move(m), bundle::BundleOptions{});
+      lcplan::testing::BuildShippedBundle(name);
   EXPECT_TRUE(b.ok()) << b.status();
   return *b;
 }
@@ -174,25 +172,53 @@ TEST(VectorFieldTest, GoalCacheIsSharedAndThreadSafe) {
   for (int i = 0; i < 6; ++i) goals.push_back(RandomFree(*b, &rng));
   auto first = *b->fields().ForGoal(goals[0].first, goals[0].second);
   EXPECT_EQ(first.get(), b->fields().ForGoal(goals[0].first, goals[0].second)->get());
+  // The queries of 4 threads, and their answers computed first on this thread alone from a
+  // bundle of its own (the reference); then the same queries from the 4 threads at once, on `b`
+  // (whose cache holds only the first goal), must give the same answers.
+  const std::shared_ptr<const bundle::Bundle> alone = Build("Boston_0_256");
+  constexpr int kThreads = 4, kQueries = 40;
+  std::vector<std::vector<std::pair<double, double>>> points(kThreads);
+  std::vector<std::vector<MedialWaypoint>> reference(kThreads), concurrent(kThreads);
+  for (int t = 0; t < kThreads; ++t) {
+    std::mt19937 local(100 + t);
+    for (int i = 0; i < kQueries; ++i) {
+      const auto& g = goals[(t + i) % goals.size()];
+      points[t].push_back(RandomFree(*b, &local));
+      auto att = alone->fields().ForGoal(g.first, g.second);
+      ASSERT_TRUE(att.ok()) << att.status();
+      reference[t].push_back(
+          (*att)->Waypoint(dynamics::State{points[t][i].first, points[t][i].second, 0.0}, 3.0));
+    }
+  }
   std::vector<std::thread> threads;
   std::atomic<int> failures{0};
-  for (int t = 0; t < 4; ++t) {
+  for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
-      std::mt19937 local(100 + t);
-      for (int i = 0; i < 40; ++i) {
+      for (int i = 0; i < kQueries; ++i) {
         const auto& g = goals[(t + i) % goals.size()];
         auto att = b->fields().ForGoal(g.first, g.second);
         if (!att.ok()) {
           ++failures;
+          concurrent[t].push_back({});
           continue;
         }
-        const auto [x, y] = RandomFree(*b, &local);
-        (*att)->Waypoint(dynamics::State{x, y, 0.0}, 3.0);
+        const auto [x, y] = points[t][i];
+        concurrent[t].push_back((*att)->Waypoint(dynamics::State{x, y, 0.0}, 3.0));
       }
     });
   }
   for (auto& th : threads) th.join();
   EXPECT_EQ(failures.load(), 0);
+  int differing = 0;
+  for (int t = 0; t < kThreads; ++t) {
+    for (int i = 0; i < kQueries; ++i) {
+      const MedialWaypoint& a = reference[t][i];
+      const MedialWaypoint& c = concurrent[t][i];
+      differing += a.x_m != c.x_m || a.y_m != c.y_m || a.heading_rad != c.heading_rad ||
+                   a.distance_m != c.distance_m || a.stop != c.stop;
+    }
+  }
+  EXPECT_EQ(differing, 0) << "of " << kThreads * kQueries << " concurrent answers";
   // A goal in a building is rejected with a message naming the clearance.
   absl::StatusOr<std::shared_ptr<const AttractiveField>> bad = b->fields().ForGoal(-1.0, 2.0);
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);

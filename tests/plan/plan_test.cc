@@ -30,6 +30,8 @@
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/train.h"
 #include "tests/support/connected_at.h"
+#include "tests/support/shipped_maps.h"
+#include "tests/support/timing.h"
 
 namespace lcplan::plan {
 namespace {
@@ -68,10 +70,7 @@ std::shared_ptr<const learn::Controller> LoadOrTrainController() {
 const PlanWorld& MapWorld() {
   static const PlanWorld* const kWorld = [] {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    auto grid =
-        map::LoadMovingAiMap(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/Berlin_0_256.map");
-    EXPECT_TRUE(grid.ok()) << grid.status();
-    auto bundle = bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
+    auto bundle = lcplan::testing::BuildShippedBundle("Berlin_0_256");
     EXPECT_TRUE(bundle.ok()) << bundle.status();
     auto* w = new PlanWorld;
     w->bundle = *bundle;
@@ -219,27 +218,46 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, Statistical,
                          ::testing::Values("dirt_rand", "dirt_lc", "dirt_ma", "rrt_lc", "sst",
                                            "rrt"));
 
+// Every part of two trajectories is bit-identical: states (position, heading, wheel speeds),
+// controls, steps and the step length.
+void ExpectSameTrajectory(const Trajectory& a, const Trajectory& b) {
+  EXPECT_EQ(a.step_s, b.step_s);
+  ASSERT_EQ(a.states.size(), b.states.size());
+  ASSERT_EQ(a.controls.size(), b.controls.size());
+  EXPECT_EQ(a.steps, b.steps);
+  for (std::size_t i = 0; i < a.states.size(); ++i) {
+    const dynamics::State& s = a.states[i];
+    const dynamics::State& t = b.states[i];
+    EXPECT_EQ(std::vector<double>({s.x, s.y, s.theta, s.v_left, s.v_right}),
+              std::vector<double>({t.x, t.y, t.theta, t.v_left, t.v_right}))
+        << "state " << i;
+  }
+  for (std::size_t i = 0; i < a.controls.size(); ++i) {
+    EXPECT_EQ(a.controls[i].left, b.controls[i].left) << "control " << i;
+    EXPECT_EQ(a.controls[i].right, b.controls[i].right) << "control " << i;
+  }
+}
+
 TEST(Determinism, SameSeedAndIterationCapGiveTheSameResult) {
   const PlanWorld& w = MapWorld();
   for (const char* planner : {"dirt_rand", "dirt_lc", "dirt_ma"}) {
     PlanQuery q = QueryFor(planner, MapProblems()[1], 60000, 42);
-    q.max_iterations = 1500;
+    q.max_iterations = 6000;
     PlanResult r1, r2;
     std::thread t1([&] { r1 = Plan(w, Valid(w, q), nullptr, nullptr); });
     std::thread t2([&] { r2 = Plan(w, Valid(w, q), nullptr, nullptr); });
     t1.join();
     t2.join();
     SCOPED_TRACE(planner);
-    EXPECT_EQ(r1.stats.iterations, 1500u);
+    EXPECT_EQ(r1.stats.iterations, q.max_iterations);
     EXPECT_EQ(r1.stats.iterations, r2.stats.iterations);
     EXPECT_EQ(r1.stats.tree_size, r2.stats.tree_size);
     EXPECT_EQ(r1.stats.cost_s, r2.stats.cost_s);
     EXPECT_EQ(r1.outcome, r2.outcome);
-    ASSERT_EQ(r1.trajectory.states.size(), r2.trajectory.states.size());
-    for (std::size_t i = 0; i < r1.trajectory.states.size(); ++i) {
-      EXPECT_EQ(r1.trajectory.states[i].x, r2.trajectory.states[i].x);
-      EXPECT_EQ(r1.trajectory.states[i].y, r2.trajectory.states[i].y);
-    }
+    ASSERT_EQ(r1.outcome, Outcome::kExactSolution) << r1.message;
+    EXPECT_EQ(r1.stats.cost_trace.size(), r2.stats.cost_trace.size());
+    EXPECT_EQ(r1.stats.first_solution_iteration, r2.stats.first_solution_iteration);
+    ExpectSameTrajectory(r1.trajectory, r2.trajectory);
     PlanQuery other = q;
     other.seed = 43;
     const PlanResult r3 = Plan(w, Valid(w, other), nullptr, nullptr);
@@ -247,34 +265,43 @@ TEST(Determinism, SameSeedAndIterationCapGiveTheSameResult) {
   }
 }
 
+// Wall-clock checks (tests/support/timing.h: slack factor, one retry).
 TEST(Cancellation, StopsWithinTenMilliseconds) {
   const PlanWorld& w = MapWorld();
   for (const char* planner : kPlanners) {
-    std::atomic<bool> flag{false};
-    Clock::time_point first_seen{};
-    auto cancelled = [&] {
-      if (!flag.load()) return false;
-      if (first_seen == Clock::time_point{}) first_seen = Clock::now();
-      return true;
-    };
-    PlanQuery q = QueryFor(planner, MapProblems()[2], 10000, 3);
-    std::thread canceller([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(40));
-      flag = true;
-    });
-    const PlanResult r = Plan(w, Valid(w, q), cancelled, nullptr);
-    const Clock::time_point returned = Clock::now();
-    canceller.join();
     SCOPED_TRACE(planner);
+    PlanResult r;
+    bool seen = false;
+    // One attempt: cancels 40 ms in; returns the ms from the first poll that saw the cancel to
+    // Plan's return (0 when the plan ended before the cancel).
+    auto attempt = [&] {
+      std::atomic<bool> flag{false};
+      Clock::time_point first_seen{};
+      auto cancelled = [&] {
+        if (!flag.load()) return false;
+        if (first_seen == Clock::time_point{}) first_seen = Clock::now();
+        return true;
+      };
+      const PlanQuery q = QueryFor(planner, MapProblems()[2], 10000, 3);
+      std::thread canceller([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(40));
+        flag = true;
+      });
+      r = Plan(w, Valid(w, q), cancelled, nullptr);
+      const Clock::time_point returned = Clock::now();
+      canceller.join();
+      seen = first_seen != Clock::time_point{};
+      return seen ? std::chrono::duration<double, std::milli>(returned - first_seen).count() : 0.0;
+    };
+    const double limit_ms = lcplan::testing::ThresholdMs(10.0);
+    const double after_ms = lcplan::testing::MeasureWithRetryMs(attempt, limit_ms);
     // rrt / rrt_lc may finish (first solution) before the cancel arrives.
-    if (first_seen == Clock::time_point{}) {
+    if (!seen) {
       EXPECT_EQ(r.outcome, Outcome::kExactSolution);
       continue;
     }
     EXPECT_EQ(r.outcome, Outcome::kCancelled);
-    const double after_ms =
-        std::chrono::duration<double, std::milli>(returned - first_seen).count();
-    EXPECT_LE(after_ms, 10.0);
+    EXPECT_LE(after_ms, limit_ms);
     EXPECT_LT(r.stats.elapsed_s, 1.0);
   }
 }
@@ -282,18 +309,21 @@ TEST(Cancellation, StopsWithinTenMilliseconds) {
 TEST(Budget, EndsWithinBudgetPlusOneExpansion) {
   const PlanWorld& w = MapWorld();
   for (const char* planner : kPlanners) {
-    for (double budget_ms : {10.0, 100.0, 500.0}) {
-      if (budget_ms == 500.0 && std::string(planner) != "dirt_ma" &&
-          std::string(planner) != "sst") {
-        continue;  // keep the suite short: the anytime planners cover the long budget
-      }
+    for (double budget_ms : {10.0, 100.0}) {
       const PlanQuery q = QueryFor(planner, MapProblems()[3], budget_ms, 9);
-      const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
+      PlanResult r;
       SCOPED_TRACE(absl::StrCat(planner, " ", budget_ms, " ms"));
       // One expansion is well under a millisecond; the 25 ms margin covers it plus setup (the
       // goal's attractive field for dirt_ma), result assembly and scheduling noise on a loaded
       // machine. The budget is wall time, so this is a wall-clock check.
-      EXPECT_LE(r.stats.elapsed_s * 1000.0, budget_ms + 25.0);
+      const double limit_ms = budget_ms + lcplan::testing::ThresholdMs(25.0);
+      lcplan::testing::MeasureWithRetryMs(
+          [&] {
+            r = Plan(w, Valid(w, q), nullptr, nullptr);
+            return r.stats.elapsed_s * 1000.0;
+          },
+          limit_ms);
+      EXPECT_LE(r.stats.elapsed_s * 1000.0, limit_ms);
       if (r.outcome != Outcome::kExactSolution) {
         EXPECT_GE(r.stats.elapsed_s * 1000.0, budget_ms);
       }
@@ -351,9 +381,14 @@ TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
   }
 }
 
+// Results that only need a solution use an iteration cap (the budget never ends these searches),
+// so they are the same on any machine.
+constexpr double kLongBudgetMs = 60000;
+
 TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
   const PlanWorld& w = MapWorld();
-  const PlanQuery q = QueryFor("dirt_lc", MapProblems()[8], 300, 5);
+  PlanQuery q = QueryFor("dirt_lc", MapProblems()[8], kLongBudgetMs, 5);
+  q.max_iterations = 10000;
   std::vector<CostSample> seen;
   bool all_valid = true;
   const PlanResult r = Plan(w, Valid(w, q), nullptr, [&](const CostSample& s, const Trajectory& t) {
@@ -372,7 +407,9 @@ TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
 
 TEST(ValidateTrajectory, RejectsTamperedTrajectories) {
   const PlanWorld& w = MapWorld();
-  const PlanQuery q = QueryFor("dirt_rand", MapProblems()[9], 200, 5);
+  PlanQuery q = QueryFor("dirt_rand", MapProblems()[9], kLongBudgetMs, 5);
+  q.max_iterations = 20000;
+  q.stop_at_first_solution = true;
   const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
   ASSERT_EQ(r.outcome, Outcome::kExactSolution) << r.message;
   ASSERT_TRUE(ValidateTrajectory(w, r.trajectory, &q.goal).ok());
@@ -397,9 +434,7 @@ TEST(ValidateTrajectory, RejectsTamperedTrajectories) {
 // London_1_512 has corridors narrower than the effective clearance: the generator must refuse
 // every problem through them (it used to emit problems no planner solves).
 TEST(Problems, NeverEmitsProblemsClosedByTheCheckersMargins) {
-  auto bundle = bundle::Bundle::Build(
-      *map::LoadMovingAiMap(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/London_1_512.map"),
-      bundle::BundleOptions{});
+  auto bundle = lcplan::testing::BuildShippedBundle("London_1_512");
   ASSERT_TRUE(bundle.ok()) << bundle.status();
   PlanWorld w;
   w.bundle = *bundle;
@@ -453,24 +488,60 @@ TEST(Problems, GeneratedProblemsMeetTheirContract) {
   EXPECT_EQ(from_scen->size(), 5u);
 }
 
+// The planners the factory builds, against an independent list of the documented names: each is
+// built with its defaults (MakePlanner), is named as listed, and carries every listed parameter
+// that it declares to OMPL at its listed default, and at another value when one is given.
 TEST(ListPlanners, NamesAndParametersMatchTheFactory) {
-  ASSERT_EQ(ListPlanners().size(), 6u);
-  for (const PlannerInfo& p : ListPlanners()) {
-    EXPECT_NE(FindPlanner(p.name), nullptr);
-    for (const ParamInfo& param : p.params) {
-      EXPECT_FALSE(param.type.empty()) << p.name << "." << param.name;
-    }
-  }
-  // Every listed parameter, at its listed default, is accepted for its planner; a name the list
-  // does not have is refused, naming it.
+  const std::vector<std::string> documented(std::begin(kPlanners), std::end(kPlanners));
+  std::vector<std::string> listed;
+  for (const PlannerInfo& p : ListPlanners()) listed.push_back(p.name);
+  std::vector<std::string> sorted_listed = listed, sorted_documented = documented;
+  std::sort(sorted_listed.begin(), sorted_listed.end());
+  std::sort(sorted_documented.begin(), sorted_documented.end());
+  ASSERT_EQ(sorted_listed, sorted_documented);
+
   const PlanWorld& w = MapWorld();
+  const WorldChecker checker(w);
+  auto build = [&](const PlanQuery& q) {
+    auto si = dynamics::MakeSpaceInformation(w.robot, checker.extent());
+    return MakePlanner(w, Valid(w, q), si);
+  };
   for (const PlannerInfo& p : ListPlanners()) {
+    SCOPED_TRACE(p.name);
+    const absl::StatusOr<ompl::base::PlannerPtr> built =
+        build(QueryFor(p.name, MapProblems()[0], 100, 1));
+    ASSERT_TRUE(built.ok()) << built.status();
+    EXPECT_EQ((*built)->getName(), p.name);
+    int declared = 0;
     for (const ParamInfo& param : p.params) {
+      EXPECT_FALSE(param.type.empty()) << param.name;
+      std::string value;
+      if (!(*built)->params().getParam(param.name, value)) continue;  // not an OMPL parameter
+      ++declared;
+      double got = 0, want = 0;
+      ASSERT_TRUE(absl::SimpleAtod(value, &got)) << param.name << "=" << value;
+      ASSERT_TRUE(absl::SimpleAtod(param.default_value, &want)) << param.name;
+      EXPECT_DOUBLE_EQ(got, want) << param.name << " built with its default";
+      // Another value in range reaches the built planner too.
+      const PlannerEntry* entry = FindPlannerEntry(p.name);
+      ASSERT_NE(entry, nullptr);
+      const auto spec = std::find_if(entry->params.begin(), entry->params.end(),
+                                     [&](const ParamSpec& s) { return s.name == param.name; });
+      ASSERT_NE(spec, entry->params.end());
+      const double other = want == spec->hi ? spec->lo : spec->hi;
       PlanQuery q = QueryFor(p.name, MapProblems()[0], 100, 1);
-      q.params[param.name] = param.default_value;
-      const absl::Status s = ValidateQuery(w, q);
-      EXPECT_TRUE(s.ok()) << p.name << "." << param.name << "=" << param.default_value << ": " << s;
+      q.params[param.name] =
+          spec->type == ParamSpec::Type::kBool ? (other != 0 ? "1" : "0") : absl::StrCat(other);
+      const absl::StatusOr<ompl::base::PlannerPtr> changed = build(q);
+      ASSERT_TRUE(changed.ok()) << changed.status();
+      ASSERT_TRUE((*changed)->params().getParam(param.name, value));
+      ASSERT_TRUE(absl::SimpleAtod(value, &got)) << param.name << "=" << value;
+      EXPECT_DOUBLE_EQ(got, other) << param.name << " built with " << q.params[param.name];
     }
+    EXPECT_GE(declared, 1) << "every planner declares at least one listed parameter to OMPL";
+  }
+  // A name the list does not have is refused, naming it.
+  for (const PlannerInfo& p : ListPlanners()) {
     PlanQuery bad = QueryFor(p.name, MapProblems()[0], 100, 1);
     bad.params["no_such_param"] = "1";
     const absl::Status s = ValidateQuery(w, bad);

@@ -44,21 +44,22 @@ TEST_P(LearnDatagenBruteForceTest, KeptPointsAreShortestInTheirBallAndCoverProbe
   EXPECT_EQ(stats.kept, static_cast<uint64_t>(n));
   EXPECT_GE(stats.controls_compared, o.controls * 9 / 10);
   const dynamics::Epsilon eps = EffectiveEpsilon(robot, o);
-  // Every kept point is the shortest-duration one in its epsilon-ball (among kept points of its
-  // origin; in fact the kept set is epsilon-separated).
+  // The kept set of each origin is epsilon-separated (brute force over all pairs), so no kept
+  // point has another kept point in its epsilon-ball.
+  int close_pairs = 0;
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i == j || d->init_v_left_mps(i) != d->init_v_left_mps(j) ||
+    for (int j = i + 1; j < n; ++j) {
+      if (d->init_v_left_mps(i) != d->init_v_left_mps(j) ||
           d->init_v_right_mps(i) != d->init_v_right_mps(j)) {
         continue;
       }
       if (dynamics::WithinEpsilon(End(*d, i), End(*d, j), eps)) {
-        EXPECT_LE(d->steps(i), d->steps(j)) << i << " vs " << j;
-        EXPECT_LE(d->steps(j), d->steps(i)) << i << " vs " << j;
+        ++close_pairs;
         ADD_FAILURE() << "kept points " << i << " and " << j << " are within epsilon";
       }
     }
   }
+  EXPECT_EQ(close_pairs, 0);
   // Every kept control really reaches its end state.
   for (int i = 0; i < n; i += 7) {
     dynamics::State start;
@@ -75,26 +76,35 @@ TEST_P(LearnDatagenBruteForceTest, KeptPointsAreShortestInTheirBallAndCoverProbe
   std::uniform_int_distribution<int> steps(robot.timing().min_steps, robot.timing().max_steps);
   std::uniform_int_distribution<int> pick(0, n - 1);
   const dynamics::Epsilon eps2{2 * eps.e_m, 2 * eps.r_rad, 2 * eps.v_mps};
-  int covered = 0, covered2 = 0;
+  int covered = 0, covered2 = 0, fastest = 0;
   const int probes = 1000;
   for (int p = 0; p < probes; ++p) {
     dynamics::State start;
     const int from = pick(rng);  // an origin of the dataset
     start.v_left = d->init_v_left_mps(from);
     start.v_right = d->init_v_right_mps(from);
-    const dynamics::State s = robot.Propagate(start, {u(rng), u(rng)}, steps(rng));
-    bool in1 = false, in2 = false;
-    for (int i = 0; i < n && !in1; ++i) {
+    const int probe_steps = steps(rng);
+    const dynamics::State s = robot.Propagate(start, {u(rng), u(rng)}, probe_steps);
+    bool in1 = false, in2 = false, no_slower = false;
+    for (int i = 0; i < n; ++i) {
       if (d->init_v_left_mps(i) != start.v_left || d->init_v_right_mps(i) != start.v_right)
         continue;
-      in1 = dynamics::WithinEpsilon(s, End(*d, i), eps);
+      const bool within = dynamics::WithinEpsilon(s, End(*d, i), eps);
+      in1 = in1 || within;
       in2 = in2 || dynamics::WithinEpsilon(s, End(*d, i), eps2);
+      no_slower = no_slower || (within && static_cast<int>(d->steps(i)) <= probe_steps);
     }
     covered += in1;
     covered2 += in1 || in2;
+    fastest += no_slower;
   }
   EXPECT_GE(covered, probes * 99 / 100);
   EXPECT_EQ(covered2, probes);
+  // Shortest duration, by brute force: a probe's end state reached in k steps has a kept point
+  // within epsilon that takes no more than k steps (the kept point is the fastest way into that
+  // ball), for all but a few probes (the candidates are a finite sample of the controls).
+  RecordProperty("probes_with_a_no_slower_kept_point", fastest);
+  EXPECT_GE(fastest, probes * 97 / 100) << "of " << probes << " probes";
   EXPECT_GE(stats.probe_coverage, 0.99);
 }
 
