@@ -12,6 +12,7 @@ add_subdirectory(plan)
 add_subdirectory(stats)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(check)
 add_subdirectory(deploy)
 
 # The suite itself: every registered test has a timeout.

@@ -16,9 +16,16 @@
 //     down to pieces of min_piece_fraction * resolution_m; a piece whose bound still fails is
 //     rejected. So the spacing between checked points adapts: with the defaults and 0.7 m/s at
 //     0.1 s per step (0.07 m per step, under one cell) free space costs one bound per step, and
-//     near obstacles the spacing shrinks to res / 8. path_deviation_m adds a margin for dynamics
-//     whose path between steps is not exactly that arc (second order: wheel speeds change by at
-//     most a_max * step_s within a step; 0.5 * a_max * step_s^2 = 0.001 m bounds the deviation).
+//     near obstacles the spacing shrinks to res / 8.
+//   * path_deviation_m: an extra clearance every bound must show, for dynamics whose path between
+//     two states is not exactly that arc. It is 0 unless the caller sets it, and no caller does:
+//     one bundle's checker serves both robots. For first order the arc IS the path. For second
+//     order the wheel speeds change by at most a_max * step_s within a step, so the path leaves
+//     the arc by at most 0.5 * a_max * step_s^2 = 0.001 m (0.2 m/s^2, 0.1 s); that is not covered
+//     by a margin here. It is covered in practice by the position bound's own conservatism
+//     (typically ~0.01 m), and checked from outside: the tests re-propagate returned trajectories
+//     of every planner and both robots with an independent integrator and measure their exact
+//     clearance (client/check/trajectory_check.h).
 // Thread-safety: immutable after construction; all methods are const and safe from any number of
 // threads. The checker keeps a pointer to the DistanceField, which must outlive it.
 #ifndef LCPLAN_MAP_COLLISION_H_
@@ -35,7 +42,8 @@ namespace lcplan::map {
 struct CollisionOptions {
   // Robot disc radius, metres (DESIGN.md §3).
   double radius_m = 0.3;
-  // Extra margin for paths that deviate from the per-step constant-curvature arc, metres.
+  // Extra margin for paths that deviate from the per-step constant-curvature arc, metres (see
+  // above: 0, also for second order).
   double path_deviation_m = 0.0;
   // Smallest piece of a step the trajectory check splits down to, as a fraction of resolution_m.
   double min_piece_fraction = 0.125;

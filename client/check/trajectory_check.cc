@@ -1,0 +1,286 @@
+#include "client/check/trajectory_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <sstream>
+
+namespace lcplan::check {
+namespace {
+
+constexpr double kClearanceCapExtraM = 1.0;
+
+std::string_view NextLine(std::string_view* text) {
+  const size_t end = text->find('\n');
+  std::string_view line = text->substr(0, end);
+  *text = end == std::string_view::npos ? std::string_view() : text->substr(end + 1);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return line;
+}
+
+bool ParseHeaderInt(std::string_view line, std::string_view key, int* value) {
+  if (line.substr(0, key.size()) != key) return false;
+  const std::string rest(line.substr(key.size()));
+  char* end = nullptr;
+  const long v = std::strtol(rest.c_str(), &end, 10);
+  if (end == rest.c_str() || v < 1 || v > 16384) return false;
+  *value = static_cast<int>(v);
+  return true;
+}
+
+double WrapAngle(double a) {
+  a = std::fmod(a + std::numbers::pi, 2.0 * std::numbers::pi);
+  if (a < 0) a += 2.0 * std::numbers::pi;
+  return a - std::numbers::pi;
+}
+
+bool AllFinite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// The checker's own state: pose plus wheel speeds (constant for first order).
+struct Pose {
+  double x, y, theta, vl, vr;
+};
+
+// Wheel speed t seconds into a segment that starts at v0 with acceleration a (second order).
+double WheelSpeed(double v0, double a, double t, double vmax) {
+  return std::clamp(v0 + a * t, -vmax, vmax);
+}
+
+struct Deriv {
+  double dx, dy, dtheta;
+};
+
+Deriv Rates(double theta, double vl, double vr, double track_m) {
+  const double v = 0.5 * (vl + vr);
+  return {v * std::cos(theta), v * std::sin(theta), (vr - vl) / track_m};
+}
+
+// One RK4 step of the pose from segment time t to t + h.
+void Rk4Step(const RobotModel& robot, const Pose& seg_start, const double accel[2], double t,
+             double h, Pose* p) {
+  auto speeds = [&](double tt, double* vl, double* vr) {
+    if (robot.system == System::kFirstOrder) {
+      *vl = seg_start.vl;
+      *vr = seg_start.vr;
+    } else {
+      *vl = WheelSpeed(seg_start.vl, accel[0], tt, robot.wheel_speed_max_mps);
+      *vr = WheelSpeed(seg_start.vr, accel[1], tt, robot.wheel_speed_max_mps);
+    }
+  };
+  double vl0, vr0, vlm, vrm, vl1, vr1;
+  speeds(t, &vl0, &vr0);
+  speeds(t + 0.5 * h, &vlm, &vrm);
+  speeds(t + h, &vl1, &vr1);
+  const Deriv k1 = Rates(p->theta, vl0, vr0, robot.track_m);
+  const Deriv k2 = Rates(p->theta + 0.5 * h * k1.dtheta, vlm, vrm, robot.track_m);
+  const Deriv k3 = Rates(p->theta + 0.5 * h * k2.dtheta, vlm, vrm, robot.track_m);
+  const Deriv k4 = Rates(p->theta + h * k3.dtheta, vl1, vr1, robot.track_m);
+  p->x += h / 6.0 * (k1.dx + 2 * k2.dx + 2 * k3.dx + k4.dx);
+  p->y += h / 6.0 * (k1.dy + 2 * k2.dy + 2 * k3.dy + k4.dy);
+  p->theta += h / 6.0 * (k1.dtheta + 2 * k2.dtheta + 2 * k3.dtheta + k4.dtheta);
+  p->vl = vl1;
+  p->vr = vr1;
+}
+
+int StateDim(System s) { return s == System::kFirstOrder ? 3 : 5; }
+
+double StateError(const Pose& p, const std::vector<double>& s, System system) {
+  double e = std::max(std::abs(p.x - s[0]), std::abs(p.y - s[1]));
+  e = std::max(e, std::abs(WrapAngle(p.theta - s[2])));
+  if (system == System::kSecondOrder) {
+    e = std::max({e, std::abs(p.vl - s[3]), std::abs(p.vr - s[4])});
+  }
+  return e;
+}
+
+Pose PoseOf(const std::vector<double>& s, System system) {
+  Pose p{s[0], s[1], s[2], 0.0, 0.0};
+  if (system == System::kSecondOrder) {
+    p.vl = s[3];
+    p.vr = s[4];
+  }
+  return p;
+}
+
+std::string Describe(const char* what, size_t index, double value) {
+  std::ostringstream out;
+  out.precision(9);
+  out << what << " at segment " << index << ": " << value;
+  return out.str();
+}
+
+bool CheckShapes(const RobotModel& robot, const Trajectory& t, CheckResult* r) {
+  const size_t n = t.controls.size();
+  if (t.states.size() != n + 1 || t.durations_s.size() != n || !(t.step_s > 0)) {
+    r->verdict = Verdict::kMalformed;
+    r->detail = "need |states| = |controls| + 1 = |durations_s| + 1 and step_s > 0";
+    return false;
+  }
+  for (size_t i = 0; i < t.states.size(); ++i) {
+    if (t.states[i].size() != static_cast<size_t>(StateDim(robot.system)) ||
+        !AllFinite(t.states[i])) {
+      r->verdict = Verdict::kMalformed;
+      r->detail = Describe("bad state dimension or non-finite state", i, t.states[i].size());
+      return false;
+    }
+  }
+  const double bound =
+      robot.system == System::kFirstOrder ? robot.wheel_speed_max_mps : robot.accel_max_mps2;
+  for (size_t i = 0; i < n; ++i) {
+    const std::vector<double>& u = t.controls[i];
+    if (u.size() != 2 || !AllFinite(u) || !std::isfinite(t.durations_s[i])) {
+      r->verdict = Verdict::kMalformed;
+      r->detail = Describe("bad control", i, u.size());
+      return false;
+    }
+    if (std::abs(u[0]) > bound + 1e-9 || std::abs(u[1]) > bound + 1e-9) {
+      r->verdict = Verdict::kControlOutOfRange;
+      r->detail = Describe("control beyond its bound", i, std::max(std::abs(u[0]), std::abs(u[1])));
+      return false;
+    }
+    const double steps = t.durations_s[i] / t.step_s;
+    if (steps < 0.5 || std::abs(steps - std::round(steps)) > 1e-6) {
+      r->verdict = Verdict::kControlOutOfRange;
+      r->detail = Describe("duration not a whole number of steps", i, t.durations_s[i]);
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* VerdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kValid:
+      return "valid";
+    case Verdict::kMalformed:
+      return "malformed";
+    case Verdict::kControlOutOfRange:
+      return "control_out_of_range";
+    case Verdict::kStateMismatch:
+      return "state_mismatch";
+    case Verdict::kCollision:
+      return "collision";
+  }
+  return "unknown";
+}
+
+bool ParseMovingAiGrid(std::string_view text, double resolution_m, Grid* grid, std::string* error) {
+  int height = 0, width = 0;
+  int line_no = 0;
+  for (;;) {
+    if (text.empty()) {
+      *error = "no 'map' line";
+      return false;
+    }
+    const std::string_view line = NextLine(&text);
+    ++line_no;
+    if (line == "map") break;
+    if (line.substr(0, 4) == "type") continue;
+    if (!ParseHeaderInt(line, "height ", &height) && !ParseHeaderInt(line, "width ", &width)) {
+      *error = "line " + std::to_string(line_no) + ": unexpected header";
+      return false;
+    }
+  }
+  if (width <= 0 || height <= 0 || !(resolution_m > 0)) {
+    *error = "missing or bad width/height/resolution";
+    return false;
+  }
+  grid->width = width;
+  grid->height = height;
+  grid->resolution_m = resolution_m;
+  grid->blocked.assign(static_cast<size_t>(width) * height, 1);
+  for (int text_row = 0; text_row < height; ++text_row) {
+    const std::string_view line = NextLine(&text);
+    ++line_no;
+    if (static_cast<int>(line.size()) != width) {
+      *error = "line " + std::to_string(line_no) + ": expected " + std::to_string(width) +
+               " cells, got " + std::to_string(line.size());
+      return false;
+    }
+    const int row = height - 1 - text_row;
+    for (int col = 0; col < width; ++col) {
+      const char c = line[col];
+      grid->blocked[static_cast<size_t>(row) * width + col] =
+          (c == '.' || c == 'G' || c == 'S') ? 0 : 1;
+    }
+  }
+  return true;
+}
+
+double ExactClearanceM(const Grid& grid, double x_m, double y_m, double cap_m) {
+  const double res = grid.resolution_m;
+  const int reach = static_cast<int>(std::ceil(cap_m / res)) + 1;
+  const int col0 = static_cast<int>(std::floor(x_m / res));
+  const int row0 = static_cast<int>(std::floor(y_m / res));
+  double best2 = cap_m * cap_m;
+  for (int row = row0 - reach; row <= row0 + reach; ++row) {
+    for (int col = col0 - reach; col <= col0 + reach; ++col) {
+      const bool outside = col < 0 || row < 0 || col >= grid.width || row >= grid.height;
+      if (!outside && grid.blocked[static_cast<size_t>(row) * grid.width + col] == 0) continue;
+      // Distance from the point to the square [col, col + 1) x [row, row + 1) * res.
+      const double dx = std::max({col * res - x_m, 0.0, x_m - (col + 1) * res});
+      const double dy = std::max({row * res - y_m, 0.0, y_m - (row + 1) * res});
+      best2 = std::min(best2, dx * dx + dy * dy);
+    }
+  }
+  return std::sqrt(best2);
+}
+
+CheckResult CheckTrajectory(const Grid& grid, const RobotModel& robot, const Trajectory& t,
+                            const CheckOptions& options) {
+  CheckResult r;
+  const double cap = robot.radius_m + kClearanceCapExtraM;
+  r.min_clearance_m = cap;
+  if (t.states.empty() && t.controls.empty()) return r;
+  if (!CheckShapes(robot, t, &r)) return r;
+  const System sys = robot.system;
+  Pose p = PoseOf(t.states[0], sys);
+  auto sample = [&](size_t segment) {
+    if (options.polyline_every > 0 && r.samples % options.polyline_every == 0) {
+      r.polyline.emplace_back(p.x, p.y);
+    }
+    const double c = ExactClearanceM(grid, p.x, p.y, cap);
+    ++r.samples;
+    r.min_clearance_m = std::min(r.min_clearance_m, c);
+    if (c < robot.radius_m - options.clearance_eps_m && r.verdict == Verdict::kValid) {
+      r.verdict = Verdict::kCollision;
+      std::ostringstream out;
+      out << "clearance " << c << " m < radius " << robot.radius_m << " m at (" << p.x << ", "
+          << p.y << "), segment " << segment;
+      r.detail = out.str();
+    }
+  };
+  sample(0);
+  for (size_t i = 0; i < t.controls.size(); ++i) {
+    const Pose seg_start = sys == System::kFirstOrder
+                               ? Pose{p.x, p.y, p.theta, t.controls[i][0], t.controls[i][1]}
+                               : p;
+    const double accel[2] = {t.controls[i][0], t.controls[i][1]};
+    const int n =
+        std::max(1, static_cast<int>(std::lround(t.durations_s[i] / options.fine_step_s)));
+    const double h = t.durations_s[i] / n;
+    p = seg_start;
+    for (int k = 0; k < n; ++k) {
+      Rk4Step(robot, seg_start, accel, k * h, h, &p);
+      sample(i);
+    }
+    r.duration_s += t.durations_s[i];
+    const double err = StateError(p, t.states[i + 1], sys);
+    r.max_state_error = std::max(r.max_state_error, err);
+    if (err > options.state_tolerance && r.verdict == Verdict::kValid) {
+      r.verdict = Verdict::kStateMismatch;
+      r.detail = Describe("re-propagated state differs from the returned one", i, err);
+    }
+    if (sys == System::kFirstOrder) {
+      p.vl = p.vr = 0.0;
+    }
+  }
+  return r;
+}
+
+}  // namespace lcplan::check
