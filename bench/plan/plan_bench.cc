@@ -55,6 +55,7 @@ struct Args {
   int threads = 1;
   bool json = false;
   std::string ompl_log;
+  std::string problems_yaml;  // write the problems here (an experiment config's list) and stop
   std::vector<std::string> params;  // key=value
 };
 
@@ -236,6 +237,30 @@ bool WriteOmplLog(const std::string& path, const Args& a, const std::string& rob
   return static_cast<bool>(out);
 }
 
+// The problems as the `problems:` mapping of an `lcplan experiment` config (map -> list), with the
+// generator's arguments in a comment so that the list can be reproduced.
+bool WriteProblemsYaml(const std::string& path, const Args& a, const std::string& robot,
+                       const std::vector<std::string>& maps,
+                       const std::map<std::string, std::vector<Problem>>& lists) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out.precision(17);
+  out << "# lcplan-plan-bench --problems-yaml: robot " << robot << ", problem seed "
+      << a.problem_seed << ", min separation " << a.min_separation_m << " m, "
+      << (a.scen ? "from NAME.map.scen" : "generated") << "\n";
+  out << "problems:\n";
+  for (const std::string& m : maps) {
+    out << "  " << m << ":\n";
+    for (const Problem& p : lists.at(m)) {
+      out << "    - {start: [" << p.start.x << ", " << p.start.y << ", " << p.start.theta
+          << "], goal: [" << p.goal.x_m << ", " << p.goal.y_m
+          << "], tolerance_m: " << p.goal.tolerance_m << ", lower_bound_s: " << p.lower_bound_s
+          << ", bottleneck_clearance_m: " << p.bottleneck_clearance_m << "}\n";
+    }
+  }
+  return static_cast<bool>(out);
+}
+
 absl::StatusOr<std::shared_ptr<const bundle::Bundle>> LoadMap(const std::string& dir,
                                                               const std::string& name) {
   const std::string bundle = absl::StrCat(dir, "/", name, ".lcmap");
@@ -270,6 +295,8 @@ int Main(int argc, char** argv) {
   app.add_option("--param", a.params, "planner parameter key=value (repeatable)");
   app.add_flag("--json", a.json, "one JSON line per run, then one summary line");
   app.add_option("--ompl-log", a.ompl_log, "write OMPL benchmark log(s) to this file");
+  app.add_option("--problems-yaml", a.problems_yaml,
+                 "write the problems as an experiment config's `problems:` list and exit");
   CLI11_PARSE(app, argc, argv);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 
@@ -297,6 +324,7 @@ int Main(int argc, char** argv) {
   // Build the run list.
   std::vector<Run> runs;
   std::map<std::string, PlanWorld> worlds;
+  std::map<std::string, std::vector<Problem>> problem_lists;
   for (const std::string& name : maps) {
     auto bundle = LoadMap(a.maps_dir, name);
     if (!bundle.ok()) {
@@ -324,6 +352,7 @@ int Main(int argc, char** argv) {
       return 1;
     }
     worlds[name] = w;
+    problem_lists[name] = *problems;
     for (const Problem& p : *problems) {
       for (int s = 1; s <= a.seeds; ++s) {
         for (const std::string& planner : planners) {
@@ -336,6 +365,13 @@ int Main(int argc, char** argv) {
         }
       }
     }
+  }
+  if (!a.problems_yaml.empty()) {
+    if (!WriteProblemsYaml(a.problems_yaml, a, robot, maps, problem_lists)) {
+      std::fprintf(stderr, "error: cannot write %s\n", a.problems_yaml.c_str());
+      return 1;
+    }
+    return 0;
   }
   // Validate every query before spending time.
   std::map<std::string, std::string> params;
