@@ -27,6 +27,7 @@ FROM ${RUNTIME_BASE}
 RUN apt-get update && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 libompl16 libcivetweb1 libprometheus-cpp-core1.0 \
       libprometheus-cpp-pull1.0 libspdlog1.10 libfmt9 libpng16-16 zlib1g libabsl20220623 libssl3 \
+      libyaml-cpp0.7 \
       tini \
     && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
     && groupadd --system --gid 10001 lcplan \

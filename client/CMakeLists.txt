@@ -32,4 +32,24 @@ target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::
                                            Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 
-lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client CLI11::CLI11)
+# The independent trajectory checker: standard library only (no planning code), so that the client
+# and the tests can both use it.
+add_library(lcplan_trajectory_check STATIC check/trajectory_check.cc)
+target_include_directories(lcplan_trajectory_check PUBLIC ${PROJECT_SOURCE_DIR})
+lcplan_target_defaults(lcplan_trajectory_check)
+
+# `lcplan experiment`: configs (yaml-cpp), results (nlohmann-json), the report's aggregation.
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_library(lcplan_experiment STATIC experiment/aggregate.cc experiment/config.cc
+                                     experiment/ompl_log.cc experiment/progress.cc
+                                     experiment/report.cc experiment/results.cc experiment/run.cc)
+target_include_directories(lcplan_experiment PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(
+  lcplan_experiment PRIVATE
+  LCPLAN_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/bench/experiments/plot_experiment.py")
+target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check
+                                               lcplan_stats yaml-cpp nlohmann_json::nlohmann_json)
+lcplan_target_defaults(lcplan_experiment)
+
+lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_experiment CLI11::CLI11)

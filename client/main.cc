@@ -3,6 +3,8 @@
 
 #include "CLI/CLI.hpp"
 #include "client/commands.h"
+#include "client/experiment/report.h"
+#include "client/experiment/run.h"
 
 namespace {
 
@@ -121,6 +123,41 @@ int main(int argc, char** argv) {
   l->callback([&] {
     load.plan.model = load.predict.model;
     code = lcplan::client::RunLoad(common, load);
+  });
+
+  CLI::App* exp = app.add_subcommand("experiment", "run the paper's comparison; report on it");
+  exp->require_subcommand(1);
+  lcplan::client::experiment::RunFlags run;
+  CLI::App* er = exp->add_subcommand("run", "make every run of a config (resumes into --out)");
+  AddCommon(er, &common);
+  er->add_option("--config", run.config, "experiment config (YAML or JSON)")->required();
+  er->add_option("--out", run.out_dir, "output directory (config.json, runs.jsonl)")->required();
+  er->add_option("--ompl-log", run.ompl_log,
+                 "also write OMPL benchmark logs (FILE, or FILE_<robot>_<map> per pair)");
+  er->add_option("--inflight", run.inflight,
+                 "runs in flight (default: the config's inflight, else one per listed server)");
+  bool no_progress = false;
+  er->add_flag("--no-progress", no_progress, "no progress output on stderr");
+  er->callback([&] {
+    run.server = common.server;
+    run.channel = common.channel;
+    run.json = common.json;
+    run.progress = !no_progress;
+    code = lcplan::client::experiment::RunExperiment(run);
+  });
+  lcplan::client::experiment::ReportFlags report;
+  CLI::App* ep = exp->add_subcommand("report", "tables and figures of an experiment directory");
+  ep->add_option("--in", report.in_dir, "the experiment's --out directory")->required();
+  ep->add_option("--out", report.out_dir, "where to write (default: --in)");
+  ep->add_option("--map-dir", report.map_dir, "the .map files, for the path figure")
+      ->capture_default_str();
+  ep->add_option("--python", report.python, "python with matplotlib")->capture_default_str();
+  ep->add_option("--plot-script", report.plot_script, "the plot script (default: built in path)");
+  bool no_figures = false;
+  ep->add_flag("--no-figures", no_figures, "tables and curve data only");
+  ep->callback([&] {
+    report.figures = !no_figures;
+    code = lcplan::client::experiment::RunReport(report);
   });
 
   CLI11_PARSE(app, argc, argv);

@@ -23,7 +23,9 @@ PACKAGES=(
   prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev
-  libpng-dev libyaml-cpp-dev
+  libpng-dev
+  # yaml-cpp: robot files and lcplan experiment configs; nlohmann-json: experiment result lines.
+  libyaml-cpp-dev nlohmann-json3-dev
   # python3-grpc-tools imports pkg_resources without depending on the package that has it.
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )
@@ -32,6 +34,9 @@ PACKAGES=(
 # npm, unless a node >= 18 with npm is installed already, e.g. from another repository, whose
 # nodejs package conflicts with Debian's npm).
 TEST_PACKAGES=(openssl prometheus)
+# `lcplan experiment report`'s figures (/usr/bin/python3 with matplotlib) and the check that
+# ompl_benchmark_statistics reads the experiment's OMPL benchmark log.
+TEST_PACKAGES+=(python3-matplotlib ompl-demos)
 node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"
 if ! command -v npm >/dev/null || [ "$node_major" -lt 18 ]; then TEST_PACKAGES+=(nodejs npm); fi
 if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi

@@ -3,3 +3,10 @@ lcplan_test(client_unit_test SOURCES client_unit_test.cc DEPS lcplan_client TIME
 lcplan_test(client_e2e_test SOURCES client_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_client TIMEOUT 120)
 add_dependencies(client_e2e_test lcplan)
+lcplan_test(experiment_test SOURCES experiment_test.cc DEPS lcplan_experiment TIMEOUT 60)
+if(TARGET lcplan-server)
+  add_test(NAME experiment_e2e_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_e2e_test.sh
+                   $<TARGET_FILE_DIR:lcplan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(experiment_e2e_test PROPERTIES TIMEOUT 180)
+endif()

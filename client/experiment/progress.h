@@ -1,0 +1,41 @@
+// Progress of an experiment on stderr: on a terminal one bar redrawn in place with the count,
+// elapsed time and ETA; otherwise a plain line at most every kPlainIntervalS seconds (and at the
+// end). Silent when disabled.
+//
+// Thread-safety: Done may be called from any thread.
+#ifndef LCPLAN_CLIENT_EXPERIMENT_PROGRESS_H_
+#define LCPLAN_CLIENT_EXPERIMENT_PROGRESS_H_
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace lcplan::client::experiment {
+
+inline constexpr double kPlainIntervalS = 10.0;
+
+// "1h02m", "3m05s", "42s".
+std::string FormatDuration(double seconds);
+
+class Progress {
+ public:
+  // `todo` runs to make now, `already_done` made before (resume).
+  Progress(size_t todo, size_t already_done, bool enabled);
+  void Done(uint64_t retries);
+  void Finish();
+  size_t done() const;
+
+ private:
+  void Print(bool final_line);
+  mutable std::mutex mu_;
+  size_t todo_, already_done_, done_ = 0;
+  uint64_t retries_ = 0;
+  bool enabled_, tty_;
+  std::chrono::steady_clock::time_point start_, last_print_;
+};
+
+}  // namespace lcplan::client::experiment
+
+#endif  // LCPLAN_CLIENT_EXPERIMENT_PROGRESS_H_

@@ -1,0 +1,142 @@
+#include "client/experiment/report.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+
+#include "client/experiment/aggregate.h"
+#include "client/experiment/results.h"
+
+#ifndef LCPLAN_PLOT_SCRIPT
+#define LCPLAN_PLOT_SCRIPT "bench/experiments/plot_experiment.py"
+#endif
+
+namespace lcplan::client::experiment {
+namespace {
+
+using Json = nlohmann::json;
+
+Json Finite(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? Json(x) : Json(nullptr));
+  return a;
+}
+
+Json CurvesJson(const Curves& c) {
+  Json j;
+  j["time_grid"] = c.time_grid;
+  j["iteration_grid"] = c.iteration_grid;
+  auto put = [&j](const char* name, const std::map<std::string, Curve>& curves) {
+    Json groups = Json::object();
+    for (const auto& [g, curve] : curves) {
+      groups[g] = {{"median", Finite(curve.median)},
+                   {"q1", Finite(curve.q1)},
+                   {"q3", Finite(curve.q3)},
+                   {"solved_share", curve.solved_share}};
+    }
+    j[name] = groups;
+  };
+  put("vs_time", c.vs_time);
+  put("vs_iterations", c.vs_iterations);
+  return j;
+}
+
+// The runs that carry a path (the example problem), with the start and goal from the request.
+Json PathsJson(const std::vector<Json>& lines, const std::string& robot,
+               const std::string& map_dir) {
+  Json paths = Json::array();
+  std::string map;
+  for (const Json& l : lines) {
+    if (l.value("robot", "") != robot || !l.contains("path_xy")) continue;
+    map = l.value("map", "");
+    const Json& req = l["request"];
+    paths.push_back({{"group", l["blossom"].get<uint32_t>() == 0
+                                   ? l["planner"].get<std::string>()
+                                   : l["planner"].get<std::string>() + "_b" +
+                                         std::to_string(l["blossom"].get<uint32_t>())},
+                     {"cost_s", l["cost_s"]},
+                     {"solved", l["solved"]},
+                     {"path_xy", l["path_xy"]},
+                     {"start", req["start"]["values"]},
+                     {"goal", {req["goal"].value("x_m", 0.0), req["goal"].value("y_m", 0.0)}},
+                     {"tolerance_m", req["goal"].value("tolerance_m", 0.5)}});
+  }
+  return {{"map", map},
+          {"map_file", (std::filesystem::path(map_dir) / (map + ".map")).string()},
+          {"paths", paths}};
+}
+
+bool WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  return static_cast<bool>(out);
+}
+
+int RunPlot(const ReportFlags& flags, const std::string& out_dir, const std::string& robot) {
+  const std::string script = flags.plot_script.empty() ? LCPLAN_PLOT_SCRIPT : flags.plot_script;
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    execl(flags.python.c_str(), flags.python.c_str(), script.c_str(), "--dir", out_dir.c_str(),
+          "--robot", robot.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int RunReport(const ReportFlags& flags) {
+  std::string error;
+  const std::vector<Json> lines = ReadResults(flags.in_dir, &error);
+  if (lines.empty()) {
+    std::cerr << "error: no runs in " << flags.in_dir << "/" << kRunsFile << "\n";
+    return 1;
+  }
+  const std::string out_dir = flags.out_dir.empty() ? flags.in_dir : flags.out_dir;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  std::vector<RunRecord> records = RecordsFromJson(lines);
+  const auto scales = Normalise(&records);
+  std::vector<std::string> robots;
+  for (const RunRecord& r : records) {
+    if (std::find(robots.begin(), robots.end(), r.robot) == robots.end()) robots.push_back(r.robot);
+  }
+  std::string md;
+  for (const std::string& robot : robots) {
+    md += "### " + robot + "\n\n" + MarkdownTables(records, robot) + "\n";
+    const std::string curves =
+        (std::filesystem::path(out_dir) / ("curves_" + robot + ".json")).string();
+    const std::string paths =
+        (std::filesystem::path(out_dir) / ("paths_" + robot + ".json")).string();
+    if (!WriteFile(curves, CurvesJson(ComputeCurves(records, robot, scales)).dump()) ||
+        !WriteFile(paths, PathsJson(lines, robot, flags.map_dir).dump())) {
+      std::cerr << "error: cannot write into " << out_dir << "\n";
+      return 1;
+    }
+    if (flags.figures) {
+      const int rc = RunPlot(flags, out_dir, robot);
+      if (rc != 0) {
+        std::cerr << "error: the plot script failed for " << robot << " (exit " << rc << ")\n";
+        return 1;
+      }
+    }
+  }
+  const std::string md_path = (std::filesystem::path(out_dir) / "results.md").string();
+  if (!WriteFile(md_path, md)) {
+    std::cerr << "error: cannot write " << md_path << "\n";
+    return 1;
+  }
+  std::cout << md;
+  return 0;
+}
+
+}  // namespace lcplan::client::experiment
