@@ -58,8 +58,11 @@ struct Trajectory {
 struct CheckOptions {
   double fine_step_s = 0.001;  // the checker's integration and sampling step, seconds
   // Largest accepted difference between a re-propagated state and the returned one: metres for
-  // x and y, radians for theta (wrapped), m/s for wheel speeds.
-  double state_tolerance = 1e-6;
+  // x and y, radians for theta (wrapped), m/s for wheel speeds. The checker chains its own states
+  // over the whole trajectory, so the two integrators' differences add up: first order (closed
+  // form) agrees to ~1e-10, second order (RK4 at 0.1 s in the server) drifts by up to ~1e-6 over
+  // a few hundred segments (1.03e-6 seen once in 216 second-order runs of quick.yaml).
+  double state_tolerance = 1e-5;
   // Clearance may be this much below radius_m (covers the sampling gap above), metres.
   double clearance_eps_m = 1e-3;
   // When > 0, CheckResult::polyline gets the centre every this many fine steps (for drawing).

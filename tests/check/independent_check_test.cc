@@ -28,7 +28,7 @@
 namespace lcplan {
 namespace {
 
-constexpr double kStateTolerance = 1e-5;
+constexpr double kStateTolerance = 1e-5;  // the checker's default
 constexpr double kClearanceEps = 1e-4;
 constexpr int kProblems = 3;
 constexpr std::uint64_t kMaxIterations = 4000;
