@@ -24,6 +24,7 @@ P1=$PORT
 start_server s2 --models "$MODELS" --maps "$MAPS" --max-inflight 1
 P2=$PORT
 PID2=$PID
+M2=$MPORT
 SERVERS="127.0.0.1:$P1,127.0.0.1:$P2"
 
 # Problems from lcplan-plan-bench --maps data/maps --map Berlin_0_256 --problems 2
@@ -53,15 +54,21 @@ RUNS=16
   --ompl-log "$OUT/ompl.log" >"$WORK/run1.json" 2>"$WORK/run1.err" &
 RUN=$!
 ok_plans() { grep -cE '\] Plan .*code=OK ' "$WORK/$1.log" || true; }
-for _ in $(seq 1 600); do
-  [ "$(ok_plans s2)" -ge 2 ] && break
+# Mid-run: server 2 has answered a plan and is planning one now (its in-flight gauge says so).
+inflight2() { metric "$M2" lcplan_inflight_plans; }
+planning=0
+for _ in $(seq 1 1000); do
+  if [ "$(ok_plans s2)" -ge 1 ] && [ "$(inflight2)" -ge 1 ]; then
+    planning=1
+    break
+  fi
   kill -0 "$RUN" 2>/dev/null || break
-  sleep 0.02
+  sleep 0.01
 done
-[ "$(ok_plans s2)" -ge 2 ] || { cat "$WORK/run1.err" >&2; fail "server 2 answered no plans"; }
+[ "$planning" -eq 1 ] || { cat "$WORK/run1.err" >&2; fail "server 2 was never seen planning after answering a plan"; }
 kill -0 "$RUN" 2>/dev/null || fail "the experiment ended before server 2 could be killed"
 kill -KILL "$PID2"
-echo "server 2 answered $(ok_plans s2) plans; SIGKILL"
+echo "server 2 answered $(ok_plans s2) plans and was planning one; SIGKILL"
 code=0
 wait "$RUN" || code=$?
 cat "$WORK/run1.json"
@@ -109,7 +116,7 @@ for robot in first_order second_order; do
     [ -s "$OUT/$f" ] || fail "report did not write $f"
   done
 done
-grep -qE '^\| dirt_ma_b8 \| [0-9]+/8 \|' "$OUT/results.md" || fail "no dirt_ma_b8 row: $(cat "$OUT/results.md")"
+grep -qE '^\| dirt_ma_b8 \| [0-9]+/4 \|' "$OUT/results.md" || fail "no dirt_ma_b8 row: $(cat "$OUT/results.md")"
 
 # OMPL's own script reads the benchmark logs: every run lands in its database.
 if command -v ompl_benchmark_statistics >/dev/null; then

@@ -224,8 +224,12 @@ TEST(Aggregate, CurvesFollowTheCostTraces) {
   // problem 0 is at 10 and problem 1 (scale 2 s) at 40 once t >= 1: median 1.0.
   for (size_t i = 0; i < c.time_grid.size(); ++i) {
     const double t = c.time_grid[i];
-    if (t >= 0.5 && t < 1.0) EXPECT_DOUBLE_EQ(ma.solved_share[i], 0.5) << t;
-    if (t >= 1.5) EXPECT_DOUBLE_EQ(ma.median[i], 1.0) << t;
+    if (t >= 0.5 && t < 1.0) {
+      EXPECT_DOUBLE_EQ(ma.solved_share[i], 0.5) << t;
+    }
+    if (t >= 1.5) {
+      EXPECT_DOUBLE_EQ(ma.median[i], 1.0) << t;
+    }
   }
 }
 
