@@ -1,6 +1,7 @@
 # The paper's comparison (paper.yaml) at a scale a 2-core machine finishes in about 15-20 minutes:
 # the same maps, planners and blossom sizes 1, 8 and 32, both robots, but 3 problems per map,
-# 2 seeds and 4 s per run: 2 x 3 x 3 x 2 x 12 = 432 runs, about 15 minutes at 2 runs in flight.
+# 2 seeds and 4 s per run: 2 x 3 x 3 x 2 x 12 = 432 runs, 18 minutes at 2 runs in flight (two
+# 1-slot servers on a busy 2-core machine; docs/results.md).
 #
 #   build/bin/lcplan-server --listen 127.0.0.1:50061 --max-inflight 1 &
 #   build/bin/lcplan-server --listen 127.0.0.1:50062 --max-inflight 1 &
