@@ -37,7 +37,9 @@ find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
-find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+# cairo (Debian libcairo2-dev): core/image draws its pictures with it; PNG and SVG output.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(ZLIB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 

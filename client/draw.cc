@@ -22,14 +22,17 @@ struct Projection {
 };
 
 void DrawGrid(const map::GridMap& grid, int scale, image::Canvas* canvas) {
+  image::Pixels cells{
+      grid.width(), grid.height(),
+      std::vector<image::Rgb>(static_cast<size_t>(grid.width()) * grid.height(), colors::kWhite)};
   for (int row = 0; row < grid.height(); ++row) {
     for (int col = 0; col < grid.width(); ++col) {
       if (grid.IsBlocked(col, row)) {
-        canvas->FillRect(col * scale, (grid.height() - 1 - row) * scale, scale, scale,
-                         {60, 60, 60});
+        cells.rgb[static_cast<size_t>(grid.height() - 1 - row) * grid.width() + col] = {60, 60, 60};
       }
     }
   }
+  canvas->Raster(0, 0, cells, scale);
 }
 
 void DrawTrajectory(const v1::Trajectory& t, const Projection& p, double radius_m,
@@ -88,10 +91,10 @@ bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info,
                 info.name().c_str(), request.model().c_str(), request.planner().c_str(),
                 OutcomeShortName(response.outcome()).c_str(), response.statistics().cost_s(),
                 static_cast<unsigned long long>(response.statistics().iterations()));
-  const int text_scale = canvas.width() >= 800 ? 2 : 1;
-  canvas.FillRect(0, 0, image::Canvas::TextWidth(caption, text_scale) + 8,
-                  image::Canvas::TextHeight(caption, text_scale) + 6, colors::kWhite);
-  canvas.DrawText(4, 3, caption, colors::kBlack, text_scale);
+  const image::TextStyle style{.size_px = canvas.width() >= 800 ? 18.0 : 12.0};
+  const image::TextSize size = canvas.MeasureText(caption, style);
+  canvas.FillRect(0, 0, size.width_px + 10, size.height_px + 6, colors::kWhite, 0.85);
+  canvas.Text(5, 3, caption, colors::kBlack, style);
   absl::Status written = canvas.WritePng(png_path);
   if (!written.ok()) {
     *error = std::string(written.message());

@@ -23,9 +23,10 @@ PACKAGES=(
   prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev
-  libpng-dev
   # yaml-cpp: robot files and lcplan experiment configs; nlohmann-json: experiment result lines.
   libyaml-cpp-dev nlohmann-json3-dev
+  # cairo draws every picture (core/image); fonts-dejavu-core is the face its text asks for.
+  libcairo2-dev fonts-dejavu-core
   # python3-grpc-tools imports pkg_resources without depending on the package that has it.
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )

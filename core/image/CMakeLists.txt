@@ -1,3 +1,3 @@
 lcplan_library(lcplan_image
   SOURCES image.cc
-  DEPS PNG::PNG absl::status absl::strings)
+  DEPS PkgConfig::CAIRO absl::status absl::strings)

@@ -1,121 +1,97 @@
 #include "lcplan/image/image.h"
 
-#include <png.h>
+#include <cairo-svg.h>
+#include <cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <csetjmp>
-#include <cstdio>
-#include <memory>
+#include <string_view>
+#include <utility>
+#include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace lcplan::image {
+
+struct Canvas::Cairo {
+  cairo_surface_t* surface = nullptr;  // owned: a recording surface of width x height
+  cairo_t* cr = nullptr;               // owned
+  ~Cairo() {
+    if (cr != nullptr) cairo_destroy(cr);
+    if (surface != nullptr) cairo_surface_destroy(surface);
+  }
+};
+
 namespace {
 
-// 5x7 glyphs, one byte per row (top first), bit 4 = leftmost column.
-struct Glyph {
-  char c;
-  uint8_t rows[7];
-};
+// The font face of every Text (fontconfig resolves it; Debian fonts-dejavu-core ships it).
+constexpr char kFontFamily[] = "DejaVu Sans";
 
-constexpr Glyph kFont[] = {
-    {' ', {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}},
-    {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}},
-    {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-    {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}},
-    {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
-    {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}},
-    {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
-    {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}},
-    {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
-    {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}},
-    {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
-    {'A', {0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-    {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
-    {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}},
-    {'D', {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C}},
-    {'E', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}},
-    {'F', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10}},
-    {'G', {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}},
-    {'H', {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-    {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-    {'J', {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C}},
-    {'K', {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}},
-    {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
-    {'M', {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}},
-    {'N', {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11}},
-    {'O', {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}},
-    {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
-    {'Q', {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}},
-    {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}},
-    {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}},
-    {'T', {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-    {'U', {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}},
-    {'V', {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04}},
-    {'W', {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}},
-    {'X', {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11}},
-    {'Y', {0x11, 0x11, 0x0A, 0x04, 0x04, 0x04, 0x04}},
-    {'Z', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F}},
-    {'.', {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}},
-    {',', {0x00, 0x00, 0x00, 0x00, 0x0C, 0x04, 0x08}},
-    {':', {0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x0C, 0x00}},
-    {';', {0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x04, 0x08}},
-    {'-', {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00}},
-    {'+', {0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00}},
-    {'=', {0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00}},
-    {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
-    {')', {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08}},
-    {'[', {0x0E, 0x08, 0x08, 0x08, 0x08, 0x08, 0x0E}},
-    {']', {0x0E, 0x02, 0x02, 0x02, 0x02, 0x02, 0x0E}},
-    {'{', {0x02, 0x04, 0x04, 0x08, 0x04, 0x04, 0x02}},
-    {'}', {0x08, 0x04, 0x04, 0x02, 0x04, 0x04, 0x08}},
-    {'/', {0x00, 0x01, 0x02, 0x04, 0x08, 0x10, 0x00}},
-    {'\\', {0x00, 0x10, 0x08, 0x04, 0x02, 0x01, 0x00}},
-    {'_', {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1F}},
-    {'\'', {0x04, 0x04, 0x08, 0x00, 0x00, 0x00, 0x00}},
-    {'`', {0x08, 0x04, 0x00, 0x00, 0x00, 0x00, 0x00}},
-    {'"', {0x0A, 0x0A, 0x00, 0x00, 0x00, 0x00, 0x00}},
-    {'!', {0x04, 0x04, 0x04, 0x04, 0x04, 0x00, 0x04}},
-    {'?', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x00, 0x04}},
-    {'%', {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03}},
-    {'#', {0x0A, 0x0A, 0x1F, 0x0A, 0x1F, 0x0A, 0x0A}},
-    {'*', {0x00, 0x04, 0x15, 0x0E, 0x15, 0x04, 0x00}},
-    {'<', {0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02}},
-    {'>', {0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08}},
-    {'|', {0x04, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-    {'@', {0x0E, 0x11, 0x01, 0x0D, 0x15, 0x15, 0x0E}},
-    {'&', {0x0C, 0x12, 0x14, 0x08, 0x15, 0x12, 0x0D}},
-    {'$', {0x04, 0x0F, 0x14, 0x0E, 0x05, 0x1E, 0x04}},
-    {'^', {0x04, 0x0A, 0x11, 0x00, 0x00, 0x00, 0x00}},
-    {'~', {0x00, 0x00, 0x08, 0x15, 0x02, 0x00, 0x00}},
-};
-
-constexpr uint8_t kUnknownGlyph[7] = {0x1F, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1F};
-
-const uint8_t* GlyphRows(char c) {
-  if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  for (const Glyph& g : kFont) {
-    if (g.c == c) return g.rows;
+// The lines of `text`, split at '\n'.
+std::vector<std::string> Lines(std::string_view text) {
+  std::vector<std::string> lines(1);
+  for (char c : text) {
+    if (c == '\n') {
+      lines.emplace_back();
+    } else {
+      lines.back().push_back(c);
+    }
   }
-  return kUnknownGlyph;
+  return lines;
 }
 
 double Clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
-// Distance from (px, py) to the segment (x0, y0)-(x1, y1).
-double SegmentDistance(double px, double py, double x0, double y0, double x1, double y1) {
-  const double dx = x1 - x0, dy = y1 - y0;
-  const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((px - x0) * dx + (py - y0) * dy) / len2 : 0.0;
-  t = Clamp01(t);
-  return std::hypot(px - (x0 + t * dx), py - (y0 + t * dy));
+bool Finite(std::initializer_list<double> values) {
+  return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
 }
 
-// Closes a FILE* on scope exit.
-struct FileCloser {
-  void operator()(FILE* f) const { std::fclose(f); }
+void SelectFont(cairo_t* cr, const TextStyle& style) {
+  cairo_select_font_face(cr, kFontFamily, CAIRO_FONT_SLANT_NORMAL,
+                         style.bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, std::max(style.size_px, 1.0));
+}
+
+// Owns a cairo surface for the scope.
+struct SurfaceDeleter {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
 };
+using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
+
+// Paints `recording` onto `target` and returns cairo's status of the whole operation.
+cairo_status_t Replay(cairo_surface_t* recording, cairo_surface_t* target) {
+  cairo_t* cr = cairo_create(target);
+  cairo_set_source_surface(cr, recording, 0, 0);
+  cairo_paint(cr);
+  const cairo_status_t status = cairo_status(cr);
+  cairo_destroy(cr);
+  return status;
+}
+
+absl::Status CairoError(const std::string& path, cairo_status_t status) {
+  return absl::InternalError(
+      absl::StrCat(path, ": cannot write the picture (", cairo_status_to_string(status), ")"));
+}
+
+// 16 samples of matplotlib's viridis, evenly spaced from t = 0 to t = 1.
+constexpr std::array<Rgb, 16> kViridis = {{{68, 1, 84},
+                                           {72, 26, 108},
+                                           {71, 47, 125},
+                                           {65, 68, 135},
+                                           {57, 86, 140},
+                                           {49, 104, 142},
+                                           {42, 120, 142},
+                                           {35, 136, 142},
+                                           {31, 152, 139},
+                                           {34, 168, 132},
+                                           {53, 183, 121},
+                                           {84, 197, 104},
+                                           {122, 209, 81},
+                                           {165, 219, 54},
+                                           {210, 226, 27},
+                                           {253, 231, 37}}};
 
 }  // namespace
 
@@ -127,147 +103,219 @@ Rgb Mix(Rgb a, Rgb b, double t) {
   return Rgb{mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
 }
 
+Rgb Viridis(double t) {
+  const double u = Clamp01(std::isfinite(t) ? t : 0.0) * (kViridis.size() - 1);
+  const size_t i = std::min(static_cast<size_t>(u), kViridis.size() - 2);
+  return Mix(kViridis[i], kViridis[i + 1], u - i);
+}
+
+Rgb Pixels::at(int x, int y) const {
+  if (x < 0 || y < 0 || x >= width || y >= height) return colors::kBlack;
+  return rgb[static_cast<size_t>(y) * width + x];
+}
+
 Canvas::Canvas(int width, int height, Rgb background)
-    : width_(std::max(width, 0)),
-      height_(std::max(height, 0)),
-      pixels_(static_cast<size_t>(width_) * height_ * 3) {
-  Fill(background);
+    : width_(std::max(width, 0)), height_(std::max(height, 0)), cairo_(std::make_unique<Cairo>()) {
+  const cairo_rectangle_t extents{0, 0, static_cast<double>(width_), static_cast<double>(height_)};
+  cairo_->surface = cairo_recording_surface_create(CAIRO_CONTENT_COLOR, &extents);
+  cairo_->cr = cairo_create(cairo_->surface);
+  SetColor(background, 1.0);
+  cairo_paint(cairo_->cr);
 }
 
-void Canvas::Set(int px, int py, Rgb color) {
-  if (!Contains(px, py)) return;
-  uint8_t* p = &pixels_[(static_cast<size_t>(py) * width_ + px) * 3];
-  p[0] = color.r;
-  p[1] = color.g;
-  p[2] = color.b;
+Canvas::~Canvas() = default;
+Canvas::Canvas(Canvas&&) noexcept = default;
+Canvas& Canvas::operator=(Canvas&&) noexcept = default;
+
+void Canvas::SetColor(Rgb c, double alpha) const {
+  cairo_set_source_rgba(cairo_->cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, Clamp01(alpha));
 }
 
-Rgb Canvas::Get(int px, int py) const {
-  if (!Contains(px, py)) return colors::kBlack;
-  const uint8_t* p = &pixels_[(static_cast<size_t>(py) * width_ + px) * 3];
-  return Rgb{p[0], p[1], p[2]};
+void Canvas::FillRect(double x, double y, double w, double h, Rgb color, double alpha) {
+  if (!Finite({x, y, w, h}) || w <= 0 || h <= 0) return;
+  cairo_rectangle(cairo_->cr, x, y, w, h);
+  SetColor(color, alpha);
+  cairo_fill(cairo_->cr);
 }
 
-void Canvas::Blend(int px, int py, Rgb color, double alpha) {
-  if (!Contains(px, py) || alpha <= 0.0) return;
-  Set(px, py, alpha >= 1.0 ? color : Mix(Get(px, py), color, alpha));
-}
-
-void Canvas::Fill(Rgb color) {
-  for (size_t i = 0; i + 2 < pixels_.size(); i += 3) {
-    pixels_[i] = color.r;
-    pixels_[i + 1] = color.g;
-    pixels_[i + 2] = color.b;
-  }
-}
-
-void Canvas::FillRect(int x0, int y0, int w, int h, Rgb color) {
-  const int xa = std::max(x0, 0), xb = std::min(x0 + w, width_);
-  const int ya = std::max(y0, 0), yb = std::min(y0 + h, height_);
-  for (int y = ya; y < yb; ++y) {
-    for (int x = xa; x < xb; ++x) Set(x, y, color);
-  }
-}
-
-void Canvas::DrawRect(int x0, int y0, int w, int h, Rgb color) {
-  if (w <= 0 || h <= 0) return;
-  FillRect(x0, y0, w, 1, color);
-  FillRect(x0, y0 + h - 1, w, 1, color);
-  FillRect(x0, y0, 1, h, color);
-  FillRect(x0 + w - 1, y0, 1, h, color);
-}
-
-void Canvas::PaintSegment(double x0, double y0, double x1, double y1, double half_width,
-                          Rgb color) {
-  const double pad = half_width + 1.0;
-  const int xa = std::max(0, static_cast<int>(std::floor(std::min(x0, x1) - pad)));
-  const int xb = std::min(width_ - 1, static_cast<int>(std::ceil(std::max(x0, x1) + pad)));
-  const int ya = std::max(0, static_cast<int>(std::floor(std::min(y0, y1) - pad)));
-  const int yb = std::min(height_ - 1, static_cast<int>(std::ceil(std::max(y0, y1) + pad)));
-  for (int y = ya; y <= yb; ++y) {
-    for (int x = xa; x <= xb; ++x) {
-      const double d = SegmentDistance(x + 0.5, y + 0.5, x0, y0, x1, y1);
-      Blend(x, y, color, Clamp01(half_width + 0.5 - d));
-    }
-  }
+void Canvas::StrokeRect(double x, double y, double w, double h, Rgb color, double thickness_px) {
+  if (!Finite({x, y, w, h, thickness_px}) || w <= 0 || h <= 0) return;
+  const double t = std::max(thickness_px, 0.5);
+  cairo_rectangle(cairo_->cr, x + t / 2, y + t / 2, std::max(w - t, 0.0), std::max(h - t, 0.0));
+  SetColor(color, 1.0);
+  cairo_set_line_width(cairo_->cr, t);
+  cairo_set_line_join(cairo_->cr, CAIRO_LINE_JOIN_MITER);
+  cairo_stroke(cairo_->cr);
 }
 
 void Canvas::Line(double x0, double y0, double x1, double y1, Rgb color, double thickness_px) {
-  if (!std::isfinite(x0 + y0 + x1 + y1)) return;
-  PaintSegment(x0, y0, x1, y1, std::max(thickness_px, 1.0) / 2.0, color);
+  if (!Finite({x0, y0, x1, y1, thickness_px})) return;
+  cairo_t* cr = cairo_->cr;
+  cairo_move_to(cr, x0, y0);
+  cairo_line_to(cr, x1, y1);
+  SetColor(color, 1.0);
+  cairo_set_line_width(cr, std::max(thickness_px, 0.5));
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_stroke(cr);
 }
 
-void Canvas::Disc(double cx, double cy, double radius_px, Rgb color) {
-  if (!std::isfinite(cx + cy + radius_px) || radius_px <= 0) return;
-  PaintSegment(cx, cy, cx, cy, radius_px, color);
+void Canvas::Polyline(const std::vector<Point>& points, Rgb color, double thickness_px,
+                      bool closed) {
+  if (points.size() < 2 || !std::isfinite(thickness_px)) return;
+  cairo_t* cr = cairo_->cr;
+  bool started = false;
+  for (const Point& p : points) {
+    if (!Finite({p.x, p.y})) continue;
+    started ? cairo_line_to(cr, p.x, p.y) : cairo_move_to(cr, p.x, p.y);
+    started = true;
+  }
+  if (closed) cairo_close_path(cr);
+  SetColor(color, 1.0);
+  cairo_set_line_width(cr, std::max(thickness_px, 0.5));
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_stroke(cr);
+}
+
+void Canvas::FillPolygon(const std::vector<Point>& points, Rgb color, double alpha) {
+  if (points.size() < 3) return;
+  cairo_t* cr = cairo_->cr;
+  bool started = false;
+  for (const Point& p : points) {
+    if (!Finite({p.x, p.y})) continue;
+    started ? cairo_line_to(cr, p.x, p.y) : cairo_move_to(cr, p.x, p.y);
+    started = true;
+  }
+  cairo_close_path(cr);
+  SetColor(color, alpha);
+  cairo_fill(cr);
+}
+
+void Canvas::Disc(double cx, double cy, double radius_px, Rgb color, double alpha) {
+  if (!Finite({cx, cy, radius_px}) || radius_px <= 0) return;
+  cairo_new_sub_path(cairo_->cr);
+  cairo_arc(cairo_->cr, cx, cy, radius_px, 0, 2 * M_PI);
+  SetColor(color, alpha);
+  cairo_fill(cairo_->cr);
 }
 
 void Canvas::Circle(double cx, double cy, double radius_px, Rgb color, double thickness_px) {
-  if (!std::isfinite(cx + cy + radius_px) || radius_px <= 0) return;
-  const double half = std::max(thickness_px, 1.0) / 2.0;
-  const double pad = radius_px + half + 1.0;
-  const int xa = std::max(0, static_cast<int>(std::floor(cx - pad)));
-  const int xb = std::min(width_ - 1, static_cast<int>(std::ceil(cx + pad)));
-  const int ya = std::max(0, static_cast<int>(std::floor(cy - pad)));
-  const int yb = std::min(height_ - 1, static_cast<int>(std::ceil(cy + pad)));
-  for (int y = ya; y <= yb; ++y) {
-    for (int x = xa; x <= xb; ++x) {
-      const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
-      Blend(x, y, color, Clamp01(half + 0.5 - std::abs(d - radius_px)));
-    }
-  }
+  if (!Finite({cx, cy, radius_px, thickness_px}) || radius_px <= 0) return;
+  cairo_new_sub_path(cairo_->cr);
+  cairo_arc(cairo_->cr, cx, cy, radius_px, 0, 2 * M_PI);
+  SetColor(color, 1.0);
+  cairo_set_line_width(cairo_->cr, std::max(thickness_px, 0.5));
+  cairo_stroke(cairo_->cr);
 }
 
 void Canvas::Arrow(double x0, double y0, double x1, double y1, Rgb color, double thickness_px,
                    double head_px) {
   const double dx = x1 - x0, dy = y1 - y0;
   const double len = std::hypot(dx, dy);
-  if (!std::isfinite(len)) return;
-  Line(x0, y0, x1, y1, color, thickness_px);
-  if (len <= 0) return;
+  if (!Finite({len, thickness_px})) return;
   const double head = head_px > 0 ? head_px : std::max(2.0, 0.35 * len);
+  if (len <= 0) return;
   const double ux = dx / len, uy = dy / len;
-  // Two barbs at +-28 degrees from the reversed direction.
+  // The shaft stops inside the head so its flat end does not poke through the tip.
+  const double shaft = std::max(0.0, len - 0.5 * head);
+  Line(x0, y0, x0 + ux * shaft, y0 + uy * shaft, color, thickness_px);
+  // A filled head: the tip and two barbs at +-28 degrees from the reversed direction.
   const double c = std::cos(0.49), s = std::sin(0.49);
-  const double bx1 = -(ux * c - uy * s), by1 = -(ux * s + uy * c);
-  const double bx2 = -(ux * c + uy * s), by2 = -(-ux * s + uy * c);
-  Line(x1, y1, x1 + head * bx1, y1 + head * by1, color, thickness_px);
-  Line(x1, y1, x1 + head * bx2, y1 + head * by2, color, thickness_px);
+  FillPolygon({{x1, y1},
+               {x1 - head * (ux * c - uy * s), y1 - head * (ux * s + uy * c)},
+               {x1 - head * (ux * c + uy * s), y1 - head * (-ux * s + uy * c)}},
+              color);
 }
 
-void Canvas::DrawText(int px, int py, std::string_view text, Rgb color, int scale) {
-  scale = std::max(scale, 1);
-  int cx = px, cy = py;
-  for (char c : text) {
-    if (c == '\n') {
-      cx = px;
-      cy += kGlyphHeightPx * scale;
-      continue;
-    }
-    const uint8_t* rows = GlyphRows(c);
-    for (int r = 0; r < 7; ++r) {
-      for (int col = 0; col < 5; ++col) {
-        if (rows[r] & (0x10 >> col))
-          FillRect(cx + col * scale, cy + r * scale, scale, scale, color);
-      }
-    }
-    cx += kGlyphWidthPx * scale;
+void Canvas::Raster(double x, double y, const Pixels& cells, double cell_px) {
+  if (!Finite({x, y, cell_px}) || cell_px <= 0 || cells.width <= 0 || cells.height <= 0 ||
+      cells.rgb.size() != static_cast<size_t>(cells.width) * cells.height) {
+    return;
   }
-}
-
-int Canvas::TextWidth(std::string_view text, int scale) {
-  int best = 0, cur = 0;
-  for (char c : text) {
-    cur = c == '\n' ? 0 : cur + 1;
-    best = std::max(best, cur);
+  SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, cells.width, cells.height));
+  cairo_surface_flush(image.get());
+  unsigned char* data = cairo_image_surface_get_data(image.get());
+  const int stride = cairo_image_surface_get_stride(image.get());
+  if (data == nullptr) return;  // out of memory: cairo reports it through the surface
+  for (int row = 0; row < cells.height; ++row) {
+    auto* out = reinterpret_cast<uint32_t*>(data + static_cast<size_t>(row) * stride);
+    for (int col = 0; col < cells.width; ++col) {
+      const Rgb c = cells.rgb[static_cast<size_t>(row) * cells.width + col];
+      out[col] = (uint32_t{c.r} << 16) | (uint32_t{c.g} << 8) | c.b;
+    }
   }
-  return best * kGlyphWidthPx * std::max(scale, 1);
+  cairo_surface_mark_dirty(image.get());
+  cairo_t* cr = cairo_->cr;
+  cairo_save(cr);
+  cairo_translate(cr, x, y);
+  cairo_scale(cr, cell_px, cell_px);
+  cairo_set_source_surface(cr, image.get(), 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_rectangle(cr, 0, 0, cells.width, cells.height);
+  cairo_fill(cr);
+  cairo_restore(cr);
 }
 
-int Canvas::TextHeight(std::string_view text, int scale) {
-  if (text.empty()) return 0;
-  const int lines = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-  return lines * kGlyphHeightPx * std::max(scale, 1);
+void Canvas::Text(double x, double y, std::string_view text, Rgb color, const TextStyle& style) {
+  if (!Finite({x, y}) || text.empty()) return;
+  cairo_t* cr = cairo_->cr;
+  cairo_save(cr);
+  SelectFont(cr, style);
+  cairo_font_extents_t font;
+  cairo_font_extents(cr, &font);
+  cairo_translate(cr, x, y);
+  if (style.vertical) cairo_rotate(cr, -M_PI / 2);
+  SetColor(color, 1.0);
+  int line_index = 0;
+  for (const std::string& s : Lines(text)) {
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, s.c_str(), &ext);
+    double left = 0.0;
+    if (style.align == Align::kCenter) left = -ext.x_advance / 2;
+    if (style.align == Align::kRight) left = -ext.x_advance;
+    cairo_move_to(cr, left, font.ascent + line_index * font.height);
+    cairo_show_text(cr, s.c_str());
+    ++line_index;
+  }
+  cairo_restore(cr);
+}
+
+TextSize Canvas::MeasureText(std::string_view text, const TextStyle& style) const {
+  if (text.empty()) return {};
+  cairo_t* cr = cairo_->cr;
+  cairo_save(cr);
+  SelectFont(cr, style);
+  cairo_font_extents_t font;
+  cairo_font_extents(cr, &font);
+  TextSize size;
+  for (const std::string& s : Lines(text)) {
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, s.c_str(), &ext);
+    size.width_px = std::max(size.width_px, ext.x_advance);
+    size.height_px += font.height;
+  }
+  cairo_restore(cr);
+  return size;
+}
+
+Pixels Canvas::Render() const {
+  Pixels out{width_, height_, {}};
+  if (width_ == 0 || height_ == 0) return out;
+  SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_));
+  if (Replay(cairo_->surface, image.get()) != CAIRO_STATUS_SUCCESS) return Pixels{};
+  cairo_surface_flush(image.get());
+  const unsigned char* data = cairo_image_surface_get_data(image.get());
+  const int stride = cairo_image_surface_get_stride(image.get());
+  out.rgb.resize(static_cast<size_t>(width_) * height_);
+  for (int row = 0; row < height_; ++row) {
+    const auto* in = reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(row) * stride);
+    for (int col = 0; col < width_; ++col) {
+      const uint32_t v = in[col];
+      out.rgb[static_cast<size_t>(row) * width_ + col] =
+          Rgb{static_cast<uint8_t>(v >> 16), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v)};
+    }
+  }
+  return out;
 }
 
 absl::Status Canvas::WritePng(const std::string& path) const {
@@ -275,33 +323,28 @@ absl::Status Canvas::WritePng(const std::string& path) const {
     return absl::InvalidArgumentError(
         absl::StrCat(path, ": cannot write an empty image (", width_, "x", height_, ")"));
   }
-  std::unique_ptr<FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-  if (!file) return absl::InternalError(absl::StrCat(path, ": cannot open for writing"));
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (info == nullptr) {
-    png_destroy_write_struct(&png, nullptr);
-    return absl::InternalError(absl::StrCat(path, ": libpng initialisation failed"));
+  SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_));
+  cairo_status_t status = Replay(cairo_->surface, image.get());
+  if (status == CAIRO_STATUS_SUCCESS)
+    status = cairo_surface_write_to_png(image.get(), path.c_str());
+  return status == CAIRO_STATUS_SUCCESS ? absl::OkStatus() : CairoError(path, status);
+}
+
+absl::Status Canvas::WriteSvg(const std::string& path) const {
+  if (width_ == 0 || height_ == 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": cannot write an empty image (", width_, "x", height_, ")"));
   }
-  std::vector<png_bytep> rows(height_);
-  for (int y = 0; y < height_; ++y) {
-    rows[y] = const_cast<png_bytep>(&pixels_[static_cast<size_t>(y) * width_ * 3]);
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return absl::InternalError(absl::StrCat(path, ": libpng failed while writing"));
-  }
-  png_init_io(png, file.get());
-  png_set_IHDR(png, info, width_, height_, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  png_write_image(png, rows.data());
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0 || std::ferror(file.get())) {
-    return absl::InternalError(absl::StrCat(path, ": write error"));
-  }
-  return absl::OkStatus();
+  SurfacePtr svg(cairo_svg_surface_create(path.c_str(), width_, height_));
+  cairo_status_t status = cairo_surface_status(svg.get());
+  if (status == CAIRO_STATUS_SUCCESS) status = Replay(cairo_->surface, svg.get());
+  cairo_surface_finish(svg.get());
+  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(svg.get());
+  return status == CAIRO_STATUS_SUCCESS ? absl::OkStatus() : CairoError(path, status);
+}
+
+absl::Status Canvas::Write(const std::string& path) const {
+  return absl::EndsWithIgnoreCase(path, ".svg") ? WriteSvg(path) : WritePng(path);
 }
 
 }  // namespace lcplan::image

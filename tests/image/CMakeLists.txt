@@ -1,1 +1,1 @@
-lcplan_test(image_test SOURCES image_test.cc DEPS lcplan_image PNG::PNG)
+lcplan_test(image_test SOURCES image_test.cc DEPS lcplan_image PkgConfig::CAIRO)

@@ -1,9 +1,10 @@
 #include "lcplan/image/image.h"
 
-#include <png.h>
+#include <cairo.h>
 
-#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "gtest/gtest.h"
@@ -11,120 +12,205 @@
 namespace lcplan::image {
 namespace {
 
-TEST(CanvasTest, SetGetAndClipping) {
-  Canvas c(4, 3, colors::kWhite);
-  EXPECT_EQ(c.width(), 4);
-  EXPECT_EQ(c.height(), 3);
-  EXPECT_EQ(c.Get(0, 0), colors::kWhite);
-  c.Set(2, 1, colors::kRed);
-  EXPECT_EQ(c.Get(2, 1), colors::kRed);
-  c.Set(-1, 0, colors::kRed);  // ignored
-  c.Set(4, 0, colors::kRed);   // ignored
-  EXPECT_EQ(c.Get(9, 9), colors::kBlack);
-  EXPECT_EQ(c.pixels().size(), 4u * 3u * 3u);
+int Ink(const Pixels& p, int x0, int y0, int x1, int y1, Rgb background = colors::kWhite) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) n += p.at(x, y) != background;
+  return n;
 }
 
-TEST(CanvasTest, FillRectClipsToCanvas) {
-  Canvas c(5, 5, colors::kWhite);
-  c.FillRect(3, 3, 10, 10, colors::kBlue);
-  EXPECT_EQ(c.Get(4, 4), colors::kBlue);
-  EXPECT_EQ(c.Get(3, 3), colors::kBlue);
-  EXPECT_EQ(c.Get(2, 3), colors::kWhite);
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("lcplan_image_test_" + name)).string();
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(CanvasTest, BackgroundAndRectanglesCoverWholePixels) {
+  Canvas c(5, 4, colors::kBlue);
+  c.FillRect(3, 2, 10, 10, colors::kRed);  // clipped at the canvas edge
+  const Pixels p = c.Render();
+  ASSERT_EQ(p.width, 5);
+  ASSERT_EQ(p.height, 4);
+  EXPECT_EQ(p.at(0, 0), colors::kBlue);
+  EXPECT_EQ(p.at(3, 2), colors::kRed);
+  EXPECT_EQ(p.at(4, 3), colors::kRed);
+  EXPECT_EQ(p.at(2, 2), colors::kBlue);
+  EXPECT_EQ(p.at(3, 1), colors::kBlue);
+  EXPECT_EQ(p.at(9, 9), colors::kBlack);  // out of range
 }
 
 TEST(CanvasTest, LineCoversItsPixelsAndNotOthers) {
-  Canvas c(20, 20, colors::kWhite);
+  Canvas c(20, 20);
   c.Line(2, 10.5, 18, 10.5, colors::kBlack, 1.0);
-  for (int x = 3; x < 17; ++x) EXPECT_EQ(c.Get(x, 10), colors::kBlack) << x;
-  EXPECT_EQ(c.Get(10, 5), colors::kWhite);
-  EXPECT_EQ(c.Get(10, 14), colors::kWhite);
+  const Pixels p = c.Render();
+  for (int x = 2; x < 18; ++x) EXPECT_EQ(p.at(x, 10), colors::kBlack) << x;
+  EXPECT_EQ(p.at(10, 9), colors::kWhite);
+  EXPECT_EQ(p.at(10, 11), colors::kWhite);
+  EXPECT_EQ(p.at(1, 10), colors::kWhite);
+  EXPECT_EQ(p.at(18, 10), colors::kWhite);
 }
 
-TEST(CanvasTest, DiscAndCircle) {
-  Canvas c(40, 40, colors::kWhite);
+TEST(CanvasTest, DiagonalLinesAreAntiAliased) {
+  Canvas c(40, 40);
+  c.Line(2, 3, 37, 30, colors::kBlack, 1.5);
+  const Pixels p = c.Render();
+  int partial = 0, full = 0;
+  for (const Rgb& v : p.rgb) {
+    partial += v != colors::kWhite && v != colors::kBlack;
+    full += v == colors::kBlack;
+  }
+  EXPECT_GT(partial, 30);  // edge pixels are blended, not stair steps
+  EXPECT_GT(full, 5);
+}
+
+TEST(CanvasTest, DiscCircleAndPolygon) {
+  Canvas c(40, 40);
   c.Disc(20, 20, 5, colors::kGreen);
-  EXPECT_EQ(c.Get(20, 20), colors::kGreen);
-  EXPECT_EQ(c.Get(20, 29), colors::kWhite);
-  c.Circle(20, 20, 12, colors::kRed, 1.0);
-  EXPECT_EQ(c.Get(20, 20), colors::kGreen);
-  EXPECT_NE(c.Get(20 + 11, 19), colors::kWhite);  // pixel centre (31.5, 19.5) is ~11.5 away
+  c.Circle(20, 20, 12, colors::kRed, 2.0);
+  c.FillPolygon({{1, 1}, {8, 1}, {1, 8}}, colors::kBlue);
+  const Pixels p = c.Render();
+  EXPECT_EQ(p.at(20, 20), colors::kGreen);
+  EXPECT_EQ(p.at(22, 22), colors::kGreen);
+  EXPECT_EQ(p.at(20, 28), colors::kWhite);                         // between disc and ring
+  EXPECT_NE(p.at(31, 19), colors::kWhite);                         // on the ring (11.5..12.5 px)
+  EXPECT_EQ(p.at(36, 20), colors::kWhite);                         // outside the ring
+  EXPECT_EQ(p.at(2, 2), colors::kBlue);                            // inside the triangle
+  EXPECT_EQ(p.at(7, 7), colors::kWhite);                           // past its hypotenuse
+  EXPECT_EQ(Ink(p, 0, 0, 40, 40), Ink(c.Render(), 0, 0, 40, 40));  // rendering is repeatable
 }
 
 TEST(CanvasTest, ArrowDrawsAHead) {
-  Canvas c(40, 40, colors::kWhite);
-  c.Arrow(5, 20, 35, 20, colors::kBlack, 1.0, 6.0);
-  // Barbs go back and to both sides of the tip.
-  int above = 0, below = 0;
-  for (int x = 28; x < 35; ++x) {
-    for (int y = 14; y < 19; ++y) above += c.Get(x, y) != colors::kWhite;
-    for (int y = 21; y < 26; ++y) below += c.Get(x, y) != colors::kWhite;
-  }
-  EXPECT_GT(above, 2);
-  EXPECT_GT(below, 2);
+  Canvas c(40, 40);
+  c.Arrow(5, 20, 35, 20, colors::kBlack, 1.0, 8.0);
+  const Pixels p = c.Render();
+  // The head spreads to both sides of the shaft near the tip, not near the tail.
+  EXPECT_GT(Ink(p, 28, 16, 35, 19), 2);
+  EXPECT_GT(Ink(p, 28, 21, 35, 24), 2);
+  EXPECT_EQ(Ink(p, 5, 16, 20, 19), 0);
 }
 
-TEST(CanvasTest, TextUsesFontAndMeasures) {
-  Canvas c(60, 20, colors::kWhite);
-  c.DrawText(1, 1, "1.5", colors::kBlack);
-  // '1' has its stem in column 2 of the glyph, every row but the first.
-  EXPECT_EQ(c.Get(1 + 2, 1 + 3), colors::kBlack);
-  EXPECT_EQ(Canvas::TextWidth("abc"), 3 * kGlyphWidthPx);
-  EXPECT_EQ(Canvas::TextHeight("a\nb", 2), 2 * kGlyphHeightPx * 2);
-  Canvas big(60, 30, colors::kWhite);
-  big.DrawText(0, 0, "A", colors::kBlack, 3);
-  EXPECT_EQ(big.Get(0, 3 * 3), colors::kBlack);  // left stroke of 'A', row 3
-  int ink = 0;
-  for (int y = 0; y < 30; ++y)
-    for (int x = 0; x < 60; ++x) ink += big.Get(x, y) == colors::kBlack;
-  EXPECT_EQ(ink % 9, 0);  // whole 3x3 blocks
+TEST(CanvasTest, RasterCellsAreSharpSquares) {
+  Pixels cells{2, 2, {colors::kRed, colors::kGreen, colors::kBlue, colors::kBlack}};
+  Canvas c(12, 12);
+  c.Raster(2, 2, cells, 4.0);
+  const Pixels p = c.Render();
+  EXPECT_EQ(p.at(2, 2), colors::kRed);
+  EXPECT_EQ(p.at(5, 5), colors::kRed);  // no smoothing up to the cell's last pixel
+  EXPECT_EQ(p.at(6, 2), colors::kGreen);
+  EXPECT_EQ(p.at(2, 6), colors::kBlue);
+  EXPECT_EQ(p.at(9, 9), colors::kBlack);
+  EXPECT_EQ(p.at(10, 10), colors::kWhite);
+  EXPECT_EQ(p.at(1, 1), colors::kWhite);
 }
 
-TEST(CanvasTest, MixBlends) {
+TEST(CanvasTest, TextInksInsideItsMeasuredBox) {
+  Canvas c(200, 60);
+  const TextStyle style{.size_px = 20};
+  const TextSize size = c.MeasureText("Hg 1.5 m", style);
+  EXPECT_GT(size.width_px, 50);
+  EXPECT_LT(size.width_px, 120);
+  EXPECT_GT(size.height_px, 20);
+  EXPECT_LT(size.height_px, 30);
+  c.Text(10, 10, "Hg 1.5 m", colors::kBlack, style);
+  const Pixels p = c.Render();
+  const int w = static_cast<int>(size.width_px), h = static_cast<int>(size.height_px);
+  EXPECT_GT(Ink(p, 10, 10, 10 + w + 1, 10 + h + 1), 100);
+  EXPECT_EQ(Ink(p, 0, 0, 200, 60) - Ink(p, 8, 8, 10 + w + 3, 10 + h + 3), 0);
+  // Two lines are twice as tall; a bigger size is wider.
+  EXPECT_DOUBLE_EQ(c.MeasureText("a\nb", style).height_px, 2 * c.MeasureText("a", style).height_px);
+  EXPECT_GT(c.MeasureText("abc", {.size_px = 30}).width_px, c.MeasureText("abc", style).width_px);
+}
+
+TEST(CanvasTest, TextAlignmentAndVertical) {
+  Canvas c(200, 200);
+  c.Text(100, 10, "right", colors::kBlack, {.size_px = 16, .align = Align::kRight});
+  c.Text(50, 190, "up", colors::kBlack, {.size_px = 16, .vertical = true});
+  const Pixels p = c.Render();
+  EXPECT_GT(Ink(p, 40, 5, 100, 35), 30);
+  EXPECT_EQ(Ink(p, 101, 0, 200, 40), 0);    // right-aligned: nothing past x
+  EXPECT_GT(Ink(p, 50, 160, 75, 190), 30);  // runs up from (50, 190), glyphs right of x
+  EXPECT_EQ(Ink(p, 0, 150, 49, 200), 0);
+  EXPECT_EQ(Ink(p, 0, 191, 200, 200), 0);
+}
+
+TEST(CanvasTest, MixAndViridis) {
   EXPECT_EQ(Mix(colors::kBlack, colors::kWhite, 0.0), colors::kBlack);
   EXPECT_EQ(Mix(colors::kBlack, colors::kWhite, 1.0), colors::kWhite);
   EXPECT_EQ(Mix(Rgb{0, 0, 0}, Rgb{200, 100, 50}, 0.5), (Rgb{100, 50, 25}));
+  EXPECT_EQ(Viridis(0.0), (Rgb{68, 1, 84}));
+  EXPECT_EQ(Viridis(1.0), (Rgb{253, 231, 37}));
+  EXPECT_EQ(Viridis(-3.0), Viridis(0.0));
+  EXPECT_EQ(Viridis(7.0), Viridis(1.0));
+  // Brightness grows along the map.
+  const auto luma = [](Rgb c) { return 0.3 * c.r + 0.59 * c.g + 0.11 * c.b; };
+  for (int i = 0; i < 10; ++i) EXPECT_LT(luma(Viridis(i / 10.0)), luma(Viridis((i + 1) / 10.0)));
 }
 
-// Reads a PNG back with libpng and checks size and a few pixels.
+// Reads a PNG back with cairo and checks its size and a few pixels.
 TEST(CanvasTest, WritePngRoundTrips) {
-  Canvas c(7, 5, colors::kWhite);
-  c.Set(0, 0, colors::kRed);
-  c.Set(6, 4, colors::kBlue);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "lcplan_image_test.png").string();
-  ASSERT_TRUE(c.WritePng(path).ok());
-
-  FILE* f = std::fopen(path.c_str(), "rb");
-  ASSERT_NE(f, nullptr);
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  png_init_io(png, f);
-  png_read_info(png, info);
-  ASSERT_EQ(png_get_image_width(png, info), 7u);
-  ASSERT_EQ(png_get_image_height(png, info), 5u);
-  ASSERT_EQ(png_get_color_type(png, info), PNG_COLOR_TYPE_RGB);
-  std::vector<uint8_t> row(7 * 3);
-  std::vector<std::vector<uint8_t>> rows;
-  for (int y = 0; y < 5; ++y) {
-    png_read_row(png, row.data(), nullptr);
-    rows.push_back(row);
-  }
-  png_destroy_read_struct(&png, &info, nullptr);
-  std::fclose(f);
+  Canvas c(7, 5);
+  c.FillRect(0, 0, 1, 1, colors::kRed);
+  c.FillRect(6, 4, 1, 1, colors::kBlue);
+  const std::string path = TempPath("round_trip.png");
+  ASSERT_TRUE(c.Write(path).ok());
+  EXPECT_EQ(ReadAll(path).substr(1, 3), "PNG");
+  cairo_surface_t* png = cairo_image_surface_create_from_png(path.c_str());
+  ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(png), 7);
+  EXPECT_EQ(cairo_image_surface_get_height(png), 5);
+  const unsigned char* data = cairo_image_surface_get_data(png);
+  const int stride = cairo_image_surface_get_stride(png);
+  const auto pixel = [&](int x, int y) {
+    return *reinterpret_cast<const uint32_t*>(data + y * stride + 4 * x) & 0xFFFFFF;
+  };
+  EXPECT_EQ(pixel(0, 0), 0xDC2828u);  // kRed
+  EXPECT_EQ(pixel(6, 4), 0x285ADCu);  // kBlue
+  EXPECT_EQ(pixel(3, 2), 0xFFFFFFu);
+  cairo_surface_destroy(png);
   std::filesystem::remove(path);
-  EXPECT_EQ(rows[0][0], colors::kRed.r);
-  EXPECT_EQ(rows[0][1], colors::kRed.g);
-  EXPECT_EQ(rows[4][6 * 3 + 2], colors::kBlue.b);
-  EXPECT_EQ(rows[2][3 * 3], 255);
 }
 
-TEST(CanvasTest, WritePngErrorsNameThePath) {
+TEST(CanvasTest, WriteSvgKeepsVectorsAndText) {
+  Canvas c(120, 80);
+  c.Line(0, 0, 120, 80, colors::kRed, 2.0);
+  c.Text(5, 5, "scale", colors::kBlack);
+  c.Raster(0, 0, Pixels{1, 1, {colors::kGreen}}, 10.0);
+  const std::string path = TempPath("vectors.SVG");
+  ASSERT_TRUE(c.Write(path).ok());
+  const std::string svg = ReadAll(path);
+  std::filesystem::remove(path);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("width=\"120pt\""), std::string::npos);
+  EXPECT_NE(svg.find("<path"), std::string::npos);    // the line stays a vector
+  EXPECT_NE(svg.find("<image"), std::string::npos);   // the raster is embedded
+  EXPECT_NE(svg.find("<symbol"), std::string::npos);  // glyphs of the text
+}
+
+TEST(CanvasTest, WriteErrorsNameThePath) {
   Canvas c(3, 3);
-  absl::Status s = c.WritePng("/nonexistent-dir/x.png");
-  EXPECT_EQ(s.code(), absl::StatusCode::kInternal);
-  EXPECT_NE(s.message().find("/nonexistent-dir/x.png"), std::string::npos);
+  for (const char* path : {"/nonexistent-dir/x.png", "/nonexistent-dir/x.svg"}) {
+    absl::Status s = c.Write(path);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInternal) << path;
+    EXPECT_NE(s.message().find(path), std::string::npos) << s;
+  }
   Canvas empty(0, 5);
-  EXPECT_EQ(empty.WritePng("/tmp/never.png").code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(empty.WritePng(TempPath("never.png")).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(empty.WriteSvg(TempPath("never.svg")).code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(CanvasTest, NonFiniteCoordinatesDrawNothing) {
+  Canvas c(10, 10);
+  const double nan = std::nan("");
+  c.Line(nan, 0, 5, 5, colors::kBlack);
+  c.Disc(5, nan, 3, colors::kBlack);
+  c.FillRect(0, 0, nan, 3, colors::kBlack);
+  c.Text(nan, 1, "x", colors::kBlack);
+  EXPECT_EQ(Ink(c.Render(), 0, 0, 10, 10), 0);
 }
 
 }  // namespace

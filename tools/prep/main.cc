@@ -1,6 +1,6 @@
 // lcplan-prep: offline map preparation.
 //   lcplan-prep bundle MAP.map -o OUT.lcmap [--resolution-m 0.1] [--radius-m 0.3] [--json]
-//   lcplan-prep render BUNDLE -o OUT.png [--goal x,y] [--region x0,y0,x1,y1] [--json]
+//   lcplan-prep render BUNDLE -o OUT.png|OUT.svg [--goal x,y] [--region x0,y0,x1,y1] [--json]
 #include <openssl/evp.h>
 #include <unistd.h>
 
@@ -142,7 +142,7 @@ int RunRender(const RenderArgs& a) {
   }
   absl::StatusOr<image::Canvas> canvas = RenderBundle(**bundle, o);
   if (!canvas.ok()) return Fail(canvas.status());
-  if (absl::Status s = canvas->WritePng(a.output); !s.ok()) return Fail(s);
+  if (absl::Status s = canvas->Write(a.output); !s.ok()) return Fail(s);
   if (a.json) {
     std::printf(
         "{\"bundle\":%s,\"output\":%s,\"width_px\":%d,\"height_px\":%d,\"elapsed_s\":%.4f}\n",
@@ -181,13 +181,14 @@ int main(int argc, char** argv) {
 
   RenderArgs r;
   CLI::App* render = app.add_subcommand(
-      "render", std::string("Draw a bundle as PNG: the map, the medial axis and U_rep; with "
+      "render", std::string("Draw a bundle as PNG or SVG: the map, the medial axis and U_rep; with "
                             "--goal also U_att and U_int (one panel each).\n") +
                     lcplan::prep::kRenderLegend);
   render->add_option("bundle", r.bundle_path, "map bundle (.lcmap)")
       ->required()
       ->check(CLI::ExistingFile);
-  render->add_option("-o,--output", r.output, "output PNG")->required();
+  render->add_option("-o,--output", r.output, "output picture: PNG, or SVG when it ends in .svg")
+      ->required();
   render->add_option("--goal", r.goal, "goal x,y in metres (world frame: x right, y up)")
       ->delimiter(',')
       ->expected(2);

@@ -23,8 +23,8 @@ constexpr Rgb kAttractive{40, 90, 220};
 constexpr Rgb kIntegrated{140, 50, 180};
 constexpr Rgb kGoal{245, 140, 20};
 constexpr Rgb kText{20, 20, 20};
-constexpr int kTitlePx = 26;
-constexpr int kLegendPx = 40;
+constexpr int kTitlePx = 30;
+constexpr int kLegendPx = 44;
 constexpr int kGapPx = 8;
 
 enum class Field { kRepulsive, kAttractive, kIntegrated };
@@ -41,17 +41,18 @@ struct View {
 
 void DrawMap(const bundle::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
   const map::GridMap& m = b.map();
+  image::Pixels cells{v.w, v.h, std::vector<Rgb>(static_cast<size_t>(v.w) * v.h, kBlocked)};
   for (int py = 0; py < v.h; ++py) {
     for (int px = 0; px < v.w; ++px) {
       int col = 0, row = 0;
-      Rgb color = kBlocked;
       if (m.WorldToCell(v.WorldX(px + 0.5), v.WorldY(py + 0.5), &col, &row) &&
           !m.IsBlocked(col, row)) {
-        color = b.distance_field().clearance_m(col, row) >= b.radius_m() ? kFree : kTooNarrow;
+        cells.rgb[static_cast<size_t>(py) * v.w + px] =
+            b.distance_field().clearance_m(col, row) >= b.radius_m() ? kFree : kTooNarrow;
       }
-      c->Set(ox + px, oy + py, color);
     }
   }
+  c->Raster(ox, oy, cells, 1.0);
 }
 
 void DrawMedialAxis(const bundle::Bundle& b, const View& v, int ox, int oy, Canvas* c) {
@@ -64,8 +65,9 @@ void DrawMedialAxis(const bundle::Bundle& b, const View& v, int ox, int oy, Canv
     const medial::MedialNode& a = nodes[e.from];
     const medial::MedialNode& n = nodes[e.to];
     if (!inside(a) || !inside(n)) continue;  // edges are one cell long: clip by their ends
-    c->Line(ox + v.PxX(a.x_m), oy + v.PxY(a.y_m), ox + v.PxX(n.x_m), oy + v.PxY(n.y_m), kMedial,
-            thick);
+    // Round ends, so the one-cell edges join into a smooth line.
+    c->Polyline({{ox + v.PxX(a.x_m), oy + v.PxY(a.y_m)}, {ox + v.PxX(n.x_m), oy + v.PxY(n.y_m)}},
+                kMedial, thick);
   }
 }
 
@@ -89,7 +91,7 @@ void DrawArrows(const bundle::Bundle& b, const medial::AttractiveField* goal, Fi
                            : goal->Integrated(x, y, b.fields().options().w);
       if (u.x == 0.0 && u.y == 0.0) continue;
       const double sx = ox + px - 0.5 * len * u.x, sy = oy + py + 0.5 * len * u.y;
-      c->Arrow(sx, sy, sx + len * u.x, sy - len * u.y, color, 1.3, std::max(4.0, len * 0.4));
+      c->Arrow(sx, sy, sx + len * u.x, sy - len * u.y, color, 1.4, std::max(5.0, len * 0.45));
     }
   }
 }
@@ -102,13 +104,16 @@ void DrawScaleBar(const View& v, int ox, int oy, Canvas* c) {
   for (double f : {1.0, 2.0, 5.0, 10.0}) {
     if (f * p10 <= target_m) len_m = f * p10;
   }
-  const int len_px = static_cast<int>(std::lround(len_m * v.px_per_m));
-  const int x = ox + 10, y = oy + v.h - 14;
-  c->FillRect(x - 4, y - 14, len_px + 8 + Canvas::TextWidth("0000 m"), 24, kFree);
+  const double len_px = len_m * v.px_per_m;
+  const std::string label = absl::StrFormat("%g m", len_m);
+  const image::TextStyle style{.size_px = 13};
+  const image::TextSize text = c->MeasureText(label, style);
+  const double x = ox + 10, y = oy + v.h - 14;
+  c->FillRect(x - 5, y - 12, len_px + 16 + text.width_px, 22, kFree, 0.85);
   c->FillRect(x, y, len_px, 3, kText);
   c->FillRect(x, y - 4, 2, 7, kText);
   c->FillRect(x + len_px - 2, y - 4, 2, 7, kText);
-  c->DrawText(x + len_px + 6, y - 4, absl::StrFormat("%g m", len_m), kText);
+  c->Text(x + len_px + 6, y + 1.5 - text.height_px / 2, label, kText, style);
 }
 
 }  // namespace
@@ -150,11 +155,11 @@ absl::StatusOr<Canvas> RenderBundle(const bundle::Bundle& b, const RenderOptions
     goal = *g;
   }
   std::vector<std::pair<Field, std::string>> panels = {
-      {Field::kRepulsive, "MEDIAL AXIS (GREEN) + U_REP (RED)"}};
+      {Field::kRepulsive, "Medial axis (green) + U_rep (red)"}};
   if (goal) {
-    panels.push_back({Field::kAttractive, "U_ATT (BLUE) TO GOAL"});
+    panels.push_back({Field::kAttractive, "U_att (blue) to the goal"});
     panels.push_back(
-        {Field::kIntegrated, absl::StrFormat("U_INT (PURPLE), W = %.2f", b.fields().options().w)});
+        {Field::kIntegrated, absl::StrFormat("U_int (purple), w = %.2f", b.fields().options().w)});
   }
   const int n = static_cast<int>(panels.size());
   Canvas canvas(n * v.w + (n + 1) * kGapPx, v.h + kTitlePx + kLegendPx + kGapPx,
@@ -162,7 +167,7 @@ absl::StatusOr<Canvas> RenderBundle(const bundle::Bundle& b, const RenderOptions
   const int spacing = std::max(6, o.arrow_spacing_px);
   for (int i = 0; i < n; ++i) {
     const int ox = kGapPx + i * (v.w + kGapPx), oy = kTitlePx;
-    canvas.DrawText(ox, 6, panels[i].second, kText, 2);
+    canvas.Text(ox, 5, panels[i].second, kText, {.size_px = 17, .bold = true});
     DrawMap(b, v, ox, oy, &canvas);
     DrawMedialAxis(b, v, ox, oy, &canvas);
     DrawArrows(b, goal.get(), panels[i].first, v, spacing, ox, oy, &canvas);
@@ -173,15 +178,16 @@ absl::StatusOr<Canvas> RenderBundle(const bundle::Bundle& b, const RenderOptions
       canvas.Circle(gx, gy, 9, kText, 1.5);
     }
     DrawScaleBar(v, ox, oy, &canvas);
-    canvas.DrawRect(ox - 1, oy - 1, v.w + 2, v.h + 2, kText);
+    canvas.StrokeRect(ox - 1, oy - 1, v.w + 2, v.h + 2, kText);
   }
   const std::string caption = absl::StrFormat(
       "%s  %dx%d cells at %g m, robot radius %g m, region x %.1f-%.1f y %.1f-%.1f m%s", b.name(),
       m.width(), m.height(), m.resolution_m(), b.radius_m(), v.x0, v.x1, v.y0, v.y1,
       goal ? absl::StrFormat(", goal (%.1f, %.1f)", goal->goal_x_m(), goal->goal_y_m()) : "");
-  canvas.DrawText(kGapPx, kTitlePx + v.h + 8, caption, kText, 1);
-  canvas.DrawText(kGapPx, kTitlePx + v.h + 20,
-                  "GREY: BUILDING  LIGHT GREY: TOO NARROW FOR THE ROBOT  WHITE: FREE", kText, 1);
+  canvas.Text(kGapPx, kTitlePx + v.h + 6, caption, kText, {.size_px = 13});
+  canvas.Text(kGapPx, kTitlePx + v.h + 24,
+              "dark grey: building   light grey: too narrow for the robot   white: free", kText,
+              {.size_px = 13});
   return canvas;
 }
 

@@ -71,9 +71,10 @@ absl::Status DrawPairs(const std::string& path, const learn::Controller& c,
     }
     vel.Frame("wheel speeds", "v_left m/s", "v_right m/s");
   }
-  canvas.DrawText(60, 450, "blue: target (actual)   red: reached with the predicted control",
-                  image::colors::kBlack, 2);
-  return canvas.WritePng(path);
+  Legend(&canvas, 60, 458,
+         {{image::colors::kBlue, "target (actual)"},
+          {image::colors::kRed, "reached with the predicted control"}});
+  return canvas.Write(path);
 }
 
 absl::Status DrawHistogram(const std::string& path, const std::string& title,
@@ -83,7 +84,7 @@ absl::Status DrawHistogram(const std::string& path, const std::string& title,
   Axes a(&canvas, 70, 50, 380, 380, lo, hi, lo, hi);
   a.HeatMap(counts, bins, bins, image::colors::kPurple);
   a.Frame(title, x_label, y_label);
-  return canvas.WritePng(path);
+  return canvas.Write(path);
 }
 
 // 2-D histogram of the dataset's controls (it should favour bang-bang: mass at the corners).

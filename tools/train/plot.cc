@@ -6,6 +6,40 @@
 #include "absl/strings/str_format.h"
 
 namespace lcplan::train {
+namespace {
+
+constexpr double kTickPx = 5.0;
+constexpr double kTickFontPx = 12.0;
+constexpr double kLabelFontPx = 14.0;
+constexpr double kTitleFontPx = 17.0;
+constexpr image::Rgb kInk{25, 25, 25};
+constexpr image::Rgb kGridLine{232, 232, 232};
+
+std::string TickLabel(double v, double step) {
+  if (std::abs(v) < step * 1e-6) v = 0.0;  // no "-0" or "1e-17" labels
+  return absl::StrFormat("%.4g", v);
+}
+
+}  // namespace
+
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  if (!(hi > lo) || !std::isfinite(hi - lo) || target < 1) return {};
+  const double raw = (hi - lo) / target;
+  const double p10 = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * p10;
+  for (double f : {1.0, 2.0, 5.0}) {
+    if (f * p10 >= raw) {
+      step = f * p10;
+      break;
+    }
+  }
+  std::vector<double> ticks;
+  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + step * 1e-9 && ticks.size() < 50;
+       k += 1.0) {
+    ticks.push_back(k * step);
+  }
+  return ticks;
+}
 
 Axes::Axes(image::Canvas* canvas, int left, int top, int width, int height, double x0, double x1,
            double y0, double y1)
@@ -23,21 +57,31 @@ double Axes::Px(double x) const { return left_ + (x - x0_) / (x1_ - x0_) * width
 double Axes::Py(double y) const { return top_ + height_ - (y - y0_) / (y1_ - y0_) * height_; }
 
 void Axes::Frame(const std::string& title, const std::string& x_label, const std::string& y_label) {
-  canvas_->DrawRect(left_, top_, width_, height_, image::colors::kBlack);
-  canvas_->DrawText(left_, top_ - 2 * image::kGlyphHeightPx - 2, title, image::colors::kBlack, 2);
-  const auto num = [](double v) { return absl::StrFormat("%.3g", v); };
-  canvas_->DrawText(left_, top_ + height_ + 4, num(x0_), image::colors::kBlack);
-  const std::string x1 = num(x1_);
-  canvas_->DrawText(left_ + width_ - image::Canvas::TextWidth(x1), top_ + height_ + 4, x1,
-                    image::colors::kBlack);
-  canvas_->DrawText(left_ + width_ / 2 - image::Canvas::TextWidth(x_label) / 2, top_ + height_ + 4,
-                    x_label, image::colors::kBlack);
-  const std::string y0 = num(y0_), y1 = num(y1_);
-  canvas_->DrawText(left_ - image::Canvas::TextWidth(y0) - 3,
-                    top_ + height_ - image::kGlyphHeightPx, y0, image::colors::kBlack);
-  canvas_->DrawText(left_ - image::Canvas::TextWidth(y1) - 3, top_, y1, image::colors::kBlack);
-  canvas_->DrawText(left_ - image::Canvas::TextWidth(y_label) - 3, top_ + height_ / 2, y_label,
-                    image::colors::kBlack);
+  const image::TextStyle tick{.size_px = kTickFontPx, .align = image::Align::kCenter};
+  const image::TextStyle right{.size_px = kTickFontPx, .align = image::Align::kRight};
+  const double tick_h = canvas_->MeasureText("0", tick).height_px;
+  const std::vector<double> xs = NiceTicks(x0_, x1_), ys = NiceTicks(y0_, y1_);
+  const double x_step = xs.size() > 1 ? xs[1] - xs[0] : 1.0;
+  const double y_step = ys.size() > 1 ? ys[1] - ys[0] : 1.0;
+  const double bottom = top_ + height_;
+  for (double x : xs) {
+    canvas_->Line(Px(x), bottom, Px(x), bottom + kTickPx, kInk);
+    canvas_->Text(Px(x), bottom + kTickPx + 1, TickLabel(x, x_step), kInk, tick);
+  }
+  double widest = 0.0;
+  for (double y : ys) {
+    const std::string label = TickLabel(y, y_step);
+    widest = std::max(widest, canvas_->MeasureText(label, right).width_px);
+    canvas_->Line(left_ - kTickPx, Py(y), left_, Py(y), kInk);
+    canvas_->Text(left_ - kTickPx - 2, Py(y) - tick_h / 2, label, kInk, right);
+  }
+  canvas_->StrokeRect(left_, top_, width_, height_, kInk);
+  canvas_->Text(left_, top_ - kTitleFontPx * 1.6, title, kInk,
+                {.size_px = kTitleFontPx, .bold = true});
+  canvas_->Text(left_ + width_ / 2.0, bottom + kTickPx + tick_h + 3, x_label, kInk,
+                {.size_px = kLabelFontPx, .align = image::Align::kCenter});
+  canvas_->Text(left_ - kTickPx - widest - 8 - kLabelFontPx * 1.2, top_ + height_ / 2.0, y_label,
+                kInk, {.size_px = kLabelFontPx, .align = image::Align::kCenter, .vertical = true});
 }
 
 void Axes::Point(double x, double y, image::Rgb color, double radius_px) {
@@ -50,28 +94,38 @@ void Axes::Segment(double xa, double ya, double xb, double yb, image::Rgb color,
 
 void Axes::Polyline(const std::vector<double>& xs, const std::vector<double>& ys, image::Rgb color,
                     double thickness) {
-  for (size_t i = 1; i < std::min(xs.size(), ys.size()); ++i) {
-    Segment(xs[i - 1], ys[i - 1], xs[i], ys[i], color, thickness);
-  }
+  std::vector<image::Point> points;
+  for (size_t i = 0; i < std::min(xs.size(), ys.size()); ++i)
+    points.push_back({Px(xs[i]), Py(ys[i])});
+  canvas_->Polyline(points, color, thickness);
 }
 
 void Axes::HeatMap(const std::vector<double>& counts, int bins_x, int bins_y, image::Rgb hot) {
+  if (bins_x <= 0 || bins_y <= 0 || counts.size() != static_cast<size_t>(bins_x) * bins_y) return;
   double top = 0.0;
   for (double c : counts) top = std::max(top, c);
   if (top <= 0.0) return;
+  // Square-root scale so sparse bins stay visible.
+  const double cell_x = static_cast<double>(width_) / bins_x;
+  const double cell_y = static_cast<double>(height_) / bins_y;
   for (int ix = 0; ix < bins_x; ++ix) {
     for (int iy = 0; iy < bins_y; ++iy) {
       const double c = counts[static_cast<size_t>(ix) * bins_y + iy];
-      const double xa = x0_ + (x1_ - x0_) * ix / bins_x, xb = x0_ + (x1_ - x0_) * (ix + 1) / bins_x;
-      const double ya = y0_ + (y1_ - y0_) * iy / bins_y, yb = y0_ + (y1_ - y0_) * (iy + 1) / bins_y;
-      const int px0 = static_cast<int>(std::floor(Px(xa))),
-                px1 = static_cast<int>(std::ceil(Px(xb)));
-      const int py0 = static_cast<int>(std::floor(Py(yb))),
-                py1 = static_cast<int>(std::ceil(Py(ya)));
-      // Square-root scale so sparse bins stay visible.
-      canvas_->FillRect(px0, py0, px1 - px0, py1 - py0,
+      canvas_->FillRect(left_ + ix * cell_x, top_ + (bins_y - 1 - iy) * cell_y, cell_x, cell_y,
                         image::Mix(image::colors::kWhite, hot, std::sqrt(c / top)));
     }
+  }
+}
+
+void Legend(image::Canvas* canvas, double left, double top,
+            const std::vector<std::pair<image::Rgb, std::string>>& entries) {
+  const image::TextStyle style{.size_px = kLabelFontPx};
+  double x = left;
+  for (const auto& [color, label] : entries) {
+    const double h = canvas->MeasureText(label, style).height_px;
+    canvas->Line(x, top + h / 2, x + 24, top + h / 2, color, 3.0);
+    canvas->Text(x + 30, top, label, kInk, style);
+    x += 30 + canvas->MeasureText(label, style).width_px + 24;
   }
 }
 

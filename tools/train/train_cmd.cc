@@ -54,11 +54,12 @@ absl::Status WriteCurvePng(const std::string& path, const std::vector<train::Epo
   axes.Polyline(epochs, val, image::colors::kRed);
   axes.Polyline(epochs, cd, image::colors::kGreen, 1.0);
   axes.Polyline(epochs, st, image::colors::kOrange, 1.0);
-  canvas.DrawText(100, 440, "train", image::colors::kBlue, 2);
-  canvas.DrawText(200, 440, "validation", image::colors::kRed, 2);
-  canvas.DrawText(360, 440, "val ctrl+dur", image::colors::kGreen, 2);
-  canvas.DrawText(540, 440, "val state", image::colors::kOrange, 2);
-  return canvas.WritePng(path);
+  Legend(&canvas, 90, 458,
+         {{image::colors::kBlue, "train"},
+          {image::colors::kRed, "validation"},
+          {image::colors::kGreen, "val ctrl+dur"},
+          {image::colors::kOrange, "val state"}});
+  return canvas.Write(path);
 }
 
 std::vector<int> ParseHidden(const std::string& s) {
@@ -93,7 +94,8 @@ void AddTrainCommand(CLI::App& app, TrainArgs& a) {
                   "weight of the state MSE through the dynamics (0: off)");
   cmd->add_option("--hidden", a.hidden, "hidden sizes, e.g. 64,32 (default: the paper's)");
   cmd->add_option("--curve-csv", a.curve_csv, "training curve CSV (default: OUTPUT.curve.csv)");
-  cmd->add_option("--curve-png", a.curve_png, "training curve PNG (default: OUTPUT.curve.png)");
+  cmd->add_option("--curve-png", a.curve_png,
+                  "training curve picture, PNG or SVG by extension (default: OUTPUT.curve.png)");
   cmd->add_flag("--json", a.json, "print one JSON line of results");
 }
 
