@@ -109,6 +109,47 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
   return q;
 }
 
+absl::StatusOr<SamplePeriod> SamplePeriodFromRequest(const v1::PlanRequest& request,
+                                                     const dynamics::Robot& robot,
+                                                     const SampleLimits& limits) {
+  const double period_s = request.sample_period_s();
+  if (period_s == 0.0) return SamplePeriod{};
+  if (absl::Status s = CheckFinite(period_s, "sample_period_s"); !s.ok()) return s;
+  const double step_s = robot.step_s();
+  const double steps = period_s / step_s;
+  const double whole = std::round(steps);
+  if (period_s < 0.0 || period_s > limits.max_period_s || whole < 1.0 ||
+      std::abs(steps - whole) > 1e-9 * whole) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "sample_period_s is %g s; it must be 0 (off) or a whole multiple of the model's step "
+        "%g s in [%g, %g] s",
+        period_s, step_s, step_s, limits.max_period_s));
+  }
+  return SamplePeriod{period_s, static_cast<int>(whole)};
+}
+
+absl::Status SamplesToProto(const plan::Trajectory& trajectory, const dynamics::Robot& robot,
+                            const SamplePeriod& period, const SampleLimits& limits,
+                            v1::Trajectory* proto) {
+  if (!period.on() || trajectory.empty()) return absl::OkStatus();
+  const std::size_t count = plan::SampleCount(trajectory, period.period_steps);
+  if (count > static_cast<std::size_t>(limits.max_samples)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "sample_period_s %g s over the %.1f s trajectory gives %d samples, more than the %d an "
+        "answer may carry; ask with sample_period_s >= %g s",
+        period.period_s, trajectory.cost_s(), count, limits.max_samples,
+        std::ceil(trajectory.cost_s() / (limits.max_samples - 2) / robot.step_s()) *
+            robot.step_s()));
+  }
+  for (const plan::TimedState& t :
+       plan::SampleTrajectory(trajectory, robot, period.period_s, period.period_steps)) {
+    v1::TimedState* out = proto->add_samples();
+    out->set_time_s(t.time_s);
+    StateToProto(t.state, robot, out->mutable_state());
+  }
+  return absl::OkStatus();
+}
+
 v1::Outcome OutcomeToProto(plan::Outcome outcome) {
   switch (outcome) {
     case plan::Outcome::kExactSolution:

@@ -25,6 +25,20 @@ struct RequestDefaults {
   double heading_tolerance_rad = 0.5235987755982988;  // pi / 6
 };
 
+// Bounds of PlanRequest.sample_period_s and of the samples an answer carries (the server's come
+// from ServerOptions).
+struct SampleLimits {
+  double max_period_s = 0.0;  // longest period, seconds
+  int max_samples = 0;        // most samples in one trajectory of an answer
+};
+
+// A request's sample period: off (period_steps 0) or period_s = period_steps * the robot's step.
+struct SamplePeriod {
+  double period_s = 0.0;
+  int period_steps = 0;
+  bool on() const { return period_steps > 0; }
+};
+
 // Names of the state / control vector entries for the robot's system, with units.
 std::vector<std::string> StateNames(const dynamics::Robot& robot);
 std::vector<std::string> ControlNames(const dynamics::Robot& robot);
@@ -40,6 +54,20 @@ void StateToProto(const dynamics::State& state, const dynamics::Robot& robot, v1
 absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
                                                  const dynamics::Robot& robot, std::uint64_t seed,
                                                  const RequestDefaults& defaults = {});
+
+// The request's sample_period_s checked against the robot and `limits`: 0 is off; otherwise it
+// must be finite, a whole multiple (to 1e-9 relative) of robot.step_s() and within
+// [step_s, limits.max_period_s]. INVALID_ARGUMENT naming sample_period_s otherwise.
+absl::StatusOr<SamplePeriod> SamplePeriodFromRequest(const v1::PlanRequest& request,
+                                                     const dynamics::Robot& robot,
+                                                     const SampleLimits& limits);
+
+// Fills proto->samples with plan::SampleTrajectory(trajectory, robot, period) when the period is
+// on and the trajectory non-empty (else leaves proto unchanged). INVALID_ARGUMENT naming
+// sample_period_s, and proto unchanged, when that would be more than limits.max_samples samples.
+absl::Status SamplesToProto(const plan::Trajectory& trajectory, const dynamics::Robot& robot,
+                            const SamplePeriod& period, const SampleLimits& limits,
+                            v1::Trajectory* proto);
 
 v1::Outcome OutcomeToProto(plan::Outcome outcome);
 void TrajectoryToProto(const plan::Trajectory& trajectory, const dynamics::Robot& robot,

@@ -62,6 +62,12 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
       ->capture_default_str();
   app.add_option("--max-predict-queries", o.max_predict_queries, "largest Predict batch")
       ->capture_default_str();
+  app.add_option("--max-sample-period-s", o.max_sample_period_s,
+                 "longest PlanRequest.sample_period_s, seconds")
+      ->capture_default_str();
+  app.add_option("--max-samples", o.max_samples,
+                 "most samples one trajectory of an answer carries (PlanRequest.sample_period_s)")
+      ->capture_default_str();
   app.add_option("--shutdown-grace-ms", o.shutdown_grace_ms,
                  "on SIGTERM/SIGINT, time running plans get to finish before they are cancelled")
       ->capture_default_str();

@@ -44,6 +44,10 @@ struct ServerOptions {
   int max_receive_message_bytes = 8 * 1024 * 1024;
   // Largest Predict batch.
   int max_predict_queries = 4096;
+  // PlanRequest.sample_period_s: the longest period, seconds, and the most samples one
+  // trajectory of an answer carries (20000 states of 5 values are about 1.4 MB).
+  double max_sample_period_s = 60.0;
+  int max_samples = 20000;
   // Graceful drain on SIGTERM/SIGINT: in-flight plans may finish for this long, then they are
   // cancelled and the server stops, milliseconds.
   int shutdown_grace_ms = 10000;

@@ -108,12 +108,15 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     UnlockAndNext();  // must be the last use of `this`
   }
 
-  // `trajectory` is valid: plan::Plan checks every improvement before it reports it.
+  // `trajectory` is valid: plan::Plan checks every improvement before it reports it. An
+  // improvement with more samples than an answer may carry is not streamed (planner.proto).
   void Offer(const plan::CostSample& sample, const plan::Trajectory& trajectory) {
     v1::PlanProgress progress;
     SampleToProto(sample, progress.mutable_improvement()->mutable_sample());
-    TrajectoryToProto(trajectory, job_.world.robot,
-                      progress.mutable_improvement()->mutable_trajectory());
+    v1::Trajectory* out = progress.mutable_improvement()->mutable_trajectory();
+    TrajectoryToProto(trajectory, job_.world.robot, out);
+    const SampleLimits limits = service_->sample_limits();
+    if (!SamplesToProto(trajectory, job_.world.robot, job_.samples, limits, out).ok()) return;
     mu_.Lock();
     pending_ = std::move(progress);
     has_pending_ = true;
@@ -225,11 +228,15 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   absl::StatusOr<plan::PlanQuery> query = QueryFromRequest(request, job->world.robot, NewSeed());
   absl::StatusOr<plan::ValidQuery> valid =
       query.ok() ? plan::ValidQuery::Create(job->world, *std::move(query)) : query.status();
-  if (!valid.ok()) {
+  absl::StatusOr<SamplePeriod> samples =
+      valid.ok() ? SamplePeriodFromRequest(request, job->world.robot, sample_limits())
+                 : valid.status();
+  if (!samples.ok()) {
     metrics_->Rejected(RejectReason::kInvalidArgument);
-    return ToGrpcStatus(valid.status());
+    return ToGrpcStatus(samples.status());
   }
   job->query = *std::move(valid);
+  job->samples = *samples;
   job->budget =
       ComputeBudget(job->query->query().budget_ms, options_.max_budget_ms,
                     options_.deadline_margin_ms, ctx.deadline(), std::chrono::system_clock::now());
@@ -261,6 +268,10 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
   response->set_request_id(job.request_id);
   response->set_seed(job.query->query().seed);
   ResultToResponse(result, job.world.robot, job.budget.budget_ms, response);
+  if (status.ok() && job.samples.on() && !result.trajectory.empty()) {
+    status = SamplesToProto(result.trajectory, job.world.robot, job.samples, sample_limits(),
+                            response->mutable_trajectory());
+  }
   metrics_->PlanFinished(
       plan::OutcomeName(result.outcome), static_cast<double>(result.stats.iterations),
       result.stats.first_solution_s,

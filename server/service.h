@@ -21,6 +21,7 @@
 #include "lcplan/v1/planner.grpc.pb.h"
 #include "server/budget.h"
 #include "server/catalog.h"
+#include "server/convert.h"
 #include "server/metrics.h"
 #include "server/options.h"
 #include "server/worker_pool.h"
@@ -33,6 +34,7 @@ struct PlanJob {
   plan::PlanWorld world;
   std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the effective budget
   EffectiveBudget budget;
+  SamplePeriod samples;  // the request's sample_period_s, checked by Prepare
   std::chrono::steady_clock::time_point received;
 };
 
@@ -81,6 +83,10 @@ class PlannerService final : public v1::Planner::CallbackService {
   // Hands `task` to a free worker; RESOURCE_EXHAUSTED (counted) when every worker is busy.
   grpc::Status TrySubmit(WorkerPool::Task task);
   const ServerOptions& options() const { return options_; }
+  // The bounds of PlanRequest.sample_period_s and of the samples an answer carries.
+  SampleLimits sample_limits() const {
+    return {options_.max_sample_period_s, options_.max_samples};
+  }
   ServiceMetrics* metrics() { return metrics_; }
 
  private:

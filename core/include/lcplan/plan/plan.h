@@ -24,6 +24,7 @@
 #ifndef LCPLAN_PLAN_PLAN_H_
 #define LCPLAN_PLAN_PLAN_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -102,6 +103,27 @@ struct Trajectory {
   double cost_s() const;
   bool empty() const { return controls.empty(); }
 };
+
+// A state of a trajectory at a time since the trajectory's start.
+struct TimedState {
+  double time_s = 0.0;
+  dynamics::State state;
+};
+
+// How many states SampleTrajectory(trajectory, period_steps) returns: one every period_steps
+// steps from the start (included), plus the last state when the total is not a multiple; 0 for
+// an empty trajectory. REQUIRES: period_steps >= 1.
+std::size_t SampleCount(const Trajectory& trajectory, int period_steps);
+
+// The states of `trajectory` every period_steps propagation steps (REQUIRES: >= 1 and
+// period_s == period_steps * trajectory.step_s up to rounding; the caller checks it), made by
+// re-propagating controls[i] from states[i] with robot.Propagate: sample k is the state after
+// k * period_steps steps from the start, at time_s = k * period_s exactly. The last sample is
+// always the trajectory's last state (bit for bit), at time_s = cost_s() when the total number of
+// steps is not a multiple of period_steps. Empty for an empty trajectory. `robot` must be the
+// dynamics the trajectory was made with (ValidateTrajectory passes).
+std::vector<TimedState> SampleTrajectory(const Trajectory& trajectory, const dynamics::Robot& robot,
+                                         double period_s, int period_steps);
 
 // One point of the anytime cost curve.
 struct CostSample {
