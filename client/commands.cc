@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -76,15 +77,79 @@ bool FindMapInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std::
   return false;
 }
 
-int WritePng(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
-             const v1::PlanRequest& request, const v1::PlanResponse& response) {
+// The model's info from ListModels (step, wheel speeds, state names) for samples and drawing.
+bool FindModelInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std::string& name,
+                   v1::ModelInfo* info, grpc::Status* status) {
+  v1::ListModelsResponse models;
+  *status = Call(stub, &v1::Planner::Stub::ListModels, common, kDefaultDeadlineMs,
+                 v1::ListModelsRequest(), &models);
+  if (!status->ok()) return false;
+  for (const v1::ModelInfo& m : models.models()) {
+    if (m.name() == name) {
+      *info = m;
+      return true;
+    }
+  }
+  *status = grpc::Status(grpc::StatusCode::NOT_FOUND, "model \"" + name + "\" is not loaded");
+  return false;
+}
+
+// What the answer's outputs need before the plan call: the model's info when samples, --csv or
+// --png are asked for, and for --png without --sample-period-s samples every model step (the
+// true path). Returns an exit code (0: go on).
+int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
+                   const PlanCommandFlags& flags, v1::PlanRequest* request, v1::ModelInfo* model) {
+  if (!flags.csv.empty() && !(flags.plan.sample_period_s > 0)) {
+    return Usage("--csv writes the answer's samples: give --sample-period-s too");
+  }
+  if (flags.png.empty() && flags.csv.empty() && !(flags.plan.sample_period_s > 0)) return 0;
+  grpc::Status status;
+  if (!FindModelInfo(stub, common, request->model(), model, &status)) return RpcFailed(status);
+  if (!flags.png.empty() && request->sample_period_s() == 0.0) {
+    request->set_sample_period_s(model->step_s());
+  }
+  return 0;
+}
+
+// The samples as text lines under a header of the column names.
+std::string SamplesText(const v1::Trajectory& t, const v1::ModelInfo& model) {
+  std::string out = "samples: time_s";
+  for (const std::string& n : model.state_names()) out += " " + n;
+  char number[32];
+  for (const v1::TimedState& s : t.samples()) {
+    std::snprintf(number, sizeof(number), "\n  %.3f", s.time_s());
+    out += number;
+    for (double v : s.state().values()) {
+      std::snprintf(number, sizeof(number), " %.4f", v);
+      out += number;
+    }
+  }
+  return out;
+}
+
+// --csv and --png after the answer arrived. Returns an exit code.
+int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+                 const v1::PlanRequest& request, const v1::PlanResponse& response,
+                 const v1::ModelInfo& model) {
+  if (!flags.csv.empty()) {
+    const std::vector<std::string> names(model.state_names().begin(), model.state_names().end());
+    std::ofstream out(flags.csv, std::ios::binary);
+    out << SamplesCsv(response.trajectory(), names);
+    out.close();
+    if (!out) {
+      std::cerr << "csv: " << flags.csv << ": cannot write\n";
+      return 1;
+    }
+    if (!common.json) std::cerr << "wrote " << flags.csv << "\n";
+  }
+  if (flags.png.empty()) return 0;
   v1::MapInfo info;
   grpc::Status status;
   if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
   const std::string file =
       flags.map_file.empty() ? flags.map_dir + "/" + request.map() + ".map" : flags.map_file;
   std::string error;
-  if (!DrawPlanPng(file, info, request, response, flags.png, &error)) {
+  if (!DrawPlanPng(file, info, model, request, response, flags.png, &error)) {
     std::cerr << "png: " << error << "\n";
     return 1;
   }
@@ -260,6 +325,10 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
   if (!stub) return Usage(error);
   v1::PlanRequest request;
   if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
+  v1::ModelInfo model;
+  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
+    return code;
+  }
   v1::PlanResponse response;
   const auto t0 = std::chrono::steady_clock::now();
   const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::Plan, common,
@@ -271,8 +340,9 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
     PrintLine(PlanJson(response, latency_ms));
   } else {
     PrintLine(PlanSummary(response));
+    if (flags.plan.sample_period_s > 0) PrintLine(SamplesText(response.trajectory(), model));
   }
-  return flags.png.empty() ? 0 : WritePng(stub.get(), common, flags, request, response);
+  return WriteOutputs(stub.get(), common, flags, request, response, model);
 }
 
 int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
@@ -281,6 +351,10 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
   if (!stub) return Usage(error);
   v1::PlanRequest request;
   if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
+  v1::ModelInfo model;
+  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
+    return code;
+  }
   grpc::ClientContext ctx;
   SetDeadline(&ctx, DeadlineMs(common, flags.plan.budget_ms + kPlanDeadlineSlackMs));
   const auto t0 = std::chrono::steady_clock::now();
@@ -327,6 +401,9 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
         PrintLine(json.Key("latency_ms").Number(at_ms).EndObject().str());
       } else {
         PrintLine("final: " + PlanSummary(final_response));
+        if (flags.plan.sample_period_s > 0) {
+          PrintLine(SamplesText(final_response.trajectory(), model));
+        }
       }
     }
   }
@@ -336,7 +413,7 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
     return RpcFailed(
         grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"));
   }
-  return flags.png.empty() ? 0 : WritePng(stub.get(), common, flags, request, final_response);
+  return WriteOutputs(stub.get(), common, flags, request, final_response, model);
 }
 
 int RunPredict(const CommonFlags& common, const PredictFlags& flags) {

@@ -28,7 +28,8 @@ struct HealthFlags {
 
 struct PlanCommandFlags {
   PlanFlags plan;
-  std::string png;       // write a picture here
+  std::string png;       // write a picture here (PNG; SVG when it ends in .svg)
+  std::string csv;       // write the answer's samples here (needs plan.sample_period_s > 0)
   std::string map_file;  // the .map to draw; default <map_dir>/<map>.map
   std::string map_dir = "data/maps";
 };

@@ -1,5 +1,5 @@
 // --png: the map with the planned path and the robot's footprint along it.
-// Uses core/image (canvas + PNG) and core/map's MovingAI .map parser only.
+// Uses core/image (cairo canvas, PNG or SVG) and core/map's MovingAI .map parser only.
 #ifndef LCPLAN_CLIENT_DRAW_H_
 #define LCPLAN_CLIENT_DRAW_H_
 
@@ -9,12 +9,17 @@
 
 namespace lcplan::client {
 
-// Draws `map_file` (a MovingAI .map, at info.resolution_m) scaled to about 1024 px, the start
-// (green), the goal and its tolerance (red), the trajectory (blue) with the footprint disc of
-// info.radius_m every ~robot length, and a caption. False with *error on failure.
-bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info,
+// Draws `map_file` (a MovingAI .map, at info.resolution_m) scaled to about 1024 px and under it a
+// legend strip with a scale bar. The path is the answer's samples (the states the robot passes,
+// Trajectory.samples) when it has them, else straight chords between the control-switch states
+// (the legend says which); the footprint disc of info.radius_m at regular distances along it; the
+// control-switch states as dots; the start (green) and the goal with its tolerance (red), each
+// with its heading when it has one. For second-order models the path is coloured by the body's
+// speed (viridis, 0 to model.wheel_speed_max_mps) with a colour bar. The format follows
+// out_path's extension (.svg: SVG, else PNG). False with *error on failure.
+bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1::ModelInfo& model,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
-                 const std::string& png_path, std::string* error);
+                 const std::string& out_path, std::string* error);
 
 }  // namespace lcplan::client
 

@@ -44,10 +44,17 @@ void AddPlanFlags(CLI::App* cmd, lcplan::client::PlanFlags* p) {
   cmd->add_flag("--stop-at-first-solution", p->stop_at_first_solution,
                 "stop at the first exact solution");
   cmd->add_option("--request-id", p->request_id, "id echoed in the response and server logs");
+  cmd->add_option("--sample-period-s", p->sample_period_s,
+                  "also answer the states every this many seconds (a multiple of the model's "
+                  "step; 0: off)");
 }
 
 void AddDrawFlags(CLI::App* cmd, lcplan::client::PlanCommandFlags* f) {
-  cmd->add_option("--png", f->png, "draw the map and the path into this PNG");
+  cmd->add_option("--png", f->png,
+                  "draw the map and the path into this PNG (SVG if it ends in .svg); asks for "
+                  "samples every model step unless --sample-period-s is given");
+  cmd->add_option("--csv", f->csv,
+                  "write the samples (--sample-period-s) as CSV with a header naming the units");
   cmd->add_option("--map-file", f->map_file, "the .map to draw (default: <map-dir>/<map>.map)");
   cmd->add_option("--map-dir", f->map_dir, "where the .map files are")->capture_default_str();
 }

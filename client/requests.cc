@@ -60,6 +60,7 @@ bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::str
   request->set_max_iterations(flags.max_iterations);
   if (flags.seed) request->set_seed(*flags.seed);
   request->set_stop_at_first_solution(flags.stop_at_first_solution);
+  request->set_sample_period_s(flags.sample_period_s);
   return true;
 }
 
@@ -114,7 +115,34 @@ void TrajectoryJson(const v1::Trajectory& trajectory, JsonWriter* json) {
   json->Key("durations_s")
       .Numbers({trajectory.durations_s().begin(), trajectory.durations_s().end()});
   json->Key("step_s").Number(trajectory.step_s());
+  if (trajectory.samples_size() > 0) {
+    json->Key("samples").BeginArray();
+    for (const v1::TimedState& t : trajectory.samples()) {
+      std::vector<double> row = {t.time_s()};
+      row.insert(row.end(), t.state().values().begin(), t.state().values().end());
+      json->Numbers(row);
+    }
+    json->EndArray();
+  }
   json->EndObject();
+}
+
+std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::string>& names) {
+  if (trajectory.samples_size() == 0) return "";
+  std::string out = "time_s";
+  for (const std::string& n : names) out += "," + n;
+  out += "\n";
+  char number[32];
+  for (const v1::TimedState& t : trajectory.samples()) {
+    std::snprintf(number, sizeof(number), "%.17g", t.time_s());
+    out += number;
+    for (double v : t.state().values()) {
+      std::snprintf(number, sizeof(number), ",%.17g", v);
+      out += number;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 void PlanResponseFields(const v1::PlanResponse& r, JsonWriter* json) {

@@ -29,6 +29,7 @@ struct PlanFlags {
   std::optional<uint64_t> seed;
   bool stop_at_first_solution = false;
   std::string request_id;
+  double sample_period_s = 0.0;  // 0: no samples in the answer
 };
 
 // "1,2.5,-0.3" -> {1, 2.5, -0.3}. Accepts "nan" / "inf" (the server rejects them). False with
@@ -47,7 +48,11 @@ const char* StatusCodeName(grpc::StatusCode code);
 // first_solution_iteration, cost_trace as [time_s, iteration, cost_s] lists, trajectory with
 // states / controls / durations_s, ...) into an open object.
 void PlanResponseFields(const v1::PlanResponse& response, JsonWriter* json);
+// With samples (PlanRequest.sample_period_s), also "samples": [[time_s, state values...], ...].
 void TrajectoryJson(const v1::Trajectory& trajectory, JsonWriter* json);
+// The trajectory's samples as CSV: a header naming the columns with their units (time_s, then the
+// model's state_names), then one line per sample. Empty when there are no samples.
+std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::string>& names);
 // A short human-readable summary of a plan.
 std::string PlanSummary(const v1::PlanResponse& response);
 // "exact_solution" for OUTCOME_EXACT_SOLUTION, ...

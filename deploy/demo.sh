@@ -101,9 +101,10 @@ JSON="$("$CLIENT" plan --json --server "$ADDR" --map "$MAP" --model "$MODEL" --p
 import json, sys
 r = json.loads(sys.argv[1])
 t = r["trajectory"]
-print("demo: outcome %s, cost %.1f s (lower bound %.1f s), %d controls, %d iterations, tree %d,"
-      % (r["outcome"], r["cost_s"], r["straight_line_bound_s"], len(t["controls"]),
-         r["iterations"], r["tree_size"]))
+print("demo: outcome %s, cost %.1f s (lower bound %.1f s), %d controls (%d time samples drawn),"
+      " %d iterations, tree %d," % (r["outcome"], r["cost_s"], r["straight_line_bound_s"],
+                                     len(t["controls"]), len(t.get("samples", [])),
+                                     r["iterations"], r["tree_size"]))
 fs = r["first_solution_s"]
 print("      first solution %s, %d improvements, planned %.0f ms; picture %s"
       % ("none" if fs is None else "%.0f ms (iteration %d)" % (fs * 1e3, r["first_solution_iteration"]),

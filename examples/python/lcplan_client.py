@@ -2,7 +2,8 @@
 """A small lcplan client in Python: the any-language example.
 
 Lists the maps and models, asks the learned controller for one control (Predict) and plans one
-trajectory (Plan), printing one JSON object per answer. It draws nothing. It uses the same gRPC
+trajectory (Plan) with its states sampled in time (PlanRequest.sample_period_s: the poses a
+tracking controller follows), printing one JSON object per answer. It draws nothing. It uses the same gRPC
 service config as the C++ client (deploy/service-config.json: round_robin over every address of
 the target, retries of UNAVAILABLE and RESOURCE_EXHAUSTED with backoff), so it spreads over
 replicas and retries on another one the same way.
@@ -90,6 +91,8 @@ def main():
     ap.add_argument("--goal", default="21.45,11.15", help="x,y")
     ap.add_argument("--budget-ms", type=float, default=2000)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--sample-period-s", type=float, default=1.0,
+                    help="answer the states every this many seconds (0: off)")
     args = ap.parse_args()
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -116,12 +119,18 @@ def main():
         request = pb.PlanRequest(map=args.map, model=args.model, planner=args.planner,
                                  start=pb.State(values=start),
                                  goal=pb.Goal(x_m=goal[0], y_m=goal[1], tolerance_m=0.5),
-                                 budget_ms=args.budget_ms, seed=args.seed)
+                                 budget_ms=args.budget_ms, seed=args.seed,
+                                 sample_period_s=args.sample_period_s)
         r = stub.Plan(request, timeout=args.budget_ms / 1000.0 + 10)
         print(json.dumps({"plan": {"outcome": pb.Outcome.Name(r.outcome),
                                    "cost_s": r.statistics.cost_s,
                                    "states": len(r.trajectory.states),
                                    "iterations": r.statistics.iterations}}))
+        # One line per sample: time since the start (s), then the state in the model's layout.
+        names = next(m.state_names for m in models if m.name == args.model)
+        print(json.dumps({"samples": {"columns": ["time_s"] + list(names),
+                                      "rows": [[s.time_s] + list(s.state.values)
+                                               for s in r.trajectory.samples]}}))
 
 
 if __name__ == "__main__":

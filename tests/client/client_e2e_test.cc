@@ -19,6 +19,7 @@ namespace lcplan::client {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 struct CliResult {
@@ -162,6 +163,52 @@ TEST_F(ClientTest, PlanPngIsWritten) {
   const std::string bytes = ReadAll(png);
   ASSERT_GT(bytes.size(), 1000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+TEST_F(ClientTest, PlanSamplesInJsonTextAndCsv) {
+  const std::string args = PlanArgs(300) + " --stop-at-first-solution --sample-period-s 0.5";
+  CliResult r = RunCli("plan --json " + Server() + " " + args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"samples\":[[0,"));
+  EXPECT_THAT(r.out, HasSubstr("],[0.5,"));
+  // Without the option there is no samples key at all.
+  r = RunCli("plan --json " + Server() + " " + PlanArgs(300) + " --stop-at-first-solution");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, Not(HasSubstr("samples")));
+  // Text: a header naming the columns, then one line per sample.
+  r = RunCli("plan " + Server() + " " + args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("samples: time_s x_m y_m theta_rad"));
+  EXPECT_THAT(r.out, HasSubstr("\n  0.500 "));
+  // CSV: the header names the units; rows at 0, 0.5, 1, ...
+  server::TempDir dir;
+  const auto csv = dir.path() / "samples.csv";
+  r = RunCli("plan " + Server() + " " + args + " --csv " + csv.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> rows = Lines(ReadAll(csv));
+  ASSERT_GE(rows.size(), 3u);
+  EXPECT_EQ(rows[0], server_->World().robot.state_dim() == 5
+                         ? "time_s,x_m,y_m,theta_rad,v_left_mps,v_right_mps"
+                         : "time_s,x_m,y_m,theta_rad");
+  EXPECT_EQ(rows[1].substr(0, 2), "0,");
+  EXPECT_EQ(rows[2].substr(0, 4), "0.5,");
+  // --csv needs samples to write.
+  r = RunCli("plan " + Server() + " " + PlanArgs(300) + " --csv " + csv.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--sample-period-s"));
+}
+
+TEST_F(ClientTest, PngAsksForSamplesAndSvgIsWritten) {
+  server::TempDir dir;
+  const auto svg = dir.path() / "plan.svg";
+  const CliResult r = RunCli("plan --json " + Server() + " " + PlanArgs(300) +
+                             " --stop-at-first-solution --map-dir " + LCPLAN_SOURCE_DIR +
+                             "/data/maps --png " + svg.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"samples\":[[0,"));  // every model step, for the true path
+  const std::string bytes = ReadAll(svg);
+  EXPECT_THAT(bytes, HasSubstr("<svg"));
+  EXPECT_THAT(bytes, HasSubstr("<image"));  // the map raster
 }
 
 TEST_F(ClientTest, StreamPrintsImprovementsThenTheFinal) {

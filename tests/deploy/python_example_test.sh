@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # examples/python/lcplan_client.py against a real lcplan-server on 127.0.0.1: it must list the
-# map and model, answer a Predict and plan the Berlin problem to an exact solution, using
+# map and model, answer a Predict and plan the Berlin problem to an exact solution with its
+# samples every second, using
 # deploy/service-config.json; a broken service config must stop it and the C++ client (which
 # must name the file).
 # Usage: python_example_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
@@ -31,6 +32,13 @@ assert len(p["control"]) == 2 and 0.5 - 1e-9 <= p["duration_s"] <= 5.0 + 1e-9, p
 plan = lines[3]["plan"]
 assert plan["outcome"] == "OUTCOME_EXACT_SOLUTION", plan
 assert plan["cost_s"] > 0 and plan["states"] >= 2, plan
+# Samples every 1 s (the example's default): times 0, 1, 2, ..., the last at the trajectory's end.
+s = lines[4]["samples"]
+assert s["columns"] == ["time_s", "x_m", "y_m", "theta_rad", "v_left_mps", "v_right_mps"], s["columns"]
+rows = s["rows"]
+assert len(rows) >= 2 and all(len(r) == 6 for r in rows), rows[:3]
+assert [r[0] for r in rows[:-1]] == [float(k) for k in range(len(rows) - 1)], rows
+assert abs(rows[-1][0] - plan["cost_s"]) < 1e-9 and rows[-2][0] < rows[-1][0] <= rows[-2][0] + 1, rows[-2:]
 PY
 
 echo '{"methodConfig": [{"name": [{"service": "lcplan.v1.Planner"}], "retryPolicy": {"maxAttempts": "many"}}]' \
