@@ -15,14 +15,23 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# address: ASan + UBSan, and any undefined behaviour stops the program (no recovery), so a test
+# fails on it. Run the tests with the suppressions of tests/sanitizers (make test-sanitize does).
 if(LCPLAN_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
 elseif(LCPLAN_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 elseif(NOT LCPLAN_SANITIZE STREQUAL "")
   message(FATAL_ERROR "LCPLAN_SANITIZE must be '', 'address' or 'thread', not '${LCPLAN_SANITIZE}'")
+endif()
+
+# Fuzzers: every target gets libFuzzer's coverage instrumentation (the fuzz entry points link
+# -fsanitize=fuzzer, tests/fuzz/CMakeLists.txt); combine with LCPLAN_SANITIZE=address.
+if(LCPLAN_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

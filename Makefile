@@ -5,7 +5,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test demo bench fuzz models image image-test clean format
+.PHONY: all deps configure build test test-sanitize demo bench fuzz models image image-test clean format
 
 all: build
 
@@ -22,17 +22,25 @@ build: configure
 test: deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
+# The tests under AddressSanitizer + UBSan (whole suite; SANITIZE_TESTS=regex restricts it), then
+# the concurrency tests under ThreadSanitizer, in $(BUILD_DIR)-asan and $(BUILD_DIR)-tsan.
+SANITIZE_TESTS ?=
+test-sanitize: deps build
+	@bash tests/sanitizers/run.sh $(BUILD_DIR) $(JOBS) '$(SANITIZE_TESTS)'
+
 demo: deps build
 	@bash deploy/demo.sh $(BUILD_DIR)
 
 bench: deps build
 	@bash bench/run.sh $(BUILD_DIR)
 
-fuzz: deps
+fuzz: deps build
+	@bash deploy/install-deps.sh --fuzz
 	@cmake -S . -B $(BUILD_DIR)-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DLCPLAN_BUILD_FUZZERS=ON \
-	  -DLCPLAN_BUILD_BENCHMARKS=OFF > /dev/null
+	  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DLCPLAN_BUILD_FUZZERS=ON \
+	  -DLCPLAN_SANITIZE=address -DLCPLAN_BUILD_BENCHMARKS=OFF > /dev/null
 	@cmake --build $(BUILD_DIR)-fuzz -j $(JOBS) --target lcplan-fuzzers
+	@ln -sfn "$(abspath $(BUILD_DIR))/maps" $(BUILD_DIR)-fuzz/maps  # the request path's bundle
 	@bash tests/fuzz/run.sh $(BUILD_DIR)-fuzz
 
 # The server's container image (docker, buildah or podman; deploy/image.sh says how), and its
@@ -53,4 +61,4 @@ format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i
 
 clean:
-	@rm -rf $(BUILD_DIR) $(BUILD_DIR)-fuzz
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR)-fuzz $(BUILD_DIR)-asan $(BUILD_DIR)-tsan

@@ -4,14 +4,17 @@
 # Idempotent: does nothing (and needs no network) when everything is already present.
 # Used by `make test`, `make demo`, CI and the Dockerfile (`--build-only`: what a build needs).
 #
-# Usage: deploy/install-deps.sh [--build-only]
+# Usage: deploy/install-deps.sh [--build-only | --fuzz]   (--fuzz: also clang and libFuzzer, for
+# `make fuzz`; `make test` never needs them)
 set -euo pipefail
 
 BUILD_ONLY=0
+FUZZ=0
 case "${1:-}" in
   "") ;;
   --build-only) BUILD_ONLY=1 ;;
-  *) echo "usage: $0 [--build-only]" >&2; exit 2 ;;
+  --fuzz) FUZZ=1 ;;
+  *) echo "usage: $0 [--build-only | --fuzz]" >&2; exit 2 ;;
 esac
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -41,6 +44,8 @@ TEST_PACKAGES+=(python3-matplotlib ompl-demos)
 node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"
 if ! command -v npm >/dev/null || [ "$node_major" -lt 18 ]; then TEST_PACKAGES+=(nodejs npm); fi
 if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
+# `make fuzz`: clang 14 with its sanitizer and libFuzzer runtimes.
+if [ "$FUZZ" -eq 1 ]; then PACKAGES+=(clang-14 libclang-rt-14-dev); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 
@@ -20,7 +22,54 @@ absl::Status CheckFinite(double v, std::string_view field) {
       absl::StrFormat("%s is %s", field, std::isnan(v) ? "NaN" : "inf"));
 }
 
+absl::Status CheckLength(std::string_view value, int max_bytes, std::string_view field) {
+  if (value.size() <= static_cast<size_t>(max_bytes)) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrFormat("%s is %d bytes long; at most %d", field, value.size(), max_bytes));
+}
+
 }  // namespace
+
+absl::Status CheckPlanRequestBounds(const v1::PlanRequest& request, const RequestLimits& limits) {
+  if (absl::Status s = CheckLength(request.request_id(), limits.max_request_id_bytes, "request_id");
+      !s.ok()) {
+    return s;
+  }
+  for (const char c : request.request_id()) {
+    if (c < 0x20 || c > 0x7e) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("request_id contains byte 0x%02x; only printable ASCII is allowed",
+                          static_cast<unsigned char>(c)));
+    }
+  }
+  for (auto [value, field] :
+       {std::pair{&request.map(), "map"}, std::pair{&request.model(), "model"},
+        std::pair{&request.planner(), "planner"}}) {
+    if (absl::Status s = CheckLength(*value, limits.max_name_bytes, field); !s.ok()) return s;
+  }
+  if (request.planner_params_size() > limits.max_planner_params) {
+    return absl::InvalidArgumentError(absl::StrFormat("planner_params has %d entries; at most %d",
+                                                      request.planner_params_size(),
+                                                      limits.max_planner_params));
+  }
+  for (const auto& [key, value] : request.planner_params()) {
+    if (absl::Status s = CheckLength(key, limits.max_param_key_bytes, "planner_params key");
+        !s.ok()) {
+      return s;
+    }
+    if (absl::Status s = CheckLength(value, limits.max_param_value_bytes,
+                                     absl::StrCat("planner_params[", key, "]"));
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckPredictRequestBounds(const v1::PredictRequest& request,
+                                       const RequestLimits& limits) {
+  return CheckLength(request.model(), limits.max_name_bytes, "model");
+}
 
 std::vector<std::string> StateNames(const dynamics::Robot& robot) {
   std::vector<std::string> names = {"x_m", "y_m", "theta_rad"};

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "lcplan/dynamics/dynamics.h"
 #include "lcplan/plan/plan.h"
@@ -38,6 +39,23 @@ struct SamplePeriod {
   int period_steps = 0;
   bool on() const { return period_steps > 0; }
 };
+
+// Size bounds on the free-form request fields, so no request can make the server echo or log
+// megabytes. Each is declared here once with its default.
+struct RequestLimits {
+  int max_request_id_bytes = 128;  // printable ASCII (0x20..0x7e) only: it is logged verbatim
+  int max_name_bytes = 128;        // map, model, planner
+  int max_planner_params = 32;
+  int max_param_key_bytes = 64;
+  int max_param_value_bytes = 256;
+};
+
+// INVALID_ARGUMENT naming the first field of `request` outside `limits`; OK otherwise. Checked
+// before anything else reads the request (names are looked up, ids are logged after this).
+absl::Status CheckPlanRequestBounds(const v1::PlanRequest& request,
+                                    const RequestLimits& limits = {});
+absl::Status CheckPredictRequestBounds(const v1::PredictRequest& request,
+                                       const RequestLimits& limits = {});
 
 // Names of the state / control vector entries for the robot's system, with units.
 std::vector<std::string> StateNames(const dynamics::Robot& robot);

@@ -46,6 +46,10 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
                  "kept back from the client deadline for sending the answer, ms")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--deadline-margin-fraction", o.deadline_margin_fraction,
+                 "and this share of the time left, also kept back")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.5));
   app.add_option("--keepalive-time-ms", o.keepalive_time_ms,
                  "keepalive ping interval to idle clients, ms")
       ->capture_default_str();

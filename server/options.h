@@ -29,6 +29,10 @@ struct ServerOptions {
   // Time kept back from the client's deadline for validation, serialisation and the network,
   // milliseconds.
   double deadline_margin_ms = 10.0;
+  // And this share of the time left at arrival, kept back as well: the answer's tail (tree
+  // teardown, serialisation, a descheduled worker on a busy machine) grows with the plan.
+  // lcplan-bench-deadline measures what is needed.
+  double deadline_margin_fraction = 0.02;
   // Keepalive pings to idle clients, and how long to wait for the ack (gRFC A8 / keepalive.md).
   int keepalive_time_ms = 60000;
   int keepalive_timeout_ms = 20000;

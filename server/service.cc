@@ -41,12 +41,19 @@ std::string_view LimitName(BudgetLimit limit) {
   return "?";
 }
 
+// A request's name field as logged: the first RequestLimits::max_name_bytes bytes (a request
+// refused for a longer name is still logged, clipped).
+std::string_view Clipped(std::string_view name) {
+  return name.substr(0, RequestLimits{}.max_name_bytes);
+}
+
 // The per-request log fields of a plan call.
 std::string DescribePlan(const v1::PlanRequest& request, const PlanJob& job,
                          const v1::PlanResponse* response) {
-  std::string out = absl::StrFormat("id=%s map=%s model=%s planner=%s budget_ms=%g",
-                                    job.request_id.empty() ? "-" : job.request_id, request.map(),
-                                    request.model(), request.planner(), request.budget_ms());
+  std::string out =
+      absl::StrFormat("id=%s map=%s model=%s planner=%s budget_ms=%g",
+                      job.request_id.empty() ? "-" : job.request_id, Clipped(request.map()),
+                      Clipped(request.model()), Clipped(request.planner()), request.budget_ms());
   if (job.budget.budget_ms > 0) {
     absl::StrAppendFormat(&out, " effective_ms=%.1f limit=%s", job.budget.budget_ms,
                           LimitName(job.budget.limit));
@@ -205,6 +212,11 @@ grpc::Status PlannerService::TrySubmit(WorkerPool::Task task) {
 
 grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
                                      const v1::PlanRequest& request, PlanJob* job) {
+  // Bounds first: nothing reads (or logs) a field before its size is checked.
+  if (absl::Status bounds = CheckPlanRequestBounds(request); !bounds.ok()) {
+    metrics_->Rejected(RejectReason::kInvalidArgument);
+    return ToGrpcStatus(bounds);
+  }
   job->request_id = request.request_id().empty() ? NewRequestId() : request.request_id();
   const std::shared_ptr<const Catalog> catalog = catalog_.load();
   if (catalog == nullptr || draining_.load()) {
@@ -237,9 +249,9 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   }
   job->query = *std::move(valid);
   job->samples = *samples;
-  job->budget =
-      ComputeBudget(job->query->query().budget_ms, options_.max_budget_ms,
-                    options_.deadline_margin_ms, ctx.deadline(), std::chrono::system_clock::now());
+  job->budget = ComputeBudget(job->query->query().budget_ms, options_.max_budget_ms,
+                              options_.deadline_margin_ms, ctx.deadline(),
+                              std::chrono::system_clock::now(), options_.deadline_margin_fraction);
   if (job->budget.budget_ms <= 0.0) {
     metrics_->Rejected(RejectReason::kDeadline);
     return ToGrpcStatus(absl::DeadlineExceededError(absl::StrFormat(
@@ -328,6 +340,9 @@ grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
                                        v1::PredictResponse* response) {
   const std::shared_ptr<const Catalog> catalog = catalog_.load();
   if (catalog == nullptr || draining_.load()) return Unavailable();
+  if (absl::Status bounds = CheckPredictRequestBounds(request); !bounds.ok()) {
+    return ToGrpcStatus(bounds);
+  }
   const ModelEntry* model = catalog->FindModel(request.model());
   if (model == nullptr) {
     return ToGrpcStatus(absl::NotFoundError(absl::StrFormat(
@@ -379,7 +394,8 @@ grpc::ServerUnaryReactor* PlannerService::Predict(grpc::CallbackServerContext* c
   const grpc::Status status = DoPredict(*request, response);
   if (status.ok()) metrics_->PredictServed(SecondsSince(received));
   Finished(Method::kPredict, status, received, [&] {
-    return absl::StrFormat("model=%s queries=%d", request->model(), request->queries_size());
+    return absl::StrFormat("model=%s queries=%d", Clipped(request->model()),
+                           request->queries_size());
   });
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   reactor->Finish(status);

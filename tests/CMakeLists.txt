@@ -20,6 +20,4 @@ add_test(NAME ctest_timeouts_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/ctest_timeouts_test.py
                  ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(ctest_timeouts_test PROPERTIES TIMEOUT 120)
-if(LCPLAN_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
-endif()
+add_subdirectory(fuzz)

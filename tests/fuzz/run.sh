@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# `make fuzz`: runs every libFuzzer target in BUILD_DIR/fuzz for FUZZ_SECONDS (default 30) each,
-# seeded from the shipped maps and models so the fuzzers start from valid inputs. A crash stops
-# the run with a non-zero exit and leaves the reproducer (crash-*) in BUILD_DIR/fuzz/artifacts.
+# `make fuzz`: runs every libFuzzer target in BUILD_DIR/fuzz (lcplan-fuzz-*) for FUZZ_SECONDS
+# (default 30) each, starting from its committed seed corpus (tests/fuzz/corpus/<target>) plus the
+# shipped maps, models and small bundles, and prints each target's executions. A crash stops the
+# run with a non-zero exit and leaves the reproducer (crash-*) in BUILD_DIR/fuzz/artifacts; add it
+# to tests/fuzz/corpus/<target>/ so that ctest replays it from then on.
 set -euo pipefail
 build_dir=${1:-build-fuzz}
 seconds=${FUZZ_SECONDS:-30}
@@ -10,18 +12,30 @@ shopt -s nullglob
 fuzzers=("$build_dir"/fuzz/lcplan-fuzz-*)
 [ ${#fuzzers[@]} -gt 0 ] || { echo "fuzz: no fuzz targets in $build_dir/fuzz" >&2; exit 1; }
 mkdir -p "$build_dir/fuzz/artifacts"
+summary=()
 for fuzzer in "${fuzzers[@]}"; do
   name=$(basename "$fuzzer")
+  target=${name#lcplan-fuzz-}
   corpus="$build_dir/fuzz/corpus/$name"
   mkdir -p "$corpus"
-  case "$name" in
-    *map-parser*) cp -n "$root"/data/maps/*_256.map "$corpus"/ 2>/dev/null || true ;;
-    *bundle*) for m in "$build_dir"/maps/*_256.lcmap "$root"/build/maps/*_256.lcmap; do
-                cp -n "$m" "$corpus"/ 2>/dev/null || true; done ;;
-    *model*) cp -n "$root"/models/*.lcm "$corpus"/ 2>/dev/null || true ;;
+  for seed in "$root/tests/fuzz/corpus/$target"/*; do cp -n "$seed" "$corpus"/; done
+  case "$target" in
+    map-parser) cp -n "$root"/data/maps/*_256.map "$corpus"/ ;;
+    model-loader) cp -n "$root"/models/*.lcm "$corpus"/ ;;
   esac
   echo "== $name (${seconds}s, corpus $corpus)"
-  "$fuzzer" -max_total_time="$seconds" -max_len=1100000 -rss_limit_mb=4096 \
-    -artifact_prefix="$build_dir/fuzz/artifacts/" "$corpus"
+  log="$build_dir/fuzz/$name.log"
+  status=0
+  "$fuzzer" -max_total_time="$seconds" -max_len=1100000 -rss_limit_mb=4096 -print_final_stats=1 \
+    -artifact_prefix="$build_dir/fuzz/artifacts/" "$corpus" > "$log" 2>&1 || status=$?
+  grep -E '^(#[0-9]+ +(INITED|DONE)|stat::number_of_executed_units|SUMMARY)' "$log" || true
+  if [ "$status" -ne 0 ]; then
+    tail -40 "$log" >&2
+    echo "fuzz: $name failed (exit $status); log $log, reproducer in $build_dir/fuzz/artifacts" >&2
+    exit "$status"
+  fi
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  summary+=("$name executions=${execs:-?}")
 done
+printf 'fuzz: %s\n' "${summary[@]}"
 echo "fuzz: every target ran ${seconds}s without a crash"

@@ -2,8 +2,10 @@
 // metrics exposition.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "gtest/gtest.h"
 #include "prometheus/text_serializer.h"
@@ -84,7 +86,50 @@ TEST(BudgetTest, SmallestTermWins) {
   EXPECT_DOUBLE_EQ(b.budget_ms, 1000);
   b = ComputeBudget(5000, 10000, 10, now + milliseconds(200), now);
   EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
-  EXPECT_NEAR(b.budget_ms, 190, 1e-6);
+  EXPECT_NEAR(b.budget_ms, 200 - 10 - TimeoutRoundingMs(200), 1e-6);
+}
+
+// gRPC C-core's grpc-timeout encoding, written out independently: the timeout in whole ms
+// rounded up to three significant figures.
+double SentTimeoutMs(double client_ms) {
+  double step = 1;
+  while (client_ms >= 1000 * step) step *= 10;
+  return std::ceil(client_ms / step) * step;
+}
+
+// For client timeouts from 1 ms to 1000 s (including just past each step boundary, where the
+// rounding is largest), measured from a clock up to 1 ms stale, and up to 1 % of transit time
+// spent before the server looks: the allowance covers the whole rounding, and costs at most
+// about 1 % of the time left.
+TEST(BudgetTest, RoundingAllowanceCoversTheTimeoutHeaderAtEveryLength) {
+  std::vector<double> timeouts_ms = {1,    50,     299.5,   999.2, 1000.2, 1005,  1200,     2000,
+                                     2345, 9990.5, 10000.5, 10050, 59999,  60000, 100000.5, 999999};
+  for (double t = 1.0; t < 1e6; t *= 1.37) timeouts_ms.push_back(t);
+  for (double true_ms : timeouts_ms) {
+    const double sent_ms = SentTimeoutMs(std::ceil(true_ms + 1.0));  // stale clock: +1 ms
+    for (double transit_ms : {0.0, 0.5, sent_ms * 0.01}) {
+      const double left_ms = sent_ms - transit_ms;
+      EXPECT_GE(TimeoutRoundingMs(left_ms), sent_ms - true_ms)
+          << "timeout " << true_ms << " ms sent as " << sent_ms << " ms";
+      EXPECT_LE(TimeoutRoundingMs(left_ms), left_ms * 0.011 + 2.0) << left_ms;
+    }
+  }
+}
+
+TEST(BudgetTest, DeadlineTermSubtractsMarginAndRounding) {
+  const auto now = std::chrono::system_clock::now();
+  // A 2 s call arrives announcing 2010 ms (its 2001 ms timeout rounded up to 10 ms).
+  const EffectiveBudget b = ComputeBudget(60000, 60000, 10, now + milliseconds(2010), now);
+  EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
+  EXPECT_NEAR(b.budget_ms, 2010 - 10 - 11, 1e-6);
+  EXPECT_LT(b.budget_ms + 10, 2000);
+}
+
+TEST(BudgetTest, MarginFractionGrowsWithTheTimeLeft) {
+  const auto now = std::chrono::system_clock::now();
+  const EffectiveBudget b = ComputeBudget(60000, 60000, 10, now + milliseconds(60000), now, 0.02);
+  EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
+  EXPECT_NEAR(b.budget_ms, 60000 - 10 - 1200 - 101, 1e-6);
 }
 
 TEST(BudgetTest, DeadlineInsideMarginLeavesNothing) {

@@ -1,6 +1,6 @@
 // Concurrency: 8 plans at once plus a loop of Predict calls, all on one in-process server; the
 // answers must equal those of the same requests run alone.
-// Run under ThreadSanitizer with LCPLAN_SANITIZE=thread.
+// make test-sanitize runs it under ThreadSanitizer.
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -11,29 +11,8 @@
 #include "server/convert.h"
 #include "tests/support/loopback_server.h"
 
-#if defined(__SANITIZE_THREAD__)
-// gRPC, Abseil and Protobuf come precompiled from Debian, without TSan instrumentation: the
-// synchronisation inside them (absl::Mutex on futexes, gpr atomics, completion queues) is
-// invisible to TSan, so every hand-over of a call, reactor or message between threads that gRPC
-// orders shows as a race (~870 reports per run, e.g. a stream reactor built on one gRPC thread
-// and deleted in OnDone on another). Reports with a frame in those libraries are suppressed.
-// Limitation: this also hides races in lcplan code whose stack runs through gRPC (reactions);
-// races between lcplan's own threads outside gRPC stacks (worker pool, planner, client) still
-// show and fail the test.
-extern "C" const char* __tsan_default_suppressions() {
-  return "called_from_lib:libgrpc.so.29\n"
-         "called_from_lib:libgpr.so.29\n"
-         "called_from_lib:libgrpc++.so.1.51\n"
-         "called_from_lib:libprotobuf.so.32\n"
-         "race:libgrpc.so.29\n"
-         "race:libgpr.so.29\n"
-         "race:libgrpc++.so.1.51\n"
-         "race:libgrpc++_reflection.so.1.51\n"
-         "race:libprotobuf.so.32\n"
-         "race:libabsl_\n"
-         "deadlock:libabsl_\n";
-}
-#endif
+// Under ThreadSanitizer (make test-sanitize) Debian's uninstrumented gRPC, Abseil and Protobuf
+// are suppressed by tests/sanitizers/tsan.supp, which says why.
 
 namespace lcplan::server {
 namespace {

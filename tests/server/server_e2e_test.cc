@@ -16,9 +16,11 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
@@ -480,7 +482,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadPlanRow{"UnknownMap", [](v1::PlanRequest* r) { r->set_map("Atlantis"); },
                    grpc::StatusCode::NOT_FOUND, "Atlantis"},
         BadPlanRow{"UnknownModel", [](v1::PlanRequest* r) { r->set_model("third_order"); },
-                   grpc::StatusCode::NOT_FOUND, "third_order"}),
+                   grpc::StatusCode::NOT_FOUND, "third_order"},
+        // Field bounds (server/convert.h RequestLimits), checked before any lookup.
+        BadPlanRow{"RequestIdOneMegabyte",
+                   [](v1::PlanRequest* r) { r->set_request_id(std::string(1 << 20, 'a')); },
+                   grpc::StatusCode::INVALID_ARGUMENT, "request_id is 1048576 bytes long"},
+        BadPlanRow{"RequestIdNewline", [](v1::PlanRequest* r) { r->set_request_id("a\nb"); },
+                   grpc::StatusCode::INVALID_ARGUMENT, "request_id contains byte 0x0a"},
+        BadPlanRow{"MapNameTooLong", [](v1::PlanRequest* r) { r->set_map(std::string(129, 'm')); },
+                   grpc::StatusCode::INVALID_ARGUMENT, "map is 129 bytes long; at most 128"},
+        BadPlanRow{"ModelNameTooLong",
+                   [](v1::PlanRequest* r) { r->set_model(std::string(100000, 'x')); },
+                   grpc::StatusCode::INVALID_ARGUMENT, "model is 100000 bytes long"},
+        BadPlanRow{"PlannerNameTooLong",
+                   [](v1::PlanRequest* r) { r->set_planner(std::string(200, 'p')); },
+                   grpc::StatusCode::INVALID_ARGUMENT, "planner is 200 bytes long"},
+        BadPlanRow{"TooManyPlannerParams",
+                   [](v1::PlanRequest* r) {
+                     for (int i = 0; i < 33; ++i)
+                       (*r->mutable_planner_params())[absl::StrCat("p", i)] = "1";
+                   },
+                   grpc::StatusCode::INVALID_ARGUMENT, "planner_params has 33 entries; at most 32"},
+        BadPlanRow{
+            "PlannerParamKeyTooLong",
+            [](v1::PlanRequest* r) { (*r->mutable_planner_params())[std::string(65, 'k')] = "1"; },
+            grpc::StatusCode::INVALID_ARGUMENT, "planner_params key is 65 bytes long"},
+        BadPlanRow{
+            "PlannerParamValueTooLong",
+            [](v1::PlanRequest*
+                   r) { (*r->mutable_planner_params())["use_pruning"] = std::string(257, '1'); },
+            grpc::StatusCode::INVALID_ARGUMENT,
+            "planner_params[use_pruning] is 257 bytes long; at most 256"}),
     [](const ::testing::TestParamInfo<BadPlanRow>& info) { return info.param.name; });
 
 TEST_F(ServerTest, PredictStatusRows) {
@@ -516,6 +548,11 @@ TEST_F(ServerTest, PredictStatusRows) {
   s = call(r);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("at most 4096"));
+  r = good;
+  r.set_model(std::string(1 << 20, 'm'));
+  s = call(r);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("model is 1048576 bytes long; at most 128"));
   EXPECT_TRUE(call(good).ok());
 }
 
@@ -584,9 +621,27 @@ TEST_F(ServerTest, DeadlineShorterThanBudgetCutsTheBudget) {
       },
       limit_ms);
   EXPECT_LE(latency, limit_ms);
-  // gRPC sends the deadline as a timeout rounded up to whole units, hence the 2 ms slack.
-  EXPECT_LE(response.statistics().effective_budget_ms(), 300 - 10 + 2);
+  // 300 ms less the 10 ms margin and 2 % (6 ms).
+  EXPECT_LE(response.statistics().effective_budget_ms(), 300 - 10 - 6);
   EXPECT_GT(response.statistics().effective_budget_ms(), 200);
+}
+
+// Deadlines over a second arrive coarsened (the grpc-timeout header keeps three significant
+// figures, rounded up: a 2 s call is announced as 2010 ms); the server still answers before the
+// client's deadline. 2000 ms is the worst case of its decade (the whole 10 ms step is lost).
+TEST_F(ServerTest, DeadlinesOverASecondAreAnsweredInTime) {
+  for (double deadline_ms : {1005.0, 2000.0, 2345.0}) {
+    v1::PlanRequest request = Request("dirt_ma", 60000);
+    v1::PlanResponse response;
+    grpc::Status status;
+    for (int attempt = 0; attempt < 2; ++attempt) {  // one retry: the machine may be loaded
+      status = Plan(request, &response, deadline_ms);
+      if (status.ok()) break;
+    }
+    ASSERT_TRUE(status.ok()) << "deadline " << deadline_ms << " ms: " << status.error_message();
+    EXPECT_LT(response.statistics().effective_budget_ms(), deadline_ms * 0.98 - 10) << deadline_ms;
+    EXPECT_GT(response.statistics().effective_budget_ms(), deadline_ms * 0.98 - 60) << deadline_ms;
+  }
 }
 
 // The client sees DEADLINE_EXCEEDED whatever the server does; the server's counters show that it
@@ -674,6 +729,49 @@ TEST_F(ServerTest, CancellationFreesTheWorkerWithin20Ms) {
     EXPECT_LE(freed_ms, limit_ms) << planner;
   }
   ExpectStillServes();
+}
+
+// ---- Admission: a slot is free once its answer is out. ----
+
+// With --max-inflight 2, one client planning in a loop and a second one sending plan after plan
+// (each cut short by its deadline) never find both slots taken after an answer: the second
+// client's previous plan has released its slot before its answer reached the client.
+TEST_F(ServerTest, AnsweredPlanHasFreedItsSlot) {
+  std::atomic<bool> stop{false};
+  std::atomic<int> loop_calls{0};
+  std::thread looper([&] {
+    auto stub = server_->NewStub();
+    const v1::PlanRequest r = Request("dirt_ma", 100);
+    for (int i = 0; i < 1000 && !stop.load(); ++i) {
+      grpc::ClientContext ctx;
+      SetDeadlineMs(&ctx, 30000);
+      v1::PlanResponse response;
+      const grpc::StatusCode code = stub->Plan(&ctx, r, &response).error_code();
+      // Refused only while the other client's late (DEADLINE_EXCEEDED) plan is finishing.
+      EXPECT_TRUE(code == grpc::StatusCode::OK || code == grpc::StatusCode::RESOURCE_EXHAUSTED);
+      ++loop_calls;
+    }
+  });
+  WaitFor([&] { return server_->server().metrics().inflight_plans().Value() >= 1; }, 5000);
+  std::map<grpc::StatusCode, int> codes_after_ok;
+  int ok = 0;
+  bool previous_ok = false;
+  const v1::PlanRequest r = Request("dirt_ma", 5000);
+  for (int i = 0; i < 24; ++i) {
+    v1::PlanResponse response;
+    const grpc::Status st = Plan(r, &response, /*deadline_ms=*/120);
+    // The contract is about answered calls: after an OK answer the next call is admitted. (After
+    // a late answer, DEADLINE_EXCEEDED at the client, the server may still be finishing that
+    // plan.)
+    if (previous_ok) codes_after_ok[st.error_code()]++;
+    previous_ok = st.ok();
+    ok += st.ok() ? 1 : 0;
+  }
+  stop = true;
+  looper.join();
+  EXPECT_EQ(codes_after_ok[grpc::StatusCode::RESOURCE_EXHAUSTED], 0);
+  EXPECT_GE(ok, 12) << "most answers in time";
+  EXPECT_GT(loop_calls.load(), 2);
 }
 
 // ---- Streaming. ----

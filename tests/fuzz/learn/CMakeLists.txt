@@ -1,1 +1,2 @@
-lcplan_fuzzer(learn_model_loader_fuzz SOURCES model_loader_fuzz.cc DEPS lcplan_learn)
+lcplan_fuzzer(model-loader SOURCES model_loader_fuzzer.cc DEPS lcplan_learn
+              CORPUS ${PROJECT_SOURCE_DIR}/models)

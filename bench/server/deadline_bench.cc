@@ -1,0 +1,230 @@
+// lcplan-bench-deadline: the deadline contract. Plans whose budget (60 s, the server maximum) is
+// longer than the client's deadline must be answered OK before that deadline, at every deadline
+// length. For each deadline in --deadlines-ms it sends max(2, min(40, --seconds-per-deadline /
+// deadline)) plans to an in-process server on 127.0.0.1, --concurrency at a time, once with the
+// machine otherwise idle and once with --busy-threads threads spinning (both cores busy). Prints
+// one JSON line: per condition and deadline the calls, OK answers, misses (not OK, or the answer
+// after the deadline), p50/p99/max of (answer time - deadline) (negative: early), the largest
+// amount by which the server's view of the deadline exceeded the client's (derived from the
+// effective budget; TimeoutRoundingMs in server/budget.h is what the server allows for it) and
+// p99 of the time from the planner's stop to the answer.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <ompl/util/Console.h>
+
+#include "CLI/CLI.hpp"
+#include "client/json.h"
+#include "client/stats.h"
+#include "server/budget.h"
+#include "tests/support/loopback_server.h"
+
+namespace lcplan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Flags {
+  std::string models_dir = "models";
+  std::string maps_dir = "build/maps";
+  std::string model = "second_order";
+  std::string map = "Berlin_1_512";
+  std::string planner = "dirt_ma";
+  std::vector<double> deadlines_ms = {50, 100, 300, 1005, 2000, 2345, 5000, 10050, 30000, 60000};
+  double seconds_per_deadline = 20.0;  // calls per deadline ~ this / deadline, in [2, 40]
+  int concurrency = 2;
+  int busy_threads = 2;
+  std::vector<std::string> conditions = {"idle", "busy"};
+};
+
+struct Call {
+  double deadline_ms = 0;
+  v1::PlanRequest request;
+  bool ok = false;
+  double answer_minus_deadline_ms = 0;
+  double server_view_late_ms = 0;  // server's time left on arrival - the client's
+  double after_plan_ms = 0;        // answer time - planner elapsed time
+};
+
+int CallsFor(double deadline_ms, double seconds_per_deadline) {
+  return std::clamp(static_cast<int>(seconds_per_deadline * 1e3 / deadline_ms), 2, 40);
+}
+
+void RunCall(v1::Planner::Stub* stub, const server::ServerOptions& options, Call* c) {
+  grpc::ClientContext ctx;
+  const auto sent_wall = std::chrono::system_clock::now();
+  const Clock::time_point sent = Clock::now();
+  ctx.set_deadline(sent_wall +
+                   std::chrono::microseconds(static_cast<int64_t>(c->deadline_ms * 1e3)));
+  v1::PlanResponse response;
+  const grpc::Status status = stub->Plan(&ctx, c->request, &response);
+  const double answer_ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+  c->answer_minus_deadline_ms = answer_ms - c->deadline_ms;
+  c->ok = status.ok() && answer_ms < c->deadline_ms;
+  if (!status.ok()) return;
+  // effective = left - margin - TimeoutRoundingMs(left): recover `left`, the server's view.
+  const double effective = response.statistics().effective_budget_ms();
+  const double kept = effective + options.deadline_margin_ms;
+  double left = kept / (1.0 - options.deadline_margin_fraction);
+  left += server::TimeoutRoundingMs(left + server::TimeoutRoundingMs(left));
+  c->server_view_late_ms = left - c->deadline_ms;
+  c->after_plan_ms = answer_ms - response.statistics().elapsed_s() * 1e3;
+}
+
+// Runs `calls` (longest first, so the long ones overlap) on `concurrency` threads.
+void RunAll(server::LoopbackServer& s, const server::ServerOptions& options,
+            std::vector<Call>* calls, int concurrency) {
+  std::sort(calls->begin(), calls->end(),
+            [](const Call& a, const Call& b) { return a.deadline_ms > b.deadline_ms; });
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < concurrency; ++t) {
+    threads.emplace_back([&] {
+      auto stub = s.NewStub();
+      for (size_t i = next++; i < calls->size(); i = next++)
+        RunCall(stub.get(), options, &(*calls)[i]);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+}
+
+void Report(const std::vector<Call>& calls, client::JsonWriter* json) {
+  std::map<double, std::vector<const Call*>> by_deadline;
+  for (const Call& c : calls) by_deadline[c.deadline_ms].push_back(&c);
+  std::vector<double> all;
+  uint64_t misses = 0;
+  json->Key("by_deadline").BeginArray();
+  for (const auto& [deadline, group] : by_deadline) {
+    std::vector<double> over, after;
+    uint64_t ok = 0;
+    double late_max = -1e9;
+    for (const Call* c : group) {
+      over.push_back(c->answer_minus_deadline_ms);
+      all.push_back(c->answer_minus_deadline_ms);
+      if (c->ok) {
+        ++ok;
+        after.push_back(c->after_plan_ms);
+        late_max = std::max(late_max, c->server_view_late_ms);
+      }
+    }
+    misses += group.size() - ok;
+    const client::Summary o = client::Summarize(over), a = client::Summarize(after);
+    json->BeginObject().Key("deadline_ms").Number(deadline).Key("calls").Uint(group.size());
+    json->Key("ok").Uint(ok).Key("misses").Uint(group.size() - ok);
+    json->Key("answer_minus_deadline_p50_ms").Number(o.p50);
+    json->Key("answer_minus_deadline_p99_ms").Number(o.p99);
+    json->Key("answer_minus_deadline_max_ms").Number(o.max);
+    json->Key("server_view_late_max_ms").Number(ok > 0 ? late_max : 0);
+    json->Key("after_plan_p99_ms").Number(a.p99);
+    json->EndObject();
+  }
+  json->EndArray();
+  const client::Summary s = client::Summarize(all);
+  json->Key("calls").Uint(calls.size()).Key("misses").Uint(misses);
+  json->Key("ok_share").Number(calls.empty() ? 0 : 1.0 - double(misses) / calls.size());
+  json->Key("answer_minus_deadline_p50_ms").Number(s.p50);
+  json->Key("answer_minus_deadline_p99_ms").Number(s.p99);
+  json->Key("target_ok_share").Number(0.99);
+}
+
+// Spins `threads` threads until destroyed: keeps every core busy.
+class BusyCores {
+ public:
+  explicit BusyCores(int threads) {
+    for (int i = 0; i < threads; ++i) {
+      threads_.emplace_back([this] {
+        volatile double x = 1.0;
+        while (!stop_.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+      });
+    }
+  }
+  ~BusyCores() {
+    stop_ = true;
+    for (std::thread& t : threads_) t.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+};
+
+int Run(const Flags& f) {
+  server::ServerOptions options;
+  options.max_inflight = std::max(2, f.concurrency);
+  options.log_requests = false;
+  auto started = server::LoopbackServer::Start({f.model, f.map, f.models_dir, f.maps_dir}, options);
+  if (!started.ok()) {
+    std::fprintf(stderr, "lcplan-bench-deadline: %s\n",
+                 std::string(started.status().message()).c_str());
+    return 1;
+  }
+  server::LoopbackServer& s = **started;
+  const std::vector<plan::Problem> problems = s.Problems(8, 42, 20.0);
+  if (problems.empty()) {
+    std::fprintf(stderr, "lcplan-bench-deadline: no problems on %s\n", f.map.c_str());
+    return 1;
+  }
+  client::JsonWriter json;
+  json.BeginObject();
+  json.Key("map").String(f.map).Key("model").String(f.model).Key("planner").String(f.planner);
+  json.Key("hardware_threads").Uint(std::thread::hardware_concurrency());
+  json.Key("concurrency").Int(f.concurrency).Key("budget_ms").Number(options.max_budget_ms);
+  json.Key("deadline_margin_ms").Number(options.deadline_margin_ms);
+  json.Key("deadline_margin_fraction").Number(options.deadline_margin_fraction);
+  for (const std::string& condition : f.conditions) {
+    std::vector<Call> calls;
+    for (double d : f.deadlines_ms) {
+      for (int i = 0; i < CallsFor(d, f.seconds_per_deadline); ++i) {
+        Call c;
+        c.deadline_ms = d;
+        c.request = s.Request(problems[calls.size() % problems.size()], f.planner,
+                              options.max_budget_ms, 1000 + calls.size());
+        calls.push_back(std::move(c));
+      }
+    }
+    {
+      BusyCores busy(condition == "busy" ? f.busy_threads : 0);
+      RunAll(s, options, &calls, f.concurrency);
+    }
+    json.Key(condition).BeginObject();
+    Report(calls, &json);
+    json.EndObject();
+  }
+  json.EndObject();
+  std::printf("%s\n", json.str().c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace lcplan
+
+int main(int argc, char** argv) {
+  CLI::App app{"lcplan-bench-deadline: plans answered before client deadlines of 50 ms to 60 s"};
+  lcplan::Flags f;
+  app.add_option("--models", f.models_dir)->capture_default_str();
+  app.add_option("--maps", f.maps_dir)->capture_default_str();
+  app.add_option("--model", f.model)->capture_default_str();
+  app.add_option("--map", f.map)->capture_default_str();
+  app.add_option("--planner", f.planner)->capture_default_str();
+  app.add_option("--deadlines-ms", f.deadlines_ms)->delimiter(',')->capture_default_str();
+  app.add_option("--seconds-per-deadline", f.seconds_per_deadline,
+                 "calls per deadline = this / deadline, clamped to [2, 40]")
+      ->capture_default_str();
+  app.add_option("--concurrency", f.concurrency)->capture_default_str();
+  app.add_option("--busy-threads", f.busy_threads)->capture_default_str();
+  app.add_option("--conditions", f.conditions, "idle and/or busy")
+      ->delimiter(',')
+      ->capture_default_str();
+  bool json = true;
+  app.add_flag("--json", json, "accepted for symmetry: the output is always one JSON line");
+  CLI11_PARSE(app, argc, argv);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  return lcplan::Run(f);
+}
