@@ -157,15 +157,6 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
   return 0;
 }
 
-std::string PlanJson(const v1::PlanResponse& response, double latency_ms) {
-  JsonWriter json;
-  json.BeginObject();
-  PlanResponseFields(response, &json);
-  json.Key("latency_ms").Number(latency_ms);
-  json.EndObject();
-  return json.str();
-}
-
 }  // namespace
 
 int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
@@ -193,14 +184,7 @@ int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
       const std::string name =
           grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
       if (common.json) {
-        PrintLine(JsonWriter()
-                      .BeginObject()
-                      .Key("service")
-                      .String(flags.service)
-                      .Key("status")
-                      .String(name)
-                      .EndObject()
-                      .str());
+        PrintLine(HealthJson(flags.service, name));
       } else {
         PrintLine(flags.service + ": " + name);
       }
@@ -219,33 +203,7 @@ int RunMaps(const CommonFlags& common) {
                                    kDefaultDeadlineMs, v1::ListMapsRequest(), &response);
   if (!status.ok()) return RpcFailed(status);
   if (common.json) {
-    JsonWriter json;
-    json.BeginObject().Key("maps").BeginArray();
-    for (const v1::MapInfo& m : response.maps()) {
-      json.BeginObject()
-          .Key("name")
-          .String(m.name())
-          .Key("width_cells")
-          .Uint(m.width_cells())
-          .Key("height_cells")
-          .Uint(m.height_cells())
-          .Key("resolution_m")
-          .Number(m.resolution_m())
-          .Key("width_m")
-          .Number(m.width_m())
-          .Key("height_m")
-          .Number(m.height_m())
-          .Key("radius_m")
-          .Number(m.radius_m())
-          .Key("free_cells")
-          .Uint(m.free_cells())
-          .Key("medial_axis_nodes")
-          .Uint(m.medial_axis_nodes())
-          .Key("medial_axis_edges")
-          .Uint(m.medial_axis_edges())
-          .EndObject();
-    }
-    PrintLine(json.EndArray().EndObject().str());
+    PrintLine(MapsJson(response));
     return 0;
   }
   for (const v1::MapInfo& m : response.maps()) {
@@ -271,38 +229,7 @@ int RunModels(const CommonFlags& common) {
                                    kDefaultDeadlineMs, v1::ListModelsRequest(), &response);
   if (!status.ok()) return RpcFailed(status);
   if (common.json) {
-    JsonWriter json;
-    json.BeginObject().Key("models").BeginArray();
-    for (const v1::ModelInfo& m : response.models()) {
-      json.BeginObject().Key("name").String(m.name()).Key("system").String(m.system());
-      json.Key("state_names").BeginArray();
-      for (const std::string& s : m.state_names()) json.String(s);
-      json.EndArray().Key("control_names").BeginArray();
-      for (const std::string& s : m.control_names()) json.String(s);
-      json.EndArray();
-      json.Key("control_min").Numbers({m.control_min().begin(), m.control_min().end()});
-      json.Key("control_max").Numbers({m.control_max().begin(), m.control_max().end()});
-      json.Key("track_width_m")
-          .Number(m.track_width_m())
-          .Key("wheel_speed_max_mps")
-          .Number(m.wheel_speed_max_mps())
-          .Key("step_s")
-          .Number(m.step_s())
-          .Key("t_min_s")
-          .Number(m.t_min_s())
-          .Key("t_max_s")
-          .Number(m.t_max_s())
-          .Key("parameters")
-          .Uint(m.parameters())
-          .Key("validation_loss")
-          .Number(m.validation_loss())
-          .Key("footprint_radius_m")
-          .Number(m.footprint_radius_m())
-          .Key("robot_name")
-          .String(m.robot_name())
-          .EndObject();
-    }
-    PrintLine(json.EndArray().EndObject().str());
+    PrintLine(ModelsJson(response));
     return 0;
   }
   for (const v1::ModelInfo& m : response.models()) {
@@ -368,21 +295,7 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
     if (progress.has_improvement()) {
       const v1::Improvement& imp = progress.improvement();
       if (common.json) {
-        JsonWriter json;
-        json.BeginObject()
-            .Key("type")
-            .String("improvement")
-            .Key("time_s")
-            .Number(imp.sample().time_s())
-            .Key("iteration")
-            .Uint(imp.sample().iteration())
-            .Key("cost_s")
-            .Number(imp.sample().cost_s())
-            .Key("received_ms")
-            .Number(at_ms)
-            .Key("trajectory");
-        TrajectoryJson(imp.trajectory(), &json);
-        PrintLine(json.EndObject().str());
+        PrintLine(ImprovementJson(imp, at_ms));
       } else {
         char line[160];
         std::snprintf(
@@ -395,10 +308,7 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
       final_response = progress.final();
       have_final = true;
       if (common.json) {
-        JsonWriter json;
-        json.BeginObject().Key("type").String("final");
-        PlanResponseFields(final_response, &json);
-        PrintLine(json.Key("latency_ms").Number(at_ms).EndObject().str());
+        PrintLine(FinalJson(final_response, at_ms));
       } else {
         PrintLine("final: " + PlanSummary(final_response));
         if (flags.plan.sample_period_s > 0) {
@@ -440,23 +350,7 @@ int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
       Call(stub.get(), &v1::Planner::Stub::Predict, common, kDefaultDeadlineMs, request, &response);
   if (!status.ok()) return RpcFailed(status);
   if (common.json) {
-    JsonWriter json;
-    json.BeginObject().Key("predictions").BeginArray();
-    for (const v1::Prediction& p : response.predictions()) {
-      json.BeginObject()
-          .Key("control")
-          .Numbers({p.control().values().begin(), p.control().values().end()})
-          .Key("duration_s")
-          .Number(p.duration_s())
-          .Key("reached")
-          .Numbers({p.reached().values().begin(), p.reached().values().end()})
-          .Key("position_error_m")
-          .Number(p.position_error_m())
-          .Key("heading_error_rad")
-          .Number(p.heading_error_rad())
-          .EndObject();
-    }
-    PrintLine(json.EndArray().EndObject().str());
+    PrintLine(PredictJson(response));
     return 0;
   }
   for (const v1::Prediction& p : response.predictions()) {

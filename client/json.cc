@@ -1,143 +1,154 @@
 #include "client/json.h"
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include "client/requests.h"
+#include "google/protobuf/util/json_util.h"
 
 namespace lcplan::client {
+namespace {
 
-std::string JsonQuote(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
+template <typename Repeated>
+Json Numbers(const Repeated& values) {
+  Json out = Json::array();
+  for (double v : values) out.push_back(v);
+  return out;
+}
+
+}  // namespace
+
+std::string JsonLine(const Json& value) {
+  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+std::string ProtoJsonLine(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = false;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string out;
+  if (!google::protobuf::util::MessageToJsonString(message, &out, options).ok()) {
+    // Only invalid UTF-8 fails the printer (the server's strings are UTF-8 already).
+    return JsonLine(Json{{"error", "message is not printable as JSON"}});
+  }
+  return out;
+}
+
+Json TrajectoryJson(const v1::Trajectory& trajectory) {
+  Json states = Json::array();
+  for (const v1::State& s : trajectory.states()) states.push_back(Numbers(s.values()));
+  Json controls = Json::array();
+  for (const v1::Control& c : trajectory.controls()) controls.push_back(Numbers(c.values()));
+  Json out;
+  out["states"] = std::move(states);
+  out["controls"] = std::move(controls);
+  out["durations_s"] = Numbers(trajectory.durations_s());
+  out["step_s"] = trajectory.step_s();
+  if (trajectory.samples_size() > 0) {
+    Json samples = Json::array();
+    for (const v1::TimedState& t : trajectory.samples()) {
+      Json row = Numbers(t.state().values());
+      row.insert(row.begin(), t.time_s());
+      samples.push_back(std::move(row));
     }
+    out["samples"] = std::move(samples);
   }
-  return out + "\"";
+  return out;
 }
 
-void JsonWriter::Separate() {
-  if (after_key_) {
-    after_key_ = false;
-    return;
+Json PlanResponseJson(const v1::PlanResponse& r) {
+  const v1::PlanStatistics& st = r.statistics();
+  Json out;
+  out["request_id"] = r.request_id();
+  out["outcome"] = OutcomeShortName(r.outcome());
+  out["message"] = r.message();
+  out["seed"] = r.seed();
+  out["cost_s"] = st.cost_s();
+  out["iterations"] = st.iterations();
+  out["tree_size"] = st.tree_size();
+  out["first_solution_s"] = st.has_first_solution_s() ? Json(st.first_solution_s()) : Json();
+  out["first_solution_iteration"] =
+      st.has_first_solution_iteration() ? Json(st.first_solution_iteration()) : Json();
+  out["elapsed_s"] = st.elapsed_s();
+  out["effective_budget_ms"] = st.effective_budget_ms();
+  out["goal_distance_m"] = st.goal_distance_m();
+  out["straight_line_bound_s"] = st.straight_line_bound_s();
+  Json trace = Json::array();
+  for (const v1::CostSample& c : st.cost_trace()) {
+    trace.push_back(Json::array({c.time_s(), c.iteration(), c.cost_s()}));
   }
-  if (!has_element_.empty()) {
-    if (has_element_.back()) out_ += ',';
-    has_element_.back() = true;
+  out["cost_trace"] = std::move(trace);
+  out["trajectory"] = TrajectoryJson(r.trajectory());
+  return out;
+}
+
+std::string PlanJson(const v1::PlanResponse& response, double latency_ms) {
+  Json out = PlanResponseJson(response);
+  out["latency_ms"] = latency_ms;
+  return JsonLine(out);
+}
+
+std::string ImprovementJson(const v1::Improvement& imp, double received_ms) {
+  Json out;
+  out["type"] = "improvement";
+  out["time_s"] = imp.sample().time_s();
+  out["iteration"] = imp.sample().iteration();
+  out["cost_s"] = imp.sample().cost_s();
+  out["received_ms"] = received_ms;
+  out["trajectory"] = TrajectoryJson(imp.trajectory());
+  return JsonLine(out);
+}
+
+std::string FinalJson(const v1::PlanResponse& response, double latency_ms) {
+  Json out;
+  out["type"] = "final";
+  out.update(PlanResponseJson(response));
+  out["latency_ms"] = latency_ms;
+  return JsonLine(out);
+}
+
+std::string HealthJson(const std::string& service, const std::string& status) {
+  Json out;
+  out["service"] = service;
+  out["status"] = status;
+  return JsonLine(out);
+}
+
+std::string MapsJson(const v1::ListMapsResponse& response) {
+  Json maps = Json::array();
+  for (const v1::MapInfo& m : response.maps()) {
+    Json map;
+    map["name"] = m.name();
+    map["width_cells"] = m.width_cells();
+    map["height_cells"] = m.height_cells();
+    map["resolution_m"] = m.resolution_m();
+    map["width_m"] = m.width_m();
+    map["height_m"] = m.height_m();
+    map["radius_m"] = m.radius_m();
+    map["free_cells"] = m.free_cells();
+    map["medial_axis_nodes"] = m.medial_axis_nodes();
+    map["medial_axis_edges"] = m.medial_axis_edges();
+    maps.push_back(std::move(map));
   }
+  Json out;
+  out["maps"] = std::move(maps);
+  return JsonLine(out);
 }
 
-JsonWriter& JsonWriter::BeginObject() {
-  Separate();
-  out_ += '{';
-  has_element_.push_back(false);
-  return *this;
-}
+std::string ModelsJson(const v1::ListModelsResponse& response) { return ProtoJsonLine(response); }
 
-JsonWriter& JsonWriter::EndObject() {
-  out_ += '}';
-  has_element_.pop_back();
-  return *this;
-}
-
-JsonWriter& JsonWriter::BeginArray() {
-  Separate();
-  out_ += '[';
-  has_element_.push_back(false);
-  return *this;
-}
-
-JsonWriter& JsonWriter::EndArray() {
-  out_ += ']';
-  has_element_.pop_back();
-  return *this;
-}
-
-JsonWriter& JsonWriter::Key(std::string_view key) {
-  Separate();
-  out_ += JsonQuote(key);
-  out_ += ':';
-  after_key_ = true;
-  return *this;
-}
-
-JsonWriter& JsonWriter::String(std::string_view value) {
-  Separate();
-  out_ += JsonQuote(value);
-  return *this;
-}
-
-JsonWriter& JsonWriter::Number(double value) {
-  Separate();
-  if (!std::isfinite(value)) {
-    out_ += "null";
-    return *this;
+std::string PredictJson(const v1::PredictResponse& response) {
+  Json predictions = Json::array();
+  for (const v1::Prediction& p : response.predictions()) {
+    Json one;
+    one["control"] = Numbers(p.control().values());
+    one["duration_s"] = p.duration_s();
+    one["reached"] = Numbers(p.reached().values());
+    one["position_error_m"] = p.position_error_m();
+    one["heading_error_rad"] = p.heading_error_rad();
+    predictions.push_back(std::move(one));
   }
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", value);
-  // Prefer the shortest form that reads back exactly.
-  for (int precision = 6; precision < 17; ++precision) {
-    char shorter[32];
-    std::snprintf(shorter, sizeof(shorter), "%.*g", precision, value);
-    if (std::strtod(shorter, nullptr) == value) {
-      out_ += shorter;
-      return *this;
-    }
-  }
-  out_ += buf;
-  return *this;
-}
-
-JsonWriter& JsonWriter::Int(int64_t value) {
-  Separate();
-  out_ += std::to_string(value);
-  return *this;
-}
-
-JsonWriter& JsonWriter::Uint(uint64_t value) {
-  Separate();
-  out_ += std::to_string(value);
-  return *this;
-}
-
-JsonWriter& JsonWriter::Bool(bool value) {
-  Separate();
-  out_ += value ? "true" : "false";
-  return *this;
-}
-
-JsonWriter& JsonWriter::Null() {
-  Separate();
-  out_ += "null";
-  return *this;
-}
-
-JsonWriter& JsonWriter::Numbers(const std::vector<double>& values) {
-  BeginArray();
-  for (double v : values) Number(v);
-  return EndArray();
+  Json out;
+  out["predictions"] = std::move(predictions);
+  return JsonLine(out);
 }
 
 }  // namespace lcplan::client

@@ -1,46 +1,59 @@
-// A minimal streaming JSON writer for the client's --json output (one line per object).
-// Numbers are written with up to 17 significant digits; NaN / inf become null.
+// The client's --json output: one JSON line per answer, built with nlohmann::json (strings are
+// escaped by construction). Objects keep their fields in insertion order (nlohmann::ordered_json),
+// which is the documented order. Numbers: integers exactly, doubles in their shortest form that
+// reads back exactly; NaN and infinities become null. Invalid UTF-8 in a string is replaced by
+// U+FFFD rather than failing.
 //
-// Thread-safety: a JsonWriter is a plain value; use one per thread.
+// Field names are the documented ones; tests/client holds them.
+//
+// Thread-safety: pure functions.
 #ifndef LCPLAN_CLIENT_JSON_H_
 #define LCPLAN_CLIENT_JSON_H_
 
-#include <cstdint>
 #include <string>
-#include <string_view>
-#include <vector>
+
+#include "google/protobuf/message.h"
+#include "lcplan/v1/planner.pb.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan::client {
 
-class JsonWriter {
- public:
-  JsonWriter& BeginObject();
-  JsonWriter& EndObject();
-  JsonWriter& BeginArray();
-  JsonWriter& EndArray();
-  // The key of the next value inside an object.
-  JsonWriter& Key(std::string_view key);
-  JsonWriter& String(std::string_view value);
-  JsonWriter& Number(double value);
-  JsonWriter& Int(int64_t value);
-  JsonWriter& Uint(uint64_t value);
-  JsonWriter& Bool(bool value);
-  JsonWriter& Null();
-  // An array of numbers.
-  JsonWriter& Numbers(const std::vector<double>& values);
+using Json = nlohmann::ordered_json;
 
-  const std::string& str() const { return out_; }
+// `value` as one compact line (no trailing newline).
+std::string JsonLine(const Json& value);
 
- private:
-  void Separate();
-  std::string out_;
-  // One entry per open container: true once it holds an element.
-  std::vector<bool> has_element_;
-  bool after_key_ = false;
-};
+// A proto message through protobuf's JSON printer, as one compact line: the proto field names
+// (snake_case, as in planner.proto), every field present (defaults included, repeated fields as
+// []), enums by name. For messages without 64-bit integers, whose proto JSON form is a string.
+std::string ProtoJsonLine(const google::protobuf::Message& message);
 
-// `s` as a JSON string literal, quotes included.
-std::string JsonQuote(std::string_view s);
+// The trajectory as {"states": [[...]], "controls": [[...]], "durations_s": [...], "step_s": ...},
+// and with samples (PlanRequest.sample_period_s) also "samples": [[time_s, state values...], ...].
+Json TrajectoryJson(const v1::Trajectory& trajectory);
+// The plan's fields: request_id, outcome (short name, e.g. "exact_solution"), message, seed,
+// cost_s, iterations, tree_size, first_solution_s and first_solution_iteration (null when unset),
+// elapsed_s, effective_budget_ms, goal_distance_m, straight_line_bound_s, cost_trace as
+// [time_s, iteration, cost_s] lists, trajectory.
+Json PlanResponseJson(const v1::PlanResponse& response);
+
+// `lcplan plan --json`: the plan's fields and latency_ms.
+std::string PlanJson(const v1::PlanResponse& response, double latency_ms);
+// `lcplan stream --json`: {"type": "improvement", time_s, iteration, cost_s, received_ms,
+// trajectory} per improvement, then {"type": "final", the plan's fields, latency_ms}.
+std::string ImprovementJson(const v1::Improvement& improvement, double received_ms);
+std::string FinalJson(const v1::PlanResponse& response, double latency_ms);
+// `lcplan health --json`: {"service": ..., "status": ...}.
+std::string HealthJson(const std::string& service, const std::string& status);
+// `lcplan maps --json`: {"maps": [MapInfo fields, in proto order]}. Written field by field, not by
+// the proto printer: free_cells is a uint64, which proto JSON prints as a string, and the
+// documented output has it as a number.
+std::string MapsJson(const v1::ListMapsResponse& response);
+// `lcplan models --json`: the ListModelsResponse through the proto printer.
+std::string ModelsJson(const v1::ListModelsResponse& response);
+// `lcplan predict --json`: {"predictions": [{control, duration_s, reached, position_error_m,
+// heading_error_rad}]} with control and reached as plain number lists.
+std::string PredictJson(const v1::PredictResponse& response);
 
 }  // namespace lcplan::client
 

@@ -230,22 +230,23 @@ class LoadRun {
   std::vector<CallRecord> records_;  // guarded by mu_
 };
 
-void SummaryJson(const Summary& s, const char* suffix, JsonWriter* json) {
-  const std::string x = suffix;
-  json->Key("min" + x).Number(s.min);
-  json->Key("mean" + x).Number(s.mean);
-  json->Key("p50" + x).Number(s.p50);
-  json->Key("p90" + x).Number(s.p90);
-  json->Key("p95" + x).Number(s.p95);
-  json->Key("p99" + x).Number(s.p99);
-  json->Key("p999" + x).Number(s.p999);
-  json->Key("max" + x).Number(s.max);
+// The summary's min, mean, p50, p90, p95, p99, p999 and max, each key with `suffix`, into `json`.
+void AddSummary(const Summary& s, const std::string& suffix, Json* json) {
+  (*json)["min" + suffix] = s.min;
+  (*json)["mean" + suffix] = s.mean;
+  (*json)["p50" + suffix] = s.p50;
+  (*json)["p90" + suffix] = s.p90;
+  (*json)["p95" + suffix] = s.p95;
+  (*json)["p99" + suffix] = s.p99;
+  (*json)["p999" + suffix] = s.p999;
+  (*json)["max" + suffix] = s.max;
 }
 
-void DistributionJson(const char* key, const Summary& s, JsonWriter* json) {
-  json->Key(key).BeginObject().Key("count").Uint(s.count);
-  SummaryJson(s, "", json);
-  json->EndObject();
+Json DistributionJson(const Summary& s) {
+  Json out;
+  out["count"] = s.count;
+  AddSummary(s, "", &out);
+  return out;
 }
 
 }  // namespace
@@ -268,25 +269,21 @@ LoadReport RunLoad(v1::Planner::Stub* stub, const LoadOptions& options) {
 }
 
 std::string LoadReportJson(const LoadReport& r) {
-  JsonWriter json;
-  json.BeginObject();
-  json.Key("count").Uint(r.count);
-  json.Key("elapsed_s").Number(r.elapsed_s);
-  json.Key("rps").Number(r.rps);
-  SummaryJson(r.latency_ms, "_ms", &json);
-  json.Key("codes").BeginObject();
-  for (const auto& [code, n] : r.codes) json.Key(code).Uint(n);
-  json.EndObject();
-  json.Key("errors").BeginObject();
-  for (const auto& [message, n] : r.errors) json.Key(message).Uint(n);
-  json.EndObject();
+  Json out;
+  out["count"] = r.count;
+  out["elapsed_s"] = r.elapsed_s;
+  out["rps"] = r.rps;
+  AddSummary(r.latency_ms, "_ms", &out);
+  out["codes"] = Json::object();
+  for (const auto& [code, n] : r.codes) out["codes"][code] = n;
+  out["errors"] = Json::object();
+  for (const auto& [message, n] : r.errors) out["errors"][message] = n;
   if (r.plans) {
-    json.Key("solved_share").Number(r.solved_share);
-    DistributionJson("cost_s", r.cost_s, &json);
-    DistributionJson("iterations", r.iterations, &json);
+    out["solved_share"] = r.solved_share;
+    out["cost_s"] = DistributionJson(r.cost_s);
+    out["iterations"] = DistributionJson(r.iterations);
   }
-  json.EndObject();
-  return json.str();
+  return JsonLine(out);
 }
 
 std::string LoadReportText(const LoadReport& r) {

@@ -102,31 +102,6 @@ std::string OutcomeShortName(v1::Outcome outcome) {
   return name;
 }
 
-void TrajectoryJson(const v1::Trajectory& trajectory, JsonWriter* json) {
-  json->BeginObject().Key("states").BeginArray();
-  for (const v1::State& s : trajectory.states()) {
-    json->Numbers({s.values().begin(), s.values().end()});
-  }
-  json->EndArray().Key("controls").BeginArray();
-  for (const v1::Control& c : trajectory.controls()) {
-    json->Numbers({c.values().begin(), c.values().end()});
-  }
-  json->EndArray();
-  json->Key("durations_s")
-      .Numbers({trajectory.durations_s().begin(), trajectory.durations_s().end()});
-  json->Key("step_s").Number(trajectory.step_s());
-  if (trajectory.samples_size() > 0) {
-    json->Key("samples").BeginArray();
-    for (const v1::TimedState& t : trajectory.samples()) {
-      std::vector<double> row = {t.time_s()};
-      row.insert(row.end(), t.state().values().begin(), t.state().values().end());
-      json->Numbers(row);
-    }
-    json->EndArray();
-  }
-  json->EndObject();
-}
-
 std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::string>& names) {
   if (trajectory.samples_size() == 0) return "";
   std::string out = "time_s";
@@ -143,32 +118,6 @@ std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::
     out += "\n";
   }
   return out;
-}
-
-void PlanResponseFields(const v1::PlanResponse& r, JsonWriter* json) {
-  const v1::PlanStatistics& st = r.statistics();
-  json->Key("request_id").String(r.request_id());
-  json->Key("outcome").String(OutcomeShortName(r.outcome()));
-  json->Key("message").String(r.message());
-  json->Key("seed").Uint(r.seed());
-  json->Key("cost_s").Number(st.cost_s());
-  json->Key("iterations").Uint(st.iterations());
-  json->Key("tree_size").Uint(st.tree_size());
-  json->Key("first_solution_s");
-  st.has_first_solution_s() ? json->Number(st.first_solution_s()) : json->Null();
-  json->Key("first_solution_iteration");
-  st.has_first_solution_iteration() ? json->Uint(st.first_solution_iteration()) : json->Null();
-  json->Key("elapsed_s").Number(st.elapsed_s());
-  json->Key("effective_budget_ms").Number(st.effective_budget_ms());
-  json->Key("goal_distance_m").Number(st.goal_distance_m());
-  json->Key("straight_line_bound_s").Number(st.straight_line_bound_s());
-  json->Key("cost_trace").BeginArray();
-  for (const v1::CostSample& c : st.cost_trace()) {
-    json->BeginArray().Number(c.time_s()).Uint(c.iteration()).Number(c.cost_s()).EndArray();
-  }
-  json->EndArray();
-  json->Key("trajectory");
-  TrajectoryJson(r.trajectory(), json);
 }
 
 std::string PlanSummary(const v1::PlanResponse& r) {

@@ -1,4 +1,4 @@
-// Building requests from command-line values and rendering answers (JSON and text).
+// Building requests from command-line values and rendering answers as text (client/json.h: JSON).
 #ifndef LCPLAN_CLIENT_REQUESTS_H_
 #define LCPLAN_CLIENT_REQUESTS_H_
 
@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "client/json.h"
 #include "grpcpp/support/status.h"
 #include "lcplan/v1/planner.pb.h"
 
@@ -44,12 +43,6 @@ bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::str
 std::string StatusLine(const grpc::Status& status);
 const char* StatusCodeName(grpc::StatusCode code);
 
-// Writes the plan's JSON object fields (outcome, cost_s, iterations, tree_size, first_solution_s,
-// first_solution_iteration, cost_trace as [time_s, iteration, cost_s] lists, trajectory with
-// states / controls / durations_s, ...) into an open object.
-void PlanResponseFields(const v1::PlanResponse& response, JsonWriter* json);
-// With samples (PlanRequest.sample_period_s), also "samples": [[time_s, state values...], ...].
-void TrajectoryJson(const v1::Trajectory& trajectory, JsonWriter* json);
 // The trajectory's samples as CSV: a header naming the columns with their units (time_s, then the
 // model's state_names), then one line per sample. Empty when there are no samples.
 std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::string>& names);

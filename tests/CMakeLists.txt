@@ -13,6 +13,7 @@ add_subdirectory(stats)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(check)
+add_subdirectory(tools)
 add_subdirectory(deploy)
 
 # The suite itself: every registered test has a timeout.

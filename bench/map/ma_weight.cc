@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "lcplan/bundle/bundle.h"
+#include "nlohmann/json.hpp"
 
 namespace {
 
@@ -85,10 +86,15 @@ int main() {
     const double ratio = r.successes ? r.ratio_sum / r.successes : 0.0;
     const double valid = r.moves ? static_cast<double>(r.valid_moves) / r.moves : 0.0;
     const double clearance = r.moves ? r.clearance_sum / r.moves : 0.0;
-    std::printf(
-        "{\"w\":%.2f,\"runs\":%d,\"success_share\":%.3f,\"length_over_shortest\":%.3f,"
-        "\"valid_move_share\":%.3f,\"mean_waypoint_clearance_m\":%.3f,\"moves\":%d}\n",
-        weights[k], r.runs, success, ratio, valid, clearance, r.moves);
+    nlohmann::ordered_json line;
+    line["w"] = weights[k];
+    line["runs"] = r.runs;
+    line["success_share"] = success;
+    line["length_over_shortest"] = ratio;
+    line["valid_move_share"] = valid;
+    line["mean_waypoint_clearance_m"] = clearance;
+    line["moves"] = r.moves;
+    std::printf("%s\n", line.dump().c_str());
     // Success first, then collision-free moves, then path length.
     const double score = 10.0 * success + 2.0 * valid - (ratio > 0 ? ratio : 10.0) * 0.5;
     if (score > best_score) {
@@ -96,9 +102,9 @@ int main() {
       best = k;
     }
   }
-  std::printf(
-      "{\"chosen_w\":%.2f,\"rule\":\"10*success_share + 2*valid_move_share - "
-      "0.5*length_over_shortest\"}\n",
-      weights[best]);
+  nlohmann::ordered_json choice;
+  choice["chosen_w"] = weights[best];
+  choice["rule"] = "10*success_share + 2*valid_move_share - 0.5*length_over_shortest";
+  std::printf("%s\n", choice.dump().c_str());
   return 0;
 }

@@ -42,6 +42,7 @@
 #include "lcplan/medial/vector_field.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/stats/quantile.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan {
 namespace {
@@ -273,14 +274,22 @@ int RunModel(const Args& a, const std::string& model_path) {
       const double reach = s->aimed ? static_cast<double>(s->reached) / s->aimed : NAN;
       const double n = std::max<long>(1, s->edges), c = std::max<long>(1, s->chosen);
       if (a.json) {
+        nlohmann::ordered_json j;
+        j["robot"] = robot_name;
+        j["expansion"] = ex;
+        j["speed_class"] = cls;
+        j["edges"] = s->edges;
+        j["reach_eps"] = reach;
+        j["reach_pos_median_m"] = stats::Median(s->pos_err);
+        j["duration_mean_s"] = s->duration_s / n;
+        j["progress_mean_mps"] = s->progress_mps / n;
+        j["valid_share"] = s->valid / n;
+        j["best_efficiency"] = s->best_eff / c;
+        j["best_duration_mean_s"] = s->best_dur_s / c;
+        j["best_end_speed_mps"] = s->end_speed / c;
         std::printf(
-            "{\"robot\":\"%s\",\"expansion\":\"%s\",\"speed_class\":\"%s\",\"edges\":%ld,"
-            "\"reach_eps\":%.4f,\"reach_pos_median_m\":%.4f,\"duration_mean_s\":%.3f,"
-            "\"progress_mean_mps\":%.4f,\"valid_share\":%.4f,\"best_efficiency\":%.4f,"
-            "\"best_duration_mean_s\":%.3f,\"best_end_speed_mps\":%.4f}\n",
-            robot_name.c_str(), ex.c_str(), cls.c_str(), s->edges, reach, stats::Median(s->pos_err),
-            s->duration_s / n, s->progress_mps / n, s->valid / n, s->best_eff / c,
-            s->best_dur_s / c, s->end_speed / c);
+            "%s\n",
+            j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
       } else {
         std::printf("%-10s %-6s %7ld %9.3f %9.3f %8.2f %8.3f %8.3f %9.3f %9.2f %9.3f\n", ex.c_str(),
                     cls.c_str(), s->edges, reach, stats::Median(s->pos_err), s->duration_s / n,

@@ -26,13 +26,13 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/stats/quantile.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan::plan {
 namespace {
@@ -68,40 +68,50 @@ struct Run {
   bool valid = false;
 };
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  return absl::StrFormat("%.6g", v);
-}
-template <typename T>
-std::string Opt(const std::optional<T>& v) {
-  if (!v.has_value()) return "null";
-  return absl::StrCat(*v);
+using Json = nlohmann::ordered_json;
+
+// One compact JSON line; NaN and infinities print as null, invalid UTF-8 as U+FFFD.
+std::string JsonLine(const Json& j) {
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
-std::string RunJson(const Args& a, const std::string& robot, const Run& r) {
+template <typename T>
+Json Opt(const std::optional<T>& v) {
+  return v.has_value() ? Json(*v) : Json();
+}
+
+Json RunJson(const Args& a, const std::string& robot, const Run& r) {
   const PlanStats& s = r.result.stats;
   const bool solved = r.result.outcome == Outcome::kExactSolution;
   const double ips = s.elapsed_s > 0 ? s.iterations / s.elapsed_s : 0.0;
-  return absl::StrCat(
-      "{\"map\":\"", r.map, "\",\"robot\":\"", robot, "\",\"planner\":\"", r.planner,
-      "\",\"blossom\":", a.blossom, ",\"problem\":", r.problem.index, ",\"seed\":", r.seed,
-      ",\"budget_ms\":", Num(a.budget_ms), ",\"solved\":", solved ? "true" : "false",
-      ",\"outcome\":\"", OutcomeName(r.result.outcome), "\",\"valid\":", r.valid ? "true" : "false",
-      ",\"cost_s\":", solved ? Num(s.cost_s) : "null",
-      ",\"first_solution_s\":", s.first_solution_s ? Num(*s.first_solution_s) : "null",
-      ",\"first_solution_iteration\":", Opt(s.first_solution_iteration),
-      ",\"first_solution_cost_s\":",
-      s.cost_trace.empty() ? "null" : Num(s.cost_trace.front().cost_s),
-      ",\"iterations\":", s.iterations, ",\"tree_size\":", s.tree_size,
-      ",\"elapsed_s\":", Num(s.elapsed_s), ",\"iterations_per_s\":", Num(ips),
-      ",\"improvements\":", s.cost_trace.size(), ",\"goal_distance_m\":", Num(s.goal_distance_m),
-      ",\"straight_line_bound_s\":", Num(s.straight_line_bound_s),
-      ",\"lower_bound_s\":", Num(r.problem.lower_bound_s),
-      ",\"shortest_path_m\":", Num(r.problem.shortest_path_m),
-      ",\"bottleneck_clearance_m\":", Num(r.problem.bottleneck_clearance_m),
-      ",\"cost_over_lower_bound\":",
-      solved && r.problem.lower_bound_s > 0 ? Num(s.cost_s / r.problem.lower_bound_s) : "null",
-      "}");
+  Json j;
+  j["map"] = r.map;
+  j["robot"] = robot;
+  j["planner"] = r.planner;
+  j["blossom"] = a.blossom;
+  j["problem"] = r.problem.index;
+  j["seed"] = r.seed;
+  j["budget_ms"] = a.budget_ms;
+  j["solved"] = solved;
+  j["outcome"] = OutcomeName(r.result.outcome);
+  j["valid"] = r.valid;
+  j["cost_s"] = solved ? Json(s.cost_s) : Json();
+  j["first_solution_s"] = Opt(s.first_solution_s);
+  j["first_solution_iteration"] = Opt(s.first_solution_iteration);
+  j["first_solution_cost_s"] = s.cost_trace.empty() ? Json() : Json(s.cost_trace.front().cost_s);
+  j["iterations"] = s.iterations;
+  j["tree_size"] = s.tree_size;
+  j["elapsed_s"] = s.elapsed_s;
+  j["iterations_per_s"] = ips;
+  j["improvements"] = s.cost_trace.size();
+  j["goal_distance_m"] = s.goal_distance_m;
+  j["straight_line_bound_s"] = s.straight_line_bound_s;
+  j["lower_bound_s"] = r.problem.lower_bound_s;
+  j["shortest_path_m"] = r.problem.shortest_path_m;
+  j["bottleneck_clearance_m"] = r.problem.bottleneck_clearance_m;
+  j["cost_over_lower_bound"] =
+      solved && r.problem.lower_bound_s > 0 ? Json(s.cost_s / r.problem.lower_bound_s) : Json();
+  return j;
 }
 
 struct Summary {
@@ -427,7 +437,7 @@ int Main(int argc, char** argv) {
                     .ok();
       std::lock_guard<std::mutex> lock(out_mu);
       ++done;
-      if (a.json) std::printf("%s\n", RunJson(a, robot, r).c_str());
+      if (a.json) std::printf("%s\n", JsonLine(RunJson(a, robot, r)).c_str());
       std::fflush(stdout);
       if (tty) {
         std::fprintf(stderr, "\r%zu/%zu runs\033[K", done.load(), runs.size());
@@ -442,7 +452,7 @@ int Main(int argc, char** argv) {
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::vector<std::string> summary_json;
+  Json summary_json = Json::array();
   if (!a.json) {
     std::printf("%-14s %-10s %6s %10s %8s %9s %10s %10s\n", "map", "planner", "solved",
                 "med_cost_s", "cost/lb", "first_s", "first_it", "it/s");
@@ -455,13 +465,17 @@ int Main(int argc, char** argv) {
       }
       const Summary s = Summarise(mine);
       if (a.json) {
-        summary_json.push_back(
-            absl::StrCat("{\"map\":\"", m, "\",\"planner\":\"", p, "\",\"runs\":", s.runs,
-                         ",\"solved\":", s.solved, ",\"median_cost_s\":", Num(s.median_cost_s),
-                         ",\"median_cost_over_lower_bound\":", Num(s.median_ratio_lb),
-                         ",\"median_first_solution_s\":", Num(s.median_first_s),
-                         ",\"median_first_solution_iteration\":", Num(s.median_first_it),
-                         ",\"iterations_per_s\":", Num(s.iterations_per_s), "}"));
+        Json j;
+        j["map"] = m;
+        j["planner"] = p;
+        j["runs"] = s.runs;
+        j["solved"] = s.solved;
+        j["median_cost_s"] = s.median_cost_s;
+        j["median_cost_over_lower_bound"] = s.median_ratio_lb;
+        j["median_first_solution_s"] = s.median_first_s;
+        j["median_first_solution_iteration"] = s.median_first_it;
+        j["iterations_per_s"] = s.iterations_per_s;
+        summary_json.push_back(std::move(j));
       } else {
         std::printf("%-14s %-10s %3d/%-3d %10.2f %8.2f %9.3f %10.0f %10.0f\n", m.c_str(), p.c_str(),
                     s.solved, s.runs, s.median_cost_s, s.median_ratio_lb, s.median_first_s,
@@ -470,8 +484,11 @@ int Main(int argc, char** argv) {
     }
   }
   if (a.json) {
-    std::printf("{\"summary\":[%s],\"robot\":\"%s\",\"total_s\":%s}\n",
-                absl::StrJoin(summary_json, ",").c_str(), robot.c_str(), Num(total_s).c_str());
+    Json j;
+    j["summary"] = std::move(summary_json);
+    j["robot"] = robot;
+    j["total_s"] = total_s;
+    std::printf("%s\n", JsonLine(j).c_str());
   }
   if (!a.ompl_log.empty()) {
     for (const std::string& m : maps) {

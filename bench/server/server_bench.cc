@@ -52,13 +52,12 @@ void Merge(const client::LoadReport& round, client::LoadReport* total) {
   total->latency_ms = client::Summarize(latency);
 }
 
-void SummaryFields(const char* prefix, const client::LoadReport& r, client::JsonWriter* json) {
-  const std::string p = prefix;
-  json->Key(p + "_rps").Number(r.rps);
-  json->Key(p + "_p50_ms").Number(r.latency_ms.p50);
-  json->Key(p + "_p99_ms").Number(r.latency_ms.p99);
-  json->Key(p + "_count").Uint(r.count);
-  json->Key(p + "_errors").Uint(r.count - (r.codes.count("OK") ? r.codes.at("OK") : 0));
+void AddSummaryFields(const std::string& prefix, const client::LoadReport& r, client::Json* json) {
+  (*json)[prefix + "_rps"] = r.rps;
+  (*json)[prefix + "_p50_ms"] = r.latency_ms.p50;
+  (*json)[prefix + "_p99_ms"] = r.latency_ms.p99;
+  (*json)[prefix + "_count"] = r.count;
+  (*json)[prefix + "_errors"] = r.count - (r.codes.count("OK") ? r.codes.at("OK") : 0);
 }
 
 client::LoadReport Closed(v1::Planner::Stub* stub, client::LoadRpc rpc,
@@ -176,28 +175,35 @@ int Run(const Flags& f) {
   }
   const client::Summary over = client::Summarize(overshoot);
 
-  client::JsonWriter json;
-  json.BeginObject();
-  json.Key("map").String(f.map).Key("model").String(f.model).Key("planner").String(f.planner);
-  json.Key("hardware_threads").Uint(std::thread::hardware_concurrency());
-  json.Key("predict_vs_noop").BeginObject();
-  SummaryFields("predict", pred, &json);
-  SummaryFields("noop", noop, &json);
-  json.Key("ratio").Number(noop.rps > 0 ? pred.rps / noop.rps : 0).Key("target").Number(0.8);
-  json.Key("inference_us_per_query").Number(inference_us).Key("checksum").Number(sink);
-  json.EndObject();
-  json.Key("plan_scaling").BeginObject();
-  json.Key("one_plan_iterations_per_s").Number(one_ips);
-  json.Key("two_plans_iterations_per_s").Number(two_ips);
-  json.Key("ratio").Number(one_ips > 0 ? two_ips / one_ips : 0).Key("target").Number(1.8);
-  json.EndObject();
-  json.Key("budget_overshoot").BeginObject();
-  json.Key("plans").Uint(plans.count).Key("errors").Uint(plan_errors);
-  json.Key("p50_ms").Number(over.p50).Key("p99_ms").Number(over.p99).Key("max_ms").Number(over.max);
-  json.Key("target_p99_ms").Number(20).Key("solved_share").Number(plans.solved_share);
-  json.EndObject();
-  json.EndObject();
-  std::printf("%s\n", json.str().c_str());
+  client::Json predict_vs_noop;
+  AddSummaryFields("predict", pred, &predict_vs_noop);
+  AddSummaryFields("noop", noop, &predict_vs_noop);
+  predict_vs_noop["ratio"] = noop.rps > 0 ? pred.rps / noop.rps : 0.0;
+  predict_vs_noop["target"] = 0.8;
+  predict_vs_noop["inference_us_per_query"] = inference_us;
+  predict_vs_noop["checksum"] = sink;
+  client::Json plan_scaling;
+  plan_scaling["one_plan_iterations_per_s"] = one_ips;
+  plan_scaling["two_plans_iterations_per_s"] = two_ips;
+  plan_scaling["ratio"] = one_ips > 0 ? two_ips / one_ips : 0.0;
+  plan_scaling["target"] = 1.8;
+  client::Json budget_overshoot;
+  budget_overshoot["plans"] = plans.count;
+  budget_overshoot["errors"] = plan_errors;
+  budget_overshoot["p50_ms"] = over.p50;
+  budget_overshoot["p99_ms"] = over.p99;
+  budget_overshoot["max_ms"] = over.max;
+  budget_overshoot["target_p99_ms"] = 20;
+  budget_overshoot["solved_share"] = plans.solved_share;
+  client::Json json;
+  json["map"] = f.map;
+  json["model"] = f.model;
+  json["planner"] = f.planner;
+  json["hardware_threads"] = std::thread::hardware_concurrency();
+  json["predict_vs_noop"] = std::move(predict_vs_noop);
+  json["plan_scaling"] = std::move(plan_scaling);
+  json["budget_overshoot"] = std::move(budget_overshoot);
+  std::printf("%s\n", client::JsonLine(json).c_str());
   return 0;
 }
 

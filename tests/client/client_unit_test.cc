@@ -8,39 +8,204 @@
 #include "client/requests.h"
 #include "client/stats.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan::client {
 namespace {
 
-TEST(JsonWriterTest, WritesNestedValues) {
-  JsonWriter json;
-  json.BeginObject()
-      .Key("a")
-      .Int(-3)
-      .Key("b")
-      .String("x\"y\n")
-      .Key("c")
-      .Numbers({0.5, 1e-3})
-      .Key("d")
-      .BeginArray()
-      .BeginArray()
-      .Uint(1)
-      .EndArray()
-      .Null()
-      .EndArray()
-      .Key("e")
-      .Number(std::numeric_limits<double>::quiet_NaN())
-      .Key("f")
-      .Bool(true)
-      .EndObject();
-  EXPECT_EQ(json.str(),
-            R"({"a":-3,"b":"x\"y\n","c":[0.5,0.001],"d":[[1],null],"e":null,"f":true})");
+// Quotes, backslashes, every kind of control character (NUL included) and non-ASCII UTF-8.
+const std::string kAwkward = std::string("a \"quoted\" \\ back\\slash\n\r\t\b\f\x01\x1f") +
+                             std::string(1, '\0') + "nul caf\xc3\xa9 /slash";
+
+// The keys in printed order (ordered_json keeps it; nlohmann::json would sort them).
+std::vector<std::string> Keys(const nlohmann::ordered_json& object) {
+  std::vector<std::string> keys;
+  for (auto it = object.begin(); it != object.end(); ++it) keys.push_back(it.key());
+  return keys;
 }
 
-TEST(JsonWriterTest, NumbersRoundTrip) {
-  JsonWriter json;
-  json.BeginArray().Number(0.1).Number(1.0 / 3.0).Number(12345.678).EndArray();
-  EXPECT_EQ(json.str(), "[0.1,0.3333333333333333,12345.678]");
+// One line of output, parsed.
+nlohmann::ordered_json Parse(const std::string& line) {
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  return nlohmann::ordered_json::parse(line);
+}
+
+TEST(JsonTest, HealthRoundTripsAwkwardNames) {
+  const auto j = Parse(HealthJson(kAwkward, "SERVING"));
+  EXPECT_EQ(j.at("service"), kAwkward);
+  EXPECT_EQ(j.at("status"), "SERVING");
+  EXPECT_EQ(j.size(), 2u);
+}
+
+TEST(JsonTest, MapsKeepTheDocumentedFieldsAndNumbers) {
+  v1::ListMapsResponse response;
+  v1::MapInfo* m = response.add_maps();
+  m->set_name(kAwkward);
+  m->set_width_cells(512);
+  m->set_resolution_m(0.1);
+  m->set_free_cells(uint64_t{1} << 40);
+  const auto j = Parse(MapsJson(response));
+  ASSERT_EQ(j.at("maps").size(), 1u);
+  const auto& map = j["maps"][0];
+  EXPECT_EQ(map.at("name"), kAwkward);
+  EXPECT_EQ(map.at("width_cells"), 512);
+  EXPECT_EQ(map.at("resolution_m"), 0.1);
+  ASSERT_TRUE(map.at("free_cells").is_number_unsigned());
+  EXPECT_EQ(map.at("free_cells").get<uint64_t>(), uint64_t{1} << 40);
+  const std::vector<std::string> keys = {
+      "name",     "width_cells", "height_cells", "resolution_m",      "width_m",
+      "height_m", "radius_m",    "free_cells",   "medial_axis_nodes", "medial_axis_edges"};
+  EXPECT_EQ(Keys(map), keys);
+}
+
+TEST(JsonTest, ModelsGoThroughTheProtoPrinterWithProtoFieldNames) {
+  v1::ListModelsResponse response;
+  v1::ModelInfo* m = response.add_models();
+  m->set_name(kAwkward);
+  m->set_system("second_order");
+  m->add_state_names(kAwkward + "x");
+  m->add_control_min(-0.2);
+  m->set_track_width_m(0.6);
+  m->set_parameters(1234);
+  const std::string line = ModelsJson(response);
+  EXPECT_NE(line.find("\"track_width_m\":0.6"), std::string::npos) << line;
+  const auto j = Parse(line);
+  const auto& model = j.at("models").at(0);
+  EXPECT_EQ(model.at("name"), kAwkward);
+  EXPECT_EQ(model.at("state_names"), nlohmann::ordered_json::array({kAwkward + "x"}));
+  EXPECT_EQ(model.at("control_names"), nlohmann::ordered_json::array());
+  EXPECT_EQ(model.at("control_min"), nlohmann::ordered_json::array({-0.2}));
+  EXPECT_EQ(model.at("parameters"), 1234);
+  EXPECT_EQ(model.at("validation_loss"), 0);  // defaults are printed too
+  const std::vector<std::string> keys = {"name",
+                                         "system",
+                                         "state_names",
+                                         "control_names",
+                                         "control_min",
+                                         "control_max",
+                                         "track_width_m",
+                                         "wheel_speed_max_mps",
+                                         "step_s",
+                                         "t_min_s",
+                                         "t_max_s",
+                                         "parameters",
+                                         "validation_loss",
+                                         "footprint_radius_m",
+                                         "robot_name"};
+  EXPECT_EQ(Keys(model), keys);
+}
+
+v1::PlanResponse AwkwardPlan() {
+  v1::PlanResponse r;
+  r.set_request_id(kAwkward);
+  r.set_message(kAwkward + " message");
+  r.set_outcome(v1::OUTCOME_EXACT_SOLUTION);
+  r.set_seed(uint64_t{1} << 63);
+  v1::PlanStatistics* st = r.mutable_statistics();
+  st->set_iterations(77);
+  st->set_cost_s(std::numeric_limits<double>::quiet_NaN());
+  st->set_first_solution_iteration(5);
+  v1::CostSample* c = st->add_cost_trace();
+  c->set_time_s(0.25);
+  c->set_iteration(5);
+  c->set_cost_s(12.5);
+  v1::Trajectory* t = r.mutable_trajectory();
+  t->add_states()->add_values(1.5);
+  t->add_states()->add_values(2.5);
+  t->add_controls()->add_values(0.1);
+  t->add_durations_s(0.3);
+  t->set_step_s(0.1);
+  return r;
+}
+
+TEST(JsonTest, PlanRoundTripsAwkwardStringsWithTheDocumentedFields) {
+  const auto j = Parse(PlanJson(AwkwardPlan(), 12.5));
+  EXPECT_EQ(j.at("request_id"), kAwkward);
+  EXPECT_EQ(j.at("message"), kAwkward + " message");
+  EXPECT_EQ(j.at("outcome"), "exact_solution");
+  EXPECT_EQ(j.at("seed").get<uint64_t>(), uint64_t{1} << 63);
+  EXPECT_TRUE(j.at("cost_s").is_null());            // NaN
+  EXPECT_TRUE(j.at("first_solution_s").is_null());  // unset
+  EXPECT_EQ(j.at("first_solution_iteration"), 5);
+  EXPECT_EQ(j.at("cost_trace"), nlohmann::ordered_json::parse("[[0.25,5,12.5]]"));
+  EXPECT_EQ(j.at("trajectory"),
+            nlohmann::ordered_json::parse(
+                R"({"states":[[1.5],[2.5]],"controls":[[0.1]],"durations_s":[0.3],"step_s":0.1})"));
+  EXPECT_EQ(j.at("latency_ms"), 12.5);
+  const std::vector<std::string> keys = {"request_id",
+                                         "outcome",
+                                         "message",
+                                         "seed",
+                                         "cost_s",
+                                         "iterations",
+                                         "tree_size",
+                                         "first_solution_s",
+                                         "first_solution_iteration",
+                                         "elapsed_s",
+                                         "effective_budget_ms",
+                                         "goal_distance_m",
+                                         "straight_line_bound_s",
+                                         "cost_trace",
+                                         "trajectory",
+                                         "latency_ms"};
+  EXPECT_EQ(Keys(j), keys);
+}
+
+TEST(JsonTest, StreamLinesRoundTripAwkwardStrings) {
+  v1::Improvement imp;
+  imp.mutable_sample()->set_time_s(0.5);
+  imp.mutable_sample()->set_iteration(9);
+  imp.mutable_sample()->set_cost_s(30);
+  *imp.mutable_trajectory() = AwkwardPlan().trajectory();
+  auto j = Parse(ImprovementJson(imp, 7.0));
+  EXPECT_EQ(Keys(j), (std::vector<std::string>{"type", "time_s", "iteration", "cost_s",
+                                               "received_ms", "trajectory"}));
+  EXPECT_EQ(j.at("type"), "improvement");
+  EXPECT_EQ(j.at("iteration"), 9);
+  j = Parse(FinalJson(AwkwardPlan(), 8.0));
+  EXPECT_EQ(j.at("type"), "final");
+  EXPECT_EQ(j.at("request_id"), kAwkward);
+  EXPECT_EQ(j.at("latency_ms"), 8.0);
+  EXPECT_EQ(Keys(j).front(), "type");
+  EXPECT_EQ(Keys(j).back(), "latency_ms");
+}
+
+TEST(JsonTest, PredictionsAreNumberLists) {
+  v1::PredictResponse response;
+  v1::Prediction* p = response.add_predictions();
+  p->mutable_control()->add_values(0.1);
+  p->mutable_control()->add_values(-0.2);
+  p->set_duration_s(1.5);
+  p->mutable_reached()->add_values(3);
+  p->set_heading_error_rad(std::numeric_limits<double>::infinity());
+  const auto j = Parse(PredictJson(response));
+  const auto& one = j.at("predictions").at(0);
+  EXPECT_EQ(Keys(one), (std::vector<std::string>{"control", "duration_s", "reached",
+                                                 "position_error_m", "heading_error_rad"}));
+  EXPECT_EQ(one.at("control"), nlohmann::ordered_json::parse("[0.1,-0.2]"));
+  EXPECT_EQ(one.at("reached"), nlohmann::ordered_json::parse("[3]"));
+  EXPECT_TRUE(one.at("heading_error_rad").is_null());
+}
+
+TEST(JsonTest, LoadReportRoundTripsAwkwardErrorMessages) {
+  LoadReport report;
+  report.count = 3;
+  report.codes["OK"] = 1;
+  report.codes["INTERNAL"] = 2;
+  report.errors["INTERNAL: " + kAwkward] = 2;
+  report.plans = true;
+  report.solved_share = 0.5;
+  report.cost_s = Summarize({1, 2, 3});
+  const auto j = Parse(LoadReportJson(report));
+  EXPECT_EQ(j.at("count"), 3);
+  EXPECT_EQ(j.at("codes").at("INTERNAL"), 2);
+  EXPECT_EQ(j.at("errors").at("INTERNAL: " + kAwkward), 2);
+  EXPECT_EQ(j.at("cost_s").at("count"), 3);
+  EXPECT_EQ(j.at("cost_s").at("p50"), 2);
+  const std::vector<std::string> keys = {
+      "count",  "elapsed_s", "rps",    "min_ms", "mean_ms", "p50_ms",       "p90_ms", "p95_ms",
+      "p99_ms", "p999_ms",   "max_ms", "codes",  "errors",  "solved_share", "cost_s", "iterations"};
+  EXPECT_EQ(Keys(j), keys);
 }
 
 TEST(StatsTest, PercentilesInterpolateLinearly) {

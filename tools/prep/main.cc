@@ -14,24 +14,17 @@
 #include "absl/strings/str_format.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/map/grid_map.h"
+#include "nlohmann/json.hpp"
 #include "render.h"
 
 namespace lcplan::prep {
 namespace {
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += absl::StrFormat("\\u%04x", static_cast<unsigned char>(c));
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+using Json = nlohmann::ordered_json;
+
+// One compact JSON line on stdout; invalid UTF-8 (e.g. in a file name) prints as U+FFFD.
+void PrintJsonLine(const Json& j) {
+  std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
 }
 
 std::string Sha256Hex(const std::string& bytes) {
@@ -91,21 +84,24 @@ int RunBundle(const BundleArgs& a) {
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(a.output, ec);
   if (a.json) {
-    std::printf(
-        "{\"map\":%s,\"output\":%s,\"width_cells\":%d,\"height_cells\":%d,\"resolution_m\":%g,"
-        "\"radius_m\":%g,\"free_cells\":%zu,\"robot_free_cells\":%lld,\"free_components\":%d,"
-        "\"medial_axis_nodes\":%zu,\"medial_axis_edges\":%zu,\"build_s\":%.4f,\"bytes\":%llu,"
-        "\"elapsed_s\":%.4f}\n",
-        JsonString(b.name()).c_str(), JsonString(a.output).c_str(), b.map().width(),
-        b.map().height(), b.resolution_m(), b.radius_m(), b.map().free_cells(),
-        static_cast<long long>([&] {
-          int64_t n = 0;
-          for (int64_t s : b.free_space().component_sizes()) n += s;
-          return n;
-        }()),
-        b.free_space().component_count(), b.medial_axis().node_count(),
-        b.medial_axis().edge_count(), b.build_elapsed_s(),
-        static_cast<unsigned long long>(ec ? 0 : bytes), elapsed);
+    int64_t robot_free_cells = 0;
+    for (int64_t n : b.free_space().component_sizes()) robot_free_cells += n;
+    Json j;
+    j["map"] = b.name();
+    j["output"] = a.output;
+    j["width_cells"] = b.map().width();
+    j["height_cells"] = b.map().height();
+    j["resolution_m"] = b.resolution_m();
+    j["radius_m"] = b.radius_m();
+    j["free_cells"] = b.map().free_cells();
+    j["robot_free_cells"] = robot_free_cells;
+    j["free_components"] = b.free_space().component_count();
+    j["medial_axis_nodes"] = b.medial_axis().node_count();
+    j["medial_axis_edges"] = b.medial_axis().edge_count();
+    j["build_s"] = b.build_elapsed_s();
+    j["bytes"] = ec ? 0 : static_cast<uint64_t>(bytes);
+    j["elapsed_s"] = elapsed;
+    PrintJsonLine(j);
   } else {
     std::printf("%s: %dx%d cells, %zu free, medial axis %zu nodes / %zu edges -> %s (%.2f s)\n",
                 b.name().c_str(), b.map().width(), b.map().height(), b.map().free_cells(),
@@ -144,10 +140,13 @@ int RunRender(const RenderArgs& a) {
   if (!canvas.ok()) return Fail(canvas.status());
   if (absl::Status s = canvas->Write(a.output); !s.ok()) return Fail(s);
   if (a.json) {
-    std::printf(
-        "{\"bundle\":%s,\"output\":%s,\"width_px\":%d,\"height_px\":%d,\"elapsed_s\":%.4f}\n",
-        JsonString(a.bundle_path).c_str(), JsonString(a.output).c_str(), canvas->width(),
-        canvas->height(), Seconds(t0));
+    Json j;
+    j["bundle"] = a.bundle_path;
+    j["output"] = a.output;
+    j["width_px"] = canvas->width();
+    j["height_px"] = canvas->height();
+    j["elapsed_s"] = Seconds(t0);
+    PrintJsonLine(j);
   } else {
     std::printf("%s: %dx%d px\n", a.output.c_str(), canvas->width(), canvas->height());
   }

@@ -3,6 +3,7 @@
 #define LCPLAN_TOOLS_TRAIN_COMMANDS_H_
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <string>
 
 #include "lcplan/dynamics/dynamics.h"
@@ -10,8 +11,16 @@
 #include "lcplan/train/eval.h"
 #include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan::train {
+
+using Json = nlohmann::ordered_json;
+
+// One compact JSON line on stdout (--json); invalid UTF-8 (e.g. in a file name) prints as U+FFFD.
+inline void PrintJsonLine(const Json& j) {
+  std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
+}
 
 struct DatagenArgs {
   std::string system;

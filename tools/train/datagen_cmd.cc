@@ -2,7 +2,6 @@
 #include <optional>
 #include <string>
 
-#include "absl/strings/str_format.h"
 #include "commands.h"
 #include "lcplan/artifact/artifact.h"
 #include "lcplan/train/datagen.h"
@@ -77,24 +76,31 @@ int RunDatagen(DatagenArgs& a) {
     return 1;
   }
   const v1::VelocityHistogram& h = d->velocity_histogram();
-  std::string counts;
-  for (int i = 0; i < h.counts_size(); ++i) {
-    counts += absl::StrFormat("%s%d", i ? "," : "", h.counts(i));
-  }
   const dynamics::Epsilon eps = train::EffectiveEpsilon(robot, a.options);
   if (a.json) {
-    absl::PrintF(
-        "{\"system\":\"%s\",\"output\":\"%s\",\"seed\":%d,\"threads\":%d,\"controls_compared\":%d,"
-        "\"discretized_controls\":%d,\"random_controls\":%d,\"kept\":%d,\"kept_fraction\":%.6f,"
-        "\"elapsed_s\":%.3f,\"epsilon\":{\"e_m\":%.6g,\"r_rad\":%.6g,\"v_mps\":%.6g},"
-        "\"dispersion\":{\"e_m\":%.6g,\"r_rad\":%.6g,\"v_mps\":%.6g,\"probe_coverage\":%.6f},"
-        "\"origins\":%d,\"velocity_histogram\":{\"bins\":%d,\"v_min_mps\":%.6g,\"v_max_mps\":%.6g,"
-        "\"counts\":[%s]}}\n",
-        a.system, a.output, a.options.seed, stats.threads, stats.controls_compared,
-        stats.discretized_controls, stats.random_controls, stats.kept, stats.kept_fraction,
-        stats.elapsed_s, eps.e_m, eps.r_rad, eps.v_mps, stats.dispersion_e_m,
-        stats.dispersion_r_rad, stats.dispersion_v_mps, stats.probe_coverage, d->info().origins(),
-        h.bins(), h.v_min_mps(), h.v_max_mps(), counts);
+    Json j;
+    j["system"] = a.system;
+    j["output"] = a.output;
+    j["seed"] = a.options.seed;
+    j["threads"] = stats.threads;
+    j["controls_compared"] = stats.controls_compared;
+    j["discretized_controls"] = stats.discretized_controls;
+    j["random_controls"] = stats.random_controls;
+    j["kept"] = stats.kept;
+    j["kept_fraction"] = stats.kept_fraction;
+    j["elapsed_s"] = stats.elapsed_s;
+    j["epsilon"] = {{"e_m", eps.e_m}, {"r_rad", eps.r_rad}, {"v_mps", eps.v_mps}};
+    j["dispersion"] = {{"e_m", stats.dispersion_e_m},
+                       {"r_rad", stats.dispersion_r_rad},
+                       {"v_mps", stats.dispersion_v_mps},
+                       {"probe_coverage", stats.probe_coverage}};
+    j["origins"] = d->info().origins();
+    j["velocity_histogram"] = {
+        {"bins", h.bins()},
+        {"v_min_mps", h.v_min_mps()},
+        {"v_max_mps", h.v_max_mps()},
+        {"counts", std::vector<int64_t>(h.counts().begin(), h.counts().end())}};
+    PrintJsonLine(j);
   } else {
     std::printf("datagen %s: %llu controls compared, %llu kept (%.2f%%) in %.2f s -> %s\n",
                 a.system.c_str(), static_cast<unsigned long long>(stats.controls_compared),

@@ -160,25 +160,26 @@ int RunEval(EvalArgs& a) {
       }
     }
   }
-  std::string pics;
-  for (const std::string& p : pictures)
-    pics += absl::StrFormat("%s\"%s\"", pics.empty() ? "" : ",", p);
   if (a.json) {
-    const std::string validation =
-        r->has_validation
-            ? absl::StrFormat(
-                  "\"validation_examples\":%d,\"control_duration_mse\":%.6g,\"state_mse\":%.6g,"
-                  "\"combined_mse\":%.6g,",
-                  r->validation_examples, r->control_duration_mse, r->state_mse, r->combined_mse)
-            : "";
-    absl::PrintF(
-        "{\"model\":\"%s\",\"system\":\"%s\",\"parameters\":%d,%s\"targets\":%d,"
-        "\"median_position_error_m\":%.6g,\"p90_position_error_m\":%.6g,"
-        "\"median_heading_error_rad\":%.6g,\"p90_heading_error_rad\":%.6g,"
-        "\"median_velocity_error_mps\":%.6g,\"within_epsilon_share\":%.6g,\"pictures\":[%s]}\n",
-        a.model, dynamics::SystemName((*c)->system()), r->parameters, validation, a.options.targets,
-        r->median_position_error_m, r->p90_position_error_m, r->median_heading_error_rad,
-        r->p90_heading_error_rad, r->median_velocity_error_mps, r->within_epsilon_share, pics);
+    Json j;
+    j["model"] = a.model;
+    j["system"] = std::string(dynamics::SystemName((*c)->system()));
+    j["parameters"] = r->parameters;
+    if (r->has_validation) {
+      j["validation_examples"] = r->validation_examples;
+      j["control_duration_mse"] = r->control_duration_mse;
+      j["state_mse"] = r->state_mse;
+      j["combined_mse"] = r->combined_mse;
+    }
+    j["targets"] = a.options.targets;
+    j["median_position_error_m"] = r->median_position_error_m;
+    j["p90_position_error_m"] = r->p90_position_error_m;
+    j["median_heading_error_rad"] = r->median_heading_error_rad;
+    j["p90_heading_error_rad"] = r->p90_heading_error_rad;
+    j["median_velocity_error_mps"] = r->median_velocity_error_mps;
+    j["within_epsilon_share"] = r->within_epsilon_share;
+    j["pictures"] = pictures;
+    PrintJsonLine(j);
   } else {
     absl::PrintF("eval %s: %d parameters", a.model, r->parameters);
     if (r->has_validation) {

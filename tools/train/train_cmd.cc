@@ -152,15 +152,22 @@ int RunTrain(TrainArgs& a, const std::string& command_line) {
   int params = 0;
   for (const v1::DenseLayer& l : r->model.layers()) params += l.weights_size() + l.bias_size();
   if (a.json) {
-    absl::PrintF(
-        "{\"output\":\"%s\",\"parameters\":%d,\"epochs\":%d,\"best_epoch\":%d,\"train_examples\":%"
-        "d,"
-        "\"validation_examples\":%d,\"train_loss\":%.6g,\"validation_loss\":%.6g,"
-        "\"control_duration_mse\":%.6g,\"state_mse\":%.6g,\"combined_mse\":%.6g,"
-        "\"elapsed_s\":%.2f,\"curve_csv\":\"%s\",\"curve_png\":\"%s\"}\n",
-        a.output, params, t.epochs(), t.best_epoch(), t.train_examples(), t.validation_examples(),
-        t.train_loss(), t.validation_loss(), t.control_duration_mse(), t.state_mse(),
-        t.combined_mse(), t.elapsed_s(), csv, png);
+    Json j;
+    j["output"] = a.output;
+    j["parameters"] = params;
+    j["epochs"] = t.epochs();
+    j["best_epoch"] = t.best_epoch();
+    j["train_examples"] = t.train_examples();
+    j["validation_examples"] = t.validation_examples();
+    j["train_loss"] = t.train_loss();
+    j["validation_loss"] = t.validation_loss();
+    j["control_duration_mse"] = t.control_duration_mse();
+    j["state_mse"] = t.state_mse();
+    j["combined_mse"] = t.combined_mse();
+    j["elapsed_s"] = t.elapsed_s();
+    j["curve_csv"] = csv;
+    j["curve_png"] = png;
+    PrintJsonLine(j);
   } else {
     absl::PrintF(
         "train: %d parameters, %d epochs (best %d), validation cd %.4g state %.4g "
