@@ -142,14 +142,23 @@ absl::StatusOr<std::shared_ptr<const Controller>> Controller::FromProto(v1::Cont
   return std::shared_ptr<const Controller>(std::move(c));
 }
 
+// The steps run in order; each sets the members it names and may rely on those before it.
 absl::Status Controller::Init(std::string_view name) {
   absl::StatusOr<dynamics::Robot> robot = RobotFromProto(model_.robot(), name);
   if (!robot.ok()) return robot.status();
   robot_ = *robot;
   use_avx2_ = CpuHasAvx2();
   input_dim_ = robot_.system() == dynamics::System::kFirstOrder ? 3 : 7;
+  for (absl::Status (Controller::*step)(std::string_view) :
+       {&Controller::InitNormalisation, &Controller::InitLayers, &Controller::InitDurations,
+        &Controller::InitVelocityHistogram, &Controller::InitWaypointGroups,
+        &Controller::InitReachableRegion}) {
+    if (absl::Status s = (this->*step)(name); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
 
-  // Normalisation ranges.
+absl::Status Controller::InitNormalisation(std::string_view name) {
   const auto check_range = [&](const auto& lo, const auto& hi, int n,
                                std::string_view what) -> absl::Status {
     if (lo.size() != n || hi.size() != n) {
@@ -182,8 +191,10 @@ absl::Status Controller::Init(std::string_view name) {
     out_offset_.push_back(0.5 * (model_.output_max(i) + model_.output_min(i)));
     out_scale_.push_back(0.5 * (model_.output_max(i) - model_.output_min(i)));
   }
+  return absl::OkStatus();
+}
 
-  // Layers.
+absl::Status Controller::InitLayers(std::string_view name) {
   if (model_.layers_size() < 1 || model_.layers_size() > kMaxLayers) {
     return Invalid(name,
                    absl::StrFormat("%d layers, want 1..%d", model_.layers_size(), kMaxLayers));
@@ -192,47 +203,61 @@ absl::Status Controller::Init(std::string_view name) {
   parameter_count_ = 0;
   for (int l = 0; l < model_.layers_size(); ++l) {
     const v1::DenseLayer& dl = model_.layers(l);
-    const bool last = l + 1 == model_.layers_size();
-    if (static_cast<int>(dl.inputs()) != width) {
-      return Invalid(name, absl::StrFormat("layer %d: %d inputs, want %d", l, dl.inputs(), width));
-    }
-    if (dl.outputs() < 1 || dl.outputs() > kMaxLayerWidth || (last && dl.outputs() != 3)) {
-      return Invalid(name, absl::StrFormat("layer %d: %d outputs, want %s", l, dl.outputs(),
-                                           last ? "3" : "1..64"));
-    }
+    if (absl::Status s = CheckLayer(name, l, width); !s.ok()) return s;
+    layers_.push_back(MakeLayer(dl));
     const int n_in = static_cast<int>(dl.inputs()), n_out = static_cast<int>(dl.outputs());
-    if (dl.weights_size() != n_in * n_out || dl.bias_size() != n_out) {
-      return Invalid(name, absl::StrFormat("layer %d: %d weights and %d biases, want %d and %d", l,
-                                           dl.weights_size(), dl.bias_size(), n_in * n_out, n_out));
-    }
-    if (!AllFinite(dl.weights()) || !AllFinite(dl.bias())) {
-      return Invalid(name, absl::StrFormat("layer %d: non-finite weight or bias", l));
-    }
-    if (dl.activation() != v1::ACTIVATION_TANH && dl.activation() != v1::ACTIVATION_IDENTITY) {
-      return Invalid(name, absl::StrFormat("layer %d: unknown activation %d", l,
-                                           static_cast<int>(dl.activation())));
-    }
-    auto layer = std::make_shared<Layer>();
-    layer->weights.resize(n_out, n_in);
-    for (int o = 0; o < n_out; ++o) {
-      for (int i = 0; i < n_in; ++i) {
-        layer->weights(o, i) = static_cast<float>(dl.weights(o * n_in + i));
-      }
-    }
-    layer->bias = Eigen::Map<const Eigen::VectorXd>(dl.bias().data(), n_out).cast<float>();
-    layer->tanh = dl.activation() == v1::ACTIVATION_TANH;
-    layer->weights_row_major.resize(static_cast<size_t>(n_in) * n_out);
-    for (int o = 0; o < n_out; ++o) {
-      for (int i = 0; i < n_in; ++i) {
-        layer->weights_row_major[static_cast<size_t>(o) * n_in + i] = layer->weights(o, i);
-      }
-    }
-    layers_.push_back(std::move(layer));
     parameter_count_ += n_in * n_out + n_out;
     width = n_out;
   }
+  return absl::OkStatus();
+}
 
-  // Duration range.
+absl::Status Controller::CheckLayer(std::string_view name, int l, int inputs) const {
+  const v1::DenseLayer& dl = model_.layers(l);
+  const bool last = l + 1 == model_.layers_size();
+  if (static_cast<int>(dl.inputs()) != inputs) {
+    return Invalid(name, absl::StrFormat("layer %d: %d inputs, want %d", l, dl.inputs(), inputs));
+  }
+  if (dl.outputs() < 1 || dl.outputs() > kMaxLayerWidth || (last && dl.outputs() != 3)) {
+    return Invalid(name, absl::StrFormat("layer %d: %d outputs, want %s", l, dl.outputs(),
+                                         last ? "3" : "1..64"));
+  }
+  const int n_in = static_cast<int>(dl.inputs()), n_out = static_cast<int>(dl.outputs());
+  if (dl.weights_size() != n_in * n_out || dl.bias_size() != n_out) {
+    return Invalid(name, absl::StrFormat("layer %d: %d weights and %d biases, want %d and %d", l,
+                                         dl.weights_size(), dl.bias_size(), n_in * n_out, n_out));
+  }
+  if (!AllFinite(dl.weights()) || !AllFinite(dl.bias())) {
+    return Invalid(name, absl::StrFormat("layer %d: non-finite weight or bias", l));
+  }
+  if (dl.activation() != v1::ACTIVATION_TANH && dl.activation() != v1::ACTIVATION_IDENTITY) {
+    return Invalid(name, absl::StrFormat("layer %d: unknown activation %d", l,
+                                         static_cast<int>(dl.activation())));
+  }
+  return absl::OkStatus();
+}
+
+std::shared_ptr<Controller::Layer> Controller::MakeLayer(const v1::DenseLayer& dl) {
+  const int n_in = static_cast<int>(dl.inputs()), n_out = static_cast<int>(dl.outputs());
+  auto layer = std::make_shared<Layer>();
+  layer->weights.resize(n_out, n_in);
+  for (int o = 0; o < n_out; ++o) {
+    for (int i = 0; i < n_in; ++i) {
+      layer->weights(o, i) = static_cast<float>(dl.weights(o * n_in + i));
+    }
+  }
+  layer->bias = Eigen::Map<const Eigen::VectorXd>(dl.bias().data(), n_out).cast<float>();
+  layer->tanh = dl.activation() == v1::ACTIVATION_TANH;
+  layer->weights_row_major.resize(static_cast<size_t>(n_in) * n_out);
+  for (int o = 0; o < n_out; ++o) {
+    for (int i = 0; i < n_in; ++i) {
+      layer->weights_row_major[static_cast<size_t>(o) * n_in + i] = layer->weights(o, i);
+    }
+  }
+  return layer;
+}
+
+absl::Status Controller::InitDurations(std::string_view name) {
   const double step = robot_.step_s();
   const double lo = model_.t_min_s() / step, hi = model_.t_max_s() / step;
   if (!std::isfinite(lo) || !std::isfinite(hi) || !Near(lo, std::round(lo)) ||
@@ -244,27 +269,28 @@ absl::Status Controller::Init(std::string_view name) {
   }
   min_steps_ = static_cast<int>(std::round(lo));
   max_steps_ = static_cast<int>(std::round(hi));
+  return absl::OkStatus();
+}
 
-  // Velocity histogram (second order).
-  if (robot_.system() == dynamics::System::kSecondOrder) {
-    const v1::VelocityHistogram& h = model_.velocity_histogram();
-    if (h.bins() < 1 || h.bins() > 1024 ||
-        h.counts_size() != static_cast<int>(h.bins() * h.bins()) || !std::isfinite(h.v_min_mps()) ||
-        !std::isfinite(h.v_max_mps()) || !(h.v_min_mps() < h.v_max_mps())) {
-      return Invalid(name, "velocity_histogram: want bins^2 counts over a finite v range");
-    }
-    velocity_counts_.assign(h.counts().begin(), h.counts().end());
-    velocity_total_ = 0;
-    for (uint64_t count : velocity_counts_) {
-      if (count > (uint64_t{1} << 40)) return Invalid(name, "velocity_histogram: count too large");
-      velocity_total_ += count;
-    }
-    if (velocity_total_ == 0) return Invalid(name, "velocity_histogram: all counts are zero");
+absl::Status Controller::InitVelocityHistogram(std::string_view name) {
+  if (robot_.system() != dynamics::System::kSecondOrder) return absl::OkStatus();
+  const v1::VelocityHistogram& h = model_.velocity_histogram();
+  if (h.bins() < 1 || h.bins() > 1024 || h.counts_size() != static_cast<int>(h.bins() * h.bins()) ||
+      !std::isfinite(h.v_min_mps()) || !std::isfinite(h.v_max_mps()) ||
+      !(h.v_min_mps() < h.v_max_mps())) {
+    return Invalid(name, "velocity_histogram: want bins^2 counts over a finite v range");
   }
+  velocity_counts_.assign(h.counts().begin(), h.counts().end());
+  velocity_total_ = 0;
+  for (uint64_t count : velocity_counts_) {
+    if (count > (uint64_t{1} << 40)) return Invalid(name, "velocity_histogram: count too large");
+    velocity_total_ += count;
+  }
+  if (velocity_total_ == 0) return Invalid(name, "velocity_histogram: all counts are zero");
+  return absl::OkStatus();
+}
 
-  if (absl::Status s = InitWaypointGroups(name); !s.ok()) return s;
-
-  // Reachable region.
+absl::Status Controller::InitReachableRegion(std::string_view name) {
   const v1::ReachableRegion& r = model_.reachable();
   const uint64_t cells = uint64_t{r.bins_r()} * r.bins_phi() * r.bins_theta();
   if (cells == 0 || cells > kMaxRegionCells || !std::isfinite(r.r_max_m()) || r.r_max_m() <= 0 ||

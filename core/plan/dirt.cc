@@ -350,6 +350,158 @@ class Tree {
   Dirt::Impl& m_;
 };
 
+// One solve() call's steps of a DIRT iteration on the tree in *m: expand the selected node into
+// its pending edges, grow the first acceptable one into a child, record what the child reached.
+class Search {
+ public:
+  Search(Dirt::Impl* m, Tree* tree, const dynamics::Robot& robot, const DirtParams& params,
+         Expander* expander, const Dirt::EdgeValidFn& edge_valid)
+      : m_(*m),
+        tree_(*tree),
+        robot_(robot),
+        params_(params),
+        expander_(*expander),
+        edge_valid_(edge_valid),
+        random_(robot),
+        step_s_(robot.step_s()),
+        max_steps_(robot.timing().max_steps) {}
+
+  // The node this iteration extends: the child just made (when it was promising), else the
+  // tree's selection.
+  Node* Select() {
+    Node* n = m_.child_ext && m_.sel != nullptr ? m_.sel : tree_.Select();
+    m_.child_ext = false;
+    return n;
+  }
+
+  // Fills n->pending with the next batch of edges (the blossom on the first expansion), each
+  // propagated to its end; back() is tried first: exploitative edges, then the rest by lowest
+  // h(end). REQUIRES: n->pending is empty.
+  void Expand(Node* n) {
+    m_.edges.clear();
+    expander_.Expand(n->x, n->bn, !n->blossom_done, m_.rng, &m_.edges);
+    if (params_.add_random_control) m_.edges.push_back(random_.Sample(m_.rng));
+    n->blossom_done = true;
+    n->bn = 1;
+    for (Edge e : m_.edges) {
+      e.control = robot_.ClampControl(e.control);
+      e.steps = std::clamp(e.steps, 1, max_steps_);
+      const State end = robot_.Propagate(n->x, e.control, e.steps);
+      n->pending.push_back({e, end, m_.goal->HeuristicS(end)});
+    }
+    std::stable_sort(n->pending.begin(), n->pending.end(),
+                     [](const Candidate& a, const Candidate& b) {
+                       if (a.edge.exploit != b.edge.exploit) return b.edge.exploit;
+                       return a.h > b.h;
+                     });
+  }
+
+  // Tries n's pending edges, best first, and adds the first one that survives branch and bound,
+  // pruning and the validity check as an active child (shrinking its neighbours' regions).
+  // nullptr when none does; the tried edges are used up either way.
+  Node* Grow(Node* n) {
+    while (!n->pending.empty()) {
+      const Candidate c = n->pending.back();
+      n->pending.pop_back();
+      const long total_steps = n->total_steps + c.edge.steps;
+      const double g = static_cast<double>(total_steps) * step_s_;
+      const double f = g + c.h;
+      if (m_.best_goal != nullptr && f > m_.best_cost) continue;  // branch and bound on h(end)
+      double r = DistanceE(c.end, n->x);
+      m_.nbrs.clear();
+      m_.grid->Within(c.end.x, c.end.y, std::max(r, m_.max_radius), &m_.nbrs);
+      for (Node* o : m_.nbrs) {
+        if (f > o->f()) r = std::min(r, DistanceE(c.end, o->x));
+      }
+      if (params_.use_pruning && Dominated(c.end, f, r)) continue;
+      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
+      if (!edge_valid_(m_.traj)) continue;
+      Node* v = AddChild(n, c, total_steps, g, r);
+      if (v->h < n->h || c.edge.exploit) {
+        m_.child_ext = true;
+        m_.sel = v;
+      }
+      tree_.Activate(v);
+      return v;
+    }
+    return nullptr;
+  }
+
+  // Updates the closest node and, when v reaches the goal cheaper than the best so far, the best
+  // path (with branch and bound). True when v is the new best exact solution.
+  bool Record(Node* v) {
+    double dist = 0.0;
+    const bool at_goal = GoalSatisfied(m_.goal->spec(), v->x, &dist);
+    if (dist < m_.closest_dist) {
+      m_.closest_dist = dist;
+      m_.closest = v;
+    }
+    if (!at_goal || !(v->g < m_.best_cost)) return false;
+    tree_.MarkBestPath(v);
+    tree_.BranchAndBound();
+    return true;
+  }
+
+ private:
+  // Some neighbour with a lower f already covers a region of radius r around `end`.
+  bool Dominated(const State& end, double f, double r) const {
+    return std::any_of(m_.nbrs.begin(), m_.nbrs.end(),
+                       [&](Node* o) { return f > o->f() && r + DistanceE(o->x, end) < o->r; });
+  }
+
+  // The child of n at the end of m_.traj, with region radius r; neighbours it beats get smaller
+  // regions, and (with pruning) those then covered by it are deactivated and deleted.
+  Node* AddChild(Node* n, const Candidate& c, long total_steps, double g, double r) {
+    Node* v = tree_.NewNode();
+    v->x = m_.traj.back();
+    v->parent = n;
+    v->edge = c.edge;
+    v->total_steps = total_steps;
+    v->g = g;
+    v->h = c.h;
+    v->r = r;
+    v->bn = params_.blossom;
+    n->children.push_back(v);
+    m_.max_radius = std::max(m_.max_radius, r);
+    for (Node* o : m_.nbrs) {
+      if (v->f() < o->f()) {
+        const double d = DistanceE(o->x, v->x);
+        o->r = std::min(o->r, d);
+        if (params_.use_pruning && o->r + d < r && !o->on_best_path && o != m_.root) {
+          tree_.Deactivate(o);
+          tree_.DeleteInactiveLeafChain(o);
+        }
+      }
+    }
+    return v;
+  }
+
+  Dirt::Impl& m_;
+  Tree& tree_;
+  const dynamics::Robot& robot_;
+  const DirtParams& params_;
+  Expander& expander_;
+  const Dirt::EdgeValidFn& edge_valid_;
+  RandomExpander random_;
+  const double step_s_;
+  const int max_steps_;
+};
+
+// The root node at `start` (a fresh tree).
+void StartTree(const dynamics::Robot& robot, const ob::StateSpacePtr& space, const State& start,
+               int blossom, Dirt::Impl* m, Tree* tree) {
+  m->extent = ExtentOf(robot, space);
+  m->grid = std::make_unique<Grid>(m->extent);
+  Node* root = tree->NewNode();
+  root->x = start;
+  root->h = m->goal->HeuristicS(root->x);
+  root->bn = blossom;
+  tree->Activate(root);
+  m->root = m->closest = m->sel = root;
+  m->closest_dist = std::hypot(root->x.x - m->goal->spec().x_m, root->x.y - m->goal->spec().y_m);
+  m->child_ext = true;
+}
+
 }  // namespace
 
 ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -360,17 +512,7 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
     OMPL_ERROR("%s: the goal must be a lcplan::plan::SpecGoal", getName().c_str());
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
-  if (!edge_valid_) {
-    edge_valid_ = [this, scratch = std::shared_ptr<ob::State>(
-                             si_->allocState(), [si = si_](ob::State* s) { si->freeState(s); })](
-                      const std::vector<State>& states) {
-      for (std::size_t i = 1; i < states.size(); ++i) {
-        dynamics::ToOmpl(robot_, states[i], scratch.get());
-        if (!si_->isValid(scratch.get())) return false;
-      }
-      return true;
-    };
-  }
+  if (!edge_valid_) edge_valid_ = DefaultEdgeValidator();
   Tree tree(&m);
   const oc::SpaceInformationPtr siC_ptr = std::static_pointer_cast<oc::SpaceInformation>(si_);
   if (m.root == nullptr) {
@@ -379,116 +521,43 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       OMPL_ERROR("%s: no valid start state", getName().c_str());
       return ob::PlannerStatus::INVALID_START;
     }
-    m.extent = ExtentOf(robot_, si_->getStateSpace());
-    m.grid = std::make_unique<Grid>(m.extent);
-    Node* root = tree.NewNode();
-    root->x = dynamics::FromOmpl(robot_, start);
-    root->h = m.goal->HeuristicS(root->x);
-    root->bn = params_.blossom;
-    tree.Activate(root);
-    m.root = m.closest = m.sel = root;
-    m.closest_dist = std::hypot(root->x.x - m.goal->spec().x_m, root->x.y - m.goal->spec().y_m);
-    m.child_ext = true;
+    StartTree(robot_, si_->getStateSpace(), dynamics::FromOmpl(robot_, start), params_.blossom, &m,
+              &tree);
   }
-  RandomExpander random(robot_);
-  const double step_s = robot_.step_s();
-  const int max_steps = robot_.timing().max_steps;
-
+  Search search(&m, &tree, robot_, params_, expander_.get(), edge_valid_);
   while (!ptc) {
     if (params_.stop_at_first_solution && m.best_goal != nullptr) break;
     ++iterations_;
-    Node* n = m.child_ext && m.sel != nullptr ? m.sel : tree.Select();
-    m.child_ext = false;
-    if (n->pending.empty()) {
-      m.edges.clear();
-      expander_->Expand(n->x, n->bn, !n->blossom_done, m.rng, &m.edges);
-      if (params_.add_random_control) m.edges.push_back(random.Sample(m.rng));
-      n->blossom_done = true;
-      n->bn = 1;
-      for (Edge e : m.edges) {
-        e.control = robot_.ClampControl(e.control);
-        e.steps = std::clamp(e.steps, 1, max_steps);
-        const State end = robot_.Propagate(n->x, e.control, e.steps);
-        n->pending.push_back({e, end, m.goal->HeuristicS(end)});
-      }
-      // back() is tried first: exploitative edges, then the rest by lowest h(end).
-      std::stable_sort(n->pending.begin(), n->pending.end(),
-                       [](const Candidate& a, const Candidate& b) {
-                         if (a.edge.exploit != b.edge.exploit) return b.edge.exploit;
-                         return a.h > b.h;
-                       });
-    }
-    while (!n->pending.empty()) {
-      const Candidate c = n->pending.back();
-      n->pending.pop_back();
-      const long total_steps = n->total_steps + c.edge.steps;
-      const double g = static_cast<double>(total_steps) * step_s;
-      const double f = g + c.h;
-      if (m.best_goal != nullptr && f > m.best_cost) continue;  // branch and bound on h(end)
-      double r = DistanceE(c.end, n->x);
-      m.nbrs.clear();
-      m.grid->Within(c.end.x, c.end.y, std::max(r, m.max_radius), &m.nbrs);
-      for (Node* o : m.nbrs) {
-        if (f > o->f()) r = std::min(r, DistanceE(c.end, o->x));
-      }
-      if (params_.use_pruning) {
-        const bool dominated = std::any_of(m.nbrs.begin(), m.nbrs.end(), [&](Node* o) {
-          return f > o->f() && r + DistanceE(o->x, c.end) < o->r;
-        });
-        if (dominated) continue;
-      }
-      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m.traj);
-      if (!edge_valid_(m.traj)) continue;
-
-      Node* v = tree.NewNode();
-      v->x = m.traj.back();
-      v->parent = n;
-      v->edge = c.edge;
-      v->total_steps = total_steps;
-      v->g = g;
-      v->h = c.h;
-      v->r = r;
-      v->bn = params_.blossom;
-      n->children.push_back(v);
-      m.max_radius = std::max(m.max_radius, r);
-      for (Node* o : m.nbrs) {
-        if (v->f() < o->f()) {
-          const double d = DistanceE(o->x, v->x);
-          o->r = std::min(o->r, d);
-          if (params_.use_pruning && o->r + d < r && !o->on_best_path && o != m.root) {
-            tree.Deactivate(o);
-            tree.DeleteInactiveLeafChain(o);
-          }
-        }
-      }
-      if (v->h < n->h || c.edge.exploit) {
-        m.child_ext = true;
-        m.sel = v;
-      }
-      tree.Activate(v);
-      double dist = 0.0;
-      const bool at_goal = GoalSatisfied(m.goal->spec(), v->x, &dist);
-      if (dist < m.closest_dist) {
-        m.closest_dist = dist;
-        m.closest = v;
-      }
-      if (at_goal && v->g < m.best_cost) {
-        tree.MarkBestPath(v);
-        tree.BranchAndBound();
-        if (on_improvement_) {
-          on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
-        }
-      }
-      break;
+    Node* n = search.Select();
+    if (n->pending.empty()) search.Expand(n);
+    Node* v = search.Grow(n);
+    if (v != nullptr && search.Record(v) && on_improvement_) {
+      on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
     }
   }
+  return AddSolution(siC_ptr);
+}
 
+Dirt::EdgeValidFn Dirt::DefaultEdgeValidator() const {
+  return [this, scratch = std::shared_ptr<ob::State>(si_->allocState(), [si = si_](ob::State* s) {
+                  si->freeState(s);
+                })](const std::vector<State>& states) {
+    for (std::size_t i = 1; i < states.size(); ++i) {
+      dynamics::ToOmpl(robot_, states[i], scratch.get());
+      if (!si_->isValid(scratch.get())) return false;
+    }
+    return true;
+  };
+}
+
+ob::PlannerStatus Dirt::AddSolution(const oc::SpaceInformationPtr& siC) {
+  const Impl& m = *impl_;
   if (m.best_goal != nullptr) {
-    pdef_->addSolutionPath(BuildPath(siC_ptr, robot_, m.best_goal), false, 0.0, getName());
+    pdef_->addSolutionPath(BuildPath(siC, robot_, m.best_goal), false, 0.0, getName());
     return ob::PlannerStatus::EXACT_SOLUTION;
   }
   if (m.closest != nullptr && m.closest != m.root) {
-    pdef_->addSolutionPath(BuildPath(siC_ptr, robot_, m.closest), true, m.closest_dist, getName());
+    pdef_->addSolutionPath(BuildPath(siC, robot_, m.closest), true, m.closest_dist, getName());
     return ob::PlannerStatus::APPROXIMATE_SOLUTION;
   }
   return ob::PlannerStatus::TIMEOUT;

@@ -97,6 +97,12 @@ class Dirt : public ompl::base::Planner {
   struct Impl;
 
  private:
+  // Checks every step state after the first with the SpaceInformation's validity checker.
+  EdgeValidFn DefaultEdgeValidator() const;
+  // Adds the best exact solution (else the approximate one nearest the goal) to the problem
+  // definition; the status says which (TIMEOUT: neither).
+  ompl::base::PlannerStatus AddSolution(const ompl::control::SpaceInformationPtr& siC);
+
   std::unique_ptr<Impl> impl_;
   const ompl::control::SpaceInformation* siC_;
   dynamics::Robot robot_;

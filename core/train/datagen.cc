@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <numbers>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_format.h"
+#include "absl/synchronization/mutex.h"
 #include "core/train/parallel.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/learn/random.h"
@@ -448,6 +450,146 @@ absl::Status CheckOptions(const DatagenOptions& o) {
   return absl::OkStatus();
 }
 
+// How a run is laid out: the origins and their kept sets, the control budget and the threads.
+struct DatagenLayout {
+  dynamics::Epsilon eps;
+  uint64_t controls = 0;  // candidates to compare, both phases
+  int threads = 1;
+  std::vector<State> origins;
+  int outer = 1;                                 // threads over origins
+  int inner = 1;                                 // threads inside one origin
+  std::vector<std::unique_ptr<OriginSet>> sets;  // one per origin
+};
+
+DatagenLayout LayOut(const Robot& robot, const DatagenOptions& options,
+                     const dynamics::Epsilon& eps) {
+  DatagenLayout l;
+  l.eps = eps;
+  const bool first = robot.system() == dynamics::System::kFirstOrder;
+  l.controls = options.controls > 0 ? options.controls : (first ? 600000 : 2400000);
+  l.threads = ResolveThreads(options.threads);
+  l.origins = SampleOrigins(robot, options.origins, options.seed);
+  // Parallel over origins when there are several, else inside the one origin.
+  const bool several = l.origins.size() > 1;
+  l.outer = several ? l.threads : 1;
+  l.inner = several ? 1 : l.threads;
+  const double half_m =
+      robot.wheel_speed_max_mps() * robot.timing().max_steps * robot.step_s() + eps.e_m;
+  for (const State& o : l.origins) l.sets.push_back(std::make_unique<OriginSet>(o, eps, half_m));
+  return l;
+}
+
+// Counts finished phase tasks (two per origin) for options.progress; called from worker threads.
+class PhaseProgress {
+ public:
+  PhaseProgress(const std::function<void(double)>& progress, int origins)
+      : progress_(progress), tasks_(2.0 * origins) {}
+  void TaskDone() {
+    if (!progress_) return;
+    absl::MutexLock lock(&mu_);
+    ++done_;
+    progress_(static_cast<double>(done_) / tasks_);
+  }
+
+ private:
+  const std::function<void(double)>& progress_;
+  const double tasks_;
+  absl::Mutex mu_;
+  int done_ ABSL_GUARDED_BY(mu_) = 0;
+};
+
+// What each origin's two phases produced.
+struct PhaseResults {
+  std::vector<uint64_t> discretized, random;  // controls tried, per origin
+  std::vector<ProbeResult> probes;
+};
+
+// The discretized phase on every origin, then the random phase with the rest of the budget (at
+// least random_share_min of it) and the dispersion probes.
+PhaseResults RunPhases(const Robot& robot, const DatagenOptions& options, DatagenLayout* l) {
+  const int n_origins = static_cast<int>(l->origins.size());
+  PhaseResults r;
+  r.discretized.assign(n_origins, 0);
+  r.random.assign(n_origins, 0);
+  r.probes.resize(n_origins);
+  PhaseProgress progress(options.progress, n_origins);
+  ParallelFor(n_origins, l->outer, [&](int i) {
+    r.discretized[i] = DiscretizedPhase(robot, options, l->eps, l->inner, l->sets[i].get());
+    progress.TaskDone();
+  });
+  uint64_t discretized_total = 0;
+  for (uint64_t d : r.discretized) discretized_total += d;
+  const uint64_t random_budget =
+      std::max<uint64_t>(l->controls > discretized_total ? l->controls - discretized_total : 0,
+                         static_cast<uint64_t>(options.random_share_min * l->controls));
+  const int durations = robot.timing().max_steps - robot.timing().min_steps + 1;
+  const uint64_t propagations_per_origin =
+      (random_budget + static_cast<uint64_t>(durations) * n_origins - 1) /
+      (static_cast<uint64_t>(durations) * n_origins);
+  const int probes_per_origin = (options.probes + n_origins - 1) / n_origins;
+  ParallelFor(n_origins, l->outer, [&](int i) {
+    r.random[i] = RandomPhase(robot, options, propagations_per_origin, static_cast<uint64_t>(i) + 1,
+                              l->inner, l->sets[i].get());
+    r.probes[i] = ProbeOrigin(robot, *l->sets[i], probes_per_origin,
+                              MixSeed(options.seed, 0x9000000ULL + static_cast<uint64_t>(i)));
+    progress.TaskDone();
+  });
+  return r;
+}
+
+// The kept controls of every origin, in origin order, into *d; the counts and the probes' worst
+// distances and coverage into *st (all but kept, kept_fraction and elapsed_s).
+void CollectKept(const Robot& robot, const DatagenLayout& l, const PhaseResults& r,
+                 v1::ControlDataset* d, DatagenStats* st) {
+  ProbeResult probes;
+  for (size_t i = 0; i < l.origins.size(); ++i) {
+    for (const Candidate& c : l.sets[i]->Kept()) {
+      d->add_init_v_left_mps(l.origins[i].v_left);
+      d->add_init_v_right_mps(l.origins[i].v_right);
+      d->add_control_left(c.u.left);
+      d->add_control_right(c.u.right);
+      d->add_steps(static_cast<uint32_t>(c.steps));
+      d->add_end_x_m(c.end.x);
+      d->add_end_y_m(c.end.y);
+      d->add_end_theta_rad(c.end.theta);
+      d->add_end_v_left_mps(c.end.v_left);
+      d->add_end_v_right_mps(c.end.v_right);
+    }
+    st->controls_compared += l.sets[i]->compared();
+    st->discretized_controls += r.discretized[i];
+    st->random_controls += r.random[i];
+    probes.worst.e = std::max(probes.worst.e, r.probes[i].worst.e);
+    probes.worst.r = std::max(probes.worst.r, r.probes[i].worst.r);
+    probes.worst.v = std::max(probes.worst.v, r.probes[i].worst.v);
+    probes.covered += r.probes[i].covered;
+    probes.probes += r.probes[i].probes;
+  }
+  st->dispersion_e_m = probes.worst.e;
+  st->dispersion_r_rad = probes.worst.r;
+  st->dispersion_v_mps = robot.system() == dynamics::System::kFirstOrder ? 0.0 : probes.worst.v;
+  st->probe_coverage = probes.probes > 0 ? static_cast<double>(probes.covered) / probes.probes : 0;
+}
+
+void FillInfo(const DatagenOptions& options, const DatagenLayout& l, const DatagenStats& st,
+              v1::DatagenInfo* info) {
+  info->set_seed(options.seed);
+  info->set_epsilon_e_m(l.eps.e_m);
+  info->set_epsilon_r_rad(l.eps.r_rad);
+  info->set_epsilon_v_mps(l.eps.v_mps);
+  info->set_controls_compared(st.controls_compared);
+  info->set_kept(st.kept);
+  info->set_min_neighbours(static_cast<uint32_t>(options.min_neighbours));
+  info->set_elapsed_s(st.elapsed_s);
+  info->set_discretized_controls(st.discretized_controls);
+  info->set_random_controls(st.random_controls);
+  info->set_origins(static_cast<uint32_t>(l.origins.size()));
+  info->set_dispersion_e_m(st.dispersion_e_m);
+  info->set_dispersion_r_rad(st.dispersion_r_rad);
+  info->set_dispersion_v_mps(st.dispersion_v_mps);
+  info->set_probe_coverage(st.probe_coverage);
+  info->set_threads(static_cast<uint32_t>(l.threads));
+}
+
 }  // namespace
 
 dynamics::Epsilon EffectiveEpsilon(const Robot& robot, const DatagenOptions& options) {
@@ -480,106 +622,21 @@ absl::StatusOr<v1::ControlDataset> GenerateDataset(const Robot& robot,
   const auto start_time = std::chrono::steady_clock::now();
   const dynamics::Epsilon eps = EffectiveEpsilon(robot, options);
   if (!(eps.e_m > 0)) return absl::InvalidArgumentError("datagen options: epsilon.e_m must be > 0");
-  const bool first = robot.system() == dynamics::System::kFirstOrder;
-  const uint64_t controls = options.controls > 0 ? options.controls : (first ? 600000 : 2400000);
-  const int threads = ResolveThreads(options.threads);
-  const std::vector<State> origins = SampleOrigins(robot, options.origins, options.seed);
-  const int n_origins = static_cast<int>(origins.size());
-  // Parallel over origins when there are several, else inside the one origin.
-  const int outer = n_origins > 1 ? threads : 1, inner = n_origins > 1 ? 1 : threads;
-  const double half_m =
-      robot.wheel_speed_max_mps() * robot.timing().max_steps * robot.step_s() + eps.e_m;
-
-  std::vector<std::unique_ptr<OriginSet>> sets;
-  for (const State& o : origins) sets.push_back(std::make_unique<OriginSet>(o, eps, half_m));
-  std::vector<uint64_t> discretized(n_origins, 0), random(n_origins, 0);
-  std::mutex progress_mu;
-  int done = 0;
-  const auto report = [&] {
-    if (!options.progress) return;
-    std::lock_guard<std::mutex> lock(progress_mu);
-    ++done;
-    options.progress(static_cast<double>(done) / (2.0 * n_origins));
-  };
-
-  ParallelFor(n_origins, outer, [&](int i) {
-    discretized[i] = DiscretizedPhase(robot, options, eps, inner, sets[i].get());
-    report();
-  });
-  uint64_t discretized_total = 0;
-  for (uint64_t d : discretized) discretized_total += d;
-  const uint64_t random_budget =
-      std::max<uint64_t>(controls > discretized_total ? controls - discretized_total : 0,
-                         static_cast<uint64_t>(options.random_share_min * controls));
-  const int durations = robot.timing().max_steps - robot.timing().min_steps + 1;
-  const uint64_t propagations_per_origin =
-      (random_budget + static_cast<uint64_t>(durations) * n_origins - 1) /
-      (static_cast<uint64_t>(durations) * n_origins);
-  std::vector<ProbeResult> probe_results(n_origins);
-  const int probes_per_origin = (options.probes + n_origins - 1) / n_origins;
-  ParallelFor(n_origins, outer, [&](int i) {
-    random[i] = RandomPhase(robot, options, propagations_per_origin, static_cast<uint64_t>(i) + 1,
-                            inner, sets[i].get());
-    probe_results[i] = ProbeOrigin(robot, *sets[i], probes_per_origin,
-                                   MixSeed(options.seed, 0x9000000ULL + static_cast<uint64_t>(i)));
-    report();
-  });
+  DatagenLayout layout = LayOut(robot, options, eps);
+  const PhaseResults phases = RunPhases(robot, options, &layout);
 
   v1::ControlDataset d;
   *d.mutable_robot() = RobotToProto(robot);
   DatagenStats st;
-  st.threads = threads;
-  ProbeResult probes;
-  for (int i = 0; i < n_origins; ++i) {
-    for (const Candidate& c : sets[i]->Kept()) {
-      d.add_init_v_left_mps(origins[i].v_left);
-      d.add_init_v_right_mps(origins[i].v_right);
-      d.add_control_left(c.u.left);
-      d.add_control_right(c.u.right);
-      d.add_steps(static_cast<uint32_t>(c.steps));
-      d.add_end_x_m(c.end.x);
-      d.add_end_y_m(c.end.y);
-      d.add_end_theta_rad(c.end.theta);
-      d.add_end_v_left_mps(c.end.v_left);
-      d.add_end_v_right_mps(c.end.v_right);
-    }
-    st.controls_compared += sets[i]->compared();
-    st.discretized_controls += discretized[i];
-    st.random_controls += random[i];
-    probes.worst.e = std::max(probes.worst.e, probe_results[i].worst.e);
-    probes.worst.r = std::max(probes.worst.r, probe_results[i].worst.r);
-    probes.worst.v = std::max(probes.worst.v, probe_results[i].worst.v);
-    probes.covered += probe_results[i].covered;
-    probes.probes += probe_results[i].probes;
-  }
+  st.threads = layout.threads;
+  CollectKept(robot, layout, phases, &d, &st);
   FillHistogramAndRegion(robot, options, &d);
   st.kept = static_cast<uint64_t>(d.steps_size());
   st.kept_fraction =
       st.controls_compared > 0 ? static_cast<double>(st.kept) / st.controls_compared : 0.0;
-  st.dispersion_e_m = probes.worst.e;
-  st.dispersion_r_rad = probes.worst.r;
-  st.dispersion_v_mps = first ? 0.0 : probes.worst.v;
-  st.probe_coverage = probes.probes > 0 ? static_cast<double>(probes.covered) / probes.probes : 0;
   st.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-
-  v1::DatagenInfo* info = d.mutable_info();
-  info->set_seed(options.seed);
-  info->set_epsilon_e_m(eps.e_m);
-  info->set_epsilon_r_rad(eps.r_rad);
-  info->set_epsilon_v_mps(eps.v_mps);
-  info->set_controls_compared(st.controls_compared);
-  info->set_kept(st.kept);
-  info->set_min_neighbours(static_cast<uint32_t>(options.min_neighbours));
-  info->set_elapsed_s(st.elapsed_s);
-  info->set_discretized_controls(st.discretized_controls);
-  info->set_random_controls(st.random_controls);
-  info->set_origins(static_cast<uint32_t>(n_origins));
-  info->set_dispersion_e_m(st.dispersion_e_m);
-  info->set_dispersion_r_rad(st.dispersion_r_rad);
-  info->set_dispersion_v_mps(st.dispersion_v_mps);
-  info->set_probe_coverage(st.probe_coverage);
-  info->set_threads(static_cast<uint32_t>(threads));
+  FillInfo(options, layout, st, d.mutable_info());
   if (stats != nullptr) *stats = st;
   return d;
 }

@@ -155,7 +155,16 @@ class Controller {
  private:
   struct Layer;
   Controller() = default;
+  // Validates model_ and builds the run-time members from it, in named steps (each an error
+  // naming `name` and what is wrong).
   absl::Status Init(std::string_view name);
+  absl::Status InitNormalisation(std::string_view name);
+  absl::Status InitLayers(std::string_view name);
+  absl::Status CheckLayer(std::string_view name, int layer, int inputs) const;
+  static std::shared_ptr<Layer> MakeLayer(const v1::DenseLayer& layer);
+  absl::Status InitDurations(std::string_view name);
+  absl::Status InitVelocityHistogram(std::string_view name);
+  absl::Status InitReachableRegion(std::string_view name);
   Prediction Decode(const float* outputs) const;
   void NormalizeInputs(const double* features, float* inputs) const;
   absl::Status InitWaypointGroups(std::string_view name);
