@@ -3,11 +3,13 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
 #include <memory>
-#include <mutex>
 #include <thread>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 
 #include "client/json.h"
 #include "client/requests.h"
@@ -21,11 +23,14 @@ double MsBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-class LoadRun {
+// One run's state. Shared (std::shared_ptr) by RunLoad and every call in flight: the last call's
+// callback may still be releasing mu_ when Run() has seen outstanding_ reach 0 and returned, so the
+// state lives until that callback lets go of it.
+class LoadRun : public std::enable_shared_from_this<LoadRun> {
  public:
   LoadRun(v1::Planner::Stub* stub, const LoadOptions& options) : stub_(stub), options_(options) {}
 
-  LoadReport Run() {
+  LoadReport Run() ABSL_LOCKS_EXCLUDED(mu_) {
     start_ = Clock::now();
     end_ = start_ + std::chrono::duration_cast<Clock::duration>(
                         std::chrono::duration<double>(options_.duration_s));
@@ -36,13 +41,14 @@ class LoadRun {
     } else {
       ClosedLoop();
     }
-    std::unique_lock lock(mu_);
-    cv_.wait(lock, [this] { return outstanding_ == 0 && dispatch_done_; });
-    finished_ = true;
-    lock.unlock();
-    cv_.notify_all();
+    {
+      absl::MutexLock lock(&mu_);
+      mu_.Await(absl::Condition(this, &LoadRun::AllDoneLocked));
+      finished_ = true;
+    }
     if (progress.joinable()) progress.join();
-    return Report();
+    absl::MutexLock lock(&mu_);
+    return ReportLocked();
   }
 
  private:
@@ -56,16 +62,20 @@ class LoadRun {
     v1::ListModelsResponse list_response;
   };
 
-  bool MayIssueLocked(Clock::time_point now) const {
+  bool AllDoneLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return outstanding_ == 0 && dispatch_done_;
+  }
+
+  bool MayIssueLocked(Clock::time_point now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     if (options_.count > 0 && issued_ >= options_.count) return false;
     if (options_.duration_s > 0 && now >= end_) return false;
     return true;
   }
 
-  void ClosedLoop() {
+  void ClosedLoop() ABSL_LOCKS_EXCLUDED(mu_) {
     std::vector<uint64_t> first;
     {
-      std::lock_guard lock(mu_);
+      absl::MutexLock lock(&mu_);
       for (int k = 0; k < options_.concurrency && MayIssueLocked(Clock::now()); ++k) {
         first.push_back(issued_++);
         ++outstanding_;
@@ -73,21 +83,20 @@ class LoadRun {
       dispatch_done_ = true;  // completions keep the loop going
     }
     for (uint64_t i : first) Issue(i, Clock::now());
-    cv_.notify_all();
   }
 
-  void OpenLoop() {
+  void OpenLoop() ABSL_LOCKS_EXCLUDED(mu_) {
     const auto period = std::chrono::duration<double>(1.0 / options_.rate_rps);
     for (uint64_t i = 0;; ++i) {
       const Clock::time_point due =
           start_ + std::chrono::duration_cast<Clock::duration>(period * static_cast<double>(i));
       {
-        std::lock_guard lock(mu_);
+        absl::MutexLock lock(&mu_);
         if (!MayIssueLocked(due)) break;
       }
       std::this_thread::sleep_until(due);
       {
-        std::lock_guard lock(mu_);
+        absl::MutexLock lock(&mu_);
         if (outstanding_ >= kMaxOutstanding) {
           ++issued_;
           ++skipped_;
@@ -98,19 +107,19 @@ class LoadRun {
       }
       Issue(i, due);
     }
-    {
-      std::lock_guard lock(mu_);
-      dispatch_done_ = true;
-    }
-    cv_.notify_all();
+    absl::MutexLock lock(&mu_);
+    dispatch_done_ = true;
   }
 
-  // Starts call `index`, due at `intended`. Called without the lock.
-  void Issue(uint64_t index, Clock::time_point intended) {
+  // Starts call `index`, due at `intended`; the call holds a reference to this run until its
+  // callback returns.
+  void Issue(uint64_t index, Clock::time_point intended) ABSL_LOCKS_EXCLUDED(mu_) {
     auto* call = new Call;
     call->intended = intended;
     double deadline_ms = options_.deadline_ms;
-    auto done = [this, call](grpc::Status status) { OnDone(call, std::move(status)); };
+    auto done = [self = shared_from_this(), call](grpc::Status status) {
+      self->OnDone(call, std::move(status));
+    };
     switch (options_.rpc) {
       case LoadRpc::kPredict:
         SetDeadline(call, deadline_ms);
@@ -134,7 +143,7 @@ class LoadRun {
                            std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
   }
 
-  void OnDone(Call* call, grpc::Status status) {
+  void OnDone(Call* call, grpc::Status status) ABSL_LOCKS_EXCLUDED(mu_) {
     const Clock::time_point now = Clock::now();
     CallRecord r;
     r.latency_ms = MsBetween(call->intended, now);
@@ -152,7 +161,7 @@ class LoadRun {
     bool again = false;
     uint64_t next = 0;
     {
-      std::lock_guard lock(mu_);
+      absl::MutexLock lock(&mu_);
       records_.push_back(std::move(r));
       last_done_ = now;
       --outstanding_;
@@ -161,16 +170,14 @@ class LoadRun {
         ++outstanding_;
         again = true;
       }
-      // Notify under the lock: once outstanding_ is 0, Run() may return and destroy *this.
-      cv_.notify_all();
     }
     if (again) Issue(next, Clock::now());
   }
 
-  void ProgressLoop() {
+  void ProgressLoop() ABSL_LOCKS_EXCLUDED(mu_) {
     const bool tty = isatty(STDERR_FILENO) != 0;
-    std::unique_lock lock(mu_);
-    while (!cv_.wait_for(lock, std::chrono::milliseconds(500), [this] { return finished_; })) {
+    absl::MutexLock lock(&mu_);
+    while (!mu_.AwaitWithTimeout(absl::Condition(&finished_), absl::Milliseconds(500))) {
       const double t = MsBetween(start_, Clock::now()) / 1e3;
       uint64_t errors = skipped_;
       for (const CallRecord& r : records_) errors += r.code != grpc::StatusCode::OK;
@@ -183,7 +190,7 @@ class LoadRun {
     if (tty) std::fprintf(stderr, "\n");
   }
 
-  LoadReport Report() {
+  LoadReport ReportLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     LoadReport rep;
     rep.records = std::move(records_);
     rep.count = rep.records.size();
@@ -219,15 +226,14 @@ class LoadRun {
   const LoadOptions& options_;
   Clock::time_point start_, end_;
 
-  std::mutex mu_;
-  std::condition_variable cv_;
-  uint64_t issued_ = 0;              // guarded by mu_
-  uint64_t outstanding_ = 0;         // guarded by mu_
-  uint64_t skipped_ = 0;             // guarded by mu_
-  bool dispatch_done_ = false;       // guarded by mu_
-  bool finished_ = false;            // guarded by mu_
-  Clock::time_point last_done_;      // guarded by mu_
-  std::vector<CallRecord> records_;  // guarded by mu_
+  absl::Mutex mu_;
+  uint64_t issued_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t outstanding_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t skipped_ ABSL_GUARDED_BY(mu_) = 0;
+  bool dispatch_done_ ABSL_GUARDED_BY(mu_) = false;
+  bool finished_ ABSL_GUARDED_BY(mu_) = false;
+  Clock::time_point last_done_ ABSL_GUARDED_BY(mu_);
+  std::vector<CallRecord> records_ ABSL_GUARDED_BY(mu_);
 };
 
 // The summary's min, mean, p50, p90, p95, p99, p999 and max, each key with `suffix`, into `json`.
@@ -264,8 +270,7 @@ std::string CheckLoadOptions(const LoadOptions& o) {
 }
 
 LoadReport RunLoad(v1::Planner::Stub* stub, const LoadOptions& options) {
-  LoadRun run(stub, options);
-  return run.Run();
+  return std::make_shared<LoadRun>(stub, options)->Run();
 }
 
 std::string LoadReportJson(const LoadReport& r) {
