@@ -75,16 +75,18 @@ TEST(WorkerPoolTest, WaitIdleTimesOutWhileBusy) {
   EXPECT_TRUE(pool.WaitIdle(5000));
 }
 
+// The budget tests' clock: a fixed instant, so every expected budget is exact.
+const std::chrono::system_clock::time_point kNow{std::chrono::hours(24 * 365 * 56)};
+
 TEST(BudgetTest, SmallestTermWins) {
-  const auto now = std::chrono::system_clock::now();
   const auto far = std::chrono::system_clock::time_point::max();
-  EffectiveBudget b = ComputeBudget(500, 1000, 10, far, now);
+  EffectiveBudget b = ComputeBudget(500, 1000, 10, far, kNow);
   EXPECT_EQ(b.limit, BudgetLimit::kRequest);
   EXPECT_DOUBLE_EQ(b.budget_ms, 500);
-  b = ComputeBudget(5000, 1000, 10, far, now);
+  b = ComputeBudget(5000, 1000, 10, far, kNow);
   EXPECT_EQ(b.limit, BudgetLimit::kServerMax);
   EXPECT_DOUBLE_EQ(b.budget_ms, 1000);
-  b = ComputeBudget(5000, 10000, 10, now + milliseconds(200), now);
+  b = ComputeBudget(5000, 10000, 10, kNow + milliseconds(200), kNow);
   EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
   EXPECT_NEAR(b.budget_ms, 200 - 10 - TimeoutRoundingMs(200), 1e-6);
 }
@@ -117,25 +119,23 @@ TEST(BudgetTest, RoundingAllowanceCoversTheTimeoutHeaderAtEveryLength) {
 }
 
 TEST(BudgetTest, DeadlineTermSubtractsMarginAndRounding) {
-  const auto now = std::chrono::system_clock::now();
   // A 2 s call arrives announcing 2010 ms (its 2001 ms timeout rounded up to 10 ms).
-  const EffectiveBudget b = ComputeBudget(60000, 60000, 10, now + milliseconds(2010), now);
+  const EffectiveBudget b = ComputeBudget(60000, 60000, 10, kNow + milliseconds(2010), kNow);
   EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
   EXPECT_NEAR(b.budget_ms, 2010 - 10 - 11, 1e-6);
   EXPECT_LT(b.budget_ms + 10, 2000);
 }
 
 TEST(BudgetTest, MarginFractionGrowsWithTheTimeLeft) {
-  const auto now = std::chrono::system_clock::now();
-  const EffectiveBudget b = ComputeBudget(60000, 60000, 10, now + milliseconds(60000), now, 0.02);
+  const EffectiveBudget b = ComputeBudget(60000, 60000, 10, kNow + milliseconds(60000), kNow, 0.02);
   EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
   EXPECT_NEAR(b.budget_ms, 60000 - 10 - 1200 - 101, 1e-6);
 }
 
 TEST(BudgetTest, DeadlineInsideMarginLeavesNothing) {
-  const auto now = std::chrono::system_clock::now();
-  EXPECT_LE(ComputeBudget(100, 1000, 10, now + milliseconds(5), now).budget_ms, 0.0);
-  EXPECT_LE(ComputeBudget(100, 1000, 10, now - milliseconds(5), now).budget_ms, 0.0);
+  EXPECT_LE(ComputeBudget(100, 1000, 10, kNow + milliseconds(10), kNow).budget_ms, 0.0);
+  EXPECT_LE(ComputeBudget(100, 1000, 10, kNow + milliseconds(5), kNow).budget_ms, 0.0);
+  EXPECT_LE(ComputeBudget(100, 1000, 10, kNow - milliseconds(5), kNow).budget_ms, 0.0);
 }
 
 TEST(StatusTest, CodesAndMessagesCarryOver) {
