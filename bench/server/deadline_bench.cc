@@ -95,12 +95,12 @@ void RunAll(server::LoopbackServer& s, const server::ServerOptions& options,
   for (std::thread& t : threads) t.join();
 }
 
-void Report(const std::vector<Call>& calls, client::JsonWriter* json) {
+client::Json Report(const std::vector<Call>& calls) {
   std::map<double, std::vector<const Call*>> by_deadline;
   for (const Call& c : calls) by_deadline[c.deadline_ms].push_back(&c);
   std::vector<double> all;
   uint64_t misses = 0;
-  json->Key("by_deadline").BeginArray();
+  client::Json groups = client::Json::array();
   for (const auto& [deadline, group] : by_deadline) {
     std::vector<double> over, after;
     uint64_t ok = 0;
@@ -116,22 +116,28 @@ void Report(const std::vector<Call>& calls, client::JsonWriter* json) {
     }
     misses += group.size() - ok;
     const client::Summary o = client::Summarize(over), a = client::Summarize(after);
-    json->BeginObject().Key("deadline_ms").Number(deadline).Key("calls").Uint(group.size());
-    json->Key("ok").Uint(ok).Key("misses").Uint(group.size() - ok);
-    json->Key("answer_minus_deadline_p50_ms").Number(o.p50);
-    json->Key("answer_minus_deadline_p99_ms").Number(o.p99);
-    json->Key("answer_minus_deadline_max_ms").Number(o.max);
-    json->Key("server_view_late_max_ms").Number(ok > 0 ? late_max : 0);
-    json->Key("after_plan_p99_ms").Number(a.p99);
-    json->EndObject();
+    client::Json g;
+    g["deadline_ms"] = deadline;
+    g["calls"] = group.size();
+    g["ok"] = ok;
+    g["misses"] = group.size() - ok;
+    g["answer_minus_deadline_p50_ms"] = o.p50;
+    g["answer_minus_deadline_p99_ms"] = o.p99;
+    g["answer_minus_deadline_max_ms"] = o.max;
+    g["server_view_late_max_ms"] = ok > 0 ? late_max : 0;
+    g["after_plan_p99_ms"] = a.p99;
+    groups.push_back(std::move(g));
   }
-  json->EndArray();
+  client::Json out;
+  out["by_deadline"] = std::move(groups);
   const client::Summary s = client::Summarize(all);
-  json->Key("calls").Uint(calls.size()).Key("misses").Uint(misses);
-  json->Key("ok_share").Number(calls.empty() ? 0 : 1.0 - double(misses) / calls.size());
-  json->Key("answer_minus_deadline_p50_ms").Number(s.p50);
-  json->Key("answer_minus_deadline_p99_ms").Number(s.p99);
-  json->Key("target_ok_share").Number(0.99);
+  out["calls"] = calls.size();
+  out["misses"] = misses;
+  out["ok_share"] = calls.empty() ? 0 : 1.0 - double(misses) / calls.size();
+  out["answer_minus_deadline_p50_ms"] = s.p50;
+  out["answer_minus_deadline_p99_ms"] = s.p99;
+  out["target_ok_share"] = 0.99;
+  return out;
 }
 
 // Spins `threads` threads until destroyed: keeps every core busy.
@@ -171,13 +177,15 @@ int Run(const Flags& f) {
     std::fprintf(stderr, "lcplan-bench-deadline: no problems on %s\n", f.map.c_str());
     return 1;
   }
-  client::JsonWriter json;
-  json.BeginObject();
-  json.Key("map").String(f.map).Key("model").String(f.model).Key("planner").String(f.planner);
-  json.Key("hardware_threads").Uint(std::thread::hardware_concurrency());
-  json.Key("concurrency").Int(f.concurrency).Key("budget_ms").Number(options.max_budget_ms);
-  json.Key("deadline_margin_ms").Number(options.deadline_margin_ms);
-  json.Key("deadline_margin_fraction").Number(options.deadline_margin_fraction);
+  client::Json json;
+  json["map"] = f.map;
+  json["model"] = f.model;
+  json["planner"] = f.planner;
+  json["hardware_threads"] = std::thread::hardware_concurrency();
+  json["concurrency"] = f.concurrency;
+  json["budget_ms"] = options.max_budget_ms;
+  json["deadline_margin_ms"] = options.deadline_margin_ms;
+  json["deadline_margin_fraction"] = options.deadline_margin_fraction;
   for (const std::string& condition : f.conditions) {
     std::vector<Call> calls;
     for (double d : f.deadlines_ms) {
@@ -193,12 +201,9 @@ int Run(const Flags& f) {
       BusyCores busy(condition == "busy" ? f.busy_threads : 0);
       RunAll(s, options, &calls, f.concurrency);
     }
-    json.Key(condition).BeginObject();
-    Report(calls, &json);
-    json.EndObject();
+    json[condition] = Report(calls);
   }
-  json.EndObject();
-  std::printf("%s\n", json.str().c_str());
+  std::printf("%s\n", client::JsonLine(json).c_str());
   return 0;
 }
 

@@ -135,31 +135,35 @@ int Run(const Flags& f) {
   const double warm = samples[1].rss_trimmed_mb;
   const double plan_end = samples[f.chunks].rss_trimmed_mb;
   const double end = samples.back().rss_trimmed_mb;
-  client::JsonWriter json;
-  json.BeginObject();
-  json.Key("map").String(f.map).Key("model").String(f.model).Key("planner").String(f.planner);
-  json.Key("plans").Uint(client_plans).Key("predicts").Uint(client_predicts);
-  json.Key("batch").Int(f.batch);
-  json.Key("rss").BeginArray();
+  client::Json json;
+  json["map"] = f.map;
+  json["model"] = f.model;
+  json["planner"] = f.planner;
+  json["plans"] = client_plans;
+  json["predicts"] = client_predicts;
+  json["batch"] = f.batch;
+  client::Json rss = client::Json::array();
   for (const Sample& x : samples) {
-    json.BeginObject().Key("phase").String(x.phase).Key("calls").Uint(x.calls);
-    json.Key("rss_mb").Number(x.rss_mb).Key("rss_trimmed_mb").Number(x.rss_trimmed_mb);
-    json.EndObject();
+    rss.push_back({{"phase", x.phase},
+                   {"calls", x.calls},
+                   {"rss_mb", x.rss_mb},
+                   {"rss_trimmed_mb", x.rss_trimmed_mb}});
   }
-  json.EndArray();
-  json.Key("warm_rss_trimmed_mb").Number(warm);
-  json.Key("plan_growth_after_warmup").Number(warm > 0 ? plan_end / warm - 1 : 0);
-  json.Key("total_growth_after_warmup").Number(warm > 0 ? end / warm - 1 : 0);
-  json.Key("target_growth").Number(0.10);
-  json.Key("counters").BeginObject();
-  json.Key("client_plans").Uint(client_plans).Key("server_plans").Uint(server_plans);
-  json.Key("client_plans_ok").Uint(client_plans_ok).Key("server_plans_ok").Uint(server_plans_ok);
-  json.Key("client_predicts").Uint(client_predicts).Key("server_predicts").Uint(server_predicts);
-  json.Key("add_up").Bool(client_plans == server_plans && client_predicts == server_predicts &&
-                          client_plans_ok == server_plans_ok);
-  json.EndObject();
-  json.EndObject();
-  std::printf("%s\n", json.str().c_str());
+  json["rss"] = std::move(rss);
+  json["warm_rss_trimmed_mb"] = warm;
+  json["plan_growth_after_warmup"] = warm > 0 ? plan_end / warm - 1 : 0;
+  json["total_growth_after_warmup"] = warm > 0 ? end / warm - 1 : 0;
+  json["target_growth"] = 0.10;
+  json["counters"] = {
+      {"client_plans", client_plans},
+      {"server_plans", server_plans},
+      {"client_plans_ok", client_plans_ok},
+      {"server_plans_ok", server_plans_ok},
+      {"client_predicts", client_predicts},
+      {"server_predicts", server_predicts},
+      {"add_up", client_plans == server_plans && client_predicts == server_predicts &&
+                     client_plans_ok == server_plans_ok}};
+  std::printf("%s\n", client::JsonLine(json).c_str());
   return 0;
 }
 
