@@ -169,7 +169,7 @@ TEST_F(ClientTest, PlanSamplesInJsonTextAndCsv) {
   const std::string args = PlanArgs(300) + " --stop-at-first-solution --sample-period-s 0.5";
   CliResult r = RunCli("plan --json " + Server() + " " + args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("\"samples\":[[0,"));
+  EXPECT_THAT(r.out, HasSubstr("\"samples\":[[0.0,"));
   EXPECT_THAT(r.out, HasSubstr("],[0.5,"));
   // Without the option there is no samples key at all.
   r = RunCli("plan --json " + Server() + " " + PlanArgs(300) + " --stop-at-first-solution");
@@ -205,7 +205,7 @@ TEST_F(ClientTest, PngAsksForSamplesAndSvgIsWritten) {
                              " --stop-at-first-solution --map-dir " + LCPLAN_SOURCE_DIR +
                              "/data/maps --png " + svg.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("\"samples\":[[0,"));  // every model step, for the true path
+  EXPECT_THAT(r.out, HasSubstr("\"samples\":[[0.0,"));  // every model step, for the true path
   const std::string bytes = ReadAll(svg);
   EXPECT_THAT(bytes, HasSubstr("<svg"));
   EXPECT_THAT(bytes, HasSubstr("<image"));  // the map raster

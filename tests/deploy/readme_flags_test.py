@@ -14,7 +14,7 @@ def help_flags(binary):
     flags = {}
     current = None
     for line in text.splitlines():
-        m = re.match(r"^\s{2}(--[a-z0-9-]+)(\{[^}]*\})?(?:\s+[A-Z][A-Z:]*(?:=(\S*))?)?", line)
+        m = re.match(r"^\s{2}(--[a-z0-9-]+)(\{[^}]*\})?(?:\s+[A-Z][A-Z:]*(?: in \[[^]]*\])?(?:=(\S*))?)?", line)
         if m and m.group(1) != "--help":
             current = m.group(1)
             flags[current] = {"default": m.group(3) or "", "env": "", "flag": m.group(2) is not None}
