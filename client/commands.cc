@@ -111,20 +111,9 @@ int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
   return 0;
 }
 
-// The samples as text lines under a header of the column names.
-std::string SamplesText(const v1::Trajectory& t, const v1::ModelInfo& model) {
-  std::string out = "samples: time_s";
-  for (const std::string& n : model.state_names()) out += " " + n;
-  char number[32];
-  for (const v1::TimedState& s : t.samples()) {
-    std::snprintf(number, sizeof(number), "\n  %.3f", s.time_s());
-    out += number;
-    for (double v : s.state().values()) {
-      std::snprintf(number, sizeof(number), " %.4f", v);
-      out += number;
-    }
-  }
-  return out;
+// The model's state names with units, the samples' columns.
+std::vector<std::string> StateNames(const v1::ModelInfo& model) {
+  return {model.state_names().begin(), model.state_names().end()};
 }
 
 // --csv and --png after the answer arrived. Returns an exit code.
@@ -132,9 +121,8 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
                  const v1::ModelInfo& model) {
   if (!flags.csv.empty()) {
-    const std::vector<std::string> names(model.state_names().begin(), model.state_names().end());
     std::ofstream out(flags.csv, std::ios::binary);
-    out << SamplesCsv(response.trajectory(), names);
+    out << SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kCsv);
     out.close();
     if (!out) {
       std::cerr << "csv: " << flags.csv << ": cannot write\n";
@@ -267,7 +255,8 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
     PrintLine(PlanJson(response, latency_ms));
   } else {
     PrintLine(PlanSummary(response));
-    if (flags.plan.sample_period_s > 0) PrintLine(SamplesText(response.trajectory(), model));
+    if (flags.plan.sample_period_s > 0)
+      PrintLine(SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kText));
   }
   return WriteOutputs(stub.get(), common, flags, request, response, model);
 }
@@ -312,7 +301,8 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
       } else {
         PrintLine("final: " + PlanSummary(final_response));
         if (flags.plan.sample_period_s > 0) {
-          PrintLine(SamplesText(final_response.trajectory(), model));
+          PrintLine(
+              SamplesTable(final_response.trajectory(), StateNames(model), SamplesFormat::kText));
         }
       }
     }

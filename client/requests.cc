@@ -102,21 +102,23 @@ std::string OutcomeShortName(v1::Outcome outcome) {
   return name;
 }
 
-std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::string>& names) {
-  if (trajectory.samples_size() == 0) return "";
-  std::string out = "time_s";
-  for (const std::string& n : names) out += "," + n;
-  out += "\n";
+std::string SamplesTable(const v1::Trajectory& trajectory, const std::vector<std::string>& names,
+                         SamplesFormat format) {
+  const bool csv = format == SamplesFormat::kCsv;
+  if (csv && trajectory.samples_size() == 0) return "";
+  const std::string separator = csv ? "," : " ";
+  std::string out = csv ? "time_s" : "samples: time_s";
+  for (const std::string& n : names) out += separator + n;
   char number[32];
   for (const v1::TimedState& t : trajectory.samples()) {
-    std::snprintf(number, sizeof(number), "%.17g", t.time_s());
+    std::snprintf(number, sizeof(number), csv ? "\n%.17g" : "\n  %.3f", t.time_s());
     out += number;
     for (double v : t.state().values()) {
-      std::snprintf(number, sizeof(number), ",%.17g", v);
+      std::snprintf(number, sizeof(number), csv ? ",%.17g" : " %.4f", v);
       out += number;
     }
-    out += "\n";
   }
+  if (csv) out += "\n";
   return out;
 }
 

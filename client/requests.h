@@ -43,9 +43,14 @@ bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::str
 std::string StatusLine(const grpc::Status& status);
 const char* StatusCodeName(grpc::StatusCode code);
 
-// The trajectory's samples as CSV: a header naming the columns with their units (time_s, then the
-// model's state_names), then one line per sample. Empty when there are no samples.
-std::string SamplesCsv(const v1::Trajectory& trajectory, const std::vector<std::string>& names);
+// The trajectory's samples as a table: a header naming the columns with their units (time_s, then
+// `names`, the model's state_names), then one row per sample.
+//   kCsv: comma-separated, full precision, one line per row; empty when there are no samples.
+//   kText: "samples: " before the header, rows indented on their own lines, times to 1 ms and
+//   states to 4 decimals, no final newline.
+enum class SamplesFormat { kCsv, kText };
+std::string SamplesTable(const v1::Trajectory& trajectory, const std::vector<std::string>& names,
+                         SamplesFormat format);
 // A short human-readable summary of a plan.
 std::string PlanSummary(const v1::PlanResponse& response);
 // "exact_solution" for OUTCOME_EXACT_SOLUTION, ...

@@ -21,6 +21,7 @@
 #include <ompl/util/Console.h>
 
 #include "CLI/CLI.hpp"
+#include "bench/server/bench_server.h"
 #include "client/json.h"
 #include "client/stats.h"
 #include "server/budget.h"
@@ -31,12 +32,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Flags {
-  std::string models_dir = "models";
-  std::string maps_dir = "build/maps";
-  std::string model = "second_order";
-  std::string map = "Berlin_1_512";
-  std::string planner = "dirt_ma";
+struct Flags : bench::BenchTarget {
   std::vector<double> deadlines_ms = {50, 100, 300, 1005, 2000, 2345, 5000, 10050, 30000, 60000};
   double seconds_per_deadline = 20.0;  // calls per deadline ~ this / deadline, in [2, 40]
   int concurrency = 2;
@@ -162,16 +158,12 @@ class BusyCores {
 };
 
 int Run(const Flags& f) {
-  server::ServerOptions options;
-  options.max_inflight = std::max(2, f.concurrency);
-  options.log_requests = false;
-  auto started = server::LoopbackServer::Start({f.model, f.map, f.models_dir, f.maps_dir}, options);
-  if (!started.ok()) {
-    std::fprintf(stderr, "lcplan-bench-deadline: %s\n",
-                 std::string(started.status().message()).c_str());
-    return 1;
-  }
-  server::LoopbackServer& s = **started;
+  // The server runs with the default deadline margins and budget cap; the report states them.
+  const server::ServerOptions options;
+  const std::unique_ptr<server::LoopbackServer> started =
+      bench::StartBenchServer("lcplan-bench-deadline", f, f.concurrency);
+  if (started == nullptr) return 1;
+  server::LoopbackServer& s = *started;
   const std::vector<plan::Problem> problems = s.Problems(8, 42, 20.0);
   if (problems.empty()) {
     std::fprintf(stderr, "lcplan-bench-deadline: no problems on %s\n", f.map.c_str());
@@ -213,11 +205,7 @@ int Run(const Flags& f) {
 int main(int argc, char** argv) {
   CLI::App app{"lcplan-bench-deadline: plans answered before client deadlines of 50 ms to 60 s"};
   lcplan::Flags f;
-  app.add_option("--models", f.models_dir)->capture_default_str();
-  app.add_option("--maps", f.maps_dir)->capture_default_str();
-  app.add_option("--model", f.model)->capture_default_str();
-  app.add_option("--map", f.map)->capture_default_str();
-  app.add_option("--planner", f.planner)->capture_default_str();
+  lcplan::bench::AddTargetFlags(app, &f);
   app.add_option("--deadlines-ms", f.deadlines_ms)->delimiter(',')->capture_default_str();
   app.add_option("--seconds-per-deadline", f.seconds_per_deadline,
                  "calls per deadline = this / deadline, clamped to [2, 40]")

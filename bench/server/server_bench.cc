@@ -16,6 +16,7 @@
 #include <ompl/util/Console.h>
 
 #include "CLI/CLI.hpp"
+#include "bench/server/bench_server.h"
 #include "client/json.h"
 #include "client/load.h"
 #include "client/stats.h"
@@ -26,12 +27,7 @@
 namespace lcplan {
 namespace {
 
-struct Flags {
-  std::string models_dir = "models";
-  std::string maps_dir = "build/maps";
-  std::string model = "second_order";
-  std::string map = "Berlin_1_512";
-  std::string planner = "dirt_ma";
+struct Flags : bench::BenchTarget {
   double phase_s = 3.0;  // each throughput round
   int rounds = 3;        // alternating ListModels / Predict rounds
   int concurrency = 4;   // closed-loop calls in flight for benchmark 1
@@ -93,16 +89,10 @@ double IterationsPerSecond(server::LoopbackServer& s,
 }
 
 int Run(const Flags& f) {
-  server::ServerOptions options;
-  options.max_inflight = std::max(2, f.plan_concurrency);
-  options.log_requests = false;
-  auto started = server::LoopbackServer::Start({f.model, f.map, f.models_dir, f.maps_dir}, options);
-  if (!started.ok()) {
-    std::fprintf(stderr, "lcplan-bench-server: %s\n",
-                 std::string(started.status().message()).c_str());
-    return 1;
-  }
-  server::LoopbackServer& s = **started;
+  const std::unique_ptr<server::LoopbackServer> started =
+      bench::StartBenchServer("lcplan-bench-server", f, f.plan_concurrency);
+  if (started == nullptr) return 1;
+  server::LoopbackServer& s = *started;
   auto stub = s.NewStub();
   const std::vector<plan::Problem> problems = s.Problems(8, 42, 20.0);
   if (problems.size() < 8) {
@@ -214,11 +204,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "lcplan-bench-server: Predict vs no-op throughput, 2-plan scaling, budget overshoot"};
   lcplan::Flags f;
-  app.add_option("--models", f.models_dir)->capture_default_str();
-  app.add_option("--maps", f.maps_dir)->capture_default_str();
-  app.add_option("--model", f.model)->capture_default_str();
-  app.add_option("--map", f.map)->capture_default_str();
-  app.add_option("--planner", f.planner)->capture_default_str();
+  lcplan::bench::AddTargetFlags(app, &f);
   app.add_option("--phase-s", f.phase_s, "seconds per throughput round")->capture_default_str();
   app.add_option("--rounds", f.rounds, "alternating no-op / Predict rounds")->capture_default_str();
   app.add_option("--concurrency", f.concurrency, "benchmark 1: calls in flight")

@@ -17,6 +17,7 @@
 #include <ompl/util/Console.h>
 
 #include "CLI/CLI.hpp"
+#include "bench/server/bench_server.h"
 #include "client/json.h"
 #include "client/load.h"
 #include "server/convert.h"
@@ -25,12 +26,8 @@
 namespace lcplan {
 namespace {
 
-struct Flags {
-  std::string models_dir = "models";
-  std::string maps_dir = "build/maps";
-  std::string model = "second_order";
-  std::string map = "Berlin_0_256";
-  std::string planner = "dirt_ma";
+struct Flags : bench::BenchTarget {
+  Flags() { map = "Berlin_0_256"; }
   int plans = 10000;
   double plan_budget_ms = 20;
   int plan_iterations = 2000;
@@ -65,16 +62,10 @@ Sample Measure(const std::string& phase, uint64_t calls) {
 }
 
 int Run(const Flags& f) {
-  server::ServerOptions options;
-  options.max_inflight = std::max(2, f.concurrency);
-  options.log_requests = false;
-  auto started = server::LoopbackServer::Start({f.model, f.map, f.models_dir, f.maps_dir}, options);
-  if (!started.ok()) {
-    std::fprintf(stderr, "lcplan-bench-soak: %s\n",
-                 std::string(started.status().message()).c_str());
-    return 1;
-  }
-  server::LoopbackServer& s = **started;
+  const std::unique_ptr<server::LoopbackServer> started =
+      bench::StartBenchServer("lcplan-bench-soak", f, f.concurrency);
+  if (started == nullptr) return 1;
+  server::LoopbackServer& s = *started;
   auto stub = s.NewStub();
   const std::vector<plan::Problem> problems = s.Problems(16, 5, 6.0);
   if (problems.empty()) return 1;
@@ -173,11 +164,7 @@ int Run(const Flags& f) {
 int main(int argc, char** argv) {
   CLI::App app{"lcplan-bench-soak: RSS and counters over 10,000 plans and 1,000 Predict batches"};
   lcplan::Flags f;
-  app.add_option("--models", f.models_dir)->capture_default_str();
-  app.add_option("--maps", f.maps_dir)->capture_default_str();
-  app.add_option("--model", f.model)->capture_default_str();
-  app.add_option("--map", f.map)->capture_default_str();
-  app.add_option("--planner", f.planner)->capture_default_str();
+  lcplan::bench::AddTargetFlags(app, &f);
   app.add_option("--plans", f.plans)->capture_default_str();
   app.add_option("--plan-budget-ms", f.plan_budget_ms)->capture_default_str();
   app.add_option("--plan-iterations", f.plan_iterations)->capture_default_str();

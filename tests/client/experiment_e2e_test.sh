@@ -8,13 +8,9 @@
 # benchmark logs load into ompl_benchmark_statistics' database with every run.
 # Usage: experiment_e2e_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
-BIN="$(cd "$1" && pwd)"
-ROOT="$(cd "$2" && pwd)"
-BUILD_MAPS="$(cd "$3" && pwd)"
-WORK="$(mktemp -d)"
 # shellcheck source=../deploy/lib.sh
-. "$ROOT/tests/deploy/lib.sh"
-trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/../deploy/lib.sh"
+setup_server_test "$@"
 PY=/usr/bin/python3
 
 MODELS="$(artifact_dir models "$ROOT/models/first_order.lcm" "$ROOT/models/second_order.lcm")"

@@ -1,6 +1,17 @@
-# Helpers for the shell tests in tests/deploy (sourced). Every server listens on 127.0.0.1 only,
-# with a port the kernel picks (read back from its log), and is killed when the test exits.
-# Needs: BIN (build/bin), ROOT (source tree), WORK (a scratch directory).
+# Helpers for the shell tests that start servers (sourced). Every server listens on 127.0.0.1
+# only, with a port the kernel picks (read back from its log), and is killed when the test exits.
+# A test calls setup_server_test with its arguments first; the helpers use BIN (build/bin), ROOT
+# (source tree) and WORK (a scratch directory) that it sets.
+
+# setup_server_test BIN_DIR SOURCE_DIR BUILD_MAPS_DIR: sets BIN, ROOT, BUILD_MAPS and a fresh
+# WORK; on exit every server started here is killed and WORK removed.
+setup_server_test() {
+  BIN="$(cd "$1" && pwd)"
+  ROOT="$(cd "$2" && pwd)"
+  BUILD_MAPS="$(cd "$3" && pwd)"
+  WORK="$(mktemp -d)"
+  trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+}
 
 fail() {
   echo "FAIL: $*" >&2
@@ -12,7 +23,6 @@ stop_all_servers() {
   local pid
   for pid in "${SERVER_PIDS[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
 }
-trap stop_all_servers EXIT
 
 # A directory with the given artifacts linked in: artifact_dir NAME FILE...
 artifact_dir() {

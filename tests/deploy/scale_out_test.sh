@@ -8,13 +8,9 @@
 # answered the rest.
 # Usage: scale_out_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
-BIN="$(cd "$1" && pwd)"
-ROOT="$(cd "$2" && pwd)"
-BUILD_MAPS="$(cd "$3" && pwd)"
-WORK="$(mktemp -d)"
 # shellcheck source=lib.sh
-. "$ROOT/tests/deploy/lib.sh"
-trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+setup_server_test "$@"
 
 MODELS="$(artifact_dir models "$ROOT/models/second_order.lcm")"
 MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_1_512.lcmap")"

@@ -9,14 +9,9 @@
 #   - the metrics port stays plaintext HTTP; a half-given TLS flag pair is refused, naming it.
 # Usage: tls_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
-BIN="$(cd "$1" && pwd)"
-ROOT="$(cd "$2" && pwd)"
-BUILD_MAPS="$(cd "$3" && pwd)"
-WORK="$(mktemp -d)"
-trap 'stop_all_servers; rm -rf "$WORK"' EXIT
 # shellcheck source=lib.sh
-. "$ROOT/tests/deploy/lib.sh"
-trap 'stop_all_servers; rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+setup_server_test "$@"
 
 cd "$WORK"
 make_ca() {  # NAME

@@ -17,6 +17,7 @@
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
+#include "server/convert.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -127,7 +128,10 @@ TEST_F(OtherRobotTest, EveryTrajectoryObeysThisRobotsLimits) {
       ASSERT_TRUE(status.ok()) << status.error_message();
       if (response.outcome() != v1::OUTCOME_EXACT_SOLUTION) continue;
       ++solved;
-      const plan::Trajectory t = TrajectoryFromProto(response.trajectory(), world.robot);
+      const absl::StatusOr<plan::Trajectory> wire =
+          TrajectoryFromProto(response.trajectory(), world.robot, "trajectory");
+      ASSERT_TRUE(wire.ok()) << wire.status();
+      const plan::Trajectory& t = *wire;
       const absl::Status valid = plan::ValidateTrajectory(world, t, &p.goal);
       EXPECT_TRUE(valid.ok()) << planner << ": " << valid;
       for (size_t i = 0; i < t.controls.size(); ++i) {

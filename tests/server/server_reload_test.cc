@@ -15,6 +15,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/client_context.h"
 #include "gtest/gtest.h"
+#include "server/convert.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -106,8 +107,10 @@ void ExpectValidExactPlan(LoopbackServer& s, const v1::PlanRequest& request,
   const grpc::Status status = stub->Plan(&ctx, request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
   ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
-  const absl::Status valid = plan::ValidateTrajectory(
-      world, TrajectoryFromProto(response.trajectory(), world.robot), &goal);
+  const absl::StatusOr<plan::Trajectory> t =
+      TrajectoryFromProto(response.trajectory(), world.robot, "trajectory");
+  ASSERT_TRUE(t.ok()) << t.status();
+  const absl::Status valid = plan::ValidateTrajectory(world, *t, &goal);
   EXPECT_TRUE(valid.ok()) << valid;
 }
 
@@ -196,8 +199,10 @@ TEST(ServerReloadTest, RemovedArtifactsDisappearWhilePlansInFlightFinish) {
   ASSERT_TRUE(WaitFor([&] { return done.load(); }, 30000));
   ASSERT_TRUE(status.ok()) << status.error_message();
   ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
-  const absl::Status valid = plan::ValidateTrajectory(
-      world, TrajectoryFromProto(response.trajectory(), world.robot), &problems[0].goal);
+  const absl::StatusOr<plan::Trajectory> t =
+      TrajectoryFromProto(response.trajectory(), world.robot, "trajectory");
+  ASSERT_TRUE(t.ok()) << t.status();
+  const absl::Status valid = plan::ValidateTrajectory(world, *t, &problems[0].goal);
   EXPECT_TRUE(valid.ok()) << valid;
 
   grpc::ClientContext late_ctx;

@@ -103,22 +103,6 @@ plan::PlanWorld LoopbackServer::World(const std::string& map, const std::string&
   return world;
 }
 
-plan::Trajectory TrajectoryFromProto(const v1::Trajectory& t, const dynamics::Robot& robot) {
-  plan::Trajectory back;
-  back.step_s = t.step_s();
-  for (const v1::State& s : t.states()) {
-    absl::StatusOr<dynamics::State> state = StateFromProto(s, robot, "state");
-    back.states.push_back(state.ok() ? *state : dynamics::State{});
-  }
-  for (int i = 0; i < t.controls_size(); ++i) {
-    const v1::Control& u = t.controls(i);
-    back.controls.push_back(
-        {u.values_size() > 0 ? u.values(0) : 0.0, u.values_size() > 1 ? u.values(1) : 0.0});
-    back.steps.push_back(static_cast<int>(std::lround(t.durations_s(i) / t.step_s())));
-  }
-  return back;
-}
-
 std::vector<plan::Problem> LoopbackServer::Problems(int count, std::uint64_t seed,
                                                     double min_separation_m) const {
   plan::ProblemOptions options;

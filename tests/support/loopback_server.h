@@ -45,8 +45,6 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// A trajectory from the wire format (steps from durations / step_s), for plan::ValidateTrajectory.
-plan::Trajectory TrajectoryFromProto(const v1::Trajectory& t, const dynamics::Robot& robot);
 
 // How a test plans: the planner, its seed and an iteration cap that ends the search long before
 // the budget (kLongBudgetMs) would.
