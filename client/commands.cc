@@ -203,7 +203,12 @@ int RunMaps(const CommonFlags& common) {
                   m.width_m(), m.height_m(), m.radius_m(),
                   static_cast<unsigned long long>(m.free_cells()), m.medial_axis_nodes(),
                   m.medial_axis_edges());
-    PrintLine(line);
+    std::string text = line;
+    if (m.origin_x_m() != 0.0 || m.origin_y_m() != 0.0) {
+      std::snprintf(line, sizeof(line), "  origin (%g, %g) m", m.origin_x_m(), m.origin_y_m());
+      text += line;
+    }
+    PrintLine(text);
   }
   return 0;
 }

@@ -126,6 +126,8 @@ std::string MapsJson(const v1::ListMapsResponse& response) {
     map["free_cells"] = m.free_cells();
     map["medial_axis_nodes"] = m.medial_axis_nodes();
     map["medial_axis_edges"] = m.medial_axis_edges();
+    map["origin_x_m"] = m.origin_x_m();
+    map["origin_y_m"] = m.origin_y_m();
     maps.push_back(std::move(map));
   }
   Json out;

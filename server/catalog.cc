@@ -87,6 +87,8 @@ v1::MapInfo DescribeMap(const std::string& name, const bundle::Bundle& b) {
   info.set_resolution_m(m.resolution_m());
   info.set_width_m(m.width_m());
   info.set_height_m(m.height_m());
+  info.set_origin_x_m(m.origin().x_m);
+  info.set_origin_y_m(m.origin().y_m);
   info.set_radius_m(b.radius_m());
   info.set_free_cells(m.free_cells());
   info.set_medial_axis_nodes(b.medial_axis().node_count());

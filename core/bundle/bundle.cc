@@ -78,6 +78,8 @@ void Bundle::ToProto(v1::MapBundle* p) const {
   p->set_width_cells(map_.width());
   p->set_height_cells(map_.height());
   p->set_resolution_m(map_.resolution_m());
+  p->set_origin_x_m(map_.origin().x_m);
+  p->set_origin_y_m(map_.origin().y_m);
   p->set_radius_m(options_.radius_m);
   p->set_occupancy(std::string(map_.occupancy().begin(), map_.occupancy().end()));
   p->mutable_clearance_m()->Add(field_.clearance().begin(), field_.clearance().end());
@@ -161,11 +163,12 @@ absl::StatusOr<std::shared_ptr<const Bundle>> Bundle::FromProto(
       return Malformed(source, absl::StrCat("repulsive vector ", i, " is not a unit vector"));
     }
   }
-  absl::StatusOr<GridMap> map = GridMap::Create(p.name(), static_cast<int>(w), static_cast<int>(h),
-                                                p.resolution_m(), std::move(occupancy));
+  absl::StatusOr<GridMap> map =
+      GridMap::Create(p.name(), static_cast<int>(w), static_cast<int>(h), p.resolution_m(),
+                      std::move(occupancy), map::MapOrigin{p.origin_x_m(), p.origin_y_m()});
   if (!map.ok()) return Malformed(source, Msg(map.status()));
-  absl::StatusOr<DistanceField> field = DistanceField::FromClearance(
-      static_cast<int>(w), static_cast<int>(h), p.resolution_m(), CopyFloats(p.clearance_m()));
+  absl::StatusOr<DistanceField> field =
+      DistanceField::FromClearance(map->frame(), CopyFloats(p.clearance_m()));
   if (!field.ok()) return Malformed(source, Msg(field.status()));
 
   const v1::MedialAxis& ma = p.medial_axis();

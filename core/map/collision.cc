@@ -20,8 +20,9 @@ CollisionChecker::CollisionChecker(const DistanceField& field, const CollisionOp
       min_piece_m_(std::max(options.min_piece_fraction, 1e-3) * field.resolution_m()) {}
 
 double CollisionChecker::FastLowerBound(double x_m, double y_m) const {
-  const double inv = 1.0 / field_->resolution_m();
-  const double cx = x_m * inv, cy = y_m * inv;
+  const GridFrame& f = field_->frame();
+  const double inv = 1.0 / f.resolution_m();
+  const double cx = f.LocalX(x_m) * inv, cy = f.LocalY(y_m) * inv;
   if (!(cx >= 0.0 && cy >= 0.0 && cx < field_->width() && cy < field_->height())) {
     return -std::numeric_limits<double>::infinity();
   }
@@ -33,7 +34,7 @@ double CollisionChecker::FastLowerBound(double x_m, double y_m) const {
 
 double CollisionChecker::ClearanceLowerBound(double x_m, double y_m) const {
   const double res = field_->resolution_m();
-  const double cx = x_m / res, cy = y_m / res;
+  const double cx = field_->frame().CellX(x_m), cy = field_->frame().CellY(y_m);
   if (!(cx >= 0.0 && cy >= 0.0 && cx < field_->width() && cy < field_->height())) {
     return -std::numeric_limits<double>::infinity();
   }

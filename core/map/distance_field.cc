@@ -90,10 +90,8 @@ double SquareClearanceCells(const GridMap& map, int col, int row, int64_t d2) {
 // obstacle of every cell (feature transform).
 DistanceField DistanceField::Compute(const GridMap& map) {
   DistanceField f;
-  f.width_ = map.width();
-  f.height_ = map.height();
-  f.resolution_m_ = map.resolution_m();
-  const int pw = f.width_ + 2, ph = f.height_ + 2;
+  f.frame_ = map.frame();
+  const int pw = f.width() + 2, ph = f.height() + 2;
   const size_t padded = static_cast<size_t>(pw) * ph;
   // Phase 1: per padded column, distance to (and row of) the nearest obstacle in the column.
   std::vector<int32_t> g(padded), grow(padded);
@@ -150,8 +148,8 @@ DistanceField DistanceField::Compute(const GridMap& map) {
     const int row = pr - 1;
     for (int u = pw - 1; u >= 0; --u) {
       const int fc = s[q];
-      if (u >= 1 && u <= f.width_) {
-        const size_t cell = static_cast<size_t>(row) * f.width_ + (u - 1);
+      if (u >= 1 && u <= f.width()) {
+        const size_t cell = static_cast<size_t>(row) * f.width() + (u - 1);
         const int fr = grow[base + fc];
         f.feature_[cell] = static_cast<uint32_t>(fr) * pw + fc;
         const int64_t dx = u - fc, dy = pr - fr;
@@ -159,7 +157,7 @@ DistanceField DistanceField::Compute(const GridMap& map) {
         f.clearance_m_[cell] =
             d2 == 0
                 ? 0.0f
-                : static_cast<float>(SquareClearanceCells(map, u - 1, row, d2) * f.resolution_m_);
+                : static_cast<float>(SquareClearanceCells(map, u - 1, row, d2) * f.resolution_m());
       }
       if (u == t[q]) --q;
     }
@@ -167,9 +165,9 @@ DistanceField DistanceField::Compute(const GridMap& map) {
   return f;
 }
 
-absl::StatusOr<DistanceField> DistanceField::FromClearance(int width, int height,
-                                                           double resolution_m,
+absl::StatusOr<DistanceField> DistanceField::FromClearance(const GridFrame& frame,
                                                            std::vector<float> clearance_m) {
+  const int width = frame.width(), height = frame.height();
   const size_t cells = static_cast<size_t>(std::max(width, 0)) * std::max(height, 0);
   if (width < 1 || height < 1 || clearance_m.size() != cells) {
     return absl::InvalidArgumentError(absl::StrCat("clearance_m has ", clearance_m.size(),
@@ -182,9 +180,7 @@ absl::StatusOr<DistanceField> DistanceField::FromClearance(int width, int height
     }
   }
   DistanceField f;
-  f.width_ = width;
-  f.height_ = height;
-  f.resolution_m_ = resolution_m;
+  f.frame_ = frame;
   f.clearance_m_ = std::move(clearance_m);
   return f;
 }
@@ -197,7 +193,7 @@ int64_t DistanceField::squared_distance_cells(int col, int row) const {
 
 Cell DistanceField::nearest_obstacle(int col, int row) const {
   const uint32_t p = feature_[Index(col, row)];
-  const int pw = width_ + 2;
+  const int pw = width() + 2;
   return Cell{static_cast<int>(p % pw) - 1, static_cast<int>(p / pw) - 1};
 }
 

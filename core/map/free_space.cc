@@ -12,6 +12,7 @@ namespace lcplan::map {
 
 FreeSpace FreeSpace::Compute(const DistanceField& field, double radius_m) {
   FreeSpace fs;
+  fs.frame_ = field.frame();
   fs.width_ = field.width();
   fs.height_ = field.height();
   fs.resolution_m_ = field.resolution_m();
@@ -55,9 +56,9 @@ int32_t FreeSpace::Label(int col, int row) const {
 }
 
 int32_t FreeSpace::LabelAt(double x_m, double y_m) const {
-  const double cx = x_m / resolution_m_, cy = y_m / resolution_m_;
-  if (!(cx >= 0.0 && cy >= 0.0 && cx < width_ && cy < height_)) return kNotFree;
-  return Label(static_cast<int>(cx), static_cast<int>(cy));
+  int col = 0, row = 0;
+  if (!frame_.WorldToCell(x_m, y_m, &col, &row)) return kNotFree;
+  return Label(col, row);
 }
 
 bool FreeSpace::SameComponent(double ax_m, double ay_m, double bx_m, double by_m) const {
@@ -80,13 +81,12 @@ absl::StatusOr<double> FreeSpace::ShortestPathLengthM(double ax_m, double ay_m, 
     return absl::NotFoundError(absl::StrCat("start (", ax_m, ", ", ay_m, ") and goal (", bx_m, ", ",
                                             by_m, ") are in different components"));
   }
-  const int ac = static_cast<int>(ax_m / resolution_m_),
-            ar = static_cast<int>(ay_m / resolution_m_);
-  const int bc = static_cast<int>(bx_m / resolution_m_),
-            br = static_cast<int>(by_m / resolution_m_);
+  int ac = 0, ar = 0, bc = 0, br = 0;
+  frame_.WorldToCell(ax_m, ay_m, &ac, &ar);  // both inside: LabelAt found them
+  frame_.WorldToCell(bx_m, by_m, &bc, &br);
   const double end_pieces =
-      std::hypot(ax_m - (ac + 0.5) * resolution_m_, ay_m - (ar + 0.5) * resolution_m_) +
-      std::hypot(bx_m - (bc + 0.5) * resolution_m_, by_m - (br + 0.5) * resolution_m_);
+      std::hypot(ax_m - frame_.CellCenterX(ac), ay_m - frame_.CellCenterY(ar)) +
+      std::hypot(bx_m - frame_.CellCenterX(bc), by_m - frame_.CellCenterY(br));
   const size_t target = static_cast<size_t>(br) * width_ + bc;
   // 16-connected moves: (dx, dy) and the cells their segment crosses besides the ends.
   struct Move {
@@ -183,13 +183,12 @@ class DisjointSets {
 absl::StatusOr<double> BottleneckClearanceM(const DistanceField& field, double ax_m, double ay_m,
                                             double bx_m, double by_m) {
   const int w = field.width(), h = field.height();
-  const double res = field.resolution_m();
   const auto cell_of = [&](double x, double y, const char* which) -> absl::StatusOr<uint32_t> {
-    const double cx = x / res, cy = y / res;
-    if (!(cx >= 0.0 && cy >= 0.0 && cx < w && cy < h)) {
+    int col = 0, row = 0;
+    if (!field.frame().WorldToCell(x, y, &col, &row)) {
       return absl::InvalidArgumentError(absl::StrCat(which, " is outside the map"));
     }
-    const uint32_t i = static_cast<uint32_t>(static_cast<int>(cy) * w + static_cast<int>(cx));
+    const uint32_t i = static_cast<uint32_t>(row * w + col);
     if (field.clearance_m(i) <= 0.0f) {
       return absl::InvalidArgumentError(absl::StrCat(which, " is in a blocked cell"));
     }

@@ -125,7 +125,8 @@ std::string Printable(char c) {
 }  // namespace
 
 absl::StatusOr<GridMap> GridMap::Create(std::string name, int width_cells, int height_cells,
-                                        double resolution_m, std::vector<uint8_t> blocked) {
+                                        double resolution_m, std::vector<uint8_t> blocked,
+                                        MapOrigin origin) {
   if (width_cells < 1 || height_cells < 1 || width_cells > kMaxMapDimensionCells ||
       height_cells > kMaxMapDimensionCells) {
     return absl::InvalidArgumentError(absl::StrCat("map ", name, ": size ", width_cells, "x",
@@ -136,6 +137,19 @@ absl::StatusOr<GridMap> GridMap::Create(std::string name, int width_cells, int h
     return absl::InvalidArgumentError(
         absl::StrCat("map ", name, ": resolution_m must be positive, got ", resolution_m));
   }
+  if (resolution_m < kMinResolutionM) {
+    return absl::InvalidArgumentError(absl::StrCat("map ", name, ": resolution_m ", resolution_m,
+                                                   " is below ", kMinResolutionM, " m"));
+  }
+  const GridFrame frame(width_cells, height_cells, resolution_m, origin);
+  const auto beyond = [](double v) { return !(std::abs(v) <= kMaxAbsCoordinateM); };
+  if (beyond(frame.min_x_m()) || beyond(frame.min_y_m()) || beyond(frame.max_x_m()) ||
+      beyond(frame.max_y_m())) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("map ", name, ": origin (", origin.x_m, ", ", origin.y_m,
+                     ") m: the map must be finite and lie within +-", kMaxAbsCoordinateM,
+                     " m of (0, 0) (positions are stored as float)"));
+  }
   const size_t cells = static_cast<size_t>(width_cells) * height_cells;
   if (blocked.size() != cells) {
     return absl::InvalidArgumentError(
@@ -143,23 +157,13 @@ absl::StatusOr<GridMap> GridMap::Create(std::string name, int width_cells, int h
   }
   GridMap map;
   map.name_ = std::move(name);
-  map.width_ = width_cells;
-  map.height_ = height_cells;
-  map.resolution_m_ = resolution_m;
+  map.frame_ = frame;
   map.blocked_ = std::move(blocked);
   for (uint8_t& b : map.blocked_) {
     b = b != 0;
     map.free_cells_ += b == 0;
   }
   return map;
-}
-
-bool GridMap::WorldToCell(double x_m, double y_m, int* col, int* row) const {
-  const double cx = x_m / resolution_m_, cy = y_m / resolution_m_;
-  if (!(cx >= 0.0 && cy >= 0.0 && cx < width_ && cy < height_)) return false;
-  *col = static_cast<int>(cx);
-  *row = static_cast<int>(cy);
-  return true;
 }
 
 absl::StatusOr<GridMap> ParseMovingAiMap(std::string_view text, std::string_view source_name,

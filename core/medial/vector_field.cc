@@ -73,12 +73,14 @@ template <typename Fn>
 void VectorFields::ForEachNodeNear(double x_m, double y_m, double radius_m, Fn&& fn) const {
   if (!std::isfinite(x_m) || !std::isfinite(y_m) || !(radius_m >= 0.0) || radius_m > 1e6) return;
   const double bucket_m = bucket_cells_ * map_->resolution_m();
-  const int bx0 = std::max(0, static_cast<int>(std::floor((x_m - radius_m) / bucket_m)));
-  const int by0 = std::max(0, static_cast<int>(std::floor((y_m - radius_m) / bucket_m)));
+  // Buckets count from the map's origin.
+  const double lx = map_->frame().LocalX(x_m), ly = map_->frame().LocalY(y_m);
+  const int bx0 = std::max(0, static_cast<int>(std::floor((lx - radius_m) / bucket_m)));
+  const int by0 = std::max(0, static_cast<int>(std::floor((ly - radius_m) / bucket_m)));
   const int bx1 =
-      std::min(buckets_x_ - 1, static_cast<int>(std::floor((x_m + radius_m) / bucket_m)));
+      std::min(buckets_x_ - 1, static_cast<int>(std::floor((lx + radius_m) / bucket_m)));
   const int by1 =
-      std::min(buckets_y_ - 1, static_cast<int>(std::floor((y_m + radius_m) / bucket_m)));
+      std::min(buckets_y_ - 1, static_cast<int>(std::floor((ly + radius_m) / bucket_m)));
   const double r2 = radius_m * radius_m;
   const std::vector<MedialNode>& nodes = graph_->nodes();
   for (int by = by0; by <= by1; ++by) {
@@ -102,8 +104,10 @@ void VectorFields::NodesNear(double x_m, double y_m, double radius_m,
 
 // Supercover walk (Amanatides-Woo, both cells at exact corner crossings).
 bool VectorFields::LineOfSight(double ax_m, double ay_m, double bx_m, double by_m) const {
-  const double inv = 1.0 / map_->resolution_m();
-  const double ax = ax_m * inv, ay = ay_m * inv, bx = bx_m * inv, by = by_m * inv;
+  const map::GridFrame& f = map_->frame();
+  const double inv = 1.0 / f.resolution_m();
+  const double ax = f.LocalX(ax_m) * inv, ay = f.LocalY(ay_m) * inv, bx = f.LocalX(bx_m) * inv,
+               by = f.LocalY(by_m) * inv;
   const int w = map_->width(), h = map_->height();
   if (!(ax >= 0 && ay >= 0 && ax < w && ay < h && bx >= 0 && by >= 0 && bx < w && by < h)) {
     return false;

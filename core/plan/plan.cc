@@ -57,6 +57,14 @@ namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
 
+// The map's extent for messages: "W x H m" for a map at the origin, else its x and y ranges.
+std::string ExtentText(const dynamics::Extent& e) {
+  if (e.x_min_m == 0.0 && e.y_min_m == 0.0) {
+    return absl::StrFormat("%g x %g m", e.x_max_m, e.y_max_m);
+  }
+  return absl::StrFormat("x %g..%g m, y %g..%g m", e.x_min_m, e.x_max_m, e.y_min_m, e.y_max_m);
+}
+
 absl::Status CheckState(const std::string& field, const dynamics::Robot& robot,
                         const dynamics::State& s) {
   const double v[] = {s.x, s.y, s.theta, s.v_left, s.v_right};
@@ -117,18 +125,17 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
   const WorldChecker checker(world);
   if (absl::Status s = CheckState("start", world.robot, query.start); !s.ok()) return s;
   if (!checker.InMap(query.start.x, query.start.y)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("start: (%g, %g) m is outside the map (%g x %g m)", query.start.x,
-                        query.start.y, checker.extent().x_max_m, checker.extent().y_max_m));
+    return absl::InvalidArgumentError(absl::StrFormat("start: (%g, %g) m is outside the map (%s)",
+                                                      query.start.x, query.start.y,
+                                                      ExtentText(checker.extent())));
   }
   const GoalSpec& g = query.goal;
   if (!Finite(g.x_m) || !Finite(g.y_m)) {
     return absl::InvalidArgumentError("goal.x_m / goal.y_m: not finite");
   }
   if (!checker.InMap(g.x_m, g.y_m)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("goal: (%g, %g) m is outside the map (%g x %g m)", g.x_m, g.y_m,
-                        checker.extent().x_max_m, checker.extent().y_max_m));
+    return absl::InvalidArgumentError(absl::StrFormat("goal: (%g, %g) m is outside the map (%s)",
+                                                      g.x_m, g.y_m, ExtentText(checker.extent())));
   }
   if (!Finite(g.tolerance_m) || g.tolerance_m <= 0.0) {
     return absl::InvalidArgumentError(

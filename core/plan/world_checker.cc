@@ -17,7 +17,8 @@ double StepMarginM(const dynamics::Robot& robot) {
 WorldChecker::WorldChecker(const PlanWorld& world) : bundle_(world.bundle) {
   if (bundle_ != nullptr) {
     radius_m_ = bundle_->radius_m();
-    extent_ = {0.0, bundle_->map().width_m(), 0.0, bundle_->map().height_m()};
+    const map::GridFrame& f = bundle_->map().frame();
+    extent_ = {f.min_x_m(), f.max_x_m(), f.min_y_m(), f.max_y_m()};
   } else {
     radius_m_ = world.radius_m > 0.0 ? world.radius_m : kDefaultRadiusM;
     extent_ = {0.0, world.free_width_m, 0.0, world.free_height_m};

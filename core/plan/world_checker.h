@@ -19,7 +19,7 @@ class WorldChecker {
  public:
   explicit WorldChecker(const PlanWorld& world);
 
-  // The map's planar extent, metres (origin at the bottom-left corner).
+  // The map's planar extent in the world frame, metres (from its origin, the bottom-left corner).
   const dynamics::Extent& extent() const { return extent_; }
   double radius_m() const { return radius_m_; }
   // True iff (x, y) lies inside the map's extent.

@@ -53,8 +53,9 @@ TEST(JsonTest, MapsKeepTheDocumentedFieldsAndNumbers) {
   ASSERT_TRUE(map.at("free_cells").is_number_unsigned());
   EXPECT_EQ(map.at("free_cells").get<uint64_t>(), uint64_t{1} << 40);
   const std::vector<std::string> keys = {
-      "name",     "width_cells", "height_cells", "resolution_m",      "width_m",
-      "height_m", "radius_m",    "free_cells",   "medial_axis_nodes", "medial_axis_edges"};
+      "name",       "width_cells", "height_cells", "resolution_m",      "width_m",
+      "height_m",   "radius_m",    "free_cells",   "medial_axis_nodes", "medial_axis_edges",
+      "origin_x_m", "origin_y_m"};
   EXPECT_EQ(Keys(map), keys);
 }
 

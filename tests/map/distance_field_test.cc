@@ -98,10 +98,11 @@ TEST(DistanceFieldTest, BorderCountsAsBlocked) {
 }
 
 TEST(DistanceFieldTest, FromClearanceValidates) {
-  EXPECT_TRUE(DistanceField::FromClearance(2, 2, 0.1, {0.f, 1.f, 2.f, 3.f}).ok());
-  EXPECT_FALSE(DistanceField::FromClearance(2, 2, 0.1, {0.f, 1.f, 2.f}).ok());
-  EXPECT_FALSE(DistanceField::FromClearance(2, 2, 0.1, {0.f, -1.f, 2.f, 3.f}).ok());
-  EXPECT_FALSE(DistanceField::FromClearance(2, 2, 0.1, {0.f, std::nanf(""), 2.f, 3.f}).ok());
+  EXPECT_TRUE(DistanceField::FromClearance(GridFrame(2, 2, 0.1), {0.f, 1.f, 2.f, 3.f}).ok());
+  EXPECT_FALSE(DistanceField::FromClearance(GridFrame(2, 2, 0.1), {0.f, 1.f, 2.f}).ok());
+  EXPECT_FALSE(DistanceField::FromClearance(GridFrame(2, 2, 0.1), {0.f, -1.f, 2.f, 3.f}).ok());
+  EXPECT_FALSE(
+      DistanceField::FromClearance(GridFrame(2, 2, 0.1), {0.f, std::nanf(""), 2.f, 3.f}).ok());
 }
 
 }  // namespace

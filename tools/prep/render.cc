@@ -129,17 +129,18 @@ const char kRenderLegend[] =
 
 absl::StatusOr<Canvas> RenderBundle(const bundle::Bundle& b, const RenderOptions& o) {
   const map::GridMap& m = b.map();
-  View v{0.0, 0.0, m.width_m(), m.height_m(), 1.0, 0, 0};
+  const map::GridFrame& f = m.frame();
+  View v{f.min_x_m(), f.min_y_m(), f.max_x_m(), f.max_y_m(), 1.0, 0, 0};
   if (o.region) {
     const auto& r = *o.region;
-    v.x0 = std::max(0.0, std::min(r[0], r[2]));
-    v.x1 = std::min(m.width_m(), std::max(r[0], r[2]));
-    v.y0 = std::max(0.0, std::min(r[1], r[3]));
-    v.y1 = std::min(m.height_m(), std::max(r[1], r[3]));
+    v.x0 = std::max(f.min_x_m(), std::min(r[0], r[2]));
+    v.x1 = std::min(f.max_x_m(), std::max(r[0], r[2]));
+    v.y0 = std::max(f.min_y_m(), std::min(r[1], r[3]));
+    v.y1 = std::min(f.max_y_m(), std::max(r[1], r[3]));
     if (!(v.x1 - v.x0 > 0.0 && v.y1 - v.y0 > 0.0)) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("--region %g,%g,%g,%g does not overlap the map (%g x %g m)", r[0], r[1],
-                          r[2], r[3], m.width_m(), m.height_m()));
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "--region %g,%g,%g,%g does not overlap the map (x %g..%g m, y %g..%g m)", r[0], r[1],
+          r[2], r[3], f.min_x_m(), f.max_x_m(), f.min_y_m(), f.max_y_m()));
     }
   }
   const int panel = std::clamp(o.panel_px, 100, 4000);

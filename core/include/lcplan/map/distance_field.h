@@ -39,14 +39,16 @@ class DistanceField {
   // Exact EDT + feature transform of `map`. O(cells) time and memory.
   static DistanceField Compute(const GridMap& map);
   // A field without feature transform from stored clearances (a loaded bundle). `clearance_m`
-  // has width * height entries. Errors: kInvalidArgument on size mismatch or a negative /
-  // non-finite value (message names the cell).
-  static absl::StatusOr<DistanceField> FromClearance(int width, int height, double resolution_m,
+  // has frame.width() * frame.height() entries. Errors: kInvalidArgument on size mismatch or a
+  // negative / non-finite value (message names the cell).
+  static absl::StatusOr<DistanceField> FromClearance(const GridFrame& frame,
                                                      std::vector<float> clearance_m);
 
-  int width() const { return width_; }
-  int height() const { return height_; }
-  double resolution_m() const { return resolution_m_; }
+  // The map's frame (size, resolution, origin): world <-> cell conversions.
+  const GridFrame& frame() const { return frame_; }
+  int width() const { return frame_.width(); }
+  int height() const { return frame_.height(); }
+  double resolution_m() const { return frame_.resolution_m(); }
 
   // Clearance of the cell's centre, metres (0 for blocked cells). REQUIRES: in bounds.
   float clearance_m(size_t index) const { return clearance_m_[index]; }
@@ -62,11 +64,9 @@ class DistanceField {
   Cell nearest_obstacle(int col, int row) const;
 
  private:
-  size_t Index(int col, int row) const { return static_cast<size_t>(row) * width_ + col; }
+  size_t Index(int col, int row) const { return static_cast<size_t>(row) * width() + col; }
 
-  int width_ = 0;
-  int height_ = 0;
-  double resolution_m_ = kDefaultResolutionM;
+  GridFrame frame_;
   std::vector<float> clearance_m_;
   // Nearest obstacle per cell, packed as (row + 1) * (width + 2) + (col + 1) in the padded grid.
   std::vector<uint32_t> feature_;

@@ -47,6 +47,7 @@ class FreeSpace {
   static constexpr double kGridPathLowerBoundFactor = 0.973;
 
  private:
+  GridFrame frame_;
   int width_ = 0;
   int height_ = 0;
   double resolution_m_ = 0.0;

@@ -1,10 +1,12 @@
 // Occupancy grid maps in the MovingAI format (.map) and their scenario files (.scen).
 //
-// World frame: x to the right, y up, origin at the map's BOTTOM-LEFT corner, metres. Cells are
+// World frame: x to the right, y up, metres. The map's BOTTOM-LEFT corner lies at its origin
+// (ox, oy): (0, 0) for MovingAI maps, the ROS map_server YAML's origin for those. Cells are
 // indexed (col, row) with row 0 at the BOTTOM (the .map file's LAST text line) and stored
-// row-major: index = row * width + col. Cell (col, row) covers [col, col + 1) x [row, row + 1)
-// times resolution_m; its centre is ((col + 0.5) * res, (row + 0.5) * res). This matches the
-// MapBundle message in proto/lcplan/v1/artifacts.proto.
+// row-major: index = row * width + col. Cell (col, row) covers [ox + col * res, ox + (col + 1) *
+// res) x [oy + row * res, oy + (row + 1) * res); its centre is (ox + (col + 0.5) * res, oy + (row +
+// 0.5) * res). Every world <-> cell conversion in lcplan goes through GridFrame below. This
+// matches the MapBundle message in proto/lcplan/v1/artifacts.proto.
 //
 // .map syntax: "type <any>", "height H", "width W", "map", then H rows of W characters.
 // '.', 'G', 'S' are free; '@', 'O', 'T', 'W' are blocked; anything else is an error. A '\r' before
@@ -31,29 +33,91 @@ namespace lcplan::map {
 inline constexpr double kDefaultResolutionM = 0.1;
 // Largest accepted width or height, cells.
 inline constexpr int kMaxMapDimensionCells = 16384;
+// Smallest accepted cell size, metres (so that cell centres stay distinct at any origin).
+inline constexpr double kMinResolutionM = 1e-4;
+// Largest |coordinate| any part of a map may have, metres: medial-axis positions are stored as
+// float, which is about 1 mm apart at 10 km.
+inline constexpr double kMaxAbsCoordinateM = 10000.0;
+
+// The world position of a map's bottom-left corner (cell (0, 0)'s lower-left corner), metres.
+struct MapOrigin {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  friend bool operator==(const MapOrigin&, const MapOrigin&) = default;
+};
+
+// Where a grid's cells lie in the world (rule above): size, resolution and origin. A value type;
+// immutable.
+class GridFrame {
+ public:
+  GridFrame() = default;
+  GridFrame(int width_cells, int height_cells, double resolution_m, MapOrigin origin = {})
+      : width_(width_cells), height_(height_cells), resolution_m_(resolution_m), origin_(origin) {}
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution_m() const { return resolution_m_; }
+  const MapOrigin& origin() const { return origin_; }
+  double width_m() const { return width_ * resolution_m_; }
+  double height_m() const { return height_ * resolution_m_; }
+  // The world extent [min_x_m, max_x_m) x [min_y_m, max_y_m).
+  double min_x_m() const { return origin_.x_m; }
+  double min_y_m() const { return origin_.y_m; }
+  double max_x_m() const { return origin_.x_m + width_m(); }
+  double max_y_m() const { return origin_.y_m + height_m(); }
+
+  bool InBounds(int col, int row) const {
+    return col >= 0 && row >= 0 && col < width_ && row < height_;
+  }
+  // Metres from the origin (x_m - origin.x_m): the map-local coordinate.
+  double LocalX(double x_m) const { return x_m - origin_.x_m; }
+  double LocalY(double y_m) const { return y_m - origin_.y_m; }
+  // Continuous cell coordinates: cell (col, row) holds [col, col + 1) x [row, row + 1).
+  double CellX(double x_m) const { return LocalX(x_m) / resolution_m_; }
+  double CellY(double y_m) const { return LocalY(y_m) / resolution_m_; }
+  // The cell holding (x, y); false (outputs left alone) outside the map or for non-finite input.
+  bool WorldToCell(double x_m, double y_m, int* col, int* row) const {
+    const double cx = CellX(x_m), cy = CellY(y_m);
+    if (!(cx >= 0.0 && cy >= 0.0 && cx < width_ && cy < height_)) return false;
+    *col = static_cast<int>(cx);
+    *row = static_cast<int>(cy);
+    return true;
+  }
+  double CellCenterX(int col) const { return origin_.x_m + (col + 0.5) * resolution_m_; }
+  double CellCenterY(int row) const { return origin_.y_m + (row + 0.5) * resolution_m_; }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_m_ = kDefaultResolutionM;
+  MapOrigin origin_;
+};
 
 class GridMap {
  public:
   GridMap() = default;
   // `blocked` has width * height entries, row-major with row 0 at the bottom, nonzero = blocked.
-  // Errors: kInvalidArgument (sizes out of range or inconsistent, resolution not positive/finite).
+  // Errors: kInvalidArgument (sizes out of range or inconsistent, resolution not finite or below
+  // kMinResolutionM,
+  // origin not finite or the map reaching beyond kMaxAbsCoordinateM).
   static absl::StatusOr<GridMap> Create(std::string name, int width_cells, int height_cells,
-                                        double resolution_m, std::vector<uint8_t> blocked);
+                                        double resolution_m, std::vector<uint8_t> blocked,
+                                        MapOrigin origin = {});
 
   // The map's name: the file stem of its source ("Berlin_1_512").
   const std::string& name() const { return name_; }
-  int width() const { return width_; }
-  int height() const { return height_; }
-  double resolution_m() const { return resolution_m_; }
-  double width_m() const { return width_ * resolution_m_; }
-  double height_m() const { return height_ * resolution_m_; }
-  size_t cell_count() const { return static_cast<size_t>(width_) * height_; }
+  const GridFrame& frame() const { return frame_; }
+  int width() const { return frame_.width(); }
+  int height() const { return frame_.height(); }
+  double resolution_m() const { return frame_.resolution_m(); }
+  const MapOrigin& origin() const { return frame_.origin(); }
+  double width_m() const { return frame_.width_m(); }
+  double height_m() const { return frame_.height_m(); }
+  size_t cell_count() const { return static_cast<size_t>(width()) * height(); }
   size_t free_cells() const { return free_cells_; }
 
-  bool InBounds(int col, int row) const {
-    return col >= 0 && row >= 0 && col < width_ && row < height_;
-  }
-  size_t Index(int col, int row) const { return static_cast<size_t>(row) * width_ + col; }
+  bool InBounds(int col, int row) const { return frame_.InBounds(col, row); }
+  size_t Index(int col, int row) const { return static_cast<size_t>(row) * width() + col; }
   // Cells outside the map count as blocked.
   bool IsBlocked(int col, int row) const {
     return !InBounds(col, row) || blocked_[Index(col, row)] != 0;
@@ -61,17 +125,16 @@ class GridMap {
   // One byte per cell (1 blocked, 0 free), row-major, row 0 at the bottom.
   const std::vector<uint8_t>& occupancy() const { return blocked_; }
 
-  // World <-> cell. WorldToCell returns false (leaving outputs alone) outside [0, width_m) x
-  // [0, height_m) or for non-finite input.
-  bool WorldToCell(double x_m, double y_m, int* col, int* row) const;
-  double CellCenterX(int col) const { return (col + 0.5) * resolution_m_; }
-  double CellCenterY(int row) const { return (row + 0.5) * resolution_m_; }
+  // World <-> cell, through frame() (GridFrame::WorldToCell: false outside the map).
+  bool WorldToCell(double x_m, double y_m, int* col, int* row) const {
+    return frame_.WorldToCell(x_m, y_m, col, row);
+  }
+  double CellCenterX(int col) const { return frame_.CellCenterX(col); }
+  double CellCenterY(int row) const { return frame_.CellCenterY(row); }
 
  private:
   std::string name_;
-  int width_ = 0;
-  int height_ = 0;
-  double resolution_m_ = kDefaultResolutionM;
+  GridFrame frame_;
   std::vector<uint8_t> blocked_;
   size_t free_cells_ = 0;
 };
