@@ -51,6 +51,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(ZLIB REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 
 # OMPL 1.5.2's config exports variables, not targets: wrap them once.

@@ -1,6 +1,6 @@
 # lcplan: the thin client. It depends on the generated proto code (lcplan_grpc and the gRPC
 # health stubs generated here from Debian's grpc-proto) and CLI11; --png also uses core/image and
-# core/map's MovingAI .map parser (nothing of the planning core).
+# core/mapfile's map readers (nothing of the planning core).
 set(HEALTH_PROTO_DIR /usr/share/grpc-proto)
 set(HEALTH_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(HEALTH_SRCS ${HEALTH_GEN_DIR}/grpc/health/v1/health.pb.cc
@@ -28,7 +28,7 @@ configure_file(default_service_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/clien
 add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc requests.cc stats.cc)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
-                                           lcplan_image lcplan_map lcplan_stats absl::synchronization
+                                           lcplan_image lcplan_mapfile lcplan_stats absl::synchronization
                                            nlohmann_json::nlohmann_json Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 

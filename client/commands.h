@@ -28,9 +28,10 @@ struct HealthFlags {
 
 struct PlanCommandFlags {
   PlanFlags plan;
-  std::string png;       // write a picture here (PNG; SVG when it ends in .svg)
-  std::string csv;       // write the answer's samples here (needs plan.sample_period_s > 0)
-  std::string map_file;  // the .map to draw; default <map_dir>/<map>.map
+  std::string png;  // write a picture here (PNG; SVG when it ends in .svg)
+  std::string csv;  // write the answer's samples here (needs plan.sample_period_s > 0)
+  std::string
+      map_file;  // the map file to draw (.map, ROS .yaml, .png/.pgm); default <map_dir>/<map>.map
   std::string map_dir = "data/maps";
 };
 

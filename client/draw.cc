@@ -8,6 +8,7 @@
 #include "client/requests.h"
 #include "lcplan/image/image.h"
 #include "lcplan/map/grid_map.h"
+#include "lcplan/mapfile/map_file.h"
 
 namespace lcplan::client {
 namespace {
@@ -22,13 +23,30 @@ constexpr image::Rgb kInk{20, 20, 20};
 constexpr double kFooterPx = 72.0;
 constexpr double kFontPx = 14.0;
 
-// World metres -> pixel coordinates (y flipped: the image's row 0 is the map's top).
+// World metres -> pixel coordinates (y flipped: the image's row 0 is the map's top), from the
+// map's origin (its bottom-left corner).
 struct Projection {
   double px_per_m;
   double height_px;  // of the map area
-  double X(double x_m) const { return x_m * px_per_m; }
-  double Y(double y_m) const { return height_px - y_m * px_per_m; }
+  map::MapOrigin origin;
+  double X(double x_m) const { return (x_m - origin.x_m) * px_per_m; }
+  double Y(double y_m) const { return height_px - (y_m - origin.y_m) * px_per_m; }
 };
+
+// The map to draw: a MovingAI .map at the bundle's resolution, a plain image at the bundle's
+// resolution and origin, a ROS map as its YAML says.
+absl::StatusOr<map::GridMap> LoadDrawnMap(const std::string& map_file, const v1::MapInfo& info) {
+  absl::StatusOr<mapfile::MapFormat> format = mapfile::FormatOfPath(map_file);
+  if (!format.ok()) return format.status();
+  mapfile::LoadOptions options;
+  if (*format != mapfile::MapFormat::kRosYaml) options.resolution_m = info.resolution_m();
+  if (*format == mapfile::MapFormat::kPng || *format == mapfile::MapFormat::kPgm) {
+    options.origin = map::MapOrigin{info.origin_x_m(), info.origin_y_m()};
+  }
+  absl::StatusOr<mapfile::LoadedMap> loaded = mapfile::LoadMapFile(map_file, options);
+  if (!loaded.ok()) return loaded.status();
+  return std::move(loaded->map);
+}
 
 // One point of the drawn path: position, heading and body speed.
 struct PathPoint {
@@ -184,7 +202,7 @@ void DrawCaption(const v1::MapInfo& info, const v1::PlanRequest& request,
 bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1::ModelInfo& model,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
                  const std::string& out_path, std::string* error) {
-  absl::StatusOr<map::GridMap> grid = map::LoadMovingAiMap(map_file, info.resolution_m());
+  absl::StatusOr<map::GridMap> grid = LoadDrawnMap(map_file, info);
   if (!grid.ok()) {
     *error = std::string(grid.status().message());
     return false;
@@ -193,7 +211,7 @@ bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1:
   const int map_w = grid->width() * scale, map_h = grid->height() * scale;
   image::Canvas canvas(std::max(map_w, 900), map_h + static_cast<int>(kFooterPx), colors::kWhite);
   DrawGrid(*grid, scale, &canvas);
-  const Projection p{scale / info.resolution_m(), static_cast<double>(map_h)};
+  const Projection p{scale / grid->resolution_m(), static_cast<double>(map_h), grid->origin()};
   const double radius_m = info.radius_m() > 0 ? info.radius_m() : 0.3;
 
   const v1::Trajectory& t = response.trajectory();
@@ -226,8 +244,7 @@ bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1:
   DrawCaption(info, request, response, &canvas);
   const double footer_y = map_h + 18;
   // Footer: the scale bar and the colour bar, the legend under them.
-  const double bar_end =
-      DrawScaleBar(12, footer_y, p, grid->width() * info.resolution_m(), &canvas);
+  const double bar_end = DrawScaleBar(12, footer_y, p, grid->width_m(), &canvas);
   if (by_speed) DrawColourBar(bar_end + 40, footer_y - 4, model.wheel_speed_max_mps(), &canvas);
   DrawLegend(12, footer_y + 40, t.samples_size() > 0, by_speed, &canvas);
   absl::Status written = canvas.Write(out_path);

@@ -1,5 +1,5 @@
 // --png: the map with the planned path and the robot's footprint along it.
-// Uses core/image (cairo canvas, PNG or SVG) and core/map's MovingAI .map parser only.
+// Uses core/image (cairo canvas, PNG or SVG) and core/mapfile's map readers only.
 #ifndef LCPLAN_CLIENT_DRAW_H_
 #define LCPLAN_CLIENT_DRAW_H_
 
@@ -9,7 +9,8 @@
 
 namespace lcplan::client {
 
-// Draws `map_file` (a MovingAI .map, at info.resolution_m) scaled to about 1024 px and under it a
+// Draws `map_file` (a MovingAI .map or plain image at info.resolution_m and origin, or a ROS
+// map_server YAML) in the map's frame, scaled to about 1024 px, and under it a
 // legend strip with a scale bar. The path is the answer's samples (the states the robot passes,
 // Trajectory.samples) when it has them, else straight chords between the control-switch states
 // (the legend says which); the footprint disc of info.radius_m at regular distances along it; the

@@ -55,7 +55,9 @@ void AddDrawFlags(CLI::App* cmd, lcplan::client::PlanCommandFlags* f) {
                   "samples every model step unless --sample-period-s is given");
   cmd->add_option("--csv", f->csv,
                   "write the samples (--sample-period-s) as CSV with a header naming the units");
-  cmd->add_option("--map-file", f->map_file, "the .map to draw (default: <map-dir>/<map>.map)");
+  cmd->add_option(
+      "--map-file", f->map_file,
+      "the map file to draw: .map, a ROS map .yaml, .png/.pgm (default: <map-dir>/<map>.map)");
   cmd->add_option("--map-dir", f->map_dir, "where the .map files are")->capture_default_str();
 }
 

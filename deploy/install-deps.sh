@@ -30,6 +30,8 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev
   # cairo draws every picture (core/image); fonts-dejavu-core is the face its text asks for.
   libcairo2-dev fonts-dejavu-core
+  # libpng reads PNG occupancy images (core/mapfile: ROS map_server maps, plain images).
+  libpng-dev
   # python3-grpc-tools imports pkg_resources without depending on the package that has it.
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )

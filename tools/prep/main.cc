@@ -1,5 +1,8 @@
 // lcplan-prep: offline map preparation.
-//   lcplan-prep bundle MAP.map -o OUT.lcmap [--resolution-m 0.1] [--radius-m 0.3] [--json]
+//   lcplan-prep bundle MAP -o OUT.lcmap [--resolution-m R] [--origin-x-m X --origin-y-m Y]
+//                      [--radius-m 0.3] [--json]
+//     MAP: a MovingAI .map, a ROS map_server .yaml/.yml (PGM or PNG image), or a .png/.pgm
+//     occupancy image (needs --resolution-m).
 //   lcplan-prep render BUNDLE -o OUT.png|OUT.svg [--goal x,y] [--region x0,y0,x1,y1] [--json]
 #include <openssl/evp.h>
 #include <unistd.h>
@@ -14,6 +17,7 @@
 #include "absl/strings/str_format.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/map/grid_map.h"
+#include "lcplan/mapfile/map_file.h"
 #include "nlohmann/json.hpp"
 #include "render.h"
 
@@ -56,25 +60,44 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 struct BundleArgs {
   std::string map_path;
   std::string output;
-  double resolution_m = map::kDefaultResolutionM;
+  double resolution_m = 0.0;  // 0: the format's (a .map: kDefaultResolutionM; a ROS YAML's own)
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
   double radius_m = 0.3;
   bool json = false;
 };
 
+const char* FormatName(mapfile::MapFormat f) {
+  switch (f) {
+    case mapfile::MapFormat::kMovingAi:
+      return "movingai";
+    case mapfile::MapFormat::kRosYaml:
+      return "ros_map_server";
+    case mapfile::MapFormat::kPng:
+      return "png";
+    case mapfile::MapFormat::kPgm:
+      return "pgm";
+  }
+  return "unknown";
+}
+
 int RunBundle(const BundleArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  absl::StatusOr<std::string> text = map::ReadFileToString(a.map_path);
-  if (!text.ok()) return Fail(text.status());
-  Progress("parsing " + a.map_path);
-  absl::StatusOr<map::GridMap> grid = map::ParseMovingAiMap(*text, a.map_path, a.resolution_m);
-  if (!grid.ok()) return Fail(grid.status());
+  Progress("reading " + a.map_path);
+  mapfile::LoadOptions load;
+  load.resolution_m = a.resolution_m;
+  load.origin = map::MapOrigin{a.origin_x_m, a.origin_y_m};
+  absl::StatusOr<mapfile::LoadedMap> loaded = mapfile::LoadMapFile(a.map_path, load);
+  if (!loaded.ok()) return Fail(loaded.status());
+  const mapfile::MapFormat format = loaded->format;
+  map::GridMap grid = std::move(loaded->map);
   bundle::BundleOptions options;
   options.radius_m = a.radius_m;
   options.source_file = std::filesystem::path(a.map_path).filename().string();
-  options.source_sha256 = Sha256Hex(*text);
-  Progress("building bundle of " + grid->name());
+  options.source_sha256 = Sha256Hex(loaded->bytes);
+  Progress("building bundle of " + grid.name());
   absl::StatusOr<std::shared_ptr<const bundle::Bundle>> bundle =
-      bundle::Bundle::Build(*std::move(grid), options);
+      bundle::Bundle::Build(std::move(grid), options);
   if (!bundle.ok()) return Fail(bundle.status());
   Progress("writing " + a.output);
   if (absl::Status s = (*bundle)->Save(a.output); !s.ok()) return Fail(s);
@@ -88,10 +111,13 @@ int RunBundle(const BundleArgs& a) {
     for (int64_t n : b.free_space().component_sizes()) robot_free_cells += n;
     Json j;
     j["map"] = b.name();
+    j["format"] = FormatName(format);
     j["output"] = a.output;
     j["width_cells"] = b.map().width();
     j["height_cells"] = b.map().height();
     j["resolution_m"] = b.resolution_m();
+    j["origin_x_m"] = b.map().origin().x_m;
+    j["origin_y_m"] = b.map().origin().y_m;
     j["radius_m"] = b.radius_m();
     j["free_cells"] = b.map().free_cells();
     j["robot_free_cells"] = robot_free_cells;
@@ -103,10 +129,13 @@ int RunBundle(const BundleArgs& a) {
     j["elapsed_s"] = elapsed;
     PrintJsonLine(j);
   } else {
-    std::printf("%s: %dx%d cells, %zu free, medial axis %zu nodes / %zu edges -> %s (%.2f s)\n",
-                b.name().c_str(), b.map().width(), b.map().height(), b.map().free_cells(),
-                b.medial_axis().node_count(), b.medial_axis().edge_count(), a.output.c_str(),
-                elapsed);
+    const map::GridFrame& f = b.map().frame();
+    std::printf(
+        "%s: %dx%d cells of %g m at x %g..%g m, y %g..%g m, %zu free, medial axis %zu nodes / %zu "
+        "edges -> %s (%.2f s)\n",
+        b.name().c_str(), f.width(), f.height(), f.resolution_m(), f.min_x_m(), f.max_x_m(),
+        f.min_y_m(), f.max_y_m(), b.map().free_cells(), b.medial_axis().node_count(),
+        b.medial_axis().edge_count(), a.output.c_str(), elapsed);
   }
   return 0;
 }
@@ -166,13 +195,25 @@ int main(int argc, char** argv) {
   BundleArgs b;
   CLI::App* bundle = app.add_subcommand(
       "bundle",
-      "Build the map bundle (.lcmap) of a MovingAI .map file: grid, clearance, medial "
-      "axis graph, repulsive field");
-  bundle->add_option("map", b.map_path, "MovingAI .map file")->required()->check(CLI::ExistingFile);
+      "Build the map bundle (.lcmap) of a map file: grid, clearance, medial axis graph, repulsive "
+      "field. The format comes from the extension: .map (MovingAI, origin 0,0), .yaml/.yml (a ROS "
+      "map_server map: its YAML names a PGM or PNG image and gives resolution, origin, negate and "
+      "thresholds; unknown cells count as blocked), .png/.pgm (a plain occupancy image: dark is "
+      "occupied, with map_server's default thresholds; needs --resolution-m). World coordinates "
+      "of the bundle are the map's frame (its origin is the image's lower-left corner).");
+  bundle->add_option("map", b.map_path, "map file: .map, .yaml/.yml, .png or .pgm")
+      ->required()
+      ->check(CLI::ExistingFile);
   bundle->add_option("-o,--output", b.output, "output bundle (.lcmap)")->required();
-  bundle->add_option("--resolution-m", b.resolution_m, "cell size, metres")
-      ->capture_default_str()
+  bundle
+      ->add_option("--resolution-m", b.resolution_m,
+                   "cell size, metres: a .map's (default 0.1) or an image's (required); not "
+                   "with a ROS YAML, which gives its own")
       ->check(CLI::PositiveNumber);
+  bundle->add_option("--origin-x-m", b.origin_x_m,
+                     "plain image: world x of its lower-left corner, metres (default 0)");
+  bundle->add_option("--origin-y-m", b.origin_y_m,
+                     "plain image: world y of its lower-left corner, metres (default 0)");
   bundle->add_option("--radius-m", b.radius_m, "robot disc radius, metres")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
