@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -212,7 +214,149 @@ bool ParseMovingAiGrid(std::string_view text, double resolution_m, Grid* grid, s
   return true;
 }
 
+namespace {
+
+std::string Trim(std::string s) {
+  const size_t hash = s.find('#');
+  if (hash != std::string::npos) s.erase(hash);
+  const size_t b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const size_t e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+bool ToDouble(const std::string& s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v);
+}
+
+// The YAML's "key: value" lines.
+bool ReadYamlKeys(const std::string& path, std::map<std::string, std::string>* keys,
+                  std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open";
+    return false;
+  }
+  std::string line;
+  while (std::getline(in, line)) {
+    line = Trim(line);
+    if (line.empty()) continue;
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    (*keys)[Trim(line.substr(0, colon))] = Trim(line.substr(colon + 1));
+  }
+  return true;
+}
+
+// PGM P5/P2 (maxval <= 255) into 0..255 values, top row first.
+bool ReadPgm(const std::string& path, int* width, int* height, std::vector<int>* values,
+             std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic;
+  in >> magic;
+  if (!in || (magic != "P5" && magic != "P2")) {
+    *error = path + ": not a P5/P2 PGM";
+    return false;
+  }
+  auto number = [&](long* v) {
+    in >> std::ws;
+    while (in.peek() == '#') {
+      std::string comment;
+      std::getline(in, comment);
+      in >> std::ws;
+    }
+    return static_cast<bool>(in >> *v);
+  };
+  long w = 0, h = 0, maxval = 0;
+  if (!number(&w) || !number(&h) || !number(&maxval) || w < 1 || h < 1 || w > 16384 || h > 16384 ||
+      maxval < 1 || maxval > 255) {
+    *error = path + ": bad PGM header";
+    return false;
+  }
+  values->assign(static_cast<size_t>(w) * h, 0);
+  if (magic == "P5") {
+    in.get();  // the single whitespace before the pixels
+    std::vector<unsigned char> bytes(values->size());
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (in.gcount() != static_cast<std::streamsize>(bytes.size())) {
+      *error = path + ": truncated pixels";
+      return false;
+    }
+    for (size_t i = 0; i < bytes.size(); ++i) (*values)[i] = bytes[i];
+  } else {
+    for (int& v : *values) {
+      long p = 0;
+      if (!(in >> p) || p < 0 || p > maxval) {
+        *error = path + ": bad or missing pixel";
+        return false;
+      }
+      v = static_cast<int>(p);
+    }
+  }
+  for (int& v : *values) v = static_cast<int>((v * 255L * 2 + maxval) / (2 * maxval));
+  *width = static_cast<int>(w);
+  *height = static_cast<int>(h);
+  return true;
+}
+
+}  // namespace
+
+bool LoadRosMapGrid(const std::string& yaml_path, Grid* grid, std::string* error) {
+  std::map<std::string, std::string> keys;
+  if (!ReadYamlKeys(yaml_path, &keys, error)) return false;
+  for (const char* k : {"image", "resolution", "origin", "negate", "free_thresh"}) {
+    if (keys.count(k) == 0) {
+      *error = yaml_path + ": missing " + k;
+      return false;
+    }
+  }
+  if (keys.count("mode") != 0 && keys["mode"] != "trinary" && keys["mode"] != "scale") {
+    *error = yaml_path + ": mode " + keys["mode"] + " is not read here";
+    return false;
+  }
+  std::string origin = keys["origin"];
+  for (char& c : origin) {
+    if (c == '[' || c == ']' || c == ',') c = ' ';
+  }
+  std::istringstream os(origin);
+  double ox = 0, oy = 0, yaw = 0, res = 0, free_thresh = 0;
+  if (!(os >> ox >> oy >> yaw) || yaw != 0.0 || !ToDouble(keys["resolution"], &res) || !(res > 0) ||
+      !ToDouble(keys["free_thresh"], &free_thresh)) {
+    *error = yaml_path + ": bad origin, resolution or free_thresh";
+    return false;
+  }
+  const bool negate = keys["negate"] == "1" || keys["negate"] == "true";
+  std::string image = keys["image"];
+  if (image.empty() || image[0] != '/') {
+    const size_t slash = yaml_path.find_last_of('/');
+    if (slash != std::string::npos) image = yaml_path.substr(0, slash + 1) + image;
+  }
+  int w = 0, h = 0;
+  std::vector<int> values;
+  if (!ReadPgm(image, &w, &h, &values, error)) return false;
+  grid->width = w;
+  grid->height = h;
+  grid->resolution_m = res;
+  grid->origin_x_m = ox;
+  grid->origin_y_m = oy;
+  grid->blocked.assign(values.size(), 1);
+  for (int top_row = 0; top_row < h; ++top_row) {
+    const int row = h - 1 - top_row;
+    for (int col = 0; col < w; ++col) {
+      int v = values[static_cast<size_t>(top_row) * w + col];
+      if (negate) v = 255 - v;
+      const bool free = (255.0 - v) / 255.0 < free_thresh;
+      grid->blocked[static_cast<size_t>(row) * w + col] = free ? 0 : 1;
+    }
+  }
+  return true;
+}
+
 double ExactClearanceM(const Grid& grid, double x_m, double y_m, double cap_m) {
+  x_m -= grid.origin_x_m;  // from here on, metres from the grid's lower-left corner
+  y_m -= grid.origin_y_m;
   const double res = grid.resolution_m;
   const int reach = static_cast<int>(std::ceil(cap_m / res)) + 1;
   const int col0 = static_cast<int>(std::floor(x_m / res));

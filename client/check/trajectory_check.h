@@ -23,18 +23,29 @@
 
 namespace lcplan::check {
 
-// An occupancy grid: row 0 at the BOTTOM, cell (col, row) covers [col, col + 1) x [row, row + 1)
-// times resolution_m; blocked has width * height bytes, row-major, nonzero = blocked.
+// An occupancy grid: row 0 at the BOTTOM, cell (col, row) covers [ox + col * res, ox + (col + 1) *
+// res) x [oy + row * res, oy + (row + 1) * res) with (ox, oy) = (origin_x_m, origin_y_m); blocked
+// has width * height bytes, row-major, nonzero = blocked.
 struct Grid {
   int width = 0;
   int height = 0;
   double resolution_m = 0.1;
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
   std::vector<std::uint8_t> blocked;
 };
 
 // Parses MovingAI .map text ("type", "height H", "width W", "map", H rows; '.', 'G', 'S' free,
 // anything else blocked; the LAST text row is row 0). False with *error naming the line.
 bool ParseMovingAiGrid(std::string_view text, double resolution_m, Grid* grid, std::string* error);
+
+// Reads a ROS map_server map: its YAML ("key: value" lines: image, resolution, origin [x, y, 0],
+// negate, occupied_thresh, free_thresh; mode, if given, trinary or scale) and the PGM it names
+// (P5 or P2, maxval <= 255; relative to the YAML's directory). A pixel v (scaled to 0..255,
+// 255 - v with negate) is free iff (255 - v) / 255 < free_thresh; the image's top row is the
+// grid's last. PNG images are not read (this reader stays standard library only). False with
+// *error.
+bool LoadRosMapGrid(const std::string& yaml_path, Grid* grid, std::string* error);
 
 enum class System { kFirstOrder, kSecondOrder };
 
