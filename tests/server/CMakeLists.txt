@@ -30,3 +30,8 @@ add_test(NAME server_reload_sighup_test
                  --maps ${PROJECT_BINARY_DIR}/maps
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_reload_sighup_test PROPERTIES TIMEOUT 120)
+
+# Your map: a ROS map_server building map generated here, bundled by lcplan-prep, planned on with
+# both shipped models through a real server, every trajectory independently checked.
+lcplan_test(server_ros_map_e2e_test SOURCES ros_map_e2e_test.cc
+            DEPS lcplan_loopback_server lcplan_building_map lcplan_trajectory_check TIMEOUT 400)

@@ -5,3 +5,9 @@ add_library(lcplan_loopback_server STATIC loopback_server.cc)
 target_include_directories(lcplan_loopback_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcplan_loopback_server PUBLIC lcplan_server lcplan_plan)
 lcplan_target_defaults(lcplan_loopback_server)
+
+# A building floor plan in the ROS map_server format (PGM, PNG, YAML), generated at test time.
+add_library(lcplan_building_map STATIC building_map.cc)
+target_include_directories(lcplan_building_map PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lcplan_building_map PUBLIC PNG::PNG)
+lcplan_target_defaults(lcplan_building_map)
