@@ -16,11 +16,13 @@ TEST_F(ToolsJsonTest, PrepBundleAndRenderRoundTripAwkwardNames) {
   ASSERT_EQ(lines.size(), 1u) << r.out;
   EXPECT_EQ(lines[0].at("map"), kAwkward);
   EXPECT_EQ(lines[0].at("output"), bundle.string());
-  EXPECT_EQ(Keys(lines[0]),
-            (std::vector<std::string>{"map", "output", "width_cells", "height_cells",
-                                      "resolution_m", "radius_m", "free_cells", "robot_free_cells",
-                                      "free_components", "medial_axis_nodes", "medial_axis_edges",
-                                      "build_s", "bytes", "elapsed_s"}));
+  EXPECT_EQ(Keys(lines[0]), (std::vector<std::string>{
+                                "map", "output", "width_cells", "height_cells", "resolution_m",
+                                "radius_m", "free_cells", "robot_free_cells", "free_components",
+                                "medial_axis_nodes", "medial_axis_edges", "build_s", "bytes",
+                                "elapsed_s", "format", "origin_x_m", "origin_y_m"}));
+  EXPECT_EQ(lines[0].at("format"), "movingai");
+  EXPECT_EQ(lines[0].at("origin_x_m"), 0.0);
   EXPECT_EQ(lines[0].at("width_cells"), 48);
   EXPECT_EQ(lines[0].at("resolution_m"), 0.5);
 

@@ -111,13 +111,10 @@ int RunBundle(const BundleArgs& a) {
     for (int64_t n : b.free_space().component_sizes()) robot_free_cells += n;
     Json j;
     j["map"] = b.name();
-    j["format"] = FormatName(format);
     j["output"] = a.output;
     j["width_cells"] = b.map().width();
     j["height_cells"] = b.map().height();
     j["resolution_m"] = b.resolution_m();
-    j["origin_x_m"] = b.map().origin().x_m;
-    j["origin_y_m"] = b.map().origin().y_m;
     j["radius_m"] = b.radius_m();
     j["free_cells"] = b.map().free_cells();
     j["robot_free_cells"] = robot_free_cells;
@@ -127,6 +124,9 @@ int RunBundle(const BundleArgs& a) {
     j["build_s"] = b.build_elapsed_s();
     j["bytes"] = ec ? 0 : static_cast<uint64_t>(bytes);
     j["elapsed_s"] = elapsed;
+    j["format"] = FormatName(format);
+    j["origin_x_m"] = b.map().origin().x_m;
+    j["origin_y_m"] = b.map().origin().y_m;
     PrintJsonLine(j);
   } else {
     const map::GridFrame& f = b.map().frame();
