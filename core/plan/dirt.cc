@@ -211,6 +211,8 @@ Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
   declareParam<bool>("use_pruning", this, &Dirt::SetUsePruning, &Dirt::GetUsePruning, "0,1");
   declareParam<bool>("add_random_control", this, &Dirt::SetAddRandomControl,
                      &Dirt::GetAddRandomControl, "0,1");
+  declareParam<double>("random_fraction", this, &Dirt::SetRandomFraction, &Dirt::GetRandomFraction,
+                       "0.:0.05:1.");
   declareParam<bool>("stop_at_first_solution", this, &Dirt::SetStopAtFirstSolution,
                      &Dirt::GetStopAtFirstSolution, "0,1");
   addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
@@ -379,7 +381,15 @@ class Search {
   // h(end). REQUIRES: n->pending is empty.
   void Expand(Node* n) {
     m_.edges.clear();
-    expander_.Expand(n->x, n->bn, !n->blossom_done, m_.rng, &m_.edges);
+    int random_edges = 0;
+    if (params_.random_fraction > 0.0) {
+      std::bernoulli_distribution coin(params_.random_fraction);
+      for (int i = 0; i < n->bn; ++i) random_edges += coin(m_.rng) ? 1 : 0;
+    }
+    if (random_edges < n->bn) {
+      expander_.Expand(n->x, n->bn - random_edges, !n->blossom_done, m_.rng, &m_.edges);
+    }
+    for (int i = 0; i < random_edges; ++i) m_.edges.push_back(random_.Sample(m_.rng));
     if (params_.add_random_control) m_.edges.push_back(random_.Sample(m_.rng));
     n->blossom_done = true;
     n->bn = 1;

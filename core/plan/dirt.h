@@ -14,14 +14,18 @@
 //     Edges marked exploit (lc_ma's medial-axis edge) are tried before the others: the
 //     exploitative first propagation of the blossom follows the medial axis's cost-to-go around
 //     obstacles, where the Euclidean h would send the tree into dead ends.
-//   - cost g = sum(steps) * step_s; h = SpecGoal::HeuristicS (admissible); f = g + h.
+//   - cost g = sum(steps) * step_s; h = SpecGoal::HeuristicS (admissible; for the second-order
+//     robot it counts the time to speed up, so a slow node does not dominate a fast one at the
+//     same place on distance alone); f = g + h.
 //   - a new best solution prunes (branch and bound) every leaf with f > best, except the best path.
 // The problem's goal must be a SpecGoal. Solutions go to the ProblemDefinition as PathControl
 // (approximate: the node closest to the goal).
 //
 // Parameters (OMPL declareParam; names as in PlanQuery::params): blossom [1:64] 8, use_pruning
 // [0,1] 1, add_random_control [0,1] 0 (one extra uniform random edge in every expansion batch, for
-// probabilistic completeness), stop_at_first_solution [0,1] 0.
+// probabilistic completeness), random_fraction [0:1] 0 (each edge of a batch is a uniform random
+// edge with this probability, else the expander's: the same number of propagations, a mixture of
+// the two), stop_at_first_solution [0,1] 0.
 // Progress properties: "iterations INTEGER", "best cost REAL", "tree size INTEGER".
 //
 // Thread-safety: one solve() at a time per instance; instances are independent. Deterministic:
@@ -48,6 +52,9 @@ struct DirtParams {
   int blossom = 8;                  // edges generated at a node's first expansion, 1..64
   bool use_pruning = true;          // drop/prune nodes whose region lies in a better node's
   bool add_random_control = false;  // one extra random edge per expansion batch
+  // Share of a batch's edges drawn as uniform random edges instead of from the expander (each edge
+  // independently; lc_ma's exploit edge only when the whole batch turns out random). 0..1.
+  double random_fraction = 0.0;
   bool stop_at_first_solution = false;
 };
 
@@ -79,6 +86,8 @@ class Dirt : public ompl::base::Planner {
   bool GetUsePruning() const { return params_.use_pruning; }
   void SetAddRandomControl(bool on) { params_.add_random_control = on; }
   bool GetAddRandomControl() const { return params_.add_random_control; }
+  void SetRandomFraction(double share) { params_.random_fraction = share; }
+  double GetRandomFraction() const { return params_.random_fraction; }
   void SetStopAtFirstSolution(bool on) { params_.stop_at_first_solution = on; }
   bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
   std::uint64_t iterations() const { return iterations_; }

@@ -30,6 +30,21 @@ double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
   return std::max(0.0, d - goal.tolerance_m) / robot.max_speed_mps();
 }
 
+double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
+                        const dynamics::State& s) {
+  const double d = std::max(0.0, std::hypot(s.x - goal.x_m, s.y - goal.y_m) - goal.tolerance_m);
+  const double v_max = robot.max_speed_mps();
+  const double a = robot.wheel_accel_max_mps2();
+  if (robot.system() != dynamics::System::kSecondOrder || !(a > 0.0)) return d / v_max;
+  // The body's speed |v| = |v_l + v_r| / 2 changes at most at a, so after t it is at most
+  // min(v_max, |v0| + a t); the distance covered is at most its integral.
+  const double v0 = std::min(v_max, std::abs(0.5 * (s.v_left + s.v_right)));
+  const double t_acc = (v_max - v0) / a;
+  const double d_acc = 0.5 * (v0 + v_max) * t_acc;
+  if (d >= d_acc) return t_acc + (d - d_acc) / v_max;
+  return (std::sqrt(v0 * v0 + 2.0 * a * d) - v0) / a;
+}
+
 SpecGoal::SpecGoal(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
                    const GoalSpec& spec)
     : ob::GoalSampleableRegion(si), robot_(robot), spec_(spec) {
@@ -37,7 +52,7 @@ SpecGoal::SpecGoal(const ompl::control::SpaceInformationPtr& si, const dynamics:
 }
 
 double SpecGoal::HeuristicS(const dynamics::State& s) const {
-  return StraightLineBoundS(robot_, spec_, s);
+  return SpeedAwareBoundS(robot_, spec_, s);
 }
 
 bool SpecGoal::isSatisfied(const ob::State* st, double* distance) const {

@@ -27,8 +27,8 @@ class SpecGoal : public ompl::base::GoalSampleableRegion {
            const GoalSpec& spec);
 
   const GoalSpec& spec() const { return spec_; }
-  // Straight-line lower bound on the time to reach the goal from s, seconds:
-  // max(0, distance to the goal position - tolerance_m) / robot.max_speed_mps().
+  // Lower bound on the time to reach the goal from s, seconds: SpeedAwareBoundS (for the
+  // first-order robot, max(0, distance to the goal position - tolerance_m) / max_speed_mps()).
   double HeuristicS(const dynamics::State& s) const;
 
   // Called with every state that satisfies the goal in isSatisfied().
@@ -53,6 +53,12 @@ class SpecGoal : public ompl::base::GoalSampleableRegion {
 // max(0, distance - tolerance) / max speed, seconds.
 double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
                           const dynamics::State& s);
+// A lower bound on the time to reach the goal that also counts the acceleration a second-order
+// robot needs: the shortest time to cover max(0, distance - tolerance) when the body speed starts
+// at |v_l + v_r| / 2 and grows at most at wheel_accel_max_mps2 up to max_speed_mps. Equals
+// StraightLineBoundS for the first-order robot and at top speed; never larger than the true time.
+double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
+                        const dynamics::State& s);
 
 }  // namespace lcplan::plan
 

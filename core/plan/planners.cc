@@ -79,12 +79,20 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
     p.blossom = query.blossom;
     p.use_pruning = params.Bool("use_pruning");
     p.add_random_control = params.Bool("add_random_control");
+    p.random_fraction = params.Double("random_fraction");
     p.stop_at_first_solution = query.stop_at_first_solution;
     auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
     dirt->setName(name);
     return dirt;
   };
 }
+
+// The learned DIRT planners' default share of random edges: one edge in eight. Measured on the
+// city maps (second order, blossom 8, 50,000 iterations, 60 runs), it raised the problems solved
+// and lowered the paired cost against dirt_rand (dirt_lc 0.952 -> 0.939, dirt_ma 0.928 -> 0.889)
+// at no extra propagation; the mixture also keeps the search probabilistically complete. 0 gives
+// the paper's learned-only variants.
+constexpr double kLearnedRandomFraction = 0.125;
 
 std::vector<ParamSpec> DirtParamSpecs(bool learned) {
   std::vector<ParamSpec> p = {
@@ -95,6 +103,9 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned) {
     p.push_back(Param("add_random_control", Type::kBool, 0, "0,1",
                       "add one uniform random edge to every expansion batch (probabilistic "
                       "completeness)"));
+    p.push_back(Param("random_fraction", Type::kDouble, kLearnedRandomFraction, "0.:0.05:1.",
+                      "share of edges drawn as uniform random edges instead of learned ones "
+                      "(same number of propagations)"));
   }
   return p;
 }

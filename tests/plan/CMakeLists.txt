@@ -4,3 +4,4 @@ lcplan_test(plan_learned_control_sampler_test SOURCES learned_control_sampler_te
 lcplan_test(plan_dead_end_test SOURCES dead_end_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle
             TIMEOUT 200)
 lcplan_test(plan_sample_test SOURCES sample_test.cc DEPS lcplan_plan TIMEOUT 60)
+lcplan_test(plan_heuristic_test SOURCES heuristic_test.cc DEPS lcplan_plan TIMEOUT 60)

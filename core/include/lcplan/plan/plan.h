@@ -12,8 +12,10 @@
 //              OMPL 1.5.2's SST::solve). Reported cost_s is still the duration.
 //   rrt        OMPL's control RRT with SimpleDirectedControlSampler(k = blossom), untouched.
 //
-// Costs are durations: cost_s = sum(steps) * step_s (0.1 s). The straight-line bound and the DIRT
-// heuristic are max(0, distance to the goal position - tolerance_m) / robot.max_speed_mps().
+// Costs are durations: cost_s = sum(steps) * step_s (0.1 s). The straight-line bound is
+// max(0, distance to the goal position - tolerance_m) / robot.max_speed_mps(); the DIRT heuristic
+// is that distance's shortest time when the second-order robot must first speed up from its
+// current body speed (SpeedAwareBoundS in core/plan/goal.h; the same bound for first order).
 //
 // Thread-safety: every function here may run concurrently on the same PlanWorld from any number
 // of threads; a PlanWorld is read-only once built (its members are immutable, shared).
