@@ -36,13 +36,21 @@ double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
   const double v_max = robot.max_speed_mps();
   const double a = robot.wheel_accel_max_mps2();
   if (robot.system() != dynamics::System::kSecondOrder || !(a > 0.0)) return d / v_max;
-  // The body's speed |v| = |v_l + v_r| / 2 changes at most at a, so after t it is at most
-  // min(v_max, |v0| + a t); the distance covered is at most its integral.
-  const double v0 = std::min(v_max, std::abs(0.5 * (s.v_left + s.v_right)));
-  const double t_acc = (v_max - v0) / a;
-  const double d_acc = 0.5 * (v0 + v_max) * t_acc;
-  if (d >= d_acc) return t_acc + (d - d_acc) / v_max;
-  return (std::sqrt(v0 * v0 + 2.0 * a * d) - v0) / a;
+  // The body speed u = |v_l + v_r| / 2 changes at most at a and never exceeds v_max; it starts at
+  // u0 and, with a wheel-speed tolerance, ends at most at u_end. The fastest such profile covering
+  // d speeds up to a peak and then slows down to u_end (bang-bang).
+  const double u0 = std::min(v_max, std::abs(0.5 * (s.v_left + s.v_right)));
+  const double u_end = std::clamp(goal.wheel_speed_tolerance_mps.value_or(v_max), 0.0, v_max);
+  if (u0 > u_end && d * 2.0 * a < u0 * u0 - u_end * u_end) {
+    return (u0 - u_end) / a;  // it cannot slow down within d: slowing down alone takes this long
+  }
+  if (u0 <= u_end && d * 2.0 * a <= u_end * u_end - u0 * u0) {
+    return (std::sqrt(u0 * u0 + 2.0 * a * d) - u0) / a;  // speeding up all the way
+  }
+  const double peak = std::sqrt(a * d + 0.5 * (u0 * u0 + u_end * u_end));
+  if (peak <= v_max) return (2.0 * peak - u0 - u_end) / a;
+  const double ramps_m = (2.0 * v_max * v_max - u0 * u0 - u_end * u_end) / (2.0 * a);
+  return (2.0 * v_max - u0 - u_end) / a + (d - ramps_m) / v_max;
 }
 
 SpecGoal::SpecGoal(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,

@@ -53,10 +53,12 @@ class SpecGoal : public ompl::base::GoalSampleableRegion {
 // max(0, distance - tolerance) / max speed, seconds.
 double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
                           const dynamics::State& s);
-// A lower bound on the time to reach the goal that also counts the acceleration a second-order
-// robot needs: the shortest time to cover max(0, distance - tolerance) when the body speed starts
-// at |v_l + v_r| / 2 and grows at most at wheel_accel_max_mps2 up to max_speed_mps. Equals
-// StraightLineBoundS for the first-order robot and at top speed; never larger than the true time.
+// A lower bound on the time to reach the goal that also counts the speed changes a second-order
+// robot needs: the shortest time to cover max(0, distance - tolerance_m) when the body speed
+// |v_l + v_r| / 2 starts at its current value, changes at most at wheel_accel_max_mps2, stays
+// within max_speed_mps and, when the goal has a wheel-speed tolerance, ends within it. Equals
+// StraightLineBoundS for the first-order robot and, without that tolerance, at top speed; never
+// larger than the true time.
 double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
                         const dynamics::State& s);
 

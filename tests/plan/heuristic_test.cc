@@ -5,6 +5,8 @@
 // - random_fraction hands the expander the share of each batch it promises.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
@@ -59,6 +61,13 @@ TEST(SpeedAwareBound, NeverExceedsTheTimeARealTrajectoryTakes) {
         EXPECT_GE(bound, StraightLineBoundS(robot, goal, start) - 1e-12);
         tighter += bound > StraightLineBoundS(robot, goal, start) + 1e-3 ? 1 : 0;
         ++checked;
+        // A goal that also asks for slow wheels, met by this state: still never above t.
+        GoalSpec slow = goal;
+        slow.wheel_speed_tolerance_mps =
+            std::max(std::abs(states[k].v_left), std::abs(states[k].v_right));
+        ASSERT_LE(SpeedAwareBoundS(robot, slow, start), t_s + 1e-9)
+            << "trial " << trial << " segment " << segment << " step " << k << " (slow goal)";
+        EXPECT_GE(SpeedAwareBoundS(robot, slow, start), bound - 1e-12);
       }
       elapsed_steps += static_cast<int>(states.size()) - 1;
       x = states.back();
@@ -83,6 +92,24 @@ TEST(SpeedAwareBound, IsNearlyMetByFullAccelerationStraightAhead) {
   State far;
   far.x = 10.0;
   EXPECT_NEAR(SpeedAwareBoundS(robot, GoalAt(far, 1e-9), start), 3.5 + 8.775 / 0.7, 1e-6);
+  // The same 10 m ending at rest: 3.5 s up and 3.5 s down over 2.45 m, 7.55 m at 0.7 m/s.
+  GoalSpec stop = GoalAt(far, 1e-9);
+  stop.wheel_speed_tolerance_mps = 0.0;
+  EXPECT_NEAR(SpeedAwareBoundS(robot, stop, start), 7.0 + 7.55 / 0.7, 1e-6);
+  // At top speed 0.5 m before a goal that must be reached at rest: slowing down takes 3.5 s.
+  State fast;
+  fast.v_left = fast.v_right = 0.7;
+  State near;
+  near.x = 0.5;
+  GoalSpec stop_near = GoalAt(near, 1e-9);
+  stop_near.wheel_speed_tolerance_mps = 0.0;
+  EXPECT_NEAR(SpeedAwareBoundS(robot, stop_near, fast), 3.5, 1e-6);
+  // Braking straight ahead from top speed to rest nearly meets it.
+  const State braked = robot.Propagate(fast, Control{-0.2, -0.2}, 35);
+  GoalSpec at_braked = GoalAt(braked, 1e-6);
+  at_braked.wheel_speed_tolerance_mps = 1e-6;
+  EXPECT_LE(SpeedAwareBoundS(robot, at_braked, fast), 3.5 + 1e-9);
+  EXPECT_GE(SpeedAwareBoundS(robot, at_braked, fast), 3.5 - 0.06);
 }
 
 TEST(SpeedAwareBound, EqualsTheStraightLineBoundAtTopSpeedAndForFirstOrder) {

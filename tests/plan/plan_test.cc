@@ -388,7 +388,7 @@ constexpr double kLongBudgetMs = 60000;
 TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
   const PlanWorld& w = MapWorld();
   PlanQuery q = QueryFor("dirt_lc", MapProblems()[8], kLongBudgetMs, 5);
-  q.max_iterations = 10000;
+  q.max_iterations = 30000;
   std::vector<CostSample> seen;
   bool all_valid = true;
   const PlanResult r = Plan(w, Valid(w, q), nullptr, [&](const CostSample& s, const Trajectory& t) {
