@@ -30,6 +30,33 @@ namespace {
 
 using Type = ParamSpec::Type;
 
+// OMPL 1.5.2's control SST, with its witnesses' memory released. SST::findClosestWitness gives
+// every witness a state and a control, and SST::freeMemory deletes the witnesses without freeing
+// them (Motion's destructor is defaulted), so each SST plan would leak them. This frees them
+// first, in clear() and on destruction; the algorithm is OMPL's, unchanged.
+class Sst final : public oc::SST {
+ public:
+  using oc::SST::SST;
+  ~Sst() override { FreeWitnessMemory(); }
+  void clear() override {
+    FreeWitnessMemory();
+    oc::SST::clear();
+  }
+
+ private:
+  void FreeWitnessMemory() {
+    if (!witnesses_) return;
+    std::vector<Motion*> witnesses;
+    witnesses_->list(witnesses);
+    for (Motion* w : witnesses) {
+      if (w->state_ != nullptr) si_->freeState(w->state_);
+      if (w->control_ != nullptr) siC_->freeControl(w->control_);
+      w->state_ = nullptr;
+      w->control_ = nullptr;
+    }
+  }
+};
+
 // A parameter as OMPL's declareParam takes it: name, type, default, range string, description.
 ParamSpec Param(std::string name, Type type, double default_value, std::string range,
                 std::string description) {
@@ -204,7 +231,7 @@ std::vector<PlannerEntry> BuildRegistry() {
              "OMPL SST delta_s, metres of the state-space distance")},
       [](const PlanWorld&, const PlanQuery&, const ParamValues& params,
          const oc::SpaceInformationPtr& si) -> absl::StatusOr<ob::PlannerPtr> {
-        auto sst = std::make_shared<oc::SST>(si);
+        auto sst = std::make_shared<Sst>(si);
         sst->setName("sst");
         sst->setGoalBias(params.Double("goal_bias"));
         sst->setSelectionRadius(params.Double("selection_radius"));

@@ -68,7 +68,10 @@ TEST_P(OmplSpaceTest, OmplRrtSolvesObstacleFreeProblem) {
   const Robot robot = MakeRobot();
   auto si = MakeSpaceInformation(robot, {0, 10, 0, 10});
   oc::SimpleSetup setup(si);
-  setup.setStateValidityChecker([si](const ob::State* s) { return si->satisfiesBounds(s); });
+  // The checker is stored in `si`: it borrows the space information (a captured shared_ptr would
+  // be a reference cycle that never frees either).
+  const oc::SpaceInformation* space = si.get();
+  setup.setStateValidityChecker([space](const ob::State* s) { return space->satisfiesBounds(s); });
   ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   ToOmpl(robot, State{1, 1, 0, 0, 0}, start.get());
   ToOmpl(robot, State{7, 6, 0, 0, 0}, goal.get());

@@ -183,7 +183,9 @@ TEST(Plan, StartAndGoalInCollisionAreOutcomes) {
 }
 
 // Each planner solves >= 90 % of 20 seeded problems on a 256 map within 1 s (first solution),
-// and every solution validates. Two threads share the world.
+// and every solution validates. Two threads share the world. The budget is wall-clock, so it is
+// scaled by the slack factor (tests/support/timing.h): 1 s in the normal build, more under a
+// sanitizer that runs the planner several times slower.
 class Statistical : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Statistical, SolvesNinetyPercentWithinOneSecond) {
@@ -194,7 +196,7 @@ TEST_P(Statistical, SolvesNinetyPercentWithinOneSecond) {
   std::vector<std::string> failures;
   auto worker = [&] {
     for (int i = next++; i < static_cast<int>(problems.size()); i = next++) {
-      PlanQuery q = QueryFor(GetParam(), problems[i], 1000, 100 + i);
+      PlanQuery q = QueryFor(GetParam(), problems[i], lcplan::testing::ThresholdMs(1000), 100 + i);
       q.stop_at_first_solution = true;
       const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
       if (r.outcome != Outcome::kExactSolution) {

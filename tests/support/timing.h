@@ -4,6 +4,9 @@
 //   - scales its threshold by the slack factor $LCPLAN_TEST_TIME_SLACK (a number >= 1; default 1,
 //     unset, unparsable or smaller values mean 1), and
 //   - measures again once when the first measurement exceeds the threshold, keeping the smaller.
+// The same factor scales the wall-clock budgets of statistical tests ("solves 90 % within 1 s"),
+// whose iteration counts drop under a sanitizer. `make test-sanitize` sets it; the normal build
+// runs with 1.
 // Speed targets belong in benchmarks (bench/), never here; these thresholds only catch a
 // behaviour that is wrong by a wide margin (a budget ignored, a cancel never seen).
 //
