@@ -373,6 +373,7 @@ int RunLoad(const CommonFlags& common, const LoadFlags& flags) {
   o.rate_rps = flags.rate_rps;
   o.duration_s = flags.duration_s;
   o.count = flags.count;
+  o.max_attempts = flags.max_attempts;
   o.deadline_ms = DeadlineMs(common, kDefaultDeadlineMs);
   o.progress = isatty(STDERR_FILENO) != 0;
   if (flags.rpc == "predict") {

@@ -47,7 +47,8 @@ struct LoadFlags {
   double rate_rps = 0.0;
   double duration_s = 0.0;
   uint64_t count = 0;
-  int batch = 1;  // predict: queries per request
+  int batch = 1;         // predict: queries per request
+  int max_attempts = 1;  // > 1: refusals retried with backoff (client/load.h)
   PredictFlags predict;
   PlanFlags plan;
 };

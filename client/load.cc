@@ -2,14 +2,19 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <thread>
+#include <vector>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
+#include "grpcpp/alarm.h"
 
 #include "client/json.h"
 #include "client/requests.h"
@@ -21,6 +26,10 @@ using Clock = std::chrono::steady_clock;
 
 double MsBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+bool Retryable(grpc::StatusCode code) {
+  return code == grpc::StatusCode::UNAVAILABLE || code == grpc::StatusCode::RESOURCE_EXHAUSTED;
 }
 
 // One run's state. Shared (std::shared_ptr) by RunLoad and every call in flight: the last call's
@@ -52,8 +61,12 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   }
 
  private:
+  // One call, over its attempts. Owned by the run from Issue to its last OnDone.
   struct Call {
-    grpc::ClientContext ctx;
+    std::unique_ptr<grpc::ClientContext> ctx;        // a fresh one per attempt
+    std::chrono::system_clock::time_point deadline;  // of the whole call, all attempts
+    int attempts = 0;
+    std::vector<std::unique_ptr<grpc::Alarm>> backoffs;  // one per retry, kept to the end
     Clock::time_point intended;
     v1::PlanRequest plan_request;
     v1::PlanResponse plan_response;
@@ -117,37 +130,71 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     auto* call = new Call;
     call->intended = intended;
     double deadline_ms = options_.deadline_ms;
+    if (options_.rpc == LoadRpc::kPlan) {
+      call->plan_request = options_.plan_request(index);
+      deadline_ms += call->plan_request.budget_ms();
+    }
+    call->deadline = std::chrono::system_clock::now() +
+                     std::chrono::microseconds(static_cast<int64_t>(deadline_ms * 1e3));
+    Send(call);
+  }
+
+  // Sends the next attempt of `call` under its deadline.
+  void Send(Call* call) ABSL_LOCKS_EXCLUDED(mu_) {
+    ++call->attempts;
+    call->ctx = std::make_unique<grpc::ClientContext>();
+    call->ctx->set_deadline(call->deadline);
     auto done = [self = shared_from_this(), call](grpc::Status status) {
       self->OnDone(call, std::move(status));
     };
     switch (options_.rpc) {
       case LoadRpc::kPredict:
-        SetDeadline(call, deadline_ms);
-        stub_->async()->Predict(&call->ctx, &options_.predict, &call->predict_response, done);
+        call->predict_response.Clear();
+        stub_->async()->Predict(call->ctx.get(), &options_.predict, &call->predict_response, done);
         break;
       case LoadRpc::kPlan:
-        call->plan_request = options_.plan_request(index);
-        deadline_ms += call->plan_request.budget_ms();
-        SetDeadline(call, deadline_ms);
-        stub_->async()->Plan(&call->ctx, &call->plan_request, &call->plan_response, done);
+        call->plan_response.Clear();
+        stub_->async()->Plan(call->ctx.get(), &call->plan_request, &call->plan_response, done);
         break;
       case LoadRpc::kListModels:
-        SetDeadline(call, deadline_ms);
-        stub_->async()->ListModels(&call->ctx, &call->list_request, &call->list_response, done);
+        call->list_response.Clear();
+        stub_->async()->ListModels(call->ctx.get(), &call->list_request, &call->list_response,
+                                   done);
         break;
     }
   }
 
-  static void SetDeadline(Call* call, double ms) {
-    call->ctx.set_deadline(std::chrono::system_clock::now() +
-                           std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
+  // Schedules the next attempt when `status` is a refusal worth retrying and the call's deadline
+  // leaves time after the backoff; false when the call is over.
+  bool MaybeRetry(Call* call, const grpc::Status& status) ABSL_LOCKS_EXCLUDED(mu_) {
+    if (!Retryable(status.error_code()) || call->attempts >= options_.max_attempts) return false;
+    const double base_ms = std::min(
+        kRetryMaxBackoffMs, kRetryFirstBackoffMs * std::pow(2.0, std::min(call->attempts - 1, 20)));
+    double factor = 0.5;
+    {
+      absl::MutexLock lock(&mu_);
+      factor = std::uniform_real_distribution<double>(0.5, 1.0)(rng_);
+      ++retries_;
+    }
+    const auto at = std::chrono::system_clock::now() +
+                    std::chrono::microseconds(static_cast<int64_t>(base_ms * factor * 1e3));
+    if (at >= call->deadline) {
+      absl::MutexLock lock(&mu_);
+      --retries_;
+      return false;
+    }
+    call->backoffs.push_back(std::make_unique<grpc::Alarm>());
+    call->backoffs.back()->Set(at, [self = shared_from_this(), call](bool) { self->Send(call); });
+    return true;
   }
 
   void OnDone(Call* call, grpc::Status status) ABSL_LOCKS_EXCLUDED(mu_) {
+    if (MaybeRetry(call, status)) return;
     const Clock::time_point now = Clock::now();
     CallRecord r;
     r.latency_ms = MsBetween(call->intended, now);
     r.code = status.error_code();
+    r.attempts = call->attempts;
     if (!status.ok()) r.error = StatusLine(status);
     if (options_.rpc == LoadRpc::kPlan) {
       r.budget_ms = call->plan_request.budget_ms();
@@ -194,6 +241,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     LoadReport rep;
     rep.records = std::move(records_);
     rep.count = rep.records.size();
+    rep.retries = retries_;
     rep.elapsed_s = rep.count > 0 ? MsBetween(start_, last_done_) / 1e3 : 0.0;
     rep.rps = rep.elapsed_s > 0 ? static_cast<double>(rep.count) / rep.elapsed_s : 0.0;
     std::vector<double> latency, cost, iterations;
@@ -230,6 +278,8 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   uint64_t issued_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t outstanding_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t skipped_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t retries_ ABSL_GUARDED_BY(mu_) = 0;
+  std::mt19937_64 rng_ ABSL_GUARDED_BY(mu_){std::random_device{}()};  // backoff jitter
   bool dispatch_done_ ABSL_GUARDED_BY(mu_) = false;
   bool finished_ ABSL_GUARDED_BY(mu_) = false;
   Clock::time_point last_done_ ABSL_GUARDED_BY(mu_);
@@ -266,6 +316,9 @@ std::string CheckLoadOptions(const LoadOptions& o) {
   }
   if (o.rate_rps > 1e6) return "--rate is at most 1e6";
   if (o.rpc == LoadRpc::kPlan && !o.plan_request) return "no plan request";
+  if (o.max_attempts < 1 || o.max_attempts > kMaxAttempts) {
+    return "--max-attempts must be in 1.." + std::to_string(kMaxAttempts);
+  }
   return "";
 }
 
@@ -283,6 +336,7 @@ std::string LoadReportJson(const LoadReport& r) {
   for (const auto& [code, n] : r.codes) out["codes"][code] = n;
   out["errors"] = Json::object();
   for (const auto& [message, n] : r.errors) out["errors"][message] = n;
+  out["retries"] = r.retries;
   if (r.plans) {
     out["solved_share"] = r.solved_share;
     out["cost_s"] = DistributionJson(r.cost_s);
@@ -305,6 +359,11 @@ std::string LoadReportText(const LoadReport& r) {
   for (const auto& [code, n] : r.codes) {
     std::snprintf(buf, sizeof(buf), "  [%s] %llu\n", code.c_str(),
                   static_cast<unsigned long long>(n));
+    out += buf;
+  }
+  if (r.retries > 0) {
+    std::snprintf(buf, sizeof(buf), "\nRetries: %llu\n",
+                  static_cast<unsigned long long>(r.retries));
     out += buf;
   }
   if (!r.errors.empty()) {

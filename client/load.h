@@ -7,6 +7,11 @@
 // counted under errors.
 // Always bounded: stops issuing at --count calls or after --duration-s, whichever comes first, and
 // every call has a deadline.
+// Retries (--max-attempts N > 1): a call refused with UNAVAILABLE or RESOURCE_EXHAUSTED (after
+// the channel's own retries) is sent again after a jittered exponential backoff, up to N attempts
+// and only while its deadline, set when it was first sent, leaves time. A refusal is then
+// recorded only when the servers stay refusing for about that long, e.g. not for the seconds a
+// replica is down and the others run at capacity. Latency is measured over all attempts.
 //
 // Thread-safety: RunLoad blocks; callbacks run on gRPC threads, guarded internally.
 #ifndef LCPLAN_CLIENT_LOAD_H_
@@ -26,6 +31,11 @@ namespace lcplan::client {
 inline constexpr int kMaxOutstanding = 4096;
 inline constexpr double kMaxDurationS = 3600.0;
 inline constexpr uint64_t kMaxCount = 10'000'000;
+inline constexpr int kMaxAttempts = 30;
+// Backoff before retry k (k = 1, 2, ...): min(kRetryMaxBackoffMs, kRetryFirstBackoffMs * 2^(k-1)),
+// times a uniform factor in [0.5, 1).
+inline constexpr double kRetryFirstBackoffMs = 50.0;
+inline constexpr double kRetryMaxBackoffMs = 1000.0;
 
 enum class LoadRpc { kPredict, kPlan, kListModels };
 
@@ -36,6 +46,7 @@ struct LoadOptions {
   double duration_s = 0.0;       // 0: no time bound (count must be set)
   uint64_t count = 0;            // 0: no count bound (duration must be set)
   double deadline_ms = 10000.0;  // per call; plans: budget + this
+  int max_attempts = 1;          // 1..kMaxAttempts; > 1: retries (see above)
   v1::PredictRequest predict;
   // Plan request of call i (e.g. varying budgets); required for kPlan.
   std::function<v1::PlanRequest(uint64_t i)> plan_request;
@@ -46,6 +57,7 @@ struct CallRecord {
   double latency_ms = 0.0;
   grpc::StatusCode code = grpc::StatusCode::OK;
   std::string error;  // status message when not OK
+  int attempts = 1;   // calls sent (1 + retries)
   // Plans only.
   v1::Outcome outcome = v1::OUTCOME_UNSPECIFIED;
   double budget_ms = 0.0;
@@ -60,6 +72,7 @@ struct LoadReport {
   Summary latency_ms;
   std::map<std::string, uint64_t> codes;   // by status code name
   std::map<std::string, uint64_t> errors;  // "CODE: message" -> count
+  uint64_t retries = 0;                    // attempts beyond each call's first
   // Plans: share of OK calls with an exact solution, and distributions over those.
   bool plans = false;
   double solved_share = 0.0;

@@ -115,6 +115,10 @@ int main(int argc, char** argv) {
   l->add_option("--duration-s", load.duration_s, "stop issuing after this long");
   l->add_option("--count", load.count, "stop issuing after this many calls");
   l->add_option("--batch", load.batch, "predict: queries per request")->capture_default_str();
+  l->add_option("--max-attempts", load.max_attempts,
+                "attempts per call: UNAVAILABLE and RESOURCE_EXHAUSTED are retried with backoff "
+                "within the call's deadline")
+      ->capture_default_str();
   l->add_option("--model", load.predict.model, "predict/plan: model name");
   l->add_option("--state", load.predict.states, "predict: state");
   l->add_option("--waypoint", load.predict.waypoints, "predict: waypoint");

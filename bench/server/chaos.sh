@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Chaos run: three lcplan-servers on 127.0.0.1, an open-loop plan load over all three
-# (`lcplan load --server a,b,c`: round_robin with the default service config's retries), and the
-# second server SIGKILLed mid-load and restarted on the same port. Prints one JSON line: the
+# (`lcplan load --server a,b,c`: round_robin with the default service config's retries, and
+# --max-attempts 20: a call refused with UNAVAILABLE or RESOURCE_EXHAUSTED is sent again with
+# backoff within its deadline), and the second server SIGKILLed mid-load and restarted on the same
+# port. While it is down the two others run at capacity and refuse some calls at once; the
+# client's backoff spreads those over the seconds until a slot is free. Prints one JSON line: the
 # load's status codes, the failed calls (which must be at most those in flight on the killed
 # server), whether the restarted server became SERVING, and the plans it handled after restart.
 # Bounded: the load stops after --duration-s; every process started here is stopped on exit.
@@ -46,6 +49,7 @@ for i in 0 1 2; do wait_serving "$i"; done
 servers="127.0.0.1:$(port 0),127.0.0.1:$(port 1),127.0.0.1:$(port 2)"
 
 "$bin/lcplan" load --server "$servers" --rpc plan --rate "$rate" --duration-s "$duration" --json \
+  --max-attempts 20 \
   --map "$map" --model second_order --planner dirt_ma --start 28.35,48.65,-1.75,0,0 \
   --goal 21.45,11.15 --budget-ms 200 > "$work/load.json" 2> "$work/load.err" &
 load_pid=$!
@@ -76,6 +80,7 @@ print(json.dumps({
     "restarted_serving": sys.argv[3] == "true",
     "restarted_plans_ok": int(float(sys.argv[4])),
     "down_s": float(sys.argv[6]) - float(sys.argv[5]),
+    "retries": report.get("retries", 0),
     "errors": report.get("errors", {}),
 }))
 PY

@@ -12,6 +12,7 @@
 #include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 #include "server/metrics.h"
 #include "tests/support/loopback_server.h"
 
@@ -265,6 +266,19 @@ TEST_F(ClientTest, LoadPredictClosedLoop) {
                           "\"max_ms\":", "\"codes\":{\"OK\":200}", "\"errors\":{}"}) {
     EXPECT_THAT(r.out, HasSubstr(key));
   }
+}
+
+// Six plans in flight against two slots, without the channel's retries: every call is refused
+// at once by RESOURCE_EXHAUSTED at least once, yet with --max-attempts each is retried with
+// backoff until a slot is free, so all 12 are answered OK, and the report counts the retries.
+TEST_F(ClientTest, LoadRetriesRefusalsWithBackoffWithinTheDeadline) {
+  const CliResult r = RunCli("load --json --service-config none " + Server() +
+                             " --rpc plan --concurrency 6 --count 12 --max-attempts 30 " +
+                             PlanArgs(200, "dirt_rand"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"codes\":{\"OK\":12}"));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j.at("retries").get<int>(), 4) << "four of the first six calls find no free slot";
 }
 
 TEST_F(ClientTest, LoadPlanOpenLoopReportsPlanDistributions) {

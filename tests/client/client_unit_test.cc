@@ -203,9 +203,10 @@ TEST(JsonTest, LoadReportRoundTripsAwkwardErrorMessages) {
   EXPECT_EQ(j.at("errors").at("INTERNAL: " + kAwkward), 2);
   EXPECT_EQ(j.at("cost_s").at("count"), 3);
   EXPECT_EQ(j.at("cost_s").at("p50"), 2);
-  const std::vector<std::string> keys = {
-      "count",  "elapsed_s", "rps",    "min_ms", "mean_ms", "p50_ms",       "p90_ms", "p95_ms",
-      "p99_ms", "p999_ms",   "max_ms", "codes",  "errors",  "solved_share", "cost_s", "iterations"};
+  const std::vector<std::string> keys = {"count",  "elapsed_s", "rps",    "min_ms",  "mean_ms",
+                                         "p50_ms", "p90_ms",    "p95_ms", "p99_ms",  "p999_ms",
+                                         "max_ms", "codes",     "errors", "retries", "solved_share",
+                                         "cost_s", "iterations"};
   EXPECT_EQ(Keys(j), keys);
 }
 
@@ -297,6 +298,12 @@ TEST(LoadTest, OptionsAreBounded) {
   o.concurrency = 0;
   EXPECT_NE(CheckLoadOptions(o), "");
   o.concurrency = 1;
+  o.max_attempts = 0;
+  EXPECT_NE(CheckLoadOptions(o), "");
+  o.max_attempts = kMaxAttempts + 1;
+  EXPECT_NE(CheckLoadOptions(o), "");
+  o.max_attempts = kMaxAttempts;
+  EXPECT_EQ(CheckLoadOptions(o), "");
   o.rpc = LoadRpc::kPlan;
   EXPECT_NE(CheckLoadOptions(o), "") << "plans need a request";
 }
