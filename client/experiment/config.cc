@@ -158,6 +158,11 @@ void ParseRoot(const YAML::Node& root, const std::string& base_dir, ExperimentCo
   if (root["problems_file"]) {
     const std::filesystem::path file =
         std::filesystem::path(base_dir) / As<std::string>(root["problems_file"], "problems_file");
+    // A device or pipe (/dev/zero, a FIFO) would be read without end.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) {
+      throw Error{"problems_file " + file.string() + " is not a regular file"};
+    }
     YAML::Node other;
     try {
       other = YAML::LoadFile(file.string());

@@ -78,6 +78,20 @@ TEST(Config, ParsesAndNamesWhatIsWrong) {
   EXPECT_NE(error.find("problems.M[0].start"), std::string::npos) << error;
 }
 
+// problems_file must name a regular file: a device or a pipe would be read without end.
+TEST(Config, ProblemsFileThatIsNotARegularFileIsRefused) {
+  ExperimentConfig c;
+  std::string error;
+  for (const char* file : {"/dev/zero", "/tmp"}) {
+    EXPECT_FALSE(ParseConfig(
+        std::string("maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems_file: ") + file,
+        ".", &c, &error));
+    EXPECT_NE(error.find(std::string("problems_file ") + file + " is not a regular file"),
+              std::string::npos)
+        << error;
+  }
+}
+
 TEST(Config, CanonicalJsonChangesWithTheRunsOnly) {
   ExperimentConfig a, b;
   std::string error;

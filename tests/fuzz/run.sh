@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # `make fuzz`: runs every libFuzzer target in BUILD_DIR/fuzz (lcplan-fuzz-*) for FUZZ_SECONDS
 # (default 30) each, starting from its committed seed corpus (tests/fuzz/corpus/<target>) plus the
-# shipped maps, models and small bundles, and prints each target's executions. A crash stops the
-# run with a non-zero exit and leaves the reproducer (crash-*) in BUILD_DIR/fuzz/artifacts; add it
-# to tests/fuzz/corpus/<target>/ so that ctest replays it from then on.
+# shipped maps, models, small bundles and experiment configs, and prints each target's
+# executions. A crash stops the run with a non-zero exit and leaves the reproducer (crash-*) in
+# BUILD_DIR/fuzz/artifacts; add it to tests/fuzz/corpus/<target>/ so that ctest replays it from
+# then on.
 set -euo pipefail
 build_dir=${1:-build-fuzz}
 seconds=${FUZZ_SECONDS:-30}
@@ -22,6 +23,7 @@ for fuzzer in "${fuzzers[@]}"; do
   case "$target" in
     map-parser) cp -n "$root"/data/maps/*_256.map "$corpus"/ ;;
     model-loader) cp -n "$root"/models/*.lcm "$corpus"/ ;;
+    experiment-config) cp -n "$root"/bench/experiments/*.yaml "$corpus"/ ;;
   esac
   echo "== $name (${seconds}s, corpus $corpus)"
   log="$build_dir/fuzz/$name.log"

@@ -1,0 +1,61 @@
+// libFuzzer target: the experiment config parser (YAML, or JSON as YAML) never crashes, whatever
+// the bytes. A refusal names what is wrong (a non-empty error); an accepted config is complete
+// (maps, robots, planners, seeds and problems for every map), its canonical JSON is valid JSON,
+// and it expands to exactly robots x maps x problems x seeds x blossom sizes runs (checked when
+// that product is at most kMaxExpandedRuns). problems_file resolves against bench/experiments, so
+// the seeds' problems.yaml is found. Seeds: bench/experiments/*.yaml and
+// tests/fuzz/corpus/experiment-config.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "client/experiment/config.h"
+#include "nlohmann/json.hpp"
+
+namespace {
+
+namespace ex = lcplan::client::experiment;
+
+constexpr double kMaxExpandedRuns = 1e5;
+
+[[noreturn]] void Fail(const char* what) {
+  std::fprintf(stderr, "experiment config: %s\n", what);
+  std::abort();
+}
+
+void CheckAccepted(const ex::ExperimentConfig& c) {
+  if (c.maps.empty() || c.robots.empty() || c.planners.empty() || c.seeds.empty()) {
+    Fail("accepted a config without maps, robots, planners or seeds");
+  }
+  double blossoms = 0;
+  for (const ex::PlannerSpec& p : c.planners) blossoms += static_cast<double>(p.blossom.size());
+  double runs =
+      static_cast<double>(c.robots.size()) * static_cast<double>(c.seeds.size()) * blossoms;
+  double problems = 0;
+  for (const std::string& m : c.maps) {
+    const auto it = c.problems.find(m);
+    if (it == c.problems.end() || it->second.empty()) Fail("accepted a map without problems");
+    problems += static_cast<double>(it->second.size());
+  }
+  runs *= problems;
+  if (!nlohmann::json::accept(ex::CanonicalJson(c))) Fail("canonical JSON is not JSON");
+  if (runs <= kMaxExpandedRuns && static_cast<double>(ex::ExpandRuns(c).size()) != runs) {
+    Fail("ExpandRuns does not make every combination once");
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  ex::ExperimentConfig config;
+  std::string error;
+  if (ex::ParseConfig(text, LCPLAN_SOURCE_DIR "/bench/experiments", &config, &error)) {
+    CheckAccepted(config);
+  } else if (error.empty()) {
+    Fail("refused without an error message");
+  }
+  return 0;
+}

@@ -1,0 +1,7 @@
+# problems from bench/experiments/problems.yaml (the fuzzer resolves problems_file there)
+maps: [Berlin_1_512]
+robots: [second_order]
+planners: [rrt, {name: dirt_lc, blossom: 8}]
+seeds: 1
+problems_per_map: 2
+problems_file: problems.yaml
