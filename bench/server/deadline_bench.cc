@@ -1,12 +1,12 @@
 // lcplan-bench-deadline: the deadline contract. Plans whose budget (60 s, the server maximum) is
 // longer than the client's deadline must be answered OK before that deadline, at every deadline
-// length. For each deadline in --deadlines-ms it sends max(2, min(40, --seconds-per-deadline /
-// deadline)) plans to an in-process server on 127.0.0.1, --concurrency at a time, once with the
-// machine otherwise idle and once with --busy-threads threads spinning (both cores busy). Prints
-// one JSON line: per condition and deadline the calls, OK answers, misses (not OK, or the answer
-// after the deadline), p50/p99/max of (answer time - deadline) (negative: early), the largest
-// amount by which the server's view of the deadline exceeded the client's (derived from the
-// effective budget; TimeoutRoundingMs in server/budget.h is what the server allows for it) and
+// length. For each deadline in --deadlines-ms it sends max(2, min(--max-calls (default 40),
+// --seconds-per-deadline / deadline)) plans to an in-process server on 127.0.0.1, --concurrency at
+// a time, once with the machine otherwise idle and once with --busy-threads threads spinning (both
+// cores busy). Prints one JSON line: per condition and deadline the calls, OK answers, misses (not
+// OK, or the answer after the deadline), p50/p99/max of (answer time - deadline) (negative: early),
+// the largest amount by which the server's view of the deadline exceeded the client's (derived from
+// the effective budget; TimeoutRoundingMs in server/budget.h is what the server allows for it) and
 // p99 of the time from the planner's stop to the answer.
 #include <algorithm>
 #include <atomic>
@@ -34,7 +34,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Flags : bench::BenchTarget {
   std::vector<double> deadlines_ms = {50, 100, 300, 1005, 2000, 2345, 5000, 10050, 30000, 60000};
-  double seconds_per_deadline = 20.0;  // calls per deadline ~ this / deadline, in [2, 40]
+  double seconds_per_deadline = 20.0;  // calls per deadline ~ this / deadline, in [2, max_calls]
+  int max_calls = 40;                  // most calls per deadline
   int concurrency = 2;
   int busy_threads = 2;
   std::vector<std::string> conditions = {"idle", "busy"};
@@ -49,8 +50,9 @@ struct Call {
   double after_plan_ms = 0;        // answer time - planner elapsed time
 };
 
-int CallsFor(double deadline_ms, double seconds_per_deadline) {
-  return std::clamp(static_cast<int>(seconds_per_deadline * 1e3 / deadline_ms), 2, 40);
+int CallsFor(double deadline_ms, double seconds_per_deadline, int max_calls) {
+  return std::clamp(static_cast<int>(seconds_per_deadline * 1e3 / deadline_ms), 2,
+                    std::max(2, max_calls));
 }
 
 void RunCall(v1::Planner::Stub* stub, const server::ServerOptions& options, Call* c) {
@@ -181,7 +183,7 @@ int Run(const Flags& f) {
   for (const std::string& condition : f.conditions) {
     std::vector<Call> calls;
     for (double d : f.deadlines_ms) {
-      for (int i = 0; i < CallsFor(d, f.seconds_per_deadline); ++i) {
+      for (int i = 0; i < CallsFor(d, f.seconds_per_deadline, f.max_calls); ++i) {
         Call c;
         c.deadline_ms = d;
         c.request = s.Request(problems[calls.size() % problems.size()], f.planner,
@@ -208,8 +210,9 @@ int main(int argc, char** argv) {
   lcplan::bench::AddTargetFlags(app, &f);
   app.add_option("--deadlines-ms", f.deadlines_ms)->delimiter(',')->capture_default_str();
   app.add_option("--seconds-per-deadline", f.seconds_per_deadline,
-                 "calls per deadline = this / deadline, clamped to [2, 40]")
+                 "calls per deadline = this / deadline, clamped to [2, --max-calls]")
       ->capture_default_str();
+  app.add_option("--max-calls", f.max_calls, "most calls per deadline")->capture_default_str();
   app.add_option("--concurrency", f.concurrency)->capture_default_str();
   app.add_option("--busy-threads", f.busy_threads)->capture_default_str();
   app.add_option("--conditions", f.conditions, "idle and/or busy")
