@@ -26,6 +26,9 @@
 #include "google/protobuf/util/message_differencer.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
 #include "gtest/gtest.h"
 #include "lcplan/bundle/bundle.h"
 #include "server/convert.h"
@@ -1101,6 +1104,71 @@ TEST(ServerLifecycleTest, BackToBackPlansAtMaxInflightOneAreNeverRefused) {
                              << status.error_message();
   }
   EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), 0);
+}
+
+// A PlanStream client that never reads. Its channel buffers little (HTTP/2 lookahead 16 kB, no
+// window growth by BDP probing), so the server's writes stall once the stream's window is full,
+// as they would for any client after its buffers fill. The server then holds the message being
+// written and the latest improvement only (each newer one replaces the one waiting), and the
+// plan's slot is free at the budget although the stream is still open. When the client reads at
+// last it gets the improvements sent before the stall, the latest one and the final: fewer than
+// were found.
+TEST(ServerLifecycleTest, UnreadStreamKeepsOnlyTheLatestImprovementAndFreesItsSlotAtTheBudget) {
+  ServerOptions options;
+  options.max_inflight = 1;
+  auto s = StartServer(options);
+  ASSERT_NE(s, nullptr);
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  args.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 16 * 1024);
+  auto stub = v1::Planner::NewStub(
+      grpc::CreateCustomChannel(s->address(), grpc::InsecureChannelCredentials(), args));
+  const auto problems = s->SolvableProblems(1, 3, 8.0, PlanChoice{"dirt_ma", 5, 3000});
+  ASSERT_EQ(problems.size(), 1u);
+  constexpr double kBudgetMs = 3000;
+  v1::PlanRequest request = s->Request(problems[0], "dirt_ma", kBudgetMs, 5);
+  request.set_sample_period_s(0.1);
+  grpc::ClientContext stream_ctx;
+  SetDeadlineMs(&stream_ctx, 120000);
+  auto reader = stub->PlanStream(&stream_ctx, request);
+  const auto inflight = [&] { return s->server().metrics().inflight_plans().Value(); };
+  WaitFor([&] { return inflight() >= 1; }, ThresholdMs(5000));
+  if (inflight() != 1) {
+    const grpc::Status st = reader->Finish();
+    FAIL() << "the stream is not planning: " << st.error_code() << " " << st.error_message();
+  }
+
+  // Freed at the budget: the next plan at --max-inflight 1 is admitted while nothing is read.
+  WaitFor([&] { return inflight() == 0; }, kBudgetMs + ThresholdMs(2000));
+  EXPECT_EQ(inflight(), 0) << "the unread stream still holds the slot after its budget";
+  {
+    v1::PlanResponse response;
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 30000);
+    const grpc::Status st =
+        stub->Plan(&ctx, s->Request(problems[0], PlanChoice{"dirt_rand", 1, 20}), &response);
+    EXPECT_TRUE(st.ok()) << st.error_code() << " " << st.error_message();
+  }
+  EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), 0);
+
+  std::vector<v1::Improvement> improvements;
+  v1::PlanResponse final_response;
+  v1::PlanProgress progress;
+  for (int messages = 0; messages < 10000 && reader->Read(&progress); ++messages) {
+    if (progress.has_improvement()) improvements.push_back(progress.improvement());
+    if (progress.has_final()) final_response = progress.final();
+  }
+  const grpc::Status finished = reader->Finish();
+  ASSERT_TRUE(finished.ok()) << finished.error_code() << " " << finished.error_message();
+  ASSERT_EQ(final_response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << final_response.message();
+  const int found = final_response.statistics().cost_trace_size();
+  ASSERT_GE(found, 5) << "too few improvements in the budget to see them replaced";
+  // Seen: 2 of 18 (the one in flight at the stall and the latest); 3 allows one more small one
+  // before the stall.
+  EXPECT_LE(improvements.size(), 3u) << "of " << found << " improvements found";
+  ASSERT_FALSE(improvements.empty());
+  EXPECT_DOUBLE_EQ(improvements.back().sample().cost_s(), final_response.statistics().cost_s())
+      << "the latest improvement is the one kept";
 }
 
 // The counters add up: every started RPC is handled with exactly one code, and every plan that
