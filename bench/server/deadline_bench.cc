@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "CLI/CLI.hpp"
 #include "bench/server/bench_server.h"
 #include "client/json.h"
+#include "client/requests.h"
 #include "client/stats.h"
 #include "server/budget.h"
 #include "tests/support/loopback_server.h"
@@ -45,6 +47,7 @@ struct Call {
   double deadline_ms = 0;
   v1::PlanRequest request;
   bool ok = false;
+  std::string status;  // "OK" or "CODE: message"
   double answer_minus_deadline_ms = 0;
   double server_view_late_ms = 0;  // server's time left on arrival - the client's
   double after_plan_ms = 0;        // answer time - planner elapsed time
@@ -66,6 +69,7 @@ void RunCall(v1::Planner::Stub* stub, const server::ServerOptions& options, Call
   const double answer_ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
   c->answer_minus_deadline_ms = answer_ms - c->deadline_ms;
   c->ok = status.ok() && answer_ms < c->deadline_ms;
+  c->status = status.ok() ? "OK" : client::StatusLine(status);
   if (!status.ok()) return;
   // effective = left - margin - TimeoutRoundingMs(left): recover `left`, the server's view.
   const double effective = response.statistics().effective_budget_ms();
@@ -101,10 +105,12 @@ client::Json Report(const std::vector<Call>& calls) {
   client::Json groups = client::Json::array();
   for (const auto& [deadline, group] : by_deadline) {
     std::vector<double> over, after;
+    std::map<std::string, uint64_t> statuses;
     uint64_t ok = 0;
     double late_max = -1e9;
     for (const Call* c : group) {
       over.push_back(c->answer_minus_deadline_ms);
+      ++statuses[c->status];
       all.push_back(c->answer_minus_deadline_ms);
       if (c->ok) {
         ++ok;
@@ -124,6 +130,7 @@ client::Json Report(const std::vector<Call>& calls) {
     g["answer_minus_deadline_max_ms"] = o.max;
     g["server_view_late_max_ms"] = ok > 0 ? late_max : 0;
     g["after_plan_p99_ms"] = a.p99;
+    g["statuses"] = statuses;
     groups.push_back(std::move(g));
   }
   client::Json out;
