@@ -14,6 +14,7 @@
 #include "gtest/gtest.h"
 #include "server/convert.h"
 #include "tests/support/loopback_server.h"
+#include "tests/support/timing.h"
 
 namespace lcplan::server {
 namespace {
@@ -108,7 +109,7 @@ TEST_F(SamplesTest, PlanSamplesRePropagateBitForBitAtExactMultiples) {
   const dynamics::Robot robot = server_->World().robot;
   for (int problem = 0; problem < 2; ++problem) {
     for (double period_s : {0.1, 0.3, 0.5, 2.0}) {
-      SCOPED_TRACE(testing::Message() << "problem " << problem << " period " << period_s);
+      SCOPED_TRACE(::testing::Message() << "problem " << problem << " period " << period_s);
       v1::PlanRequest request = Request(problem);
       request.set_sample_period_s(period_s);
       v1::PlanResponse response;
@@ -143,7 +144,8 @@ TEST_F(SamplesTest, StreamImprovementsAndTheFinalCarrySamples) {
   const dynamics::Robot robot = server_->World().robot;
   v1::PlanRequest request = Request();
   request.set_stop_at_first_solution(false);
-  request.set_budget_ms(1500);
+  // Wall-clock: scaled by the slack factor (tests/support/timing.h), 1.5 s in the normal build.
+  request.set_budget_ms(lcplan::testing::ThresholdMs(1500));
   request.set_sample_period_s(0.4);
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
