@@ -52,8 +52,8 @@ struct DirtParams {
   int blossom = 8;                  // edges generated at a node's first expansion, 1..64
   bool use_pruning = true;          // drop/prune nodes whose region lies in a better node's
   bool add_random_control = false;  // one extra random edge per expansion batch
-  // Share of a batch's edges drawn as uniform random edges instead of from the expander (each edge
-  // independently; lc_ma's exploit edge only when the whole batch turns out random). 0..1.
+  // Share of a batch's edges drawn as uniform random edges instead of from the expander, each edge
+  // independently, 0..1 (lc_ma's exploit edge is kept unless the whole batch turns out random).
   double random_fraction = 0.0;
   bool stop_at_first_solution = false;
 };
