@@ -42,7 +42,8 @@ TEST_P(ShippedRobotTest, FileEqualsTheDefaultsAndTheCommittedModelExactly) {
   absl::StatusOr<std::shared_ptr<const learn::Controller>> model =
       learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + name + ".lcm");
   ASSERT_TRUE(model.ok()) << model.status();
-  EXPECT_TRUE(MessageDifferencer::Equals(from_file, (*model)->model().robot()))
+  // The committed model records the whole robot file: dynamics, footprint and name.
+  EXPECT_TRUE(MessageDifferencer::Equals(ToProto(*d), (*model)->model().robot()))
       << (*model)->model().robot().DebugString();
   EXPECT_EQ((*model)->footprint_radius_m(), d->footprint_radius_m);
   // --robot FILE and --system NAME give the same dataset robot record.
