@@ -114,14 +114,19 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
   };
 }
 
-// The learned DIRT planners' default share of random edges: one edge in eight. Measured on the
-// city maps (second order, blossom 8, 50,000 iterations, 60 runs), it raised the problems solved
-// and lowered the paired cost against dirt_rand (dirt_lc 0.952 -> 0.939, dirt_ma 0.928 -> 0.889)
-// at no extra propagation; the mixture also keeps the search probabilistically complete. 0 gives
-// the paper's learned-only variants.
-constexpr double kLearnedRandomFraction = 0.125;
+// dirt_lc's default share of random edges: one edge in eight. Measured on the city maps (second
+// order, blossom 8, 50,000 iterations, 60 runs), it raised the problems solved (55 -> 57) and
+// lowered the paired cost against dirt_rand (0.952 -> 0.939) at no extra propagation; the mixture
+// also keeps the search probabilistically complete. dirt_ma keeps 0: its random edges lowered the
+// cost too (0.928 -> 0.889) but on a hard problem (Boston_0_256, 10 seeds, 100,000 iterations) it
+// solved 5 instead of 9, the random edges diluting the medial-axis guidance. 0 gives the paper's
+// learned-only variants.
+constexpr double kLcRandomFraction = 0.125;
+constexpr double kMaRandomFraction = 0.0;
 
-std::vector<ParamSpec> DirtParamSpecs(bool learned) {
+// The DIRT parameters; the learned planners also take add_random_control and random_fraction
+// (default `random_fraction`).
+std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0) {
   std::vector<ParamSpec> p = {
       Param("use_pruning", Type::kBool, 1, "0,1",
             "drop / prune nodes whose dominance region lies inside a better node's"),
@@ -130,7 +135,7 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned) {
     p.push_back(Param("add_random_control", Type::kBool, 0, "0,1",
                       "add one uniform random edge to every expansion batch (probabilistic "
                       "completeness)"));
-    p.push_back(Param("random_fraction", Type::kDouble, kLearnedRandomFraction, "0.:0.05:1.",
+    p.push_back(Param("random_fraction", Type::kDouble, random_fraction, "0.:0.05:1.",
                       "share of edges drawn as uniform random edges instead of learned ones "
                       "(same number of propagations)"));
   }
@@ -174,7 +179,7 @@ std::vector<PlannerEntry> BuildRegistry() {
       "dirt_lc",
       "DIRT with blossom, learned controls towards waypoints sampled in the "
       "reachable set",
-      true, DirtParamSpecs(true),
+      true, DirtParamSpecs(true, kLcRandomFraction),
       DirtFactory("dirt_lc",
                   [](const PlanWorld& world, const PlanQuery&,
                      const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
@@ -183,7 +188,7 @@ std::vector<PlannerEntry> BuildRegistry() {
                     }
                     return std::make_unique<LcSampleExpander>(world.controller);
                   })));
-  std::vector<ParamSpec> ma = DirtParamSpecs(true);
+  std::vector<ParamSpec> ma = DirtParamSpecs(true, kMaRandomFraction);
   ma.push_back(Param("medial_weight", Type::kDouble, medial::VectorFieldOptions{}.w, "0.:0.05:1.",
                      "w of U_int = w U_rep + (1 - w) U_att for the medial-axis waypoint"));
   ma.push_back(Param("medial_forward_speed", Type::kBool, 1, "0,1",

@@ -132,7 +132,9 @@ TEST(ServerReloadTest, AddedBundleIsServedAfterARequestedReload) {
   absl::StatusOr<std::vector<plan::Problem>> problems =
       plan::GenerateProblems(world, 1, 5, options);
   ASSERT_TRUE(problems.ok()) << problems.status();
-  v1::PlanRequest request = s->Request((*problems)[0], "dirt_ma", 5000, 3);
+  // An iteration cap, not the wall clock, ends the search: the same answer on a loaded machine.
+  v1::PlanRequest request = s->Request((*problems)[0], "dirt_ma", 60000, 3);
+  request.set_max_iterations(100000);
   request.set_map(kAddedMap);
   request.set_stop_at_first_solution(true);
   ExpectValidExactPlan(*s, request, world, (*problems)[0].goal);
