@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "nlohmann/json.hpp"
 #include "yaml-cpp/yaml.h"
@@ -25,13 +26,52 @@ struct Error {
   std::string what;
 };
 
+// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF), which the JSON
+// the config is echoed into requires.
+bool ValidUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = byte(i);
+    int n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return false;
+    }
+    if (i + n >= s.size()) return false;  // cut short
+    if (byte(i + 1) < lo || byte(i + 1) > hi) return false;
+    for (int k = 2; k <= n; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
 template <typename T>
 T As(const YAML::Node& node, const std::string& what) {
+  T value;
   try {
-    return node.as<T>();
+    value = node.as<T>();
   } catch (const YAML::Exception&) {
     throw Error{what + " has the wrong type"};
   }
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (!ValidUtf8(value)) throw Error{what + " is not valid UTF-8"};
+  }
+  return value;
 }
 
 std::vector<std::string> StringList(const YAML::Node& node, const std::string& what) {

@@ -92,6 +92,35 @@ TEST(Config, ProblemsFileThatIsNotARegularFileIsRefused) {
   }
 }
 
+// Found by lcplan-fuzz-experiment-config: a name that is not UTF-8 was accepted, and the JSON the
+// config is echoed into then threw out of CanonicalJson (the program aborted). It is refused,
+// named, in any string of the config; well-formed multi-byte names are fine.
+TEST(Config, StringsThatAreNotUtf8AreRefused) {
+  ExperimentConfig c;
+  std::string error;
+  const std::string rest =
+      "maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: [{start: [1, 2, 0], "
+      "goal: [3, 4]}]}\n";
+  for (const std::string bad :
+       {"inl\xa2ine", "cut\xe2\x82", "over\xc0\xaflong", "sur\xed\xa0\x80"}) {
+    EXPECT_FALSE(ParseConfig("name: \"" + bad + "\"\n" + rest, ".", &c, &error)) << bad;
+    EXPECT_NE(error.find("name is not valid UTF-8"), std::string::npos) << error;
+  }
+  EXPECT_FALSE(
+      ParseConfig("maps: [\"M\xff\"]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: []}\n",
+                  ".", &c, &error));
+  EXPECT_NE(error.find("maps entry is not valid UTF-8"), std::string::npos) << error;
+  ASSERT_TRUE(
+      ParseConfig("name: \"Stra\xc3\x9f"
+                  "e \xe2\x86\x92 \xf0\x9f\x9a\x97\"\n" +
+                      rest,
+                  ".", &c, &error))
+      << error;
+  EXPECT_NE(CanonicalJson(c).find("Stra\xc3\x9f"
+                                  "e"),
+            std::string::npos);
+}
+
 TEST(Config, CanonicalJsonChangesWithTheRunsOnly) {
   ExperimentConfig a, b;
   std::string error;
