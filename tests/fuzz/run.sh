@@ -10,7 +10,11 @@ build_dir=${1:-build-fuzz}
 seconds=${FUZZ_SECONDS:-30}
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 shopt -s nullglob
-fuzzers=("$build_dir"/fuzz/lcplan-fuzz-*)
+fuzzers=()
+for f in "$build_dir"/fuzz/lcplan-fuzz-*; do
+  # Only the programs: the logs of an earlier run sit beside them (lcplan-fuzz-<name>.log).
+  [[ -f "$f" && -x "$f" && "$f" != *.log ]] && fuzzers+=("$f")
+done
 [ ${#fuzzers[@]} -gt 0 ] || { echo "fuzz: no fuzz targets in $build_dir/fuzz" >&2; exit 1; }
 mkdir -p "$build_dir/fuzz/artifacts"
 summary=()
