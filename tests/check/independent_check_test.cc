@@ -24,6 +24,7 @@
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
 #include "ompl/util/Console.h"
+#include "tests/support/check_trajectory.h"
 
 namespace lcplan {
 namespace {
@@ -40,21 +41,6 @@ std::string ReadFile(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-check::Trajectory ToCheck(const plan::Trajectory& t, bool second_order) {
-  check::Trajectory out;
-  for (const dynamics::State& s : t.states) {
-    if (second_order) {
-      out.states.push_back({s.x, s.y, s.theta, s.v_left, s.v_right});
-    } else {
-      out.states.push_back({s.x, s.y, s.theta});
-    }
-  }
-  for (const dynamics::Control& u : t.controls) out.controls.push_back({u.left, u.right});
-  for (int steps : t.steps) out.durations_s.push_back(steps * t.step_s);
-  out.step_s = t.step_s;
-  return out;
 }
 
 class IndependentCheck : public ::testing::TestWithParam<const char*> {};
@@ -105,8 +91,8 @@ TEST_P(IndependentCheck, EveryPlannersTrajectoriesPassForBothRobots) {
       if (r.trajectory.empty()) continue;
       ++checked;
       exact += r.outcome == plan::Outcome::kExactSolution;
-      const check::CheckResult c =
-          check::CheckTrajectory(grid, robot, ToCheck(r.trajectory, second), options);
+      const check::CheckResult c = check::CheckTrajectory(
+          grid, robot, testing::ToCheckTrajectory(r.trajectory, second), options);
       EXPECT_EQ(c.verdict, check::Verdict::kValid)
           << robot_name << " " << planner << " problem " << i << ": " << c.detail;
       EXPECT_GE(c.min_clearance_m, robot.radius_m - kClearanceEps);

@@ -16,6 +16,7 @@
 #include "lcplan/bundle/bundle.h"
 #include "server/convert.h"
 #include "tests/support/building_map.h"
+#include "tests/support/check_trajectory.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -33,21 +34,6 @@ int Bundle(const fs::path& map_file, const fs::path& out) {
   const std::string cmd = std::string(LCPLAN_BINARY_DIR) + "/bin/lcplan-prep bundle '" +
                           map_file.string() + "' -o '" + out.string() + "' --radius-m 0.3 --json";
   return std::system(cmd.c_str());
-}
-
-check::Trajectory ToCheck(const plan::Trajectory& t, bool second_order) {
-  check::Trajectory out;
-  for (const dynamics::State& s : t.states) {
-    if (second_order) {
-      out.states.push_back({s.x, s.y, s.theta, s.v_left, s.v_right});
-    } else {
-      out.states.push_back({s.x, s.y, s.theta});
-    }
-  }
-  for (const dynamics::Control& u : t.controls) out.controls.push_back({u.left, u.right});
-  for (int steps : t.steps) out.durations_s.push_back(steps * t.step_s);
-  out.step_s = t.step_s;
-  return out;
 }
 
 class RosMapE2e : public ::testing::TestWithParam<const char*> {
@@ -157,7 +143,8 @@ TEST_P(RosMapE2e, PlansInTheMapFrameAreValidAndCollisionFree) {
           response.outcome() == v1::OUTCOME_EXACT_SOLUTION ? &p.goal : nullptr;
       const absl::Status valid = plan::ValidateTrajectory(world, *t, goal);
       EXPECT_TRUE(valid.ok()) << model << " " << planner << ": " << valid;
-      const check::CheckResult c = check::CheckTrajectory(grid, robot, ToCheck(*t, second));
+      const check::CheckResult c =
+          check::CheckTrajectory(grid, robot, testing::ToCheckTrajectory(*t, second));
       EXPECT_EQ(c.verdict, check::Verdict::kValid) << model << " " << planner << ": " << c.detail;
       EXPECT_GE(c.min_clearance_m, robot.radius_m - 1e-4);
     }
