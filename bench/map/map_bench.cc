@@ -10,6 +10,7 @@
 
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/dynamics.h"
+#include "lcplan/map/cost_to_go.h"
 
 namespace lcplan::map {
 namespace {
@@ -147,6 +148,21 @@ void BM_ShortestPath1024(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ShortestPath1024)->Unit(benchmark::kMillisecond);
+
+// The per-plan cost-to-go field of DIRT's map heuristic (random start / goal pairs).
+void BM_CostToGo1024(benchmark::State& state) {
+  const Bundle& b = *Berlin1024();
+  const auto points = FreePoints(b, 16, 9);
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& a = points[i % 16];
+    const auto& c = points[(i + 5) % 16];
+    ++i;
+    benchmark::DoNotOptimize(CostToGo::Compute(b.distance_field(), c.first, c.second, 0.5,
+                                               b.options().radius_m, a.first, a.second));
+  }
+}
+BENCHMARK(BM_CostToGo1024)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace lcplan::map

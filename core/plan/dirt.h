@@ -14,7 +14,8 @@
 //     Edges marked exploit (lc_ma's medial-axis edge) are tried before the others: the
 //     exploitative first propagation of the blossom follows the medial axis's cost-to-go around
 //     obstacles, where the Euclidean h would send the tree into dead ends.
-//   - cost g = sum(steps) * step_s; h = SpecGoal::HeuristicS (admissible; for the second-order
+//   - cost g = sum(steps) * step_s; h = SpecGoal::HeuristicS (admissible; with map_heuristic=1 also
+//     bounded by the map's cost-to-go around obstacles; for the second-order
 //     robot it counts the time to speed up, so a slow node does not dominate a fast one at the
 //     same place on distance alone); f = g + h.
 //   - a new best solution prunes (branch and bound) every leaf with f > best, except the best path.

@@ -31,8 +31,10 @@ double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
 }
 
 double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
-                        const dynamics::State& s) {
-  const double d = std::max(0.0, std::hypot(s.x - goal.x_m, s.y - goal.y_m) - goal.tolerance_m);
+                        const dynamics::State& s, double path_lower_bound_m) {
+  const double d = std::max(
+      {0.0, std::hypot(s.x - goal.x_m, s.y - goal.y_m) - goal.tolerance_m, path_lower_bound_m});
+  if (std::isinf(d)) return d;
   const double v_max = robot.max_speed_mps();
   const double a = robot.wheel_accel_max_mps2();
   if (robot.system() != dynamics::System::kSecondOrder || !(a > 0.0)) return d / v_max;
@@ -54,13 +56,14 @@ double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
 }
 
 SpecGoal::SpecGoal(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
-                   const GoalSpec& spec)
-    : ob::GoalSampleableRegion(si), robot_(robot), spec_(spec) {
+                   const GoalSpec& spec, std::shared_ptr<const map::CostToGo> cost_to_go)
+    : ob::GoalSampleableRegion(si), robot_(robot), spec_(spec), cost_to_go_(std::move(cost_to_go)) {
   setThreshold(spec.tolerance_m);
 }
 
 double SpecGoal::HeuristicS(const dynamics::State& s) const {
-  return SpeedAwareBoundS(robot_, spec_, s);
+  const double path_m = cost_to_go_ ? cost_to_go_->LowerBoundM(s.x, s.y) : 0.0;
+  return SpeedAwareBoundS(robot_, spec_, s, path_m);
 }
 
 bool SpecGoal::isSatisfied(const ob::State* st, double* distance) const {

@@ -12,23 +12,28 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/control/SpaceInformation.h>
 
 #include "lcplan/dynamics/dynamics.h"
+#include "lcplan/map/cost_to_go.h"
 #include "lcplan/plan/plan.h"
 
 namespace lcplan::plan {
 
 class SpecGoal : public ompl::base::GoalSampleableRegion {
  public:
+  // With `cost_to_go` (the map's per-goal path-length bound for this goal and the robot's
+  // radius), the heuristic counts the way around obstacles too.
   SpecGoal(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
-           const GoalSpec& spec);
+           const GoalSpec& spec, std::shared_ptr<const map::CostToGo> cost_to_go = nullptr);
 
   const GoalSpec& spec() const { return spec_; }
-  // Lower bound on the time to reach the goal from s, seconds: SpeedAwareBoundS (for the
-  // first-order robot, max(0, distance to the goal position - tolerance_m) / max_speed_mps()).
+  // Lower bound on the time to reach the goal from s, seconds: SpeedAwareBoundS over the larger of
+  // the straight-line distance less tolerance_m and the cost-to-go field's path bound (+inf where
+  // the field says the goal cannot be reached).
   double HeuristicS(const dynamics::State& s) const;
 
   // Called with every state that satisfies the goal in isSatisfied().
@@ -45,6 +50,7 @@ class SpecGoal : public ompl::base::GoalSampleableRegion {
  private:
   dynamics::Robot robot_;
   GoalSpec spec_;
+  std::shared_ptr<const map::CostToGo> cost_to_go_;
   std::function<void()> observer_;
   mutable ompl::RNG rng_;
   mutable std::uint64_t tests_ = 0;
@@ -59,8 +65,10 @@ double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
 // within max_speed_mps and, when the goal has a wheel-speed tolerance, ends within it. Equals
 // StraightLineBoundS for the first-order robot and, without that tolerance, at top speed; never
 // larger than the true time.
+// `path_lower_bound_m` (optional) is a known lower bound on the length still to drive (e.g.
+// map::CostToGo); the distance covered is the larger of it and the straight line less tolerance_m.
 double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
-                        const dynamics::State& s);
+                        const dynamics::State& s, double path_lower_bound_m = 0.0);
 
 }  // namespace lcplan::plan
 

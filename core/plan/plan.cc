@@ -386,8 +386,14 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   absl::StatusOr<ob::PlannerPtr> planner = MakePlanner(world, valid, si);
   if (!planner.ok()) return finish(Outcome::kNoSolution, std::string(planner.status().message()));
   si->setup();
-  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal);
   auto* dirt = dynamic_cast<Dirt*>(planner->get());
+  std::shared_ptr<const map::CostToGo> cost_to_go;
+  if (dirt != nullptr && world.bundle != nullptr && valid.params().Bool(kMapHeuristicParam)) {
+    cost_to_go = std::make_shared<const map::CostToGo>(map::CostToGo::Compute(
+        world.bundle->distance_field(), query.goal.x_m, query.goal.y_m, query.goal.tolerance_m,
+        checker.radius_m(), query.start.x, query.start.y));
+  }
+  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal, cost_to_go);
   if (dirt == nullptr) goal->SetObserver([&run] { run.MarkFirstSolution(); });
   const ob::ProblemDefinitionPtr pdef = MakeProblem(si, robot, query.start, goal);
   Improvements improvements;

@@ -130,6 +130,13 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0
   std::vector<ParamSpec> p = {
       Param("use_pruning", Type::kBool, 1, "0,1",
             "drop / prune nodes whose dominance region lies inside a better node's"),
+      // Off by default: on the city maps (60 runs a robot, 50,000 iterations) it changed the
+      // problems solved by -2..+2 and the paired costs by 1-4 %, helping random controls more than
+      // learned ones; in a dead end it finds first solutions in 14-24 % fewer iterations.
+      Param(std::string(kMapHeuristicParam), Type::kBool, 0, "0,1",
+            "bound the heuristic by the map's shortest way to the goal around obstacles (a "
+            "per-goal search over the map's cells before planning, about 13 ms on a 1024 x 1024 "
+            "map); 0: the straight line (the paper's)"),
   };
   if (learned) {
     p.push_back(Param("add_random_control", Type::kBool, 0, "0,1",

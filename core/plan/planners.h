@@ -42,6 +42,10 @@ struct ParamSpec {
   double hi = 1.0;
 };
 
+// The DIRT parameter that bounds SpecGoal's heuristic by map::CostToGo (Plan() builds the field
+// for the goal when it is set; it is a goal property, so DirtParams does not carry it).
+inline constexpr std::string_view kMapHeuristicParam = "map_heuristic";
+
 // Builds the planner of an entry. REQUIRES: `query` validated against `world`, `params` parsed
 // for that entry. FAILED_PRECONDITION when the world lacks a piece the planner needs.
 using PlannerFactory = std::function<absl::StatusOr<ompl::base::PlannerPtr>(

@@ -4,7 +4,10 @@
 // number of iterations for (almost) every seed, for both robots.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -14,6 +17,7 @@
 #include "absl/strings/str_join.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/map/cost_to_go.h"
 #include "lcplan/plan/plan.h"
 
 namespace lcplan::plan {
@@ -77,6 +81,73 @@ TEST_P(DeadEnd, DirtMaGetsAroundTheCup) {
     }
   }
   EXPECT_GE(solved, kSeeds - 1) << absl::StrJoin(failures, "\n");
+}
+
+// Random-control DIRT pulled into the cup by the straight-line heuristic: with the map's cost-to-go
+// bound (map_heuristic=1) the heuristic itself leads around the cup. Every returned
+// trajectory also checks the bound's contract: from each state, the rest of the trajectory is at
+// least LowerBoundM long.
+TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  auto controller =
+      learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + GetParam() + ".lcm");
+  ASSERT_TRUE(controller.ok()) << controller.status();
+  PlanWorld world;
+  world.bundle = CupBundle();
+  world.controller = *controller;
+  world.robot = (*controller)->robot();
+  constexpr int kSeeds = 40;
+  constexpr std::uint64_t kIterations = 6000;
+  int solved[2] = {0, 0};
+  std::vector<double> first_iterations[2];
+  for (int with_map = 0; with_map <= 1; ++with_map) {
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      PlanQuery q;
+      q.planner = "dirt_rand";
+      q.params["map_heuristic"] = with_map ? "1" : "0";
+      q.start = {3.0, 8.0, 0.0};
+      q.goal.x_m = 21.5;
+      q.goal.y_m = 8.0;
+      q.budget_ms = 60000;  // the iteration cap decides, not the clock
+      q.max_iterations = kIterations;
+      q.stop_at_first_solution = true;
+      q.seed = static_cast<std::uint64_t>(seed);
+      absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+      ASSERT_TRUE(valid.ok()) << valid.status();
+      const PlanResult r = Plan(world, *valid, nullptr, nullptr);
+      first_iterations[with_map].push_back(r.outcome == Outcome::kExactSolution
+                                               ? r.stats.first_solution_iteration.value_or(0)
+                                               : kIterations);
+      if (r.outcome != Outcome::kExactSolution) continue;
+      ++solved[with_map];
+      const map::CostToGo field = map::CostToGo::Compute(
+          world.bundle->distance_field(), q.goal.x_m, q.goal.y_m, q.goal.tolerance_m,
+          world.bundle->options().radius_m, q.start.x, q.start.y);
+      std::vector<dynamics::State> states = {r.trajectory.states.front()};
+      for (std::size_t i = 0; i + 1 < r.trajectory.states.size(); ++i) {
+        std::vector<dynamics::State> edge;
+        world.robot.Propagate(r.trajectory.states[i], r.trajectory.controls[i],
+                              r.trajectory.steps[i], &edge);
+        states.insert(states.end(), edge.begin() + 1, edge.end());
+      }
+      double rest_m = 0.0;
+      for (std::size_t k = states.size() - 1; k-- > 0;) {
+        rest_m += std::hypot(states[k + 1].x - states[k].x, states[k + 1].y - states[k].y);
+        ASSERT_LE(field.LowerBoundM(states[k].x, states[k].y), rest_m + 1e-9)
+            << "seed " << seed << ", step " << k;
+      }
+    }
+  }
+  std::sort(first_iterations[0].begin(), first_iterations[0].end());
+  std::sort(first_iterations[1].begin(), first_iterations[1].end());
+  // Medians of the iterations to the first solution (the cap where none was found).
+  const double without = first_iterations[0][kSeeds / 2], with = first_iterations[1][kSeeds / 2];
+  std::printf(
+      "dirt_rand in the cup, straight line / map heuristic: solved %d / %d of %d, median "
+      "first-solution iteration %g / %g\n",
+      solved[0], solved[1], kSeeds, without, with);
+  EXPECT_GE(solved[1], solved[0]) << "of " << kSeeds << " seeds, with the map heuristic vs without";
+  EXPECT_LT(with, without) << "median iterations to the first solution";
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, DeadEnd, ::testing::Values("first_order", "second_order"));
