@@ -213,6 +213,8 @@ Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
                      &Dirt::GetAddRandomControl, "0,1");
   declareParam<double>("random_fraction", this, &Dirt::SetRandomFraction, &Dirt::GetRandomFraction,
                        "0.:0.05:1.");
+  declareParam<double>("refine_random_fraction", this, &Dirt::SetRefineRandomFraction,
+                       &Dirt::GetRefineRandomFraction, "0.:0.05:1.");
   declareParam<bool>("stop_at_first_solution", this, &Dirt::SetStopAtFirstSolution,
                      &Dirt::GetStopAtFirstSolution, "0,1");
   addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
@@ -382,8 +384,11 @@ class Search {
   void Expand(Node* n) {
     m_.edges.clear();
     int random_edges = 0;
-    if (params_.random_fraction > 0.0) {
-      std::bernoulli_distribution coin(params_.random_fraction);
+    const double share = m_.best_goal != nullptr && params_.refine_random_fraction >= 0.0
+                             ? params_.refine_random_fraction
+                             : params_.random_fraction;
+    if (share > 0.0) {
+      std::bernoulli_distribution coin(share);
       for (int i = 0; i < n->bn; ++i) random_edges += coin(m_.rng) ? 1 : 0;
     }
     if (random_edges < n->bn) {

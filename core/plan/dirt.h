@@ -26,7 +26,8 @@
 // [0,1] 1, add_random_control [0,1] 0 (one extra uniform random edge in every expansion batch, for
 // probabilistic completeness), random_fraction [0:1] 0 (each edge of a batch is a uniform random
 // edge with this probability, else the expander's: the same number of propagations, a mixture of
-// the two), stop_at_first_solution [0,1] 0.
+// the two), refine_random_fraction [0:1] (that share once an exact solution exists; negative, the
+// default: random_fraction throughout), stop_at_first_solution [0,1] 0.
 // Progress properties: "iterations INTEGER", "best cost REAL", "tree size INTEGER".
 //
 // Thread-safety: one solve() at a time per instance; instances are independent. Deterministic:
@@ -56,6 +57,8 @@ struct DirtParams {
   // Share of a batch's edges drawn as uniform random edges instead of from the expander, each edge
   // independently, 0..1 (lc_ma's exploit edge is kept unless the whole batch turns out random).
   double random_fraction = 0.0;
+  // The share once an exact solution exists (refining it); negative: random_fraction throughout.
+  double refine_random_fraction = -1.0;
   bool stop_at_first_solution = false;
 };
 
@@ -89,6 +92,8 @@ class Dirt : public ompl::base::Planner {
   bool GetAddRandomControl() const { return params_.add_random_control; }
   void SetRandomFraction(double share) { params_.random_fraction = share; }
   double GetRandomFraction() const { return params_.random_fraction; }
+  void SetRefineRandomFraction(double share) { params_.refine_random_fraction = share; }
+  double GetRefineRandomFraction() const { return params_.refine_random_fraction; }
   void SetStopAtFirstSolution(bool on) { params_.stop_at_first_solution = on; }
   bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
   std::uint64_t iterations() const { return iterations_; }

@@ -107,6 +107,7 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
     p.use_pruning = params.Bool("use_pruning");
     p.add_random_control = params.Bool("add_random_control");
     p.random_fraction = params.Double("random_fraction");
+    p.refine_random_fraction = params.Double("refine_random_fraction");  // 0 for dirt_rand
     p.stop_at_first_solution = query.stop_at_first_solution;
     auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
     dirt->setName(name);
@@ -114,19 +115,27 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
   };
 }
 
-// dirt_lc's default share of random edges: one edge in eight. Measured on the city maps (second
-// order, blossom 8, 50,000 iterations, 60 runs), it raised the problems solved (55 -> 57) and
-// lowered the paired cost against dirt_rand (0.952 -> 0.939) at no extra propagation; the mixture
-// also keeps the search probabilistically complete. dirt_ma keeps 0: its random edges lowered the
-// cost too (0.928 -> 0.889) but on a hard problem (Boston_0_256, 10 seeds, 100,000 iterations) it
-// solved 5 instead of 9, the random edges diluting the medial-axis guidance. 0 gives the paper's
-// learned-only variants.
+// The learned planners' default shares of random edges, before the first solution (finding one)
+// and after it (refining it). Measured on the city maps (second order, blossom 8, 50,000
+// iterations, 60 runs; paired cost against dirt_rand):
+// - dirt_lc 0.125 throughout: more problems solved (55 -> 57 of 60) and a lower cost (0.952 ->
+//   0.939) at no extra propagation; 0.25 while refining cost more (0.958).
+// - dirt_ma 0 while finding a solution: its random edges dilute the medial-axis guidance (on a hard
+//   problem, Boston_0_256, 10 seeds, 100,000 iterations, 0.125 solved 5 instead of 9); 0.125 while
+//   refining, where the learned edges alone, drawn from a finite set of dataset states, run out of
+//   improvements: 0.928 -> 0.899 (0.0625: 0.888, 0.25: 0.895, 0.5: 0.912), and at 400,000
+//   iterations 1.261 -> 1.185 x the lower bound; first order 0.420 -> 0.408. The same trees until
+//   the first solution, so the same problems solved.
+// Both 0 give the paper's learned-only variants.
 constexpr double kLcRandomFraction = 0.125;
+constexpr double kLcRefineRandomFraction = 0.125;
 constexpr double kMaRandomFraction = 0.0;
+constexpr double kMaRefineRandomFraction = 0.125;
 
-// The DIRT parameters; the learned planners also take add_random_control and random_fraction
-// (default `random_fraction`).
-std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0) {
+// The DIRT parameters; the learned planners also take add_random_control, random_fraction and
+// refine_random_fraction (defaults `random_fraction`, `refine_random_fraction`).
+std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0,
+                                      double refine_random_fraction = 0.0) {
   std::vector<ParamSpec> p = {
       Param("use_pruning", Type::kBool, 1, "0,1",
             "drop / prune nodes whose dominance region lies inside a better node's"),
@@ -144,7 +153,9 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0
                       "completeness)"));
     p.push_back(Param("random_fraction", Type::kDouble, random_fraction, "0.:0.05:1.",
                       "share of edges drawn as uniform random edges instead of learned ones "
-                      "(same number of propagations)"));
+                      "(same number of propagations) until the first exact solution"));
+    p.push_back(Param("refine_random_fraction", Type::kDouble, refine_random_fraction, "0.:0.05:1.",
+                      "random_fraction once an exact solution exists, while refining it"));
   }
   return p;
 }
@@ -186,7 +197,7 @@ std::vector<PlannerEntry> BuildRegistry() {
       "dirt_lc",
       "DIRT with blossom, learned controls towards waypoints sampled in the "
       "reachable set",
-      true, DirtParamSpecs(true, kLcRandomFraction),
+      true, DirtParamSpecs(true, kLcRandomFraction, kLcRefineRandomFraction),
       DirtFactory("dirt_lc",
                   [](const PlanWorld& world, const PlanQuery&,
                      const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
@@ -195,7 +206,7 @@ std::vector<PlannerEntry> BuildRegistry() {
                     }
                     return std::make_unique<LcSampleExpander>(world.controller);
                   })));
-  std::vector<ParamSpec> ma = DirtParamSpecs(true, kMaRandomFraction);
+  std::vector<ParamSpec> ma = DirtParamSpecs(true, kMaRandomFraction, kMaRefineRandomFraction);
   ma.push_back(Param("medial_weight", Type::kDouble, medial::VectorFieldOptions{}.w, "0.:0.05:1.",
                      "w of U_int = w U_rep + (1 - w) U_att for the medial-axis waypoint"));
   ma.push_back(Param("medial_forward_speed", Type::kBool, 1, "0,1",

@@ -142,8 +142,12 @@ class RecordingExpander : public Expander {
   std::vector<std::pair<int, bool>>* calls_;
 };
 
-// Runs DIRT for `iterations` in an obstacle-free 40 m square with the recording expander.
-std::vector<std::pair<int, bool>> Calls(double random_fraction, int iterations) {
+// Runs DIRT for `iterations` in an obstacle-free 40 m square with the recording expander. With
+// `calls_at_solution`, stores the number of calls made when the first exact solution came (-1:
+// none).
+std::vector<std::pair<int, bool>> Calls(double random_fraction, int iterations,
+                                        double refine_random_fraction = -1.0,
+                                        int* calls_at_solution = nullptr) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Robot robot{dynamics::SecondOrderParams{}};
   auto si = dynamics::MakeSpaceInformation(robot, {0.0, 40.0, 0.0, 40.0});
@@ -153,8 +157,15 @@ std::vector<std::pair<int, bool>> Calls(double random_fraction, int iterations) 
   DirtParams params;
   params.blossom = 8;
   params.random_fraction = random_fraction;
+  params.refine_random_fraction = refine_random_fraction;
   auto dirt = std::make_shared<Dirt>(si, robot, std::make_unique<RecordingExpander>(robot, &calls),
                                      /*seed=*/3, params);
+  if (calls_at_solution != nullptr) {
+    *calls_at_solution = -1;
+    dirt->SetImprovementCallback([&](const ompl::control::PathControl&, double, std::uint64_t) {
+      if (*calls_at_solution < 0) *calls_at_solution = static_cast<int>(calls.size());
+    });
+  }
   auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
   ompl::base::ScopedState<> start(si);
   State s;
@@ -195,6 +206,20 @@ TEST(DirtRandomFraction, GivesTheExpanderItsShareOfEveryBatch) {
   EXPECT_GT(mean, 3.5);
   EXPECT_LT(mean, 4.6);
   EXPECT_GT(single_calls, 0);
+}
+
+TEST(DirtRandomFraction, TheRefineShareTakesOverAtTheFirstSolution) {
+  // Learned-only until the first exact solution, random-only after it: the expander makes every
+  // call before the solution and none after.
+  int at_solution = -1;
+  const auto calls = Calls(0.0, 6000, 1.0, &at_solution);
+  ASSERT_GT(at_solution, 10) << "no solution within 6000 iterations";
+  EXPECT_EQ(static_cast<int>(calls.size()), at_solution);
+  // The other way round: random until the solution, the expander's edges only after it.
+  const auto after = Calls(1.0, 6000, 0.0, &at_solution);
+  ASSERT_GE(at_solution, 0) << "no solution within 6000 iterations";
+  EXPECT_EQ(at_solution, 0);
+  EXPECT_GT(after.size(), 10u);
 }
 
 }  // namespace
