@@ -39,6 +39,11 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
                  "0: hardware threads")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--admission-wait-ms", o.admission_wait_ms,
+                 "a plan that finds every slot taken waits this long for one (at most half its "
+                 "budget, at most --max-inflight waiting) before RESOURCE_EXHAUSTED, ms")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--max-budget-ms", o.max_budget_ms, "upper bound on any plan's budget, ms")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

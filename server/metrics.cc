@@ -30,6 +30,7 @@ constexpr std::array<std::string_view, kNumCodes> kCanonicalNames = {
     "DATA_LOSS", "UNAUTHENTICATED"};
 constexpr std::array<std::string_view, 5> kRejectNames = {"capacity", "draining", "deadline",
                                                           "invalid_argument", "not_found"};
+constexpr std::array<std::string_view, 3> kWaitResults = {"admitted", "refused", "cancelled"};
 constexpr std::array<std::string_view, 3> kArtifactKinds = {"model", "map", "directory"};
 constexpr std::array<std::string_view, 6> kOutcomeNames = {"exact_solution", "approximate_solution",
                                                            "no_solution",    "start_invalid",
@@ -125,6 +126,25 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                   .Help("Time to answer one Predict request (whole batch), seconds.")
                   .Register(*registry_)
                   .Add({}, Geometric(1e-5, 2, 1.4));
+  auto& waits = BuildCounter()
+                    .Name("lcplan_admission_waits_total")
+                    .Help(
+                        "Plans that found every slot taken and waited for one, by how the wait "
+                        "ended.")
+                    .Register(*registry_);
+  for (size_t r = 0; r < kWaitResults.size(); ++r) {
+    waits_[r] = &waits.Add({{"result", std::string(kWaitResults[r])}});
+  }
+  wait_seconds_ = &BuildHistogram()
+                       .Name("lcplan_admission_wait_seconds")
+                       .Help("How long plans that found every slot taken waited, seconds.")
+                       .Register(*registry_)
+                       .Add({}, Geometric(0.0005, 2, 2.1));
+  waiting_ = &BuildGauge()
+                  .Name("lcplan_admission_waiting")
+                  .Help("Plan and PlanStream calls waiting for a planner slot now.")
+                  .Register(*registry_)
+                  .Add({});
   inflight_ = &BuildGauge()
                    .Name("lcplan_inflight_plans")
                    .Help("Plan and PlanStream calls being planned now.")
@@ -173,6 +193,15 @@ void ServiceMetrics::PlanFinished(std::string_view outcome, double iterations,
 }
 
 void ServiceMetrics::PredictServed(double seconds) { predict_->Observe(seconds); }
+
+void ServiceMetrics::AdmissionWaited(WaitResult result, double seconds) {
+  waits_[static_cast<int>(result)]->Increment();
+  wait_seconds_->Observe(seconds);
+}
+
+double ServiceMetrics::admission_wait_count(WaitResult result) const {
+  return waits_[static_cast<int>(result)]->Value();
+}
 
 void ServiceMetrics::ArtifactsReloaded(double model_failures, double map_failures,
                                        double directory_failures) {

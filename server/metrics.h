@@ -35,6 +35,8 @@ std::string_view CodeName(grpc::StatusCode code);
 
 // Why an RPC was refused before any planning (label of lcplan_rejected_total).
 enum class RejectReason { kCapacity, kDraining, kDeadline, kInvalidArgument, kNotFound };
+// How a plan's wait for a free slot ended (label of lcplan_admission_waits_total).
+enum class WaitResult { kAdmitted, kRefused, kCancelled };
 
 class ServiceMetrics {
  public:
@@ -52,15 +54,21 @@ class ServiceMetrics {
   void PlanFinished(std::string_view outcome, double iterations,
                     std::optional<double> first_solution_s, std::optional<double> cost_s);
   void PredictServed(double seconds);
+  // A plan that found every slot taken and waited `seconds` for one
+  // (lcplan_admission_waits_total{result} and lcplan_admission_wait_seconds).
+  void AdmissionWaited(WaitResult result, double seconds);
   // One artifact rescan (lcplan_artifact_reloads_total) and its failures by kind
   // (lcplan_artifact_reload_failures_total{kind="model"|"map"|"directory"}).
   void ArtifactsReloaded(double model_failures, double map_failures, double directory_failures);
   // The artifacts being served now (lcplan_artifacts_loaded{kind="model"|"map"}).
   void ArtifactsLoaded(double models, double maps);
   prometheus::Gauge& inflight_plans() { return *inflight_; }
+  // Plans waiting for a slot now (lcplan_admission_waiting).
+  prometheus::Gauge& waiting_plans() { return *waiting_; }
 
   double handled_count(Method method, grpc::StatusCode code) const;
   double rejected_count(RejectReason reason) const;
+  double admission_wait_count(WaitResult result) const;
   double reload_count() const;
   // kind: "model", "map" or "directory"; 0 for anything else.
   double reload_failure_count(std::string_view kind) const;
@@ -76,7 +84,10 @@ class ServiceMetrics {
   prometheus::Histogram* first_solution_ = nullptr;
   prometheus::Histogram* cost_ = nullptr;
   prometheus::Histogram* predict_ = nullptr;
+  std::array<prometheus::Counter*, 3> waits_{};  // admitted, refused, cancelled
+  prometheus::Histogram* wait_seconds_ = nullptr;
   prometheus::Gauge* inflight_ = nullptr;
+  prometheus::Gauge* waiting_ = nullptr;
   prometheus::Counter* reloads_ = nullptr;
   std::array<prometheus::Counter*, 3> reload_failures_{};  // model, map, directory
   std::array<prometheus::Gauge*, 2> loaded_{};             // model, map

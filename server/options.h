@@ -24,6 +24,13 @@ struct ServerOptions {
   // exactly this many threads, so an admitted plan never waits for a thread. 0 = the number of
   // hardware threads.
   int max_inflight = 0;
+  // A plan that finds every slot taken waits this long for one to free before it is refused with
+  // RESOURCE_EXHAUSTED, milliseconds; never longer than half its effective budget (so that it
+  // keeps most of its client's deadline), and with at most max_inflight plans waiting (the rest
+  // are refused at once). Covers a slot held a few milliseconds past the answer's deadline by a
+  // plan on a descheduled worker, which the same client's next call would otherwise find taken.
+  // 0 refuses at once.
+  double admission_wait_ms = 50.0;
   // Upper bound on any plan's budget, milliseconds.
   double max_budget_ms = 60000.0;
   // Time kept back from the client's deadline for validation, serialisation and the network,

@@ -1,5 +1,6 @@
 #include "server/service.h"
 
+#include <algorithm>
 #include <random>
 #include <utility>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "server/convert.h"
 #include "server/status.h"
 #include "spdlog/spdlog.h"
@@ -79,11 +81,12 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     job_.received = Clock::now();
     service_->metrics()->RpcStarted(Method::kPlanStream);
     grpc::Status status = service_->Prepare(*ctx_, *request_, &job_);
-    if (status.ok()) status = service_->TrySubmit([this](WorkerPool::Slot& slot) { Work(slot); });
-    if (status.ok()) return;
-    service_->Finished(Method::kPlanStream, status, job_.received,
-                       [&] { return DescribePlan(*request_, job_, nullptr); });
-    Finish(status);
+    if (status.ok()) {
+      status = service_->Submit(
+          *ctx_, &job_, [this](WorkerPool::Slot& slot) { Work(slot); },
+          [this](const grpc::Status& refused) { Refuse(refused); });
+    }
+    if (!status.ok()) Refuse(status);
   }
 
   void OnWriteDone(bool ok) override {
@@ -95,6 +98,13 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   void OnDone() override { delete this; }
 
  private:
+  // Ends a call that does not plan; nothing else has started on it.
+  void Refuse(const grpc::Status& status) {
+    service_->Finished(Method::kPlanStream, status, job_.received,
+                       [&] { return DescribePlan(*request_, job_, nullptr); });
+    Finish(status);
+  }
+
   // On a worker. The slot is freed before the final write, so a client that sends its next call
   // as soon as it has the answer is admitted.
   void Work(WorkerPool::Slot& slot) {
@@ -169,7 +179,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   PlannerService* const service_;
   grpc::CallbackServerContext* const ctx_;
   const v1::PlanRequest* const request_;
-  PlanJob job_;  // written in the constructor, read-only afterwards
+  PlanJob job_;  // written in the constructor (and its budget before Work), read-only afterwards
 
   absl::Mutex mu_;
   // The message being written: set under mu_ when a write starts, read by gRPC until it is done.
@@ -203,11 +213,61 @@ std::string PlannerService::NewRequestId() {
 
 std::uint64_t PlannerService::NewSeed() { return SplitMix64(instance_ ^ (++counter_ << 20)); }
 
-grpc::Status PlannerService::TrySubmit(WorkerPool::Task task) {
-  if (pool_->TrySubmit(std::move(task))) return grpc::Status::OK;
-  metrics_->Rejected(RejectReason::kCapacity);
+grpc::Status PlannerService::CapacityExhausted() const {
   return ToGrpcStatus(absl::ResourceExhaustedError(absl::StrFormat(
       "all %d planner workers are busy (--max-inflight); retry with backoff", pool_->capacity())));
+}
+
+void PlannerService::RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const {
+  const EffectiveBudget now = ComputeBudget(
+      job->budget.budget_ms, options_.max_budget_ms, options_.deadline_margin_ms, ctx.deadline(),
+      std::chrono::system_clock::now(), options_.deadline_margin_fraction);
+  // The wait is at most half the budget, so some is left; the guard keeps LimitBudgetMs's
+  // precondition should the clock jump.
+  if (now.budget_ms >= job->budget.budget_ms || now.budget_ms <= 0.0) return;
+  job->budget = {now.budget_ms, BudgetLimit::kDeadline};
+  job->query->LimitBudgetMs(now.budget_ms);
+}
+
+grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, PlanJob* job,
+                                    WorkerPool::Task task,
+                                    std::function<void(const grpc::Status&)> refused_later) {
+  WorkerPool::Admission admission;
+  admission.max_wait = absl::Milliseconds(
+      std::min(options_.admission_wait_ms, 0.5 * std::max(job->budget.budget_ms, 0.0)));
+  admission.cancelled = [this, &ctx] {
+    return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled();
+  };
+  const Clock::time_point queued = Clock::now();
+  admission.refused = [this, queued,
+                       refused_later = std::move(refused_later)](WorkerPool::Refusal why) {
+    metrics_->waiting_plans().Decrement();
+    const bool cancelled = why == WorkerPool::Refusal::kCancelled;
+    metrics_->AdmissionWaited(cancelled ? WaitResult::kCancelled : WaitResult::kRefused,
+                              SecondsSince(queued));
+    if (cancelled) {
+      refused_later(ToGrpcStatus(
+          absl::CancelledError("the call was cancelled while it waited for a planner worker")));
+      return;
+    }
+    metrics_->Rejected(RejectReason::kCapacity);
+    refused_later(CapacityExhausted());
+  };
+  WorkerPool::Task run = [this, &ctx, job, task = std::move(task)](WorkerPool::Slot& slot) {
+    if (slot.waited().has_value()) {
+      metrics_->waiting_plans().Decrement();
+      metrics_->AdmissionWaited(WaitResult::kAdmitted, absl::ToDoubleSeconds(*slot.waited()));
+      RefreshBudget(ctx, job);
+    }
+    task(slot);
+  };
+  // Counted before Submit, so that the gauge never goes below zero when a slot frees at once.
+  metrics_->waiting_plans().Increment();
+  const WorkerPool::Submitted submitted = pool_->Submit(std::move(run), std::move(admission));
+  if (submitted != WorkerPool::Submitted::kWaiting) metrics_->waiting_plans().Decrement();
+  if (submitted != WorkerPool::Submitted::kRefused) return grpc::Status::OK;
+  metrics_->Rejected(RejectReason::kCapacity);
+  return CapacityExhausted();
 }
 
 grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
@@ -316,13 +376,20 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* ctx,
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   grpc::Status status = Prepare(*ctx, *request, job.get());
   if (status.ok()) {
-    status = TrySubmit([this, ctx, request, response, reactor, job](WorkerPool::Slot& slot) {
-      const grpc::Status s = RunPlan(*job, *ctx, {}, response);
-      Finished(Method::kPlan, s, job->received,
-               [&] { return DescribePlan(*request, *job, response); });
-      slot.Release();  // before the reply: the client's next call must find the slot free
-      reactor->Finish(s);
-    });
+    status = Submit(
+        *ctx, job.get(),
+        [this, ctx, request, response, reactor, job](WorkerPool::Slot& slot) {
+          const grpc::Status s = RunPlan(*job, *ctx, {}, response);
+          Finished(Method::kPlan, s, job->received,
+                   [&] { return DescribePlan(*request, *job, response); });
+          slot.Release();  // before the reply: the client's next call must find the slot free
+          reactor->Finish(s);
+        },
+        [this, request, reactor, job](const grpc::Status& s) {
+          Finished(Method::kPlan, s, job->received,
+                   [&] { return DescribePlan(*request, *job, nullptr); });
+          reactor->Finish(s);
+        });
     if (status.ok()) return reactor;
   }
   Finished(Method::kPlan, status, job->received,

@@ -1,7 +1,8 @@
 // lcplan.v1.Planner on gRPC's callback API. ListMaps, ListModels and Predict answer inline in
 // their reaction (they take microseconds); Plan and PlanStream are validated inline, then run on
-// the WorkerPool, whose size is the admission limit: a plan that finds no free worker is refused
-// with RESOURCE_EXHAUSTED at once. Every failure goes through ToGrpcStatus (status.h).
+// the WorkerPool, whose size is the admission limit: a plan that finds no free worker waits
+// briefly for one (ServerOptions::admission_wait_ms) and is then refused with RESOURCE_EXHAUSTED.
+// Every failure goes through ToGrpcStatus (status.h).
 //
 // Ownership: borrows the metrics and the pool, which must outlive the service and every call it
 // started. Thread-safety: gRPC calls the handlers from its threads; SetCatalog, StartDrain and
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -80,8 +82,16 @@ class PlannerService final : public v1::Planner::CallbackService {
   void Finished(Method method, const grpc::Status& status,
                 std::chrono::steady_clock::time_point received,
                 absl::FunctionRef<std::string()> detail);
-  // Hands `task` to a free worker; RESOURCE_EXHAUSTED (counted) when every worker is busy.
-  grpc::Status TrySubmit(WorkerPool::Task task);
+  // Hands the plan `task` of `job` to a worker. When every worker is busy the task waits for one
+  // for up to ServerOptions::admission_wait_ms, at most half of job's effective budget. Returns
+  // OK when the task runs or waits, RESOURCE_EXHAUSTED (counted) when it is refused at once. A
+  // task that waited and gets no worker is dropped: `refused_later` is then called, on the
+  // pool's admission thread, with the status to finish the call with (RESOURCE_EXHAUSTED, or
+  // CANCELLED when the client went away while it waited). A task that waited has its budget
+  // lowered to what the client's deadline still leaves before it runs. `job` and `ctx` must
+  // outlive the task and the callback.
+  grpc::Status Submit(const grpc::CallbackServerContext& ctx, PlanJob* job, WorkerPool::Task task,
+                      std::function<void(const grpc::Status&)> refused_later);
   const ServerOptions& options() const { return options_; }
   // The bounds of PlanRequest.sample_period_s and of the samples an answer carries.
   SampleLimits sample_limits() const {
@@ -91,6 +101,9 @@ class PlannerService final : public v1::Planner::CallbackService {
 
  private:
   grpc::Status Unavailable() const;
+  grpc::Status CapacityExhausted() const;
+  // After an admission wait: lowers job's budget to what the deadline of `ctx` leaves now.
+  void RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const;
   grpc::Status DoPredict(const v1::PredictRequest& request, v1::PredictResponse* response);
   std::string NewRequestId();
   std::uint64_t NewSeed();

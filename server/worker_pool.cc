@@ -1,24 +1,26 @@
 #include "server/worker_pool.h"
 
+#include <algorithm>
+#include <optional>
 #include <utility>
-
-#include "absl/time/time.h"
 
 namespace lcplan::server {
 
 WorkerPool::WorkerPool(int threads) {
   threads_.reserve(threads);
   for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { Run(); });
+  admission_thread_ = std::thread([this] { Admit(); });
 }
 
 WorkerPool::~WorkerPool() {
   {
     absl::MutexLock lock(&mu_);
-    closed_ = true;
+    closed_ = true;  // the admission thread drops every waiting task
     mu_.Await(absl::Condition(this, &WorkerPool::Idle));
     stopping_ = true;
   }
   for (std::thread& t : threads_) t.join();
+  admission_thread_.join();
 }
 
 void WorkerPool::Slot::Release() {
@@ -27,17 +29,85 @@ void WorkerPool::Slot::Release() {
   pool_->ReleaseSlot();
 }
 
+void WorkerPool::StartLocked(Task task, std::optional<absl::Duration> waited) {
+  tasks_.push_back({std::move(task), waited});
+}
+
 void WorkerPool::ReleaseSlot() {
   absl::MutexLock lock(&mu_);
+  const absl::Time now = absl::Now();
+  // The slot passes to the oldest waiter still wanting it; the others are the admission
+  // thread's to drop.
+  for (auto it = waiting_.begin(); it != waiting_.end(); ++it) {
+    const bool cancelled = it->admission.cancelled && it->admission.cancelled();
+    if (closed_ || cancelled || now >= it->until) continue;
+    StartLocked(std::move(it->task), now - it->since);
+    waiting_.erase(it);
+    return;  // busy_ unchanged: the slot changed hands
+  }
   --busy_;
 }
 
-bool WorkerPool::TrySubmit(Task task) {
+WorkerPool::Submitted WorkerPool::Submit(Task task, Admission admission) {
   absl::MutexLock lock(&mu_);
-  if (closed_ || busy_ >= capacity()) return false;
-  ++busy_;
-  tasks_.push_back(std::move(task));
-  return true;
+  if (closed_) return Submitted::kRefused;
+  if (busy_ < capacity()) {
+    ++busy_;
+    StartLocked(std::move(task), std::nullopt);
+    return Submitted::kRunning;
+  }
+  if (admission.max_wait <= absl::ZeroDuration() ||
+      static_cast<int>(waiting_.size()) >= capacity()) {
+    return Submitted::kRefused;
+  }
+  const absl::Time now = absl::Now();
+  const absl::Duration max_wait = admission.max_wait;
+  waiting_.push_back({std::move(task), std::move(admission), now, now + max_wait});
+  return Submitted::kWaiting;
+}
+
+std::vector<WorkerPool::Dropped> WorkerPool::TakeDroppedLocked(absl::Time now) {
+  std::vector<Dropped> dropped;
+  for (auto it = waiting_.begin(); it != waiting_.end();) {
+    std::optional<Refusal> why;
+    if (closed_) {
+      why = Refusal::kClosed;
+    } else if (it->admission.cancelled && it->admission.cancelled()) {
+      why = Refusal::kCancelled;
+    } else if (now >= it->until) {
+      why = Refusal::kTimedOut;
+    }
+    if (!why.has_value()) {
+      ++it;
+      continue;
+    }
+    dropped.push_back({std::move(it->admission.refused), *why});
+    it = waiting_.erase(it);
+  }
+  return dropped;
+}
+
+absl::Time WorkerPool::NextAdmissionCheckLocked(absl::Time now) const {
+  absl::Time next = now + kCancelPoll;
+  for (const Waiter& w : waiting_) next = std::min(next, w.until);
+  return next;
+}
+
+void WorkerPool::Admit() {
+  mu_.Lock();
+  for (;;) {
+    mu_.Await(absl::Condition(this, &WorkerPool::HasWaitersOrStopping));
+    if (stopping_) break;  // the destructor saw no waiters before it set stopping_
+    mu_.AwaitWithDeadline(absl::Condition(this, &WorkerPool::ClosedWithWaiters),
+                          NextAdmissionCheckLocked(absl::Now()));
+    std::vector<Dropped> dropped = TakeDroppedLocked(absl::Now());
+    if (dropped.empty()) continue;
+    mu_.Unlock();
+    for (Dropped& d : dropped) d.refused(d.why);
+    dropped.clear();  // the callbacks' captures go before the lock is taken again
+    mu_.Lock();
+  }
+  mu_.Unlock();
 }
 
 void WorkerPool::Close() {
@@ -56,19 +126,24 @@ int WorkerPool::busy() const {
   return busy_;
 }
 
+int WorkerPool::waiting() const {
+  absl::MutexLock lock(&mu_);
+  return static_cast<int>(waiting_.size());
+}
+
 void WorkerPool::Run() {
   for (;;) {
-    Task task;
+    Queued next;
     {
       absl::MutexLock lock(&mu_);
       mu_.Await(absl::Condition(this, &WorkerPool::HasWorkOrStopping));
       if (tasks_.empty()) return;  // stopping_ and nothing left
-      task = std::move(tasks_.front());
+      next = std::move(tasks_.front());
       tasks_.pop_front();
     }
-    Slot slot(this);
-    task(slot);
-    task = nullptr;  // drop captures before the slot is freed
+    Slot slot(this, next.waited);
+    next.task(slot);
+    next.task = nullptr;  // drop captures before the slot is freed
     slot.Release();
   }
 }

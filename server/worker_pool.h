@@ -1,21 +1,30 @@
-// A fixed pool of worker threads with admission control: TrySubmit admits a task only while
-// fewer than capacity() tasks hold a slot, otherwise it refuses at once. A task holds its slot
-// until it calls Slot::Release() (e.g. just before sending its reply, so that the client's next
-// call is admitted) or returns. The queue never holds more than capacity() tasks, so an admitted
-// task starts within microseconds and nothing ever waits unboundedly.
+// A fixed pool of worker threads with admission control. A task holds one of capacity() slots
+// from admission until it calls Slot::Release() (e.g. just before sending its reply, so that the
+// client's next call is admitted) or returns; there are as many threads as slots, so an admitted
+// task starts within microseconds.
 //
-// Thread-safety: every method may be called from any thread. The destructor waits for running
-// tasks to finish (callers make them finish, e.g. by cancelling), then joins the threads.
+// When every slot is taken, Submit may let a task wait for one, for at most its
+// Admission::max_wait, in a queue of at most capacity() waiting tasks: a slot that frees goes to
+// the oldest waiting task that is not cancelled. A task whose wait ends without a slot (its
+// max_wait passed, its `cancelled` became true, or the pool was closed) is dropped and its
+// `refused` is called, on the pool's admission thread. So nothing waits unboundedly, and beyond
+// capacity() running plus capacity() waiting tasks every submission is refused at once.
+//
+// Thread-safety: every method may be called from any thread. The destructor refuses waiting
+// tasks, waits for running tasks to finish (callers make them finish, e.g. by cancelling), then
+// joins the threads.
 #ifndef LCPLAN_SERVER_WORKER_POOL_H_
 #define LCPLAN_SERVER_WORKER_POOL_H_
 
 #include <deque>
 #include <functional>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 
 namespace lcplan::server {
 
@@ -26,14 +35,35 @@ class WorkerPool {
    public:
     // Frees the slot now (idempotent); the task may still run to its end.
     void Release();
+    // How long the task waited for its slot; nullopt when one was free at once.
+    std::optional<absl::Duration> waited() const { return waited_; }
 
    private:
     friend class WorkerPool;
-    explicit Slot(WorkerPool* pool) : pool_(pool) {}
+    Slot(WorkerPool* pool, std::optional<absl::Duration> waited) : pool_(pool), waited_(waited) {}
     WorkerPool* pool_;
+    std::optional<absl::Duration> waited_;
     bool released_ = false;
   };
   using Task = std::function<void(Slot&)>;
+
+  // Why a task that waited for a slot was dropped.
+  enum class Refusal { kTimedOut, kCancelled, kClosed };
+  // How a task may wait when every slot is taken.
+  struct Admission {
+    // Longest wait for a slot; zero (or less) refuses at once.
+    absl::Duration max_wait = absl::ZeroDuration();
+    // Polled while the task waits, at least every kCancelPoll; true drops the task (kCancelled).
+    // May be empty. Must be cheap and must not call into the pool.
+    std::function<bool()> cancelled;
+    // Called exactly once, on the admission thread and outside the pool's lock, for a task that
+    // waited and will not run. Required when max_wait > 0; must not block.
+    std::function<void(Refusal)> refused;
+  };
+  // What Submit did with a task.
+  enum class Submitted { kRunning, kWaiting, kRefused };
+  // How often `Admission::cancelled` of a waiting task is polled.
+  static constexpr absl::Duration kCancelPoll = absl::Milliseconds(2);
 
   // REQUIRES: threads >= 1.
   explicit WorkerPool(int threads);
@@ -41,34 +71,70 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  // Runs `task` on a worker if fewer than capacity() slots are taken; returns false (and drops
-  // the task) otherwise or after Close().
-  bool TrySubmit(Task task);
+  // kRunning: a slot was free, `task` runs on a worker. kWaiting: every slot is taken and `task`
+  // waits (see the top of this file); later either it runs or admission.refused is called.
+  // kRefused (the task is dropped, nothing is called): every slot is taken and the task may not
+  // wait (max_wait <= 0) or capacity() tasks are waiting already, or the pool is closed.
+  Submitted Submit(Task task, Admission admission);
+  // Submit without waiting: true if `task` runs.
+  bool TrySubmit(Task task) { return Submit(std::move(task), {}) == Submitted::kRunning; }
 
-  // Refuses every later TrySubmit; running tasks continue.
+  // Refuses every later submission and every waiting task (kClosed); running tasks continue.
   void Close();
-  // Blocks until no slot is taken or `timeout_ms` passed; returns true if idle.
+  // Blocks until no slot is taken and no task waits, or `timeout_ms` passed; returns true if idle.
   bool WaitIdle(int timeout_ms);
 
   int capacity() const { return static_cast<int>(threads_.size()); }
   // Slots taken.
   int busy() const;
+  // Tasks waiting for a slot.
+  int waiting() const;
 
  private:
+  struct Waiter {
+    Task task;
+    Admission admission;
+    absl::Time since;
+    absl::Time until;
+  };
+  struct Queued {
+    Task task;
+    std::optional<absl::Duration> waited;
+  };
+  struct Dropped {
+    std::function<void(Refusal)> refused;
+    Refusal why;
+  };
+
   void Run();
+  void Admit();  // the admission thread: drops waiters whose wait is over
   void ReleaseSlot();
+  // Queues `task` for a worker, with the wait it had.
+  void StartLocked(Task task, std::optional<absl::Duration> waited)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Removes the waiters whose wait is over at `now` (every one when closed).
+  std::vector<Dropped> TakeDroppedLocked(absl::Time now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Time NextAdmissionCheckLocked(absl::Time now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // Await conditions.
-  bool Idle() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return busy_ == 0; }
+  bool Idle() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return busy_ == 0 && waiting_.empty(); }
   bool HasWorkOrStopping() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     return stopping_ || !tasks_.empty();
   }
+  bool HasWaitersOrStopping() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return stopping_ || !waiting_.empty();
+  }
+  bool ClosedWithWaiters() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return stopping_ || (closed_ && !waiting_.empty());
+  }
 
   mutable absl::Mutex mu_;
-  std::deque<Task> tasks_ ABSL_GUARDED_BY(mu_);  // at most capacity() long
-  int busy_ ABSL_GUARDED_BY(mu_) = 0;            // slots taken
+  std::deque<Queued> tasks_ ABSL_GUARDED_BY(mu_);    // admitted, not started; <= capacity()
+  std::deque<Waiter> waiting_ ABSL_GUARDED_BY(mu_);  // oldest first; <= capacity()
+  int busy_ ABSL_GUARDED_BY(mu_) = 0;                // slots taken
   bool closed_ ABSL_GUARDED_BY(mu_) = false;
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;
   std::vector<std::thread> threads_;  // constant after construction
+  std::thread admission_thread_;
 };
 
 }  // namespace lcplan::server

@@ -7,8 +7,9 @@
 # - a ClusterIP Service for the metrics port (labelled for a ServiceMonitor, servicemonitor.yaml);
 # - a PodDisruptionBudget. The replica count belongs to the HorizontalPodAutoscaler (hpa.yaml).
 # Each plan is CPU-bound for its whole budget, so a pod requests 2 CPUs and runs --max-inflight 2
-# (capacity = cores); a plan beyond that is refused at once with RESOURCE_EXHAUSTED, and the
-# service config's retry policy sends it to another replica after a backoff.
+# (capacity = cores); a plan beyond that waits at most --admission-wait-ms (50 ms) for a slot,
+# then is refused with RESOURCE_EXHAUSTED, and the service config's retry policy sends it to
+# another replica after a backoff.
 apiVersion: apps/v1
 kind: Deployment
 metadata:

@@ -3,10 +3,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "absl/time/time.h"
 #include "gtest/gtest.h"
 #include "prometheus/text_serializer.h"
 #include "server/budget.h"
@@ -73,6 +75,131 @@ TEST(WorkerPoolTest, WaitIdleTimesOutWhileBusy) {
   EXPECT_FALSE(pool.WaitIdle(20));
   release = true;
   EXPECT_TRUE(pool.WaitIdle(5000));
+}
+
+// A task that may wait for a slot, recording how its wait ended.
+struct WaitProbe {
+  std::atomic<bool> ran{false};
+  std::atomic<bool> waited{false};
+  std::atomic<int> refusals{0};
+  std::atomic<int> why{-1};
+  bool Ended() const { return ran.load() || refusals.load() > 0; }
+};
+
+WorkerPool::Submitted SubmitProbe(WorkerPool& pool, WaitProbe* probe, absl::Duration max_wait,
+                                  std::function<bool()> cancelled = {}) {
+  WorkerPool::Admission admission;
+  admission.max_wait = max_wait;
+  admission.cancelled = std::move(cancelled);
+  admission.refused = [probe](WorkerPool::Refusal why) {
+    probe->why = static_cast<int>(why);
+    ++probe->refusals;
+  };
+  return pool.Submit(
+      [probe](WorkerPool::Slot& slot) {
+        probe->waited = slot.waited().has_value();
+        probe->ran = true;
+      },
+      std::move(admission));
+}
+
+// Polls `done` every millisecond, at most `limit_ms` (a bound, not a timing).
+bool PollUntil(const std::function<bool()>& done, int limit_ms) {
+  for (int i = 0; i < limit_ms && !done(); ++i) std::this_thread::sleep_for(milliseconds(1));
+  return done();
+}
+
+// Holds its slot until `release` is set.
+WorkerPool::Task Blocker(std::atomic<bool>* release) {
+  return [release](WorkerPool::Slot&) {
+    while (!release->load()) std::this_thread::sleep_for(milliseconds(1));
+  };
+}
+
+TEST(WorkerPoolTest, AWaitingTaskGetsTheSlotThatFrees) {
+  WorkerPool pool(1);
+  std::atomic<bool> release{false};
+  ASSERT_TRUE(pool.TrySubmit(Blocker(&release)));
+  WaitProbe probe;
+  ASSERT_EQ(SubmitProbe(pool, &probe, absl::Seconds(60)), WorkerPool::Submitted::kWaiting);
+  EXPECT_EQ(pool.waiting(), 1);
+  EXPECT_FALSE(probe.Ended());
+  release = true;
+  ASSERT_TRUE(PollUntil([&] { return probe.Ended(); }, 10000));
+  EXPECT_TRUE(probe.ran.load());
+  EXPECT_TRUE(probe.waited.load()) << "the slot reports the wait";
+  EXPECT_EQ(probe.refusals.load(), 0);
+  EXPECT_TRUE(pool.WaitIdle(5000));
+}
+
+TEST(WorkerPoolTest, AtMostCapacityTasksWaitAndTheRestAreRefusedAtOnce) {
+  WorkerPool pool(2);
+  std::atomic<bool> release{false};
+  ASSERT_TRUE(pool.TrySubmit(Blocker(&release)));
+  ASSERT_TRUE(pool.TrySubmit(Blocker(&release)));
+  WaitProbe a, b, c;
+  EXPECT_EQ(SubmitProbe(pool, &a, absl::Seconds(60)), WorkerPool::Submitted::kWaiting);
+  EXPECT_EQ(SubmitProbe(pool, &b, absl::Seconds(60)), WorkerPool::Submitted::kWaiting);
+  EXPECT_EQ(SubmitProbe(pool, &c, absl::Seconds(60)), WorkerPool::Submitted::kRefused);
+  EXPECT_EQ(c.refusals.load(), 0) << "a task refused at once gets no callback";
+  EXPECT_EQ(pool.waiting(), 2);
+  EXPECT_FALSE(pool.TrySubmit([](WorkerPool::Slot&) {})) << "no wait: refused at once";
+  release = true;
+  ASSERT_TRUE(PollUntil([&] { return a.Ended() && b.Ended(); }, 10000));
+  EXPECT_TRUE(a.ran.load() && b.ran.load());
+  EXPECT_TRUE(pool.WaitIdle(5000));
+}
+
+TEST(WorkerPoolTest, AWaitEndsAtItsLimit) {
+  WorkerPool pool(1);
+  std::atomic<bool> release{false};
+  ASSERT_TRUE(pool.TrySubmit(Blocker(&release)));
+  WaitProbe probe;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(SubmitProbe(pool, &probe, absl::Milliseconds(30)), WorkerPool::Submitted::kWaiting);
+  ASSERT_TRUE(PollUntil([&] { return probe.Ended(); }, 10000));
+  const double waited_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(probe.ran.load());
+  EXPECT_EQ(probe.refusals.load(), 1);
+  EXPECT_EQ(probe.why.load(), static_cast<int>(WorkerPool::Refusal::kTimedOut));
+  EXPECT_GE(waited_ms, 29.0) << "not before its limit";
+  EXPECT_EQ(pool.waiting(), 0);
+  release = true;
+  EXPECT_TRUE(pool.WaitIdle(5000));
+  EXPECT_FALSE(probe.ran.load()) << "a refused task never runs";
+}
+
+TEST(WorkerPoolTest, ACancelledWaitEndsLongBeforeItsLimit) {
+  WorkerPool pool(1);
+  std::atomic<bool> release{false};
+  ASSERT_TRUE(pool.TrySubmit(Blocker(&release)));
+  std::atomic<bool> cancelled{false};
+  WaitProbe probe;
+  ASSERT_EQ(SubmitProbe(pool, &probe, absl::Seconds(600), [&] { return cancelled.load(); }),
+            WorkerPool::Submitted::kWaiting);
+  cancelled = true;
+  ASSERT_TRUE(PollUntil([&] { return probe.Ended(); }, 30000));
+  EXPECT_EQ(probe.why.load(), static_cast<int>(WorkerPool::Refusal::kCancelled));
+  release = true;
+  EXPECT_TRUE(pool.WaitIdle(5000));
+  EXPECT_FALSE(probe.ran.load());
+}
+
+TEST(WorkerPoolTest, CloseRefusesWaitingTasks) {
+  WorkerPool pool(1);
+  std::atomic<bool> release{false};
+  ASSERT_TRUE(pool.TrySubmit(Blocker(&release)));
+  WaitProbe probe;
+  ASSERT_EQ(SubmitProbe(pool, &probe, absl::Seconds(600)), WorkerPool::Submitted::kWaiting);
+  pool.Close();
+  ASSERT_TRUE(PollUntil([&] { return probe.Ended(); }, 30000));
+  EXPECT_EQ(probe.why.load(), static_cast<int>(WorkerPool::Refusal::kClosed));
+  WaitProbe late;
+  EXPECT_EQ(SubmitProbe(pool, &late, absl::Seconds(600)), WorkerPool::Submitted::kRefused);
+  release = true;
+  EXPECT_TRUE(pool.WaitIdle(5000));
+  EXPECT_FALSE(probe.ran.load());
 }
 
 // The budget tests' clock: a fixed instant, so every expected budget is exact.

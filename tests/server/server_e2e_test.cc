@@ -858,6 +858,7 @@ TEST(ServerLifecycleTest, MetricsAreServedOverHttp) {
   EXPECT_THAT(page, HasSubstr("lcplan_rejected_total{reason=\"capacity\"}"));
 }
 
+// Refused once the admission wait (ServerOptions::admission_wait_ms, 50 ms by default) is over.
 TEST(ServerLifecycleTest, OverCapacityIsResourceExhaustedAtOnce) {
   ServerOptions options;
   options.max_inflight = 1;
@@ -875,7 +876,7 @@ TEST(ServerLifecycleTest, OverCapacityIsResourceExhaustedAtOnce) {
   WaitFor([&] { return s->server().metrics().inflight_plans().Value() >= 1; }, 5000);
 
   int calls = 0;
-  const double limit_ms = ThresholdMs(100);
+  const double limit_ms = ThresholdMs(100 + options.admission_wait_ms);
   const double ms = MeasureWithRetryMs(
       [&] {
         ++calls;
@@ -893,6 +894,178 @@ TEST(ServerLifecycleTest, OverCapacityIsResourceExhaustedAtOnce) {
   slow_ctx.TryCancel();
   WaitFor([&] { return slow_done.load(); }, 5000);
   EXPECT_TRUE(slow_done.load());
+}
+
+// ---- Admission: a plan that finds every slot taken waits a little for one. ----
+
+// A Plan call made asynchronously, for a test that has several in flight.
+struct AsyncPlan {
+  v1::PlanRequest request;
+  grpc::ClientContext ctx;
+  v1::PlanResponse response;
+  grpc::Status status;
+  std::atomic<bool> done{false};
+
+  AsyncPlan(v1::Planner::Stub* stub, v1::PlanRequest r, double deadline_ms)
+      : request(std::move(r)) {
+    SetDeadlineMs(&ctx, deadline_ms);
+    stub->async()->Plan(&ctx, &request, &response, [this](grpc::Status st) {
+      status = std::move(st);
+      done = true;
+    });
+  }
+  // A call must not outlive its context: a test that stops early cancels it.
+  ~AsyncPlan() {
+    ctx.TryCancel();
+    for (int i = 0; i < 30000 && !done.load(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+};
+
+// One plan holding the only slot (30 s budget, no iteration cap: it ends when cancelled) and a
+// server whose plans may wait up to `admission_wait_ms` for a slot.
+class AdmissionTest : public ::testing::Test {
+ protected:
+  void StartWith(double admission_wait_ms) {
+    ServerOptions options;
+    options.max_inflight = 1;
+    options.admission_wait_ms = admission_wait_ms;
+    s_ = StartServer(options);
+    ASSERT_NE(s_, nullptr);
+    stub_ = s_->NewStub();
+    problems_ = s_->Problems(1, 3, 8.0);
+    ASSERT_EQ(problems_.size(), 1u);
+    holder_ = std::make_unique<AsyncPlan>(stub_.get(),
+                                          s_->Request(problems_[0], "dirt_ma", 30000, 1), 60000);
+    WaitFor([&] { return inflight() >= 1; }, ThresholdMs(5000));
+    ASSERT_EQ(inflight(), 1);
+  }
+  void TearDown() override {
+    if (holder_ == nullptr) return;
+    holder_->ctx.TryCancel();
+    WaitFor([&] { return holder_->done.load(); }, ThresholdMs(10000));
+    EXPECT_TRUE(holder_->done.load());
+  }
+  double inflight() { return s_->server().metrics().inflight_plans().Value(); }
+  double waiting() { return s_->server().metrics().waiting_plans().Value(); }
+  double waits(WaitResult r) { return s_->server().metrics().admission_wait_count(r); }
+  // A short plan: 20 iterations.
+  v1::PlanRequest Short() { return s_->Request(problems_[0], PlanChoice{"dirt_rand", 1, 20}); }
+
+  std::unique_ptr<LoopbackServer> s_;
+  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::vector<plan::Problem> problems_;
+  std::unique_ptr<AsyncPlan> holder_;
+};
+
+// A plan that arrives while the only slot is still taken (the holder's client gives up on it, as
+// a client whose deadline passed does) is served when the slot frees, not refused.
+TEST_F(AdmissionTest, APlanArrivingWhileTheSlotIsTakenIsServedWhenItFrees) {
+  StartWith(60000);
+  AsyncPlan next(stub_.get(), Short(), 60000);
+  WaitFor([&] { return waiting() >= 1; }, ThresholdMs(5000));
+  ASSERT_EQ(waiting(), 1);
+  ASSERT_FALSE(next.done.load());
+  holder_->ctx.TryCancel();
+  WaitFor([&] { return next.done.load(); }, ThresholdMs(30000));
+  ASSERT_TRUE(next.done.load());
+  EXPECT_TRUE(next.status.ok()) << next.status.error_code() << " " << next.status.error_message();
+  EXPECT_EQ(next.response.statistics().iterations(), 20u);
+  EXPECT_EQ(waits(WaitResult::kAdmitted), 1);
+  EXPECT_EQ(waiting(), 0);
+  EXPECT_EQ(s_->server().metrics().rejected_count(RejectReason::kCapacity), 0);
+}
+
+// Overload is still refused: with the slot taken and one plan waiting (at most --max-inflight
+// wait), every further plan is refused with RESOURCE_EXHAUSTED at once, while the holder and the
+// waiting plan are both still unanswered; the waiting one is served afterwards.
+TEST_F(AdmissionTest, AFloodBeyondTheSlotsAndTheWaitingRoomIsRefusedAtOnce) {
+  StartWith(60000);
+  AsyncPlan waiter(stub_.get(), Short(), 60000);
+  WaitFor([&] { return waiting() >= 1; }, ThresholdMs(5000));
+  ASSERT_EQ(waiting(), 1);
+  constexpr int kFlood = 6;
+  std::vector<std::unique_ptr<AsyncPlan>> flood;
+  for (int i = 0; i < kFlood; ++i) {
+    flood.push_back(std::make_unique<AsyncPlan>(stub_.get(), Short(), 60000));
+  }
+  auto all_done = [&] {
+    for (const auto& f : flood) {
+      if (!f->done.load()) return false;
+    }
+    return true;
+  };
+  WaitFor(all_done, ThresholdMs(5000));  // long before any wait (60 s) could end
+  ASSERT_TRUE(all_done());
+  for (const auto& f : flood) {
+    EXPECT_EQ(f->status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(f->status.error_message(), HasSubstr("busy"));
+  }
+  EXPECT_FALSE(holder_->done.load());
+  EXPECT_FALSE(waiter.done.load());
+  EXPECT_EQ(s_->server().metrics().rejected_count(RejectReason::kCapacity), kFlood);
+  holder_->ctx.TryCancel();
+  WaitFor([&] { return waiter.done.load(); }, ThresholdMs(30000));
+  EXPECT_TRUE(waiter.status.ok()) << waiter.status.error_message();
+}
+
+// A wait is bounded: with the slot held throughout, the plan is refused once its wait is over,
+// not before.
+TEST_F(AdmissionTest, AWaitEndsAtItsLimit) {
+  constexpr double kWaitMs = 200;
+  StartWith(kWaitMs);
+  grpc::ClientContext ctx;
+  SetDeadlineMs(&ctx, 60000);
+  v1::PlanResponse response;
+  const Clock::time_point t0 = Clock::now();
+  const grpc::Status st = stub_->Plan(&ctx, Short(), &response);
+  const double ms = MsSince(t0);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << st.error_message();
+  EXPECT_GE(ms, kWaitMs - 1) << "refused before its wait was over";
+  EXPECT_LT(ms, ThresholdMs(kWaitMs + 2000));
+  EXPECT_EQ(waits(WaitResult::kRefused), 1);
+  EXPECT_EQ(s_->server().metrics().rejected_count(RejectReason::kCapacity), 1);
+  EXPECT_FALSE(holder_->done.load()) << "the slot was held throughout";
+}
+
+// A waiting plan whose client cancels leaves the queue at once, not when its wait (60 s) ends.
+TEST_F(AdmissionTest, AWaitingPlanWhoseClientCancelsLeavesTheQueue) {
+  StartWith(60000);
+  AsyncPlan cancelled(stub_.get(), Short(), 60000);
+  WaitFor([&] { return waiting() >= 1; }, ThresholdMs(5000));
+  ASSERT_EQ(waiting(), 1);
+  cancelled.ctx.TryCancel();
+  WaitFor([&] { return waits(WaitResult::kCancelled) >= 1; }, ThresholdMs(5000));
+  EXPECT_EQ(waits(WaitResult::kCancelled), 1);
+  EXPECT_EQ(waiting(), 0);
+  WaitFor([&] { return cancelled.done.load(); }, ThresholdMs(5000));
+  EXPECT_EQ(cancelled.status.error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_FALSE(holder_->done.load()) << "the slot was held throughout";
+}
+
+// A plan that waited plans only for what its client's deadline still leaves: with a 3 s deadline
+// and a wait of about 0.5 s it is answered OK before the deadline, its effective budget lowered
+// by the wait.
+TEST_F(AdmissionTest, APlanThatWaitedKeepsItsClientsDeadline) {
+  StartWith(60000);
+  constexpr double kDeadlineMs = 3000;
+  AsyncPlan waiter(stub_.get(), s_->Request(problems_[0], "dirt_ma", 60000, 2), kDeadlineMs);
+  const Clock::time_point sent = Clock::now();
+  WaitFor([&] { return waiting() >= 1; }, ThresholdMs(1000));
+  ASSERT_EQ(waiting(), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  holder_->ctx.TryCancel();
+  WaitFor([&] { return waiter.done.load(); }, kDeadlineMs + ThresholdMs(5000));
+  ASSERT_TRUE(waiter.done.load());
+  const double answered_ms = MsSince(sent);
+  ASSERT_TRUE(waiter.status.ok()) << waiter.status.error_code() << " "
+                                  << waiter.status.error_message() << " after " << answered_ms
+                                  << " ms";
+  EXPECT_LT(answered_ms, kDeadlineMs);
+  const double effective_ms = waiter.response.statistics().effective_budget_ms();
+  EXPECT_LT(effective_ms, kDeadlineMs - 500) << "the budget did not shrink by the wait";
+  EXPECT_GT(effective_ms, 0.0);
 }
 
 TEST(ServerLifecycleTest, ShutdownDrainsThenCancels) {
