@@ -239,9 +239,16 @@ grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, Plan
     return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled();
   };
   const Clock::time_point queued = Clock::now();
-  admission.refused = [this, queued,
+  // The waiting gauge counts the call once Submit says it waits; whichever of Submit's return and
+  // the wait's end comes second adjusts it, so a call that did not wait is never counted and one
+  // that waited never stays counted.
+  auto waiting = std::make_shared<std::atomic<int>>(0);
+  const auto wait_ended = [this, waiting] {
+    if (waiting->fetch_add(1) == 1) metrics_->waiting_plans().Decrement();
+  };
+  admission.refused = [this, queued, wait_ended,
                        refused_later = std::move(refused_later)](WorkerPool::Refusal why) {
-    metrics_->waiting_plans().Decrement();
+    wait_ended();
     const bool cancelled = why == WorkerPool::Refusal::kCancelled;
     metrics_->AdmissionWaited(cancelled ? WaitResult::kCancelled : WaitResult::kRefused,
                               SecondsSince(queued));
@@ -253,18 +260,19 @@ grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, Plan
     metrics_->Rejected(RejectReason::kCapacity);
     refused_later(CapacityExhausted());
   };
-  WorkerPool::Task run = [this, &ctx, job, task = std::move(task)](WorkerPool::Slot& slot) {
+  WorkerPool::Task run = [this, &ctx, job, wait_ended,
+                          task = std::move(task)](WorkerPool::Slot& slot) {
     if (slot.waited().has_value()) {
-      metrics_->waiting_plans().Decrement();
+      wait_ended();
       metrics_->AdmissionWaited(WaitResult::kAdmitted, absl::ToDoubleSeconds(*slot.waited()));
       RefreshBudget(ctx, job);
     }
     task(slot);
   };
-  // Counted before Submit, so that the gauge never goes below zero when a slot frees at once.
-  metrics_->waiting_plans().Increment();
   const WorkerPool::Submitted submitted = pool_->Submit(std::move(run), std::move(admission));
-  if (submitted != WorkerPool::Submitted::kWaiting) metrics_->waiting_plans().Decrement();
+  if (submitted == WorkerPool::Submitted::kWaiting && waiting->fetch_add(1) == 0) {
+    metrics_->waiting_plans().Increment();  // the wait has not ended yet
+  }
   if (submitted != WorkerPool::Submitted::kRefused) return grpc::Status::OK;
   metrics_->Rejected(RejectReason::kCapacity);
   return CapacityExhausted();

@@ -1037,7 +1037,11 @@ TEST_F(AdmissionTest, AWaitingPlanWhoseClientCancelsLeavesTheQueue) {
   ASSERT_EQ(waiting(), 1);
   cancelled.ctx.TryCancel();
   WaitFor([&] { return waits(WaitResult::kCancelled) >= 1; }, ThresholdMs(5000));
-  EXPECT_EQ(waits(WaitResult::kCancelled), 1);
+  EXPECT_EQ(waits(WaitResult::kCancelled), 1)
+      << "admitted " << waits(WaitResult::kAdmitted) << " refused " << waits(WaitResult::kRefused)
+      << " rejected " << s_->server().metrics().rejected_count(RejectReason::kCapacity) << " done "
+      << cancelled.done.load() << " code " << cancelled.status.error_code() << " inflight "
+      << inflight();
   EXPECT_EQ(waiting(), 0);
   WaitFor([&] { return cancelled.done.load(); }, ThresholdMs(5000));
   EXPECT_EQ(cancelled.status.error_code(), grpc::StatusCode::CANCELLED);
