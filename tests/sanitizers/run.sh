@@ -10,7 +10,8 @@
 #   SANITIZERS="address thread" (environment) picks the runs.
 #   ASAN_SUITES="server|plan|learn" (environment) makes the address run build only those suites'
 #   test programs and run their tests (ctest labels: a program's first word, server_e2e_test ->
-#   server); `make test` uses it for its sanitizer stage.
+#   server). `make test` runs no sanitizer stage: that subset alone took about 22 minutes cold on
+#   2 cores (README.md, Testing).
 set -euo pipefail
 build_dir=${1:-build}
 jobs=${2:-$(nproc)}

@@ -18,7 +18,13 @@ namespace {
 
 namespace ex = lcplan::client::experiment;
 
-constexpr double kMaxExpandedRuns = 1e5;
+// ExpandRuns is checked on configs of at most this many runs. Each run holds three strings: in
+// the ASan + libFuzzer build, a process running bench/experiments/paper.yaml (21,600 runs) once
+// took 3.9 s against 1.0 s for a refused config, and ExpandRuns (with the page faults of its
+// growing vector) was 71 % of the target's own profile while fuzzing from the seeds, which
+// kept the target below 300 executions/s under a cap of 1e5. Small products exercise the same
+// loops.
+constexpr double kMaxExpandedRuns = 1000;
 
 [[noreturn]] void Fail(const char* what) {
   std::fprintf(stderr, "experiment config: %s\n", what);
