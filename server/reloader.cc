@@ -3,7 +3,6 @@
 #include <chrono>
 #include <utility>
 
-#include "absl/time/time.h"
 #include "spdlog/spdlog.h"
 
 namespace lcplan::server {
@@ -34,24 +33,26 @@ CatalogReloader::~CatalogReloader() { Stop(); }
 
 void CatalogReloader::Stop() {
   {
-    absl::MutexLock lock(&mu_);
+    std::lock_guard lock(mu_);
     stop_ = true;
+    wake_.notify_all();
   }
   if (thread_.joinable()) thread_.join();
 }
 
 void CatalogReloader::Request() {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
   requested_ = true;
+  wake_.notify_all();
 }
 
 std::shared_ptr<const Catalog> CatalogReloader::current() const {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
   return current_;
 }
 
 RescanResult CatalogReloader::ReloadNow() {
-  absl::MutexLock rescan(&rescan_mu_);
+  std::lock_guard rescan(rescan_mu_);
   const auto start = std::chrono::steady_clock::now();
   RescanResult result = Catalog::Rescan(*current(), models_dir_, maps_dir_);
   for (const absl::Status& s : result.directory_failures) {
@@ -63,7 +64,7 @@ RescanResult CatalogReloader::ReloadNow() {
                               result.directory_failures.size());
   if (result.catalog == nullptr) return result;
   {
-    absl::MutexLock lock(&mu_);
+    std::lock_guard lock(mu_);
     current_ = result.catalog;
   }
   publish_(result.catalog);
@@ -79,12 +80,15 @@ RescanResult CatalogReloader::ReloadNow() {
 bool CatalogReloader::Woken() const { return requested_ || stop_; }
 
 void CatalogReloader::Loop() {
-  const absl::Duration interval =
-      interval_s_ > 0.0 ? absl::Seconds(interval_s_) : absl::InfiniteDuration();
+  const std::chrono::duration<double> interval(interval_s_);
   for (;;) {
     {
-      absl::MutexLock lock(&mu_);
-      mu_.AwaitWithTimeout(absl::Condition(this, &CatalogReloader::Woken), interval);
+      std::unique_lock lock(mu_);
+      if (interval_s_ > 0.0) {
+        wake_.wait_for(lock, interval, [this] { return Woken(); });
+      } else {
+        wake_.wait(lock, [this] { return Woken(); });
+      }
       if (stop_) return;
       requested_ = false;
     }

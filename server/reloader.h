@@ -9,13 +9,13 @@
 #ifndef LCPLAN_SERVER_RELOADER_H_
 #define LCPLAN_SERVER_RELOADER_H_
 
+#include <condition_variable>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
-#include "absl/base/thread_annotations.h"
-#include "absl/synchronization/mutex.h"
 #include "server/catalog.h"
 #include "server/metrics.h"
 
@@ -46,18 +46,20 @@ class CatalogReloader {
 
  private:
   void Loop();
-  bool Woken() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  bool Woken() const;  // requires mu_ held
 
   const std::string models_dir_;
   const std::string maps_dir_;
   const double interval_s_;
   ServiceMetrics* const metrics_;
   const PublishFn publish_;
-  absl::Mutex rescan_mu_;  // held for a whole rescan: rescans never overlap
-  mutable absl::Mutex mu_;
-  std::shared_ptr<const Catalog> current_ ABSL_GUARDED_BY(mu_);
-  bool requested_ ABSL_GUARDED_BY(mu_) = false;
-  bool stop_ ABSL_GUARDED_BY(mu_) = false;
+  std::mutex rescan_mu_;  // held for a whole rescan: rescans never overlap
+  // mu_ guards current_, requested_ and stop_; wake_ is notified when requested_ or stop_ is set.
+  mutable std::mutex mu_;
+  std::condition_variable wake_;
+  std::shared_ptr<const Catalog> current_;
+  bool requested_ = false;
+  bool stop_ = false;
   std::thread thread_;
 };
 

@@ -9,11 +9,10 @@
 #define LCPLAN_SERVER_SERVER_H_
 
 #include <memory>
+#include <mutex>
 #include <string>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
-#include "absl/synchronization/mutex.h"
 #include "grpcpp/server.h"
 #include "server/catalog.h"
 #include "server/metrics.h"
@@ -72,8 +71,8 @@ class LcplanServer {
   std::unique_ptr<CatalogReloader> reloader_;  // set once the first catalog has loaded
   int port_ = 0;
   int metrics_port_ = 0;
-  absl::Mutex shutdown_mu_;
-  bool shut_down_ ABSL_GUARDED_BY(shutdown_mu_) = false;
+  std::mutex shutdown_mu_;  // held for a whole Shutdown(); guards shut_down_
+  bool shut_down_ = false;
 };
 
 }  // namespace lcplan::server

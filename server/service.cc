@@ -1,15 +1,14 @@
 #include "server/service.h"
 
 #include <algorithm>
+#include <mutex>
 #include <random>
 #include <utility>
 #include <vector>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "server/convert.h"
 #include "server/status.h"
@@ -90,7 +89,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   }
 
   void OnWriteDone(bool ok) override {
-    mu_.Lock();
+    mu_.lock();
     writing_ = false;
     if (!ok) write_failed_ = true;
     UnlockAndNext();
@@ -118,7 +117,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     service_->Finished(Method::kPlanStream, status, job_.received,
                        [&] { return DescribePlan(*request_, job_, &response); });
     slot.Release();
-    mu_.Lock();
+    mu_.lock();
     status_ = status;
     if (status.ok()) *final_.mutable_final() = std::move(response);
     done_ = true;
@@ -134,14 +133,15 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     TrajectoryToProto(trajectory, job_.world.robot, out);
     const SampleLimits limits = service_->sample_limits();
     if (!SamplesToProto(trajectory, job_.world.robot, job_.samples, limits, out).ok()) return;
-    mu_.Lock();
+    mu_.lock();
     pending_ = std::move(progress);
     has_pending_ = true;
     UnlockAndNext();
   }
 
   // Decides the next gRPC operation under the lock, releases it, then starts the operation.
-  void UnlockAndNext() ABSL_UNLOCK_FUNCTION(mu_) {
+  // Requires mu_ held; releases it.
+  void UnlockAndNext() {
     enum { kNothing, kWrite, kWriteFinal, kFinish } op = kNothing;
     if (writing_ || finished_) {
       op = kNothing;
@@ -160,7 +160,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
         write_failed_ && status_.ok()
             ? grpc::Status(grpc::StatusCode::CANCELLED, "stream write failed")
             : status_;
-    mu_.Unlock();
+    mu_.unlock();
     switch (op) {
       case kWrite:
         StartWrite(&current_);
@@ -181,18 +181,20 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   const v1::PlanRequest* const request_;
   PlanJob job_;  // written in the constructor (and its budget before Work), read-only afterwards
 
-  absl::Mutex mu_;
+  // mu_ guards pending_, status_ and the flags below; locked and unlocked by hand (mu_.lock() ...
+  // UnlockAndNext()) because the unlock must come before the gRPC call that may delete this.
+  std::mutex mu_;
   // The message being written: set under mu_ when a write starts, read by gRPC until it is done.
   v1::PlanProgress current_;
-  v1::PlanProgress pending_ ABSL_GUARDED_BY(mu_);
+  v1::PlanProgress pending_;
   // Written under mu_ before the final write starts, read by gRPC after.
   v1::PlanProgress final_;
-  grpc::Status status_ ABSL_GUARDED_BY(mu_);
-  bool has_pending_ ABSL_GUARDED_BY(mu_) = false;
-  bool writing_ ABSL_GUARDED_BY(mu_) = false;
-  bool write_failed_ ABSL_GUARDED_BY(mu_) = false;
-  bool done_ ABSL_GUARDED_BY(mu_) = false;      // the worker has finished
-  bool finished_ ABSL_GUARDED_BY(mu_) = false;  // Finish was started
+  grpc::Status status_;
+  bool has_pending_ = false;
+  bool writing_ = false;
+  bool write_failed_ = false;
+  bool done_ = false;      // the worker has finished
+  bool finished_ = false;  // Finish was started
 };
 
 }  // namespace

@@ -1,8 +1,11 @@
 #include "server/worker_pool.h"
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <utility>
+
+#include "absl/time/clock.h"
 
 namespace lcplan::server {
 
@@ -14,10 +17,12 @@ WorkerPool::WorkerPool(int threads) {
 
 WorkerPool::~WorkerPool() {
   {
-    absl::MutexLock lock(&mu_);
+    std::unique_lock lock(mu_);
     closed_ = true;  // the admission thread drops every waiting task
-    mu_.Await(absl::Condition(this, &WorkerPool::Idle));
+    changed_.notify_all();
+    changed_.wait(lock, [this] { return Idle(); });
     stopping_ = true;
+    changed_.notify_all();
   }
   for (std::thread& t : threads_) t.join();
   admission_thread_.join();
@@ -34,7 +39,8 @@ void WorkerPool::StartLocked(Task task, std::optional<absl::Duration> waited) {
 }
 
 void WorkerPool::ReleaseSlot() {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
+  changed_.notify_all();  // whichever way the slot goes, busy_ or the queues change
   const absl::Time now = absl::Now();
   // The slot passes to the oldest waiter still wanting it; the others are the admission
   // thread's to drop.
@@ -49,11 +55,12 @@ void WorkerPool::ReleaseSlot() {
 }
 
 WorkerPool::Submitted WorkerPool::Submit(Task task, Admission admission) {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
   if (closed_) return Submitted::kRefused;
   if (busy_ < capacity()) {
     ++busy_;
     StartLocked(std::move(task), std::nullopt);
+    changed_.notify_all();
     return Submitted::kRunning;
   }
   if (admission.max_wait <= absl::ZeroDuration() ||
@@ -63,6 +70,7 @@ WorkerPool::Submitted WorkerPool::Submit(Task task, Admission admission) {
   const absl::Time now = absl::Now();
   const absl::Duration max_wait = admission.max_wait;
   waiting_.push_back({std::move(task), std::move(admission), now, now + max_wait});
+  changed_.notify_all();
   return Submitted::kWaiting;
 }
 
@@ -94,40 +102,41 @@ absl::Time WorkerPool::NextAdmissionCheckLocked(absl::Time now) const {
 }
 
 void WorkerPool::Admit() {
-  mu_.Lock();
+  std::unique_lock lock(mu_);
   for (;;) {
-    mu_.Await(absl::Condition(this, &WorkerPool::HasWaitersOrStopping));
+    changed_.wait(lock, [this] { return HasWaitersOrStopping(); });
     if (stopping_) break;  // the destructor saw no waiters before it set stopping_
-    mu_.AwaitWithDeadline(absl::Condition(this, &WorkerPool::ClosedWithWaiters),
-                          NextAdmissionCheckLocked(absl::Now()));
+    // absl::Time is wall-clock time, so the check time is a system_clock deadline.
+    changed_.wait_until(lock, absl::ToChronoTime(NextAdmissionCheckLocked(absl::Now())),
+                        [this] { return ClosedWithWaiters(); });
     std::vector<Dropped> dropped = TakeDroppedLocked(absl::Now());
     if (dropped.empty()) continue;
-    mu_.Unlock();
+    changed_.notify_all();  // waiting_ shrank: the pool may be idle now
+    lock.unlock();
     for (Dropped& d : dropped) d.refused(d.why);
     dropped.clear();  // the callbacks' captures go before the lock is taken again
-    mu_.Lock();
+    lock.lock();
   }
-  mu_.Unlock();
 }
 
 void WorkerPool::Close() {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
   closed_ = true;
+  changed_.notify_all();
 }
 
 bool WorkerPool::WaitIdle(int timeout_ms) {
-  absl::MutexLock lock(&mu_);
-  return mu_.AwaitWithTimeout(absl::Condition(this, &WorkerPool::Idle),
-                              absl::Milliseconds(timeout_ms));
+  std::unique_lock lock(mu_);
+  return changed_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [this] { return Idle(); });
 }
 
 int WorkerPool::busy() const {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
   return busy_;
 }
 
 int WorkerPool::waiting() const {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard lock(mu_);
   return static_cast<int>(waiting_.size());
 }
 
@@ -135,8 +144,8 @@ void WorkerPool::Run() {
   for (;;) {
     Queued next;
     {
-      absl::MutexLock lock(&mu_);
-      mu_.Await(absl::Condition(this, &WorkerPool::HasWorkOrStopping));
+      std::unique_lock lock(mu_);
+      changed_.wait(lock, [this] { return HasWorkOrStopping(); });
       if (tasks_.empty()) return;  // stopping_ and nothing left
       next = std::move(tasks_.front());
       tasks_.pop_front();
