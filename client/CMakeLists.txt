@@ -28,7 +28,7 @@ configure_file(default_service_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/clien
 add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc requests.cc stats.cc)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
-                                           lcplan_image lcplan_mapfile lcplan_stats absl::synchronization
+                                           lcplan_image lcplan_mapfile lcplan_stats
                                            nlohmann_json::nlohmann_json Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 

@@ -5,15 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <thread>
 #include <vector>
 
-#include "absl/base/thread_annotations.h"
-#include "absl/synchronization/mutex.h"
-#include "absl/time/time.h"
 #include "grpcpp/alarm.h"
 
 #include "client/json.h"
@@ -39,7 +38,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
  public:
   LoadRun(v1::Planner::Stub* stub, const LoadOptions& options) : stub_(stub), options_(options) {}
 
-  LoadReport Run() ABSL_LOCKS_EXCLUDED(mu_) {
+  LoadReport Run() {
     start_ = Clock::now();
     end_ = start_ + std::chrono::duration_cast<Clock::duration>(
                         std::chrono::duration<double>(options_.duration_s));
@@ -51,12 +50,13 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       ClosedLoop();
     }
     {
-      absl::MutexLock lock(&mu_);
-      mu_.Await(absl::Condition(this, &LoadRun::AllDoneLocked));
+      std::unique_lock lock(mu_);
+      changed_.wait(lock, [this] { return AllDoneLocked(); });
       finished_ = true;
+      changed_.notify_all();
     }
     if (progress.joinable()) progress.join();
-    absl::MutexLock lock(&mu_);
+    std::lock_guard lock(mu_);
     return ReportLocked();
   }
 
@@ -75,41 +75,41 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     v1::ListModelsResponse list_response;
   };
 
-  bool AllDoneLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    return outstanding_ == 0 && dispatch_done_;
-  }
+  // The *Locked functions require mu_ held.
+  bool AllDoneLocked() const { return outstanding_ == 0 && dispatch_done_; }
 
-  bool MayIssueLocked(Clock::time_point now) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  bool MayIssueLocked(Clock::time_point now) const {
     if (options_.count > 0 && issued_ >= options_.count) return false;
     if (options_.duration_s > 0 && now >= end_) return false;
     return true;
   }
 
-  void ClosedLoop() ABSL_LOCKS_EXCLUDED(mu_) {
+  void ClosedLoop() {
     std::vector<uint64_t> first;
     {
-      absl::MutexLock lock(&mu_);
+      std::lock_guard lock(mu_);
       for (int k = 0; k < options_.concurrency && MayIssueLocked(Clock::now()); ++k) {
         first.push_back(issued_++);
         ++outstanding_;
       }
       dispatch_done_ = true;  // completions keep the loop going
+      changed_.notify_all();
     }
     for (uint64_t i : first) Issue(i, Clock::now());
   }
 
-  void OpenLoop() ABSL_LOCKS_EXCLUDED(mu_) {
+  void OpenLoop() {
     const auto period = std::chrono::duration<double>(1.0 / options_.rate_rps);
     for (uint64_t i = 0;; ++i) {
       const Clock::time_point due =
           start_ + std::chrono::duration_cast<Clock::duration>(period * static_cast<double>(i));
       {
-        absl::MutexLock lock(&mu_);
+        std::lock_guard lock(mu_);
         if (!MayIssueLocked(due)) break;
       }
       std::this_thread::sleep_until(due);
       {
-        absl::MutexLock lock(&mu_);
+        std::lock_guard lock(mu_);
         if (outstanding_ >= kMaxOutstanding) {
           ++issued_;
           ++skipped_;
@@ -120,13 +120,14 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       }
       Issue(i, due);
     }
-    absl::MutexLock lock(&mu_);
+    std::lock_guard lock(mu_);
     dispatch_done_ = true;
+    changed_.notify_all();
   }
 
   // Starts call `index`, due at `intended`; the call holds a reference to this run until its
   // callback returns.
-  void Issue(uint64_t index, Clock::time_point intended) ABSL_LOCKS_EXCLUDED(mu_) {
+  void Issue(uint64_t index, Clock::time_point intended) {
     auto* call = new Call;
     call->intended = intended;
     double deadline_ms = options_.deadline_ms;
@@ -140,7 +141,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   }
 
   // Sends the next attempt of `call` under its deadline.
-  void Send(Call* call) ABSL_LOCKS_EXCLUDED(mu_) {
+  void Send(Call* call) {
     ++call->attempts;
     call->ctx = std::make_unique<grpc::ClientContext>();
     call->ctx->set_deadline(call->deadline);
@@ -166,20 +167,20 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
 
   // Schedules the next attempt when `status` is a refusal worth retrying and the call's deadline
   // leaves time after the backoff; false when the call is over.
-  bool MaybeRetry(Call* call, const grpc::Status& status) ABSL_LOCKS_EXCLUDED(mu_) {
+  bool MaybeRetry(Call* call, const grpc::Status& status) {
     if (!Retryable(status.error_code()) || call->attempts >= options_.max_attempts) return false;
     const double base_ms = std::min(
         kRetryMaxBackoffMs, kRetryFirstBackoffMs * std::pow(2.0, std::min(call->attempts - 1, 20)));
     double factor = 0.5;
     {
-      absl::MutexLock lock(&mu_);
+      std::lock_guard lock(mu_);
       factor = std::uniform_real_distribution<double>(0.5, 1.0)(rng_);
       ++retries_;
     }
     const auto at = std::chrono::system_clock::now() +
                     std::chrono::microseconds(static_cast<int64_t>(base_ms * factor * 1e3));
     if (at >= call->deadline) {
-      absl::MutexLock lock(&mu_);
+      std::lock_guard lock(mu_);
       --retries_;
       return false;
     }
@@ -188,7 +189,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     return true;
   }
 
-  void OnDone(Call* call, grpc::Status status) ABSL_LOCKS_EXCLUDED(mu_) {
+  void OnDone(Call* call, grpc::Status status) {
     if (MaybeRetry(call, status)) return;
     const Clock::time_point now = Clock::now();
     CallRecord r;
@@ -208,10 +209,11 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     bool again = false;
     uint64_t next = 0;
     {
-      absl::MutexLock lock(&mu_);
+      std::lock_guard lock(mu_);
       records_.push_back(std::move(r));
       last_done_ = now;
       --outstanding_;
+      changed_.notify_all();
       if (options_.rate_rps <= 0 && MayIssueLocked(now)) {
         next = issued_++;
         ++outstanding_;
@@ -221,10 +223,10 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     if (again) Issue(next, Clock::now());
   }
 
-  void ProgressLoop() ABSL_LOCKS_EXCLUDED(mu_) {
+  void ProgressLoop() {
     const bool tty = isatty(STDERR_FILENO) != 0;
-    absl::MutexLock lock(&mu_);
-    while (!mu_.AwaitWithTimeout(absl::Condition(&finished_), absl::Milliseconds(500))) {
+    std::unique_lock lock(mu_);
+    while (!changed_.wait_for(lock, std::chrono::milliseconds(500), [this] { return finished_; })) {
       const double t = MsBetween(start_, Clock::now()) / 1e3;
       uint64_t errors = skipped_;
       for (const CallRecord& r : records_) errors += r.code != grpc::StatusCode::OK;
@@ -237,7 +239,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     if (tty) std::fprintf(stderr, "\n");
   }
 
-  LoadReport ReportLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  LoadReport ReportLocked() {
     LoadReport rep;
     rep.records = std::move(records_);
     rep.count = rep.records.size();
@@ -274,16 +276,19 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   const LoadOptions& options_;
   Clock::time_point start_, end_;
 
-  absl::Mutex mu_;
-  uint64_t issued_ ABSL_GUARDED_BY(mu_) = 0;
-  uint64_t outstanding_ ABSL_GUARDED_BY(mu_) = 0;
-  uint64_t skipped_ ABSL_GUARDED_BY(mu_) = 0;
-  uint64_t retries_ ABSL_GUARDED_BY(mu_) = 0;
-  std::mt19937_64 rng_ ABSL_GUARDED_BY(mu_){std::random_device{}()};  // backoff jitter
-  bool dispatch_done_ ABSL_GUARDED_BY(mu_) = false;
-  bool finished_ ABSL_GUARDED_BY(mu_) = false;
-  Clock::time_point last_done_ ABSL_GUARDED_BY(mu_);
-  std::vector<CallRecord> records_ ABSL_GUARDED_BY(mu_);
+  // mu_ guards the members below; changed_ is notified when outstanding_, dispatch_done_ or
+  // finished_ changes.
+  std::mutex mu_;
+  std::condition_variable changed_;
+  uint64_t issued_ = 0;
+  uint64_t outstanding_ = 0;
+  uint64_t skipped_ = 0;
+  uint64_t retries_ = 0;
+  std::mt19937_64 rng_{std::random_device{}()};  // backoff jitter
+  bool dispatch_done_ = false;
+  bool finished_ = false;
+  Clock::time_point last_done_;
+  std::vector<CallRecord> records_;
 };
 
 // The summary's min, mean, p50, p90, p95, p99, p999 and max, each key with `suffix`, into `json`.
