@@ -164,7 +164,7 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
   }
   const std::pair<double, double> key{goal_x_m, goal_y_m};
   {
-    absl::MutexLock lock(&cache_mu_);
+    std::lock_guard lock(cache_mu_);
     for (auto it = cache_.begin(); it != cache_.end(); ++it) {
       if (it->first == key) {
         cache_.splice(cache_.begin(), cache_, it);
@@ -173,7 +173,7 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
     }
   }
   std::shared_ptr<const AttractiveField> field = Compute(goal_x_m, goal_y_m);
-  absl::MutexLock lock(&cache_mu_);
+  std::lock_guard lock(cache_mu_);
   for (const auto& entry : cache_) {
     if (entry.first == key) return entry.second;  // another thread was faster
   }

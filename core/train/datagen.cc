@@ -6,11 +6,10 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numbers>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_format.h"
-#include "absl/synchronization/mutex.h"
 #include "core/train/parallel.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/learn/random.h"
@@ -486,7 +485,7 @@ class PhaseProgress {
       : progress_(progress), tasks_(2.0 * origins) {}
   void TaskDone() {
     if (!progress_) return;
-    absl::MutexLock lock(&mu_);
+    std::lock_guard lock(mu_);
     ++done_;
     progress_(static_cast<double>(done_) / tasks_);
   }
@@ -494,8 +493,8 @@ class PhaseProgress {
  private:
   const std::function<void(double)>& progress_;
   const double tasks_;
-  absl::Mutex mu_;
-  int done_ ABSL_GUARDED_BY(mu_) = 0;
+  std::mutex mu_;
+  int done_ = 0;  // guarded by mu_
 };
 
 // What each origin's two phases produced.

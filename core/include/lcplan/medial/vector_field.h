@@ -24,12 +24,11 @@
 #include <cstdint>
 #include <list>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
-#include "absl/synchronization/mutex.h"
 #include "lcplan/dynamics/dynamics.h"
 #include "lcplan/map/distance_field.h"
 #include "lcplan/map/grid_map.h"
@@ -181,10 +180,10 @@ class VectorFields {
   std::vector<uint32_t> bucket_offsets_;
   std::vector<uint32_t> bucket_nodes_;
 
-  mutable absl::Mutex cache_mu_;
-  // Most recent first: ((goal x, goal y), field).
+  mutable std::mutex cache_mu_;
+  // Most recent first: ((goal x, goal y), field). Guarded by cache_mu_.
   mutable std::list<std::pair<std::pair<double, double>, std::shared_ptr<const AttractiveField>>>
-      cache_ ABSL_GUARDED_BY(cache_mu_);
+      cache_;
 };
 
 }  // namespace lcplan::medial
