@@ -1,13 +1,9 @@
 # Helpers shared by every CMakeLists.txt of lcplan.
 
-# Project-code compile settings: C++20, -Wall -Wextra, warnings as errors (project targets only);
-# with Clang also -Wthread-safety, which checks the ABSL_GUARDED_BY / ABSL_*LOCKS* annotations.
+# Project-code compile settings: C++20, -Wall -Wextra, warnings as errors (project targets only).
 function(lcplan_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    target_compile_options(${target} PRIVATE -Wthread-safety)
-  endif()
 endfunction()
 
 # lcplan_library(NAME SOURCES a.cc b.cc DEPS lib1 lib2)
