@@ -45,31 +45,43 @@ std::shared_ptr<const bundle::Bundle> CupBundle() {
   return *bundle;
 }
 
+// The cup with the shipped model `model` (first_order, second_order) and its robot.
+void CupWorld(const char* model, PlanWorld* world) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  auto controller =
+      learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + model + ".lcm");
+  ASSERT_TRUE(controller.ok()) << controller.status();
+  world->bundle = CupBundle();
+  world->controller = *controller;
+  world->robot = (*controller)->robot();
+}
+
+// From the open side, left of the cup, to just behind its bottom; ends at the first solution or
+// after `iterations`.
+PlanQuery CupQuery(const char* planner, int seed, std::uint64_t iterations) {
+  PlanQuery q;
+  q.planner = planner;
+  q.start = {3.0, 8.0, 0.0};
+  q.goal.x_m = 21.5;
+  q.goal.y_m = 8.0;
+  q.budget_ms = 60000;  // the iteration cap decides, not the clock
+  q.max_iterations = iterations;
+  q.stop_at_first_solution = true;
+  q.seed = static_cast<std::uint64_t>(seed);
+  return q;
+}
+
 class DeadEnd : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(DeadEnd, DirtMaGetsAroundTheCup) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  auto controller =
-      learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + GetParam() + ".lcm");
-  ASSERT_TRUE(controller.ok()) << controller.status();
   PlanWorld world;
-  world.bundle = CupBundle();
-  world.controller = *controller;
-  world.robot = (*controller)->robot();
+  ASSERT_NO_FATAL_FAILURE(CupWorld(GetParam(), &world));
   constexpr int kSeeds = 10;
   constexpr std::uint64_t kIterations = 3000;
   int solved = 0;
   std::vector<std::string> failures;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    PlanQuery q;
-    q.planner = "dirt_ma";
-    q.start = {3.0, 8.0, 0.0};
-    q.goal.x_m = 21.5;
-    q.goal.y_m = 8.0;
-    q.budget_ms = 60000;  // the iteration cap decides, not the clock
-    q.max_iterations = kIterations;
-    q.stop_at_first_solution = true;
-    q.seed = static_cast<std::uint64_t>(seed);
+    const PlanQuery q = CupQuery("dirt_ma", seed, kIterations);
     absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
     ASSERT_TRUE(valid.ok()) << valid.status();
     const PlanResult r = Plan(world, *valid, nullptr, nullptr);
@@ -88,30 +100,16 @@ TEST_P(DeadEnd, DirtMaGetsAroundTheCup) {
 // trajectory also checks the bound's contract: from each state, the rest of the trajectory is at
 // least LowerBoundM long.
 TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  auto controller =
-      learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + GetParam() + ".lcm");
-  ASSERT_TRUE(controller.ok()) << controller.status();
   PlanWorld world;
-  world.bundle = CupBundle();
-  world.controller = *controller;
-  world.robot = (*controller)->robot();
+  ASSERT_NO_FATAL_FAILURE(CupWorld(GetParam(), &world));
   constexpr int kSeeds = 40;
   constexpr std::uint64_t kIterations = 6000;
   int solved[2] = {0, 0};
   std::vector<double> first_iterations[2];
   for (int with_map = 0; with_map <= 1; ++with_map) {
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      PlanQuery q;
-      q.planner = "dirt_rand";
+      PlanQuery q = CupQuery("dirt_rand", seed, kIterations);
       q.params["map_heuristic"] = with_map ? "1" : "0";
-      q.start = {3.0, 8.0, 0.0};
-      q.goal.x_m = 21.5;
-      q.goal.y_m = 8.0;
-      q.budget_ms = 60000;  // the iteration cap decides, not the clock
-      q.max_iterations = kIterations;
-      q.stop_at_first_solution = true;
-      q.seed = static_cast<std::uint64_t>(seed);
       absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
       ASSERT_TRUE(valid.ok()) << valid.status();
       const PlanResult r = Plan(world, *valid, nullptr, nullptr);
