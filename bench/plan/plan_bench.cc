@@ -104,6 +104,11 @@ Json RunJson(const Args& a, const std::string& robot, const Run& r) {
   j["elapsed_s"] = s.elapsed_s;
   j["iterations_per_s"] = ips;
   j["improvements"] = s.cost_trace.size();
+  // The anytime curve: [iteration, time_s, cost_s] of every improvement. With an iteration cap the
+  // run is deterministic, so a longer run's curve also gives every shorter cap's cost.
+  Json trace = Json::array();
+  for (const CostSample& c : s.cost_trace) trace.push_back({c.iteration, c.time_s, c.cost_s});
+  j["cost_trace"] = trace;
   j["goal_distance_m"] = s.goal_distance_m;
   j["straight_line_bound_s"] = s.straight_line_bound_s;
   j["lower_bound_s"] = r.problem.lower_bound_s;
