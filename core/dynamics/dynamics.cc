@@ -91,16 +91,16 @@ State Robot::Propagate(const State& start, const Control& control, int steps,
   }
   Trig trig{std::sin(s.theta), std::cos(s.theta)};
   for (int i = 0; i < steps; ++i) {
-    s = system_ == System::kFirstOrder ? StepFirstOrder(s, u, &trig) : StepSecondOrder(s, u);
+    s = system_ == System::kFirstOrder ? StepFirstOrder(s, u, &trig) : StepSecondOrder(s, u, &trig);
     if (trajectory != nullptr) trajectory->push_back(s);
   }
   return s;
 }
 
 State Robot::Step(const State& s, const Control& u) const {
-  if (system_ == System::kSecondOrder) return StepSecondOrder(s, u);
   Trig trig{std::sin(s.theta), std::cos(s.theta)};
-  return StepFirstOrder(s, u, &trig);
+  return system_ == System::kFirstOrder ? StepFirstOrder(s, u, &trig)
+                                        : StepSecondOrder(s, u, &trig);
 }
 
 // Closed form: constant v and omega over the step, so the body moves on a straight line or a
@@ -132,8 +132,11 @@ State Robot::StepFirstOrder(const State& s, const Control& u, Trig* trig) const 
 
 // Wheel speeds are integrated exactly (linear, then clamped), theta exactly (the integral of a
 // piecewise-linear omega), and x, y with RK4 over each piece between saturation kinks. The
-// position ODE's right-hand side depends on time only, so RK4 is Simpson's rule here.
-State Robot::StepSecondOrder(const State& s, const Control& u) const {
+// position ODE's right-hand side depends on time only, so RK4 is Simpson's rule here. `trig` as in
+// StepFirstOrder: sin/cos of s.theta on entry, of the returned (wrapped) theta on exit. A piece's
+// end values serve as the next piece's (and, unless theta wrapped, the next step's) start values,
+// so a step costs two sin/cos pairs instead of three, with the same results as evaluating each.
+State Robot::StepSecondOrder(const State& s, const Control& u, Trig* trig) const {
   const double h = timing_.step_s;
   const double vmax = wheel_speed_max_mps_;
   const double vl0 = std::clamp(s.v_left, -vmax, vmax);
@@ -143,6 +146,7 @@ State Robot::StepSecondOrder(const State& s, const Control& u) const {
   std::sort(cuts.begin(), cuts.end());
 
   double x = s.x, y = s.y, theta = s.theta;
+  Trig at = *trig;  // of theta, the start of the current piece
   for (size_t i = 0; i + 1 < cuts.size(); ++i) {
     const double t0 = cuts[i];
     const double dt = cuts[i + 1] - t0;
@@ -157,10 +161,14 @@ State Robot::StepSecondOrder(const State& s, const Control& u) const {
     const double w_slope = (w_b - w_a) / dt;
     auto theta_at = [&](double tau) { return theta + w_a * tau + 0.5 * w_slope * tau * tau; };
     const double v_m = 0.5 * (v_a + v_b);
-    const double th_m = theta_at(0.5 * dt), th_b = theta_at(dt);
-    x += dt / 6.0 * (v_a * std::cos(theta) + 4.0 * v_m * std::cos(th_m) + v_b * std::cos(th_b));
-    y += dt / 6.0 * (v_a * std::sin(theta) + 4.0 * v_m * std::sin(th_m) + v_b * std::sin(th_b));
+    const double th_m = theta_at(0.5 * dt);
+    const double th_b = theta_at(dt);
+    const Trig mid{std::sin(th_m), std::cos(th_m)};
+    const Trig end{std::sin(th_b), std::cos(th_b)};
+    x += dt / 6.0 * (v_a * at.cos + 4.0 * v_m * mid.cos + v_b * end.cos);
+    y += dt / 6.0 * (v_a * at.sin + 4.0 * v_m * mid.sin + v_b * end.sin);
     theta = th_b;
+    at = end;
   }
   State next;
   next.x = x;
@@ -168,15 +176,23 @@ State Robot::StepSecondOrder(const State& s, const Control& u) const {
   next.theta = WrapAngle(theta);
   next.v_left = ClampedSpeed(vl0, u.left, h, vmax);
   next.v_right = ClampedSpeed(vr0, u.right, h, vmax);
+  *trig = next.theta == theta ? at : Trig{std::sin(next.theta), std::cos(next.theta)};
   return next;
 }
 
-double DistanceE(const State& a, const State& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+// sqrt of the sum of squares, not std::hypot: these run in the planners' inner loops, where
+// hypot's overflow-safe path took a fifth of DIRT's time; metres and m/s never come near
+// overflow, and the two differ by at most an ulp.
+double DistanceE(const State& a, const State& b) {
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 double DistanceR(const State& a, const State& b) { return std::abs(WrapAngle(a.theta - b.theta)); }
 
 double DistanceV(const State& a, const State& b) {
-  return std::hypot(a.v_left - b.v_left, a.v_right - b.v_right);
+  const double dl = a.v_left - b.v_left, dr = a.v_right - b.v_right;
+  return std::sqrt(dl * dl + dr * dr);
 }
 
 Epsilon PaperEpsilon(const Robot& robot) {

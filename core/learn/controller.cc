@@ -593,8 +593,9 @@ dynamics::State Controller::NearestReachable(const dynamics::State& from,
   double best_cost = std::numeric_limits<double>::infinity();
   for (int k = 0; k < count; ++k) {
     const float* q = e + 5 * k;
+    const double qx = q[0] - tx, qy = q[1] - ty;
     const double cost =
-        std::hypot(q[0] - tx, q[1] - ty) * inv_e + std::abs(dynamics::WrapAngle(q[2] - tt)) * inv_r;
+        std::sqrt(qx * qx + qy * qy) * inv_e + std::abs(dynamics::WrapAngle(q[2] - tt)) * inv_r;
     if (cost < best_cost) {
       best_cost = cost;
       best = k;

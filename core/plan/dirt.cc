@@ -83,10 +83,11 @@ class Grid {
   void Within(double x, double y, double radius_m, std::vector<Node*>* out) const {
     const int cx0 = Cx(x - radius_m), cx1 = Cx(x + radius_m);
     const int cy0 = Cy(y - radius_m), cy1 = Cy(y + radius_m);
+    const double radius2 = radius_m * radius_m;
     for (int cy = cy0; cy <= cy1; ++cy) {
       for (int cx = cx0; cx <= cx1; ++cx) {
         for (Node* n : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
-          if (std::hypot(n->x.x - x, n->x.y - y) <= radius_m) out->push_back(n);
+          if (Distance2(n, x, y) <= radius2) out->push_back(n);
         }
       }
     }
@@ -97,7 +98,7 @@ class Grid {
     if (size_ == 0) return nullptr;
     const int cx = Cx(x), cy = Cy(y);
     Node* best = nullptr;
-    double best_d = kInf;
+    double best_d2 = kInf;
     for (int k = 0; k <= std::max(nx_, ny_); ++k) {
       for (int yy = cy - k; yy <= cy + k; ++yy) {
         if (yy < 0 || yy >= ny_) continue;
@@ -105,20 +106,25 @@ class Grid {
         for (int xx = cx - k; xx <= cx + k; xx += (edge_row || k == 0) ? 1 : 2 * k) {
           if (xx < 0 || xx >= nx_) continue;
           for (Node* n : cells_[static_cast<std::size_t>(yy) * nx_ + xx]) {
-            const double d = std::hypot(n->x.x - x, n->x.y - y);
-            if (d < best_d) {
-              best_d = d;
+            const double d2 = Distance2(n, x, y);
+            if (d2 < best_d2) {
+              best_d2 = d2;
               best = n;
             }
           }
         }
       }
-      if (best != nullptr && best_d <= k * kGridCellM) break;
+      if (best != nullptr && best_d2 <= (k * kGridCellM) * (k * kGridCellM)) break;
     }
     return best;
   }
 
  private:
+  // Squared planar distance from n to (x, y), m^2 (no square root in the inner loops).
+  static double Distance2(const Node* n, double x, double y) {
+    const double dx = n->x.x - x, dy = n->x.y - y;
+    return dx * dx + dy * dy;
+  }
   int Cx(double x) const {
     return std::clamp(static_cast<int>(std::floor((x - x0_) / kGridCellM)), 0, nx_ - 1);
   }

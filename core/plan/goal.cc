@@ -8,8 +8,16 @@
 namespace lcplan::plan {
 namespace ob = ompl::base;
 
+namespace {
+// Distance from s to the goal position, metres (called for every candidate edge: no std::hypot).
+double GoalDistanceM(const GoalSpec& goal, const dynamics::State& s) {
+  const double dx = s.x - goal.x_m, dy = s.y - goal.y_m;
+  return std::sqrt(dx * dx + dy * dy);
+}
+}  // namespace
+
 bool GoalSatisfied(const GoalSpec& goal, const dynamics::State& s, double* distance_m) {
-  const double d = std::hypot(s.x - goal.x_m, s.y - goal.y_m);
+  const double d = GoalDistanceM(goal, s);
   if (distance_m != nullptr) *distance_m = d;
   if (!(d < goal.tolerance_m)) return false;
   if (goal.theta_rad.has_value() &&
@@ -26,14 +34,13 @@ bool GoalSatisfied(const GoalSpec& goal, const dynamics::State& s, double* dista
 
 double StraightLineBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
                           const dynamics::State& s) {
-  const double d = std::hypot(s.x - goal.x_m, s.y - goal.y_m);
+  const double d = GoalDistanceM(goal, s);
   return std::max(0.0, d - goal.tolerance_m) / robot.max_speed_mps();
 }
 
 double SpeedAwareBoundS(const dynamics::Robot& robot, const GoalSpec& goal,
                         const dynamics::State& s, double path_lower_bound_m) {
-  const double d = std::max(
-      {0.0, std::hypot(s.x - goal.x_m, s.y - goal.y_m) - goal.tolerance_m, path_lower_bound_m});
+  const double d = std::max({0.0, GoalDistanceM(goal, s) - goal.tolerance_m, path_lower_bound_m});
   if (std::isinf(d)) return d;
   const double v_max = robot.max_speed_mps();
   const double a = robot.wheel_accel_max_mps2();
@@ -75,7 +82,7 @@ bool SpecGoal::isSatisfied(const ob::State* st, double* distance) const {
 
 double SpecGoal::distanceGoal(const ob::State* st) const {
   const dynamics::State s = dynamics::FromOmpl(robot_, st);
-  return std::hypot(s.x - spec_.x_m, s.y - spec_.y_m);
+  return GoalDistanceM(spec_, s);
 }
 
 void SpecGoal::sampleGoal(ob::State* st) const {

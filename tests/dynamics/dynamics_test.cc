@@ -116,6 +116,28 @@ TEST(SecondOrderTest, PropagationComposesBitForBit) {
   }
 }
 
+// Propagate carries a step's end sin/cos into the next step; where theta wraps at +-pi it must
+// start the next step from the wrapped angle's, exactly as a fresh Step from the stored state does.
+TEST(SecondOrderTest, StepByStepEqualsPropagateThroughHeadingWraps) {
+  const Robot robot{SecondOrderParams{}};
+  // Turning on the spot at up to 2.3 rad/s, then with saturating and reversing wheels: the
+  // heading crosses +-pi several times within 50 steps.
+  for (const auto& [s0, u] : {std::pair{State{1, 2, 3.0, -0.5, 0.5}, Control{-0.2, 0.2}},
+                              std::pair{State{-4, 1, -3.1, 0.7, -0.6}, Control{0.2, -0.2}},
+                              std::pair{State{0, 0, 2.9, 0.1, 0.7}, Control{-0.2, -0.05}}}) {
+    std::vector<State> traj;
+    robot.Propagate(s0, u, 50, &traj);
+    int wraps = 0;
+    State s = s0;
+    for (int i = 1; i <= 50; ++i) {
+      s = robot.Step(s, u);
+      EXPECT_TRUE(BitIdentical(s, traj[i])) << "step " << i;
+      if (std::abs(traj[i].theta - traj[i - 1].theta) > kPi) ++wraps;
+    }
+    EXPECT_GE(wraps, 1);
+  }
+}
+
 TEST(SecondOrderTest, WheelSpeedsClampAtBounds) {
   const Robot robot{SecondOrderParams{}};
   std::vector<State> traj;

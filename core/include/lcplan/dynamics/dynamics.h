@@ -110,7 +110,7 @@ class Robot {
     double cos;
   };
   State StepFirstOrder(const State& s, const Control& u, Trig* trig) const;
-  State StepSecondOrder(const State& s, const Control& u) const;
+  State StepSecondOrder(const State& s, const Control& u, Trig* trig) const;
 
   System system_;
   double track_width_m_;
