@@ -1,6 +1,8 @@
 // Replays a fuzz target's corpus without libFuzzer: calls LLVMFuzzerTestOneInput once per file.
 // Arguments: files, or directories whose regular files (not recursively) are all inputs. A target
-// that finds something wrong aborts, which fails the run. Exit 1 when no input was found.
+// that finds something wrong aborts, which fails the run. Exit 1 when no input was found. A target
+// that starts threads defines LcplanFuzzReplayDone to stop them; it is called before main returns,
+// so that no static destructor runs while such a thread lives.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -11,8 +13,13 @@
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
+extern "C" void LcplanFuzzReplayDone() __attribute__((weak));
 
 namespace {
+
+void Done() {
+  if (LcplanFuzzReplayDone != nullptr) LcplanFuzzReplayDone();
+}
 
 void RunFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -34,6 +41,7 @@ int main(int argc, char** argv) {
       files.push_back(arg);
     } else {
       std::fprintf(stderr, "replay: %s is neither a file nor a directory\n", argv[i]);
+      Done();
       return 1;
     }
     for (const auto& f : files) {
@@ -41,6 +49,7 @@ int main(int argc, char** argv) {
       ++inputs;
     }
   }
+  Done();
   std::printf("replay: %d inputs, no failure\n", inputs);
   return inputs > 0 ? 0 : 1;
 }

@@ -50,8 +50,15 @@ class Servers {
   std::vector<std::unique_ptr<v1::Planner::Stub>> stubs_;
 };
 
+// The servers, built on first use; under libFuzzer they live until exit (it never returns).
+Servers*& ServersSlot() {
+  static Servers* servers = nullptr;
+  return servers;
+}
+
 Servers& TheServers() {
-  static Servers* servers = new Servers();  // lives until exit: the fuzzer never returns
+  Servers*& servers = ServersSlot();
+  if (servers == nullptr) servers = new Servers();
   return *servers;
 }
 
@@ -147,6 +154,12 @@ void RunInput(const std::uint8_t* data, std::size_t size) {
   }
   v1::PlanRequest request;
   if (request.ParseFromArray(data + 1, body)) Plan(request, rpc == Rpc::kPlanStream);
+}
+
+void StopServers() {
+  Servers*& servers = ServersSlot();
+  delete servers;
+  servers = nullptr;
 }
 
 std::string EncodeInput(Rpc rpc, const google::protobuf::Message& request) {

@@ -22,9 +22,16 @@ inline constexpr std::uint64_t kMaxIterations = 40;
 inline constexpr double kMaxBudgetMs = 20.0;
 enum class Rpc : std::uint8_t { kPlan = 0, kPlanStream = 1, kPredict = 2 };
 
-// Sends one input through the servers (started on first use; never stopped) and checks the
-// answer; aborts on a status code the RPC must never return or an inconsistent answer.
+// Sends one input through the servers (started on first use) and checks the answer; aborts on a
+// status code the RPC must never return or an inconsistent answer. Not thread-safe: one input at
+// a time.
 void RunInput(const std::uint8_t* data, std::size_t size);
+
+// Stops the servers, if started, and joins their threads (the next input starts them again). A
+// program that returns from main calls it first: static destructors must not run while a worker
+// thread that wrote the objects they free is still alive. libFuzzer never returns and never calls
+// it.
+void StopServers();
 
 // Encodes an input of the format above.
 std::string EncodeInput(Rpc rpc, const google::protobuf::Message& request);

@@ -10,3 +10,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   lcplan::fuzz::RunInput(data, size);
   return 0;
 }
+
+// The replay program's end (replay_main.cc): stop the servers before static destructors run.
+extern "C" void LcplanFuzzReplayDone() { lcplan::fuzz::StopServers(); }
