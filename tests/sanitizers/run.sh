@@ -68,7 +68,7 @@ bundles() {  # bundles SANITIZER DIR
 run_tests() {  # run_tests NAME DIR CTEST_ARGS...
   local name=$1 dir=$2
   shift 2
-  phase "$name" bash -c 'cd "$0" && shift && ctest --output-on-failure --timeout 1200 "$@"' \
+  phase "$name" bash -c 'cd "$0" && ctest --output-on-failure --timeout 1200 "$@"' \
     "$dir" -j "$jobs" "$@"
 }
 
