@@ -2,7 +2,9 @@
 #ifndef LCPLAN_SERVER_BUDGET_H_
 #define LCPLAN_SERVER_BUDGET_H_
 
+#include <array>
 #include <chrono>
+#include <mutex>
 
 namespace lcplan::server {
 
@@ -23,13 +25,45 @@ struct EffectiveBudget {
 // transit just past a step boundary still gets the coarser step. Result: step + 1 ms.
 double TimeoutRoundingMs(double left_ms);
 
-// With left = deadline - now: min(request_ms, max_budget_ms,
-// left - margin_ms - margin_fraction * left - TimeoutRoundingMs(left)). A deadline at or beyond
-// system_clock::time_point::max() (no client deadline) does not limit. REQUIRES: request_ms > 0.
+// With left = deadline - now and usable = left - margin_ms - margin_fraction * left -
+// TimeoutRoundingMs(left): min(request_ms, max_budget_ms, usable - min(lateness_ms, usable / 2)).
+// lateness_ms (>= 0, LatenessTracker::MarginMs) is kept back as well, but never more than half of
+// what the fixed terms leave. A deadline at or beyond system_clock::time_point::max() (no client
+// deadline) does not limit. REQUIRES: request_ms > 0.
 EffectiveBudget ComputeBudget(double request_ms, double max_budget_ms, double margin_ms,
                               std::chrono::system_clock::time_point deadline,
                               std::chrono::system_clock::time_point now,
-                              double margin_fraction = 0.0);
+                              double margin_fraction = 0.0, double lateness_ms = 0.0);
+
+// How late this server's recent plans answered: for each plan that ran until its budget ended,
+// the time from its planned end (when its budget was set, plus the budget) to its answer being
+// handed to gRPC, milliseconds. On a machine whose cores are all busy a worker waits to be
+// scheduled, so plans end several milliseconds after their budget (lcplan-bench-deadline with
+// both cores busy: 5 ms at the median, 23 ms at most), which the fixed margin does not cover at
+// short deadlines. MarginMs is the largest lateness among the last kSamples recorded within the
+// last kWindow: it rises with the first late plan and falls back once late plans stop and their
+// samples age out. Thread-safe.
+class LatenessTracker {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr int kSamples = 32;
+  static constexpr Clock::duration kWindow = std::chrono::seconds(10);
+
+  // Records one plan's lateness at `now` (a negative one, an early answer, counts as 0).
+  void Record(double late_ms, Clock::time_point now);
+  // The largest lateness recorded in the window, 0 when none.
+  double MarginMs(Clock::time_point now) const;
+
+ private:
+  struct Sample {
+    Clock::time_point at;
+    double late_ms = 0.0;
+  };
+  mutable std::mutex mu_;
+  std::array<Sample, kSamples> samples_;  // a ring; the oldest is overwritten
+  int next_ = 0;
+  int count_ = 0;
+};
 
 }  // namespace lcplan::server
 

@@ -55,6 +55,11 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
                  "and this share of the time left, also kept back")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
+  app.add_option("--deadline-lateness-max-ms", o.deadline_lateness_max_ms,
+                 "and how late recent plans answered (the largest of the last 32 in 10 s), at "
+                 "most this much, also kept back, ms; 0: off")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--keepalive-time-ms", o.keepalive_time_ms,
                  "keepalive ping interval to idle clients, ms")
       ->capture_default_str();

@@ -40,6 +40,12 @@ struct ServerOptions {
   // teardown, serialisation, a descheduled worker on a busy machine) grows with the plan.
   // lcplan-bench-deadline measures what is needed.
   double deadline_margin_fraction = 0.02;
+  // And how late this server's recent plans answered (LatenessTracker in budget.h: the largest
+  // lateness of the last 32 plans that ran to their budget, over the last 10 s), at most this
+  // much, milliseconds, and never more than half of what the margins above leave. Near 0 on an
+  // idle machine; with every core busy it keeps a plan's deadline from being eaten by the
+  // milliseconds its worker waits to be scheduled. 0 turns it off.
+  double deadline_lateness_max_ms = 100.0;
   // Keepalive pings to idle clients, and how long to wait for the ack (gRFC A8 / keepalive.md).
   int keepalive_time_ms = 60000;
   int keepalive_timeout_ms = 20000;

@@ -220,14 +220,23 @@ grpc::Status PlannerService::CapacityExhausted() const {
       "all %d planner workers are busy (--max-inflight); retry with backoff", pool_->capacity())));
 }
 
+EffectiveBudget PlannerService::BudgetNow(const grpc::CallbackServerContext& ctx,
+                                          double request_ms) const {
+  const double lateness_ms =
+      std::min(options_.deadline_lateness_max_ms, lateness_.MarginMs(Clock::now()));
+  return ComputeBudget(request_ms, options_.max_budget_ms, options_.deadline_margin_ms,
+                       ctx.deadline(), std::chrono::system_clock::now(),
+                       options_.deadline_margin_fraction, lateness_ms);
+}
+
 void PlannerService::RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const {
-  const EffectiveBudget now = ComputeBudget(
-      job->budget.budget_ms, options_.max_budget_ms, options_.deadline_margin_ms, ctx.deadline(),
-      std::chrono::system_clock::now(), options_.deadline_margin_fraction);
-  // The wait is at most half the budget, so some is left; the guard keeps LimitBudgetMs's
+  const EffectiveBudget now = BudgetNow(ctx, job->budget.budget_ms);
+  // A wait is at most half the budget, so some is left; the guard keeps LimitBudgetMs's
   // precondition should the clock jump.
   if (now.budget_ms >= job->budget.budget_ms || now.budget_ms <= 0.0) return;
   job->budget = {now.budget_ms, BudgetLimit::kDeadline};
+  job->planned_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double, std::milli>(now.budget_ms));
   job->query->LimitBudgetMs(now.budget_ms);
 }
 
@@ -267,8 +276,10 @@ grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, Plan
     if (slot.waited().has_value()) {
       wait_ended();
       metrics_->AdmissionWaited(WaitResult::kAdmitted, absl::ToDoubleSeconds(*slot.waited()));
-      RefreshBudget(ctx, job);
     }
+    // The budget was set when the call arrived; the time until this worker runs (an admission
+    // wait, or milliseconds of scheduling on a busy machine) comes off it.
+    RefreshBudget(ctx, job);
     task(slot);
   };
   const WorkerPool::Submitted submitted = pool_->Submit(std::move(run), std::move(admission));
@@ -319,9 +330,11 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   }
   job->query = *std::move(valid);
   job->samples = *samples;
-  job->budget = ComputeBudget(job->query->query().budget_ms, options_.max_budget_ms,
-                              options_.deadline_margin_ms, ctx.deadline(),
-                              std::chrono::system_clock::now(), options_.deadline_margin_fraction);
+  job->budget = BudgetNow(ctx, job->query->query().budget_ms);
+  job->planned_end =
+      Clock::now() +
+      std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double, std::milli>(std::max(job->budget.budget_ms, 0.0)));
   if (job->budget.budget_ms <= 0.0) {
     metrics_->Rejected(RejectReason::kDeadline);
     return ToGrpcStatus(absl::DeadlineExceededError(absl::StrFormat(
@@ -360,6 +373,12 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
       result.outcome == plan::Outcome::kExactSolution ? std::optional<double>(result.stats.cost_s)
                                                       : std::nullopt);
   metrics_->inflight_plans().Decrement();
+  // Only a plan that ran until its budget ended says how late answers come; one that stopped
+  // early (an iteration cap, its first solution, a cancel) answers before its planned end.
+  if (result.stats.elapsed_s * 1e3 >= job.budget.budget_ms) {
+    const Clock::time_point now = Clock::now();
+    lateness_.Record(std::chrono::duration<double, std::milli>(now - job.planned_end).count(), now);
+  }
   return ToGrpcStatus(status);
 }
 

@@ -36,6 +36,7 @@ struct PlanJob {
   plan::PlanWorld world;
   std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the effective budget
   EffectiveBudget budget;
+  std::chrono::steady_clock::time_point planned_end;  // when `budget` was set, plus the budget
   SamplePeriod samples;  // the request's sample_period_s, checked by Prepare
   std::chrono::steady_clock::time_point received;
 };
@@ -102,7 +103,10 @@ class PlannerService final : public v1::Planner::CallbackService {
  private:
   grpc::Status Unavailable() const;
   grpc::Status CapacityExhausted() const;
-  // After an admission wait: lowers job's budget to what the deadline of `ctx` leaves now.
+  // The effective budget of a plan of request_ms whose call has the deadline of `ctx`, now.
+  EffectiveBudget BudgetNow(const grpc::CallbackServerContext& ctx, double request_ms) const;
+  // As a worker starts the plan (after an admission wait, or the hand-over to the worker): lowers
+  // job's budget to what the deadline of `ctx` leaves now.
   void RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const;
   grpc::Status DoPredict(const v1::PredictRequest& request, v1::PredictResponse* response);
   std::string NewRequestId();
@@ -115,6 +119,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   std::atomic<bool> draining_{false};
   std::atomic<bool> cancel_all_{false};
   std::atomic<std::uint64_t> counter_{0};
+  LatenessTracker lateness_;      // of plans that ran to their budget (RunPlan records them)
   const std::uint64_t instance_;  // random per process: request ids and seeds differ per run
 };
 

@@ -6,8 +6,10 @@
 // cores busy). Prints one JSON line: per condition and deadline the calls, OK answers, misses (not
 // OK, or the answer after the deadline), p50/p99/max of (answer time - deadline) (negative: early),
 // the largest amount by which the server's view of the deadline exceeded the client's (derived from
-// the effective budget; TimeoutRoundingMs in server/budget.h is what the server allows for it) and
-// p99 of the time from the planner's stop to the answer.
+// the effective budget; TimeoutRoundingMs in server/budget.h is what the server allows for it;
+// the server also keeps back its recent lateness, which this derivation cannot see, so on a busy
+// machine it reads low by up to that much) and p99 of the time from the planner's stop to the
+// answer.
 #include <algorithm>
 #include <atomic>
 #include <chrono>

@@ -265,6 +265,57 @@ TEST(BudgetTest, DeadlineInsideMarginLeavesNothing) {
   EXPECT_LE(ComputeBudget(100, 1000, 10, kNow - milliseconds(5), kNow).budget_ms, 0.0);
 }
 
+TEST(BudgetTest, RecentLatenessComesOffTheDeadlineTermOnly) {
+  // 50 ms left: 50 - 10 - 2 ms rounding = 38 ms usable, less 15 ms of recent lateness.
+  const auto deadline = kNow + milliseconds(50);
+  EffectiveBudget b = ComputeBudget(60000, 60000, 10, deadline, kNow, 0.0, 15.0);
+  EXPECT_EQ(b.limit, BudgetLimit::kDeadline);
+  EXPECT_NEAR(b.budget_ms, 38 - 15, 1e-6);
+  // Never more than half of what the fixed terms leave, and an early answer (< 0) adds nothing.
+  EXPECT_NEAR(ComputeBudget(60000, 60000, 10, deadline, kNow, 0.0, 30.0).budget_ms, 19, 1e-6);
+  EXPECT_NEAR(ComputeBudget(60000, 60000, 10, deadline, kNow, 0.0, -5.0).budget_ms, 38, 1e-6);
+  // A budget the request or the server sets is untouched: lateness only guards the deadline.
+  b = ComputeBudget(20, 60000, 10, deadline, kNow, 0.0, 15.0);
+  EXPECT_EQ(b.limit, BudgetLimit::kRequest);
+  EXPECT_DOUBLE_EQ(b.budget_ms, 20);
+  b = ComputeBudget(500, 1000, 10, std::chrono::system_clock::time_point::max(), kNow, 0.0, 15.0);
+  EXPECT_DOUBLE_EQ(b.budget_ms, 500);
+}
+
+TEST(LatenessTrackerTest, MarginIsTheLargestRecentLateness) {
+  using Clock = LatenessTracker::Clock;
+  const Clock::time_point t0 = Clock::now();
+  LatenessTracker tracker;
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0), 0.0);
+  tracker.Record(3.0, t0);
+  tracker.Record(12.5, t0 + milliseconds(1));
+  tracker.Record(-4.0, t0 + milliseconds(2));  // early: counts as 0
+  tracker.Record(5.0, t0 + milliseconds(3));
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0 + milliseconds(4)), 12.5);
+}
+
+TEST(LatenessTrackerTest, OldSamplesAgeOutOfTheWindow) {
+  using Clock = LatenessTracker::Clock;
+  const Clock::time_point t0 = Clock::now();
+  LatenessTracker tracker;
+  tracker.Record(20.0, t0);
+  tracker.Record(4.0, t0 + LatenessTracker::kWindow / 2);
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0 + LatenessTracker::kWindow), 20.0);
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0 + LatenessTracker::kWindow + milliseconds(1)), 4.0);
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0 + 2 * LatenessTracker::kWindow), 0.0);
+}
+
+TEST(LatenessTrackerTest, OnlyTheLastSamplesCount) {
+  using Clock = LatenessTracker::Clock;
+  const Clock::time_point t0 = Clock::now();
+  LatenessTracker tracker;
+  tracker.Record(30.0, t0);
+  for (int i = 1; i <= LatenessTracker::kSamples - 1; ++i) tracker.Record(1.0, t0);
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0), 30.0);
+  tracker.Record(2.0, t0);  // overwrites the 30 ms sample, the oldest
+  EXPECT_DOUBLE_EQ(tracker.MarginMs(t0), 2.0);
+}
+
 TEST(StatusTest, CodesAndMessagesCarryOver) {
   EXPECT_TRUE(ToGrpcStatus(absl::OkStatus()).ok());
   const grpc::Status s = ToGrpcStatus(absl::InvalidArgumentError("start.x_m is NaN"));
