@@ -2,9 +2,12 @@
 // the bytes. A refusal names what is wrong (a non-empty error); an accepted config is complete
 // (maps, robots, planners, seeds and problems for every map), its canonical JSON is valid JSON,
 // and it expands to exactly robots x maps x problems x seeds x blossom sizes runs (checked when
-// that product is at most kMaxExpandedRuns). problems_file resolves against bench/experiments, so
-// the seeds' problems.yaml is found. Seeds: bench/experiments/*.yaml and
-// tests/fuzz/corpus/experiment-config.
+// that product is at most kMaxExpandedRuns). problems_file resolves against
+// tests/fuzz/client/experiment_config, whose problems.yaml has the maps and problem counts of
+// bench/experiments/problems.yaml in a quarter of the text: that file is no fuzzed input but was
+// parsed again on every execution naming it, which took about 60 % of the target's time on its
+// corpus (the shipped problems.yaml is itself a seed, so its text is still fuzzed). Seeds:
+// bench/experiments/*.yaml and tests/fuzz/corpus/experiment-config.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -58,7 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   ex::ExperimentConfig config;
   std::string error;
-  if (ex::ParseConfig(text, LCPLAN_SOURCE_DIR "/bench/experiments", &config, &error)) {
+  if (ex::ParseConfig(text, LCPLAN_SOURCE_DIR "/tests/fuzz/client/experiment_config", &config,
+                      &error)) {
     CheckAccepted(config);
   } else if (error.empty()) {
     Fail("refused without an error message");

@@ -1,4 +1,4 @@
-# problems from bench/experiments/problems.yaml (the fuzzer resolves problems_file there)
+# problems_file resolves against tests/fuzz/client/experiment_config in the fuzzer
 maps: [Berlin_1_512]
 robots: [second_order]
 planners: [rrt, {name: dirt_lc, blossom: 8}]
