@@ -17,6 +17,12 @@ for f in "$build_dir"/fuzz/lcplan-fuzz-*; do
 done
 [ ${#fuzzers[@]} -gt 0 ] || { echo "fuzz: no fuzz targets in $build_dir/fuzz" >&2; exit 1; }
 mkdir -p "$build_dir/fuzz/artifacts"
+# AddressSanitizer's allocator is most of a target's cost when the code under test allocates per
+# token (yaml-cpp: lcplan-fuzz-experiment-config's CPU time per input fell 1.7x with these): a 16 MB
+# quarantine instead of 256 MB (a freed block still outlives many executions' allocations, so a
+# use after free within one is caught), allocation stacks of 5 frames in a report (replaying the
+# reproducer shows them whole), and no 0xbe fill of new blocks (ASan never reports that memory).
+export ASAN_OPTIONS="${ASAN_OPTIONS:-quarantine_size_mb=16:malloc_context_size=5:max_malloc_fill_size=0}"
 summary=()
 for fuzzer in "${fuzzers[@]}"; do
   name=$(basename "$fuzzer")
