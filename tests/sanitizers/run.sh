@@ -93,7 +93,8 @@ run_thread() {
   configure thread "$dir"
   # shellcheck disable=SC2046
   phase "thread build" cmake --build "$dir" -j "$jobs" --target \
-    $(suite_targets "$dir" "$tsan_suites") client_e2e_test lcplan lcplan-fuzz-request-path-replay
+    $(suite_targets "$dir" "$tsan_suites") client_e2e_test lcplan lcplan-prep \
+    lcplan-fuzz-request-path-replay
   bundles thread "$dir"
   run_tests "thread tests ($tsan_suites)" "$dir" -L "^($tsan_suites)\$"
   run_tests "thread tests (load, request path)" "$dir" -R "$tsan_extra_regex"
