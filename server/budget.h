@@ -36,7 +36,7 @@ EffectiveBudget ComputeBudget(double request_ms, double max_budget_ms, double ma
                               double margin_fraction = 0.0, double lateness_ms = 0.0);
 
 // How late this server's recent plans answered: for each plan that ran until its budget ended,
-// the time from its planned end (when its budget was set, plus the budget) to its answer being
+// the time from its planned end (when its worker started it, plus its budget) to its answer being
 // handed to gRPC, milliseconds. On a machine whose cores are all busy a worker waits to be
 // scheduled, so plans end several milliseconds after their budget (lcplan-bench-deadline with
 // both cores busy: 5 ms at the median, 23 ms at most), which the fixed margin does not cover at

@@ -233,11 +233,15 @@ void PlannerService::RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJ
   const EffectiveBudget now = BudgetNow(ctx, job->budget.budget_ms);
   // A wait is at most half the budget, so some is left; the guard keeps LimitBudgetMs's
   // precondition should the clock jump.
-  if (now.budget_ms >= job->budget.budget_ms || now.budget_ms <= 0.0) return;
-  job->budget = {now.budget_ms, BudgetLimit::kDeadline};
-  job->planned_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double, std::milli>(now.budget_ms));
-  job->query->LimitBudgetMs(now.budget_ms);
+  if (now.budget_ms < job->budget.budget_ms && now.budget_ms > 0.0) {
+    job->budget = {now.budget_ms, BudgetLimit::kDeadline};
+    job->query->LimitBudgetMs(now.budget_ms);
+  }
+  // The planner starts now: its lateness is measured from here, so that an admission wait of a
+  // call the deadline does not limit is not taken for a late answer.
+  job->planned_end =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double, std::milli>(job->budget.budget_ms));
 }
 
 grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, PlanJob* job,

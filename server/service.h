@@ -36,7 +36,8 @@ struct PlanJob {
   plan::PlanWorld world;
   std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the effective budget
   EffectiveBudget budget;
-  std::chrono::steady_clock::time_point planned_end;  // when `budget` was set, plus the budget
+  // When the plan should end: as its worker starts it (before: as `budget` is set), plus budget.
+  std::chrono::steady_clock::time_point planned_end;
   SamplePeriod samples;  // the request's sample_period_s, checked by Prepare
   std::chrono::steady_clock::time_point received;
 };
@@ -106,7 +107,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   // The effective budget of a plan of request_ms whose call has the deadline of `ctx`, now.
   EffectiveBudget BudgetNow(const grpc::CallbackServerContext& ctx, double request_ms) const;
   // As a worker starts the plan (after an admission wait, or the hand-over to the worker): lowers
-  // job's budget to what the deadline of `ctx` leaves now.
+  // job's budget to what the deadline of `ctx` leaves now, and sets its planned end from now.
   void RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const;
   grpc::Status DoPredict(const v1::PredictRequest& request, v1::PredictResponse* response);
   std::string NewRequestId();
