@@ -335,10 +335,6 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   job->query = *std::move(valid);
   job->samples = *samples;
   job->budget = BudgetNow(ctx, job->query->query().budget_ms);
-  job->planned_end =
-      Clock::now() +
-      std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double, std::milli>(std::max(job->budget.budget_ms, 0.0)));
   if (job->budget.budget_ms <= 0.0) {
     metrics_->Rejected(RejectReason::kDeadline);
     return ToGrpcStatus(absl::DeadlineExceededError(absl::StrFormat(

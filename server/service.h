@@ -36,7 +36,7 @@ struct PlanJob {
   plan::PlanWorld world;
   std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the effective budget
   EffectiveBudget budget;
-  // When the plan should end: as its worker starts it (before: as `budget` is set), plus budget.
+  // When the plan should end: set by RefreshBudget as its worker starts it, plus `budget`.
   std::chrono::steady_clock::time_point planned_end;
   SamplePeriod samples;  // the request's sample_period_s, checked by Prepare
   std::chrono::steady_clock::time_point received;

@@ -80,7 +80,8 @@ def table(runs, robot, checkpoints, column, baseline, unit):
         for cp in checkpoints:
             v = []
             for key, r in runs[(robot, name)].items():
-                a, b = cost_at(r, cp, column), key in ref and cost_at(ref[key], cp, column)
+                a = cost_at(r, cp, column)
+                b = cost_at(ref[key], cp, column) if key in ref else None
                 if a is not None and b:
                     v.append(a / b)
             cells.append(fmt(statistics.median(v) if v else 0.0, len(v)))
