@@ -1,5 +1,6 @@
 #include "server/convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -156,6 +157,70 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
   q.seed = request.has_seed() ? request.seed() : seed;
   q.stop_at_first_solution = request.stop_at_first_solution();
   return q;
+}
+
+namespace {
+
+absl::StatusOr<scene::ObstacleSpec> ObstacleFromProto(const v1::Obstacle& o, int index) {
+  scene::ObstacleSpec spec;
+  spec.id = o.id();
+  switch (o.shape_case()) {
+    case v1::Obstacle::kDisc:
+      spec.shape = scene::ShapeKind::kDisc;
+      spec.centre = {o.disc().x_m(), o.disc().y_m()};
+      spec.radius_m = o.disc().radius_m();
+      break;
+    case v1::Obstacle::kPolygon:
+      spec.shape = scene::ShapeKind::kPolygon;
+      for (const v1::Point2& p : o.polygon().vertices()) spec.vertices.push_back({p.x_m(), p.y_m()});
+      break;
+    case v1::Obstacle::SHAPE_NOT_SET:
+      return absl::InvalidArgumentError(
+          absl::StrFormat("obstacles[%d]: no shape (set disc or polygon)", index));
+  }
+  switch (o.motion_case()) {
+    case v1::Obstacle::kVelocity:
+      spec.motion = scene::MotionKind::kVelocity;
+      spec.vx_mps = o.velocity().vx_mps();
+      spec.vy_mps = o.velocity().vy_mps();
+      break;
+    case v1::Obstacle::kPath:
+      spec.motion = scene::MotionKind::kPath;
+      for (const v1::TimedPoint& p : o.path().points()) {
+        spec.path.push_back({p.t_s(), p.x_m(), p.y_m()});
+      }
+      break;
+    case v1::Obstacle::MOTION_NOT_SET:
+      spec.motion = scene::MotionKind::kStatic;
+      break;
+  }
+  return spec;
+}
+
+scene::OccupancySpec OccupancyFromProto(const v1::OccupancyGrid& g) {
+  scene::OccupancySpec spec;
+  spec.origin_x_m = g.origin_x_m();
+  spec.origin_y_m = g.origin_y_m();
+  spec.resolution_m = g.resolution_m();
+  spec.width = g.width();
+  spec.height = g.height();
+  spec.data.assign(g.data().begin(), g.data().end());
+  spec.occupied_threshold = static_cast<int>(std::min<std::uint32_t>(g.occupied_threshold(), 1000));
+  return spec;
+}
+
+}  // namespace
+
+absl::StatusOr<scene::SceneSpec> SceneSpecFromRequest(const v1::PlanRequest& request) {
+  scene::SceneSpec spec;
+  spec.safety_margin_m = request.safety_margin_m();
+  for (int i = 0; i < request.obstacles_size(); ++i) {
+    absl::StatusOr<scene::ObstacleSpec> o = ObstacleFromProto(request.obstacles(i), i);
+    if (!o.ok()) return o.status();
+    spec.obstacles.push_back(*std::move(o));
+  }
+  if (request.has_occupancy()) spec.occupancy = OccupancyFromProto(request.occupancy());
+  return spec;
 }
 
 absl::StatusOr<SamplePeriod> SamplePeriodFromRequest(const v1::PlanRequest& request,

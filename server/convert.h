@@ -15,6 +15,7 @@
 #include "absl/status/statusor.h"
 #include "lcplan/dynamics/dynamics.h"
 #include "lcplan/plan/plan.h"
+#include "lcplan/scene/scene.h"
 #include "lcplan/v1/planner.pb.h"
 
 namespace lcplan::server {
@@ -72,6 +73,11 @@ void StateToProto(const dynamics::State& state, const dynamics::Robot& robot, v1
 absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
                                                  const dynamics::Robot& robot, std::uint64_t seed,
                                                  const RequestDefaults& defaults = {});
+
+// The request's obstacles, safety_margin_m and occupancy as a scene spec (empty when it has
+// none of them). INVALID_ARGUMENT naming the field for what only the wire format can get wrong
+// (an obstacle without a shape); every other check is Scene::Create's (plan::SetScene).
+absl::StatusOr<scene::SceneSpec> SceneSpecFromRequest(const v1::PlanRequest& request);
 
 // The request's sample_period_s checked against the robot and `limits`: 0 is off; otherwise it
 // must be finite, a whole multiple (to 1e-9 relative) of robot.step_s() and within

@@ -82,6 +82,14 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--max-samples", o.max_samples,
                  "most samples one trajectory of an answer carries (PlanRequest.sample_period_s)")
       ->capture_default_str();
+  app.add_option("--max-obstacles", o.max_obstacles,
+                 "most PlanRequest.obstacles one request may carry")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 20));
+  app.add_option("--max-occupancy-cells", o.max_occupancy_cells,
+                 "most cells of one request's occupancy patch (PlanRequest.occupancy)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 26));
   app.add_option("--shutdown-grace-ms", o.shutdown_grace_ms,
                  "on SIGTERM/SIGINT, time running plans get to finish before they are cancelled")
       ->capture_default_str();

@@ -121,6 +121,17 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                .Help("Cost (trajectory duration) of exact solutions, seconds.")
                .Register(*registry_)
                .Add({}, Geometric(1, 2, 16384));
+  obstacles_ = &BuildHistogram()
+                    .Name("lcplan_plan_request_obstacles")
+                    .Help("Obstacles in the request of each plan (PlanRequest.obstacles).")
+                    .Register(*registry_)
+                    .Add({}, prometheus::Histogram::BucketBoundaries{0, 1, 2, 4, 8, 16, 32, 64,
+                                                                     128, 256, 512, 1024});
+  with_patch_ = &BuildCounter()
+                     .Name("lcplan_plans_with_occupancy_total")
+                     .Help("Plans whose request carried an occupancy patch.")
+                     .Register(*registry_)
+                     .Add({});
   predict_ = &BuildHistogram()
                   .Name("lcplan_predict_seconds")
                   .Help("Time to answer one Predict request (whole batch), seconds.")
@@ -190,6 +201,11 @@ void ServiceMetrics::PlanFinished(std::string_view outcome, double iterations,
   iterations_->Observe(iterations);
   if (first_solution_s) first_solution_->Observe(*first_solution_s);
   if (cost_s) cost_->Observe(*cost_s);
+}
+
+void ServiceMetrics::SceneSeen(std::size_t obstacles, bool has_patch) {
+  obstacles_->Observe(static_cast<double>(obstacles));
+  if (has_patch) with_patch_->Increment();
 }
 
 void ServiceMetrics::PredictServed(double seconds) { predict_->Observe(seconds); }

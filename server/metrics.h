@@ -53,6 +53,9 @@ class ServiceMetrics {
   // `outcome` is the Outcome enum's short name ("exact_solution", ...).
   void PlanFinished(std::string_view outcome, double iterations,
                     std::optional<double> first_solution_s, std::optional<double> cost_s);
+  // A plan's request world: its obstacles (lcplan_plan_request_obstacles) and whether it had an
+  // occupancy patch (lcplan_plans_with_occupancy_total).
+  void SceneSeen(std::size_t obstacles, bool has_patch);
   void PredictServed(double seconds);
   // A plan that found every slot taken and waited `seconds` for one
   // (lcplan_admission_waits_total{result} and lcplan_admission_wait_seconds).
@@ -84,6 +87,8 @@ class ServiceMetrics {
   prometheus::Histogram* first_solution_ = nullptr;
   prometheus::Histogram* cost_ = nullptr;
   prometheus::Histogram* predict_ = nullptr;
+  prometheus::Histogram* obstacles_ = nullptr;
+  prometheus::Counter* with_patch_ = nullptr;
   std::array<prometheus::Counter*, 3> waits_{};  // admitted, refused, cancelled
   prometheus::Histogram* wait_seconds_ = nullptr;
   prometheus::Gauge* inflight_ = nullptr;

@@ -3,6 +3,7 @@
 #ifndef LCPLAN_SERVER_OPTIONS_H_
 #define LCPLAN_SERVER_OPTIONS_H_
 
+#include <cstdint>
 #include <string>
 
 namespace lcplan::server {
@@ -65,6 +66,10 @@ struct ServerOptions {
   // trajectory of an answer carries (20000 states of 5 values are about 1.4 MB).
   double max_sample_period_s = 60.0;
   int max_samples = 20000;
+  // PlanRequest.obstacles and .occupancy: the most obstacles, and the most cells of the patch, one
+  // request may carry (INVALID_ARGUMENT past them). 4 Mi cells is a 100 m local costmap at 5 cm.
+  int max_obstacles = 1024;
+  std::int64_t max_occupancy_cells = std::int64_t{1} << 22;
   // Graceful drain on SIGTERM/SIGINT: in-flight plans may finish for this long, then they are
   // cancelled and the server stops, milliseconds.
   int shutdown_grace_ms = 10000;

@@ -323,8 +323,12 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   job->world.controller = model->controller;
   job->world.robot = model->controller->robot();
   absl::StatusOr<plan::PlanQuery> query = QueryFromRequest(request, job->world.robot, NewSeed());
+  absl::StatusOr<scene::SceneSpec> scene =
+      query.ok() ? SceneSpecFromRequest(request) : query.status();
+  const absl::Status world =
+      scene.ok() ? plan::SetScene(&job->world, *scene, scene_limits()) : scene.status();
   absl::StatusOr<plan::ValidQuery> valid =
-      query.ok() ? plan::ValidQuery::Create(job->world, *std::move(query)) : query.status();
+      world.ok() ? plan::ValidQuery::Create(job->world, *std::move(query)) : world;
   absl::StatusOr<SamplePeriod> samples =
       valid.ok() ? SamplePeriodFromRequest(request, job->world.robot, sample_limits())
                  : valid.status();
@@ -367,6 +371,8 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
     status = SamplesToProto(result.trajectory, job.world.robot, job.samples, sample_limits(),
                             response->mutable_trajectory());
   }
+  metrics_->SceneSeen(job.world.scene == nullptr ? 0 : job.world.scene->obstacle_count(),
+                      job.world.scene != nullptr && job.world.scene->has_patch());
   metrics_->PlanFinished(
       plan::OutcomeName(result.outcome), static_cast<double>(result.stats.iterations),
       result.stats.first_solution_s,

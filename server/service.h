@@ -100,6 +100,13 @@ class PlannerService final : public v1::Planner::CallbackService {
     return {options_.max_sample_period_s, options_.max_samples};
   }
   ServiceMetrics* metrics() { return metrics_; }
+  // The bounds of PlanRequest.obstacles / occupancy.
+  scene::SceneLimits scene_limits() const {
+    scene::SceneLimits limits;
+    limits.max_obstacles = options_.max_obstacles;
+    limits.max_occupancy_cells = options_.max_occupancy_cells;
+    return limits;
+  }
 
  private:
   grpc::Status Unavailable() const;

@@ -104,6 +104,11 @@ void VectorFields::NodesNear(double x_m, double y_m, double radius_m,
 
 // Supercover walk (Amanatides-Woo, both cells at exact corner crossings).
 bool VectorFields::LineOfSight(double ax_m, double ay_m, double bx_m, double by_m) const {
+  return LineOfSight(ax_m, ay_m, bx_m, by_m, nullptr);
+}
+
+bool VectorFields::LineOfSight(double ax_m, double ay_m, double bx_m, double by_m,
+                               const PointBlockedFn* blocked) const {
   const map::GridFrame& f = map_->frame();
   const double inv = 1.0 / f.resolution_m();
   const double ax = f.LocalX(ax_m) * inv, ay = f.LocalY(ay_m) * inv, bx = f.LocalX(bx_m) * inv,
@@ -116,7 +121,8 @@ bool VectorFields::LineOfSight(double ax_m, double ay_m, double bx_m, double by_
   int c = static_cast<int>(ax), row = static_cast<int>(ay);
   const int ec = static_cast<int>(bx), er = static_cast<int>(by);
   auto ok = [&](int cc, int rr) {
-    return cc >= 0 && rr >= 0 && cc < w && rr < h && field_->clearance_m(cc, rr) >= r;
+    return cc >= 0 && rr >= 0 && cc < w && rr < h && field_->clearance_m(cc, rr) >= r &&
+           (blocked == nullptr || !(*blocked)(f.CellCenterX(cc), f.CellCenterY(rr)));
   };
   if (!ok(c, row)) return false;
   const double dx = bx - ax, dy = by - ay;
@@ -172,7 +178,7 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
       }
     }
   }
-  std::shared_ptr<const AttractiveField> field = Compute(goal_x_m, goal_y_m);
+  std::shared_ptr<const AttractiveField> field = Compute(goal_x_m, goal_y_m, nullptr);
   std::lock_guard lock(cache_mu_);
   for (const auto& entry : cache_) {
     if (entry.first == key) return entry.second;  // another thread was faster
@@ -182,9 +188,28 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
   return field;
 }
 
-std::shared_ptr<const AttractiveField> VectorFields::Compute(double gx, double gy) const {
+absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
+    double goal_x_m, double goal_y_m, PointBlockedFn blocked) const {
+  if (!blocked) return ForGoal(goal_x_m, goal_y_m);
+  absl::StatusOr<std::shared_ptr<const AttractiveField>> plain = ForGoal(goal_x_m, goal_y_m);
+  if (!plain.ok()) return plain.status();
+  return Compute(goal_x_m, goal_y_m, std::move(blocked));
+}
+
+std::shared_ptr<const AttractiveField> VectorFields::Compute(double gx, double gy,
+                                                             PointBlockedFn blocked) const {
   std::shared_ptr<AttractiveField> af(new AttractiveField(this, gx, gy));
+  af->blocked_ = std::move(blocked);
+  const PointBlockedFn* extra = af->blocked_ ? &af->blocked_ : nullptr;
   af->cost_m_.assign(graph_->node_count(), kInf);
+  // Nodes the extra obstacles block stay unreachable: the search never enters them.
+  std::vector<uint8_t> closed(graph_->node_count(), 0);
+  if (extra != nullptr) {
+    for (size_t i = 0; i < graph_->node_count(); ++i) {
+      const MedialNode& node = graph_->nodes()[i];
+      closed[i] = (*extra)(node.x_m, node.y_m) ? 1 : 0;
+    }
+  }
   using Item = std::pair<float, uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   std::vector<uint32_t> near;
@@ -192,7 +217,9 @@ std::shared_ptr<const AttractiveField> VectorFields::Compute(double gx, double g
     NodesNear(gx, gy, radius, &near);
     for (uint32_t n : near) {
       const MedialNode& node = graph_->nodes()[n];
-      if (af->cost_m_[n] < kInf || !LineOfSight(gx, gy, node.x_m, node.y_m)) continue;
+      if (closed[n] || af->cost_m_[n] < kInf || !LineOfSight(gx, gy, node.x_m, node.y_m, extra)) {
+        continue;
+      }
       af->cost_m_[n] = static_cast<float>(std::hypot(node.x_m - gx, node.y_m - gy));
       open.push({af->cost_m_[n], n});
       ++af->goal_links_;
@@ -206,7 +233,7 @@ std::shared_ptr<const AttractiveField> VectorFields::Compute(double gx, double g
     if (d > af->cost_m_[n]) continue;
     for (const MedialGraph::Neighbor& nb : graph_->Neighbors(n)) {
       const float nd = d + nb.length_m;
-      if (nd < af->cost_m_[nb.node]) {
+      if (!closed[nb.node] && nd < af->cost_m_[nb.node]) {
         af->cost_m_[nb.node] = nd;
         open.push({nd, nb.node});
       }
@@ -217,6 +244,16 @@ std::shared_ptr<const AttractiveField> VectorFields::Compute(double gx, double g
 
 AttractiveField::AttractiveField(const VectorFields* fields, double gx, double gy)
     : fields_(fields), goal_x_m_(gx), goal_y_m_(gy) {}
+
+bool AttractiveField::CellFree(double x_m, double y_m) const {
+  const map::GridMap& map = fields_->map();
+  int c = 0, r = 0;
+  if (!map.WorldToCell(x_m, y_m, &c, &r) ||
+      fields_->distance_field().clearance_m(c, r) < static_cast<float>(fields_->radius_m())) {
+    return false;
+  }
+  return !blocked_ || !blocked_(map.CellCenterX(c), map.CellCenterY(r));
+}
 
 AttractiveField::Target AttractiveField::FindTarget(double x_m, double y_m) const {
   if (!std::isfinite(x_m) || !std::isfinite(y_m)) return Target{};
@@ -260,7 +297,7 @@ AttractiveField::Target AttractiveField::FindTarget(double x_m, double y_m) cons
         t.y_m = node.y_m;
         t.node = c.node;
       }
-      if (fields_->LineOfSight(x_m, y_m, t.x_m, t.y_m)) {
+      if (fields_->LineOfSight(x_m, y_m, t.x_m, t.y_m, blocked_ ? &blocked_ : nullptr)) {
         t.found = true;
         t.cost_m = c.key;
         return t;
@@ -298,11 +335,6 @@ MedialWaypoint AttractiveField::Waypoint(const dynamics::State& s, double reach_
 
   const map::GridMap& map = fields_->map();
   const double res = map.resolution_m();
-  const float radius = static_cast<float>(fields_->radius_m());
-  auto cell_free = [&](double x, double y) {
-    int c = 0, r = 0;
-    return map.WorldToCell(x, y, &c, &r) && fields_->distance_field().clearance_m(c, r) >= radius;
-  };
   auto near_axis = [&](double x, double y) {
     int c = 0, r = 0;
     if (!map.WorldToCell(x, y, &c, &r)) return false;
@@ -319,7 +351,7 @@ MedialWaypoint AttractiveField::Waypoint(const dynamics::State& s, double reach_
   for (int k = 1;; ++k) {
     const double d = std::min(k * res, reach_m);
     const double x = s.x + d * u.x, y = s.y + d * u.y;
-    if (!cell_free(x, y)) {
+    if (!CellFree(x, y)) {
       out.stop = WaypointStop::kObstacle;
       break;
     }

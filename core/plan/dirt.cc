@@ -436,7 +436,7 @@ class Search {
       }
       if (params_.use_pruning && Dominated(c.end, f, r)) continue;
       robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
-      if (!edge_valid_(m_.traj)) continue;
+      if (!edge_valid_(m_.traj, n->total_steps)) continue;
       Node* v = AddChild(n, c, total_steps, g, r);
       if (v->h < n->h || c.edge.exploit) {
         m_.child_ext = true;
@@ -562,7 +562,7 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
 Dirt::EdgeValidFn Dirt::DefaultEdgeValidator() const {
   return [this, scratch = std::shared_ptr<ob::State>(si_->allocState(), [si = si_](ob::State* s) {
                   si->freeState(s);
-                })](const std::vector<State>& states) {
+                })](const std::vector<State>& states, long /*start_steps*/) {
     for (std::size_t i = 1; i < states.size(); ++i) {
       dynamics::ToOmpl(robot_, states[i], scratch.get());
       if (!si_->isValid(scratch.get())) return false;

@@ -67,9 +67,11 @@ class Dirt : public ompl::base::Planner {
   // Called for every improved exact solution: the path, its cost (s) and the iteration.
   using ImprovementFn =
       std::function<void(const ompl::control::PathControl& path, double cost_s, std::uint64_t it)>;
-  // Validity of an edge given its step states (the first is the edge's start, already valid).
-  // The default checks every later state with the SpaceInformation's validity checker.
-  using EdgeValidFn = std::function<bool(const std::vector<dynamics::State>& states)>;
+  // Validity of an edge given its step states (the first is the edge's start, already valid)
+  // and the number of steps from the root to that start (its time: start_steps * step_s). The
+  // default checks every later state with the SpaceInformation's validity checker.
+  using EdgeValidFn =
+      std::function<bool(const std::vector<dynamics::State>& states, long start_steps)>;
 
   Dirt(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
        std::unique_ptr<Expander> expander, std::uint64_t seed, const DirtParams& params = {});

@@ -23,6 +23,7 @@
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/ompl_space.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/scene/scene.h"
 
 namespace lcplan::plan {
 namespace ob = ompl::base;
@@ -151,6 +152,12 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
     return absl::InvalidArgumentError("goal.wheel_speed_tolerance_mps: must be finite and >= 0");
   }
   if (absl::Status s = CheckFootprint(world); !s.ok()) return s;
+  if (world.scene != nullptr && world.scene->has_moving() && !entry->info.timed) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "obstacles: moving obstacles need a planner that plans in time (dirt_rand, dirt_lc, "
+        "dirt_ma); ",
+        query.planner, " plans without time"));
+  }
   if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
       return absl::FailedPreconditionError(
@@ -164,6 +171,20 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
 void ValidQuery::LimitBudgetMs(double budget_ms) {
   assert(budget_ms > 0.0 && budget_ms <= query_.budget_ms);
   query_.budget_ms = budget_ms;
+}
+
+absl::Status SetScene(PlanWorld* world, const scene::SceneSpec& spec,
+                      const scene::SceneLimits& limits) {
+  const WorldChecker checker(*world);
+  const dynamics::Extent& e = checker.extent();
+  const scene::RobotDisc robot{checker.radius_m(), world->robot.max_speed_mps(),
+                               world->robot.step_s()};
+  absl::StatusOr<std::shared_ptr<const scene::Scene>> made = scene::Scene::Create(
+      spec, scene::Box{e.x_min_m, e.x_max_m, e.y_min_m, e.y_max_m}, robot, limits);
+  if (!made.ok()) return made.status();
+  // An empty spec is still checked (a NaN safety_margin_m is an error), but plans without a scene.
+  world->scene = spec.empty() ? nullptr : *std::move(made);
+  return absl::OkStatus();
 }
 
 absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query) {
@@ -225,6 +246,32 @@ struct Run {
   }
 };
 
+// "request obstacle 3 ('car')" or "the occupancy patch", for messages.
+std::string ContactText(const scene::Contact& c) {
+  if (c.obstacle < 0) return "the occupancy patch";
+  return c.id.empty() ? absl::StrCat("request obstacle ", c.obstacle)
+                      : absl::StrCat("request obstacle ", c.obstacle, " ('", c.id, "')");
+}
+
+// The outcome the request's scene decides before planning, if any: a start that touches an
+// obstacle at t = 0, a goal that a static obstacle or the patch covers.
+std::optional<Outcome> SceneEndpointOutcome(const scene::Scene& scene, const PlanQuery& query,
+                                            std::string* message) {
+  scene::Contact contact;
+  const double r = scene.robot().radius_m;
+  if (!(scene.ClearanceM(query.start.x, query.start.y, 0.0, &contact) >= r)) {
+    *message = absl::StrFormat("start is %.3f m from %s at t = 0 (radius %.3f m)",
+                               contact.clearance_m, ContactText(contact), r);
+    return Outcome::kStartInvalid;
+  }
+  if (!(scene.StaticClearanceM(query.goal.x_m, query.goal.y_m, &contact) >= r)) {
+    *message = absl::StrFormat("goal is %.3f m from %s (radius %.3f m)", contact.clearance_m,
+                               ContactText(contact), r);
+    return Outcome::kGoalInvalid;
+  }
+  return std::nullopt;
+}
+
 // The outcome decided before planning, if any: a start or a goal in collision.
 std::optional<Outcome> EndpointOutcome(const WorldChecker& checker, const dynamics::Robot& robot,
                                        const PlanQuery& query, std::string* message) {
@@ -240,6 +287,7 @@ std::optional<Outcome> EndpointOutcome(const WorldChecker& checker, const dynami
                         checker.ClearanceM(query.goal.x_m, query.goal.y_m), checker.radius_m());
     return Outcome::kGoalInvalid;
   }
+  if (checker.scene() != nullptr) return SceneEndpointOutcome(*checker.scene(), query, message);
   return std::nullopt;
 }
 
@@ -249,7 +297,9 @@ oc::SpaceInformationPtr MakeSpace(const WorldChecker& checker, const dynamics::R
   oc::SpaceInformationPtr si = dynamics::MakeSpaceInformation(robot, checker.extent());
   const double margin_m = StepMarginM(robot);
   si->setStateValidityChecker([&checker, &robot, margin_m](const ob::State* s) {
-    return checker.StateFree(robot, dynamics::FromOmpl(robot, s), margin_m);
+    const dynamics::State state = dynamics::FromOmpl(robot, s);
+    return checker.StateFree(robot, state, margin_m) &&
+           checker.SceneStaticFree(state.x, state.y, margin_m);
   });
   si->setStateValidityCheckingResolution(0.01);
   return si;
@@ -280,12 +330,9 @@ void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
                 const GoalSpec& goal, Run* run, const ImprovementFn& on_improvement,
                 Improvements* out) {
   const dynamics::Robot& robot = world.robot;
-  const double margin_m = StepMarginM(robot);
-  dirt->SetEdgeValidator([&checker, &robot, margin_m](const std::vector<dynamics::State>& s) {
-    for (std::size_t i = 1; i < s.size(); ++i) {
-      if (!checker.StateFree(robot, s[i], margin_m)) return false;
-    }
-    return true;
+  dirt->SetEdgeValidator([&checker, &robot](const std::vector<dynamics::State>& s,
+                                            long start_steps) {
+    return checker.EdgeFree(robot, s, start_steps);
   });
   dirt->SetImprovementCallback(
       [&world, &goal, run, &on_improvement, out](const oc::PathControl& path, double /*cost_s*/,
@@ -452,6 +499,7 @@ absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& t, con
     return absl::InvalidArgumentError("trajectory.states[0]: in collision or out of bounds");
   }
   std::vector<dynamics::State> steps;
+  long start_steps = 0;  // of segment i, from the trajectory's start (t = 0)
   for (std::size_t i = 0; i < t.controls.size(); ++i) {
     const dynamics::Control& u = t.controls[i];
     const dynamics::Control clamped = robot.ClampControl(u);
@@ -476,6 +524,12 @@ absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& t, con
       return absl::InvalidArgumentError(
           absl::StrFormat("trajectory.controls[%d]: the robot collides along this segment", i));
     }
+    if (!checker.SceneStepsFree(steps, start_steps)) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "trajectory.controls[%d]: the robot may touch a request obstacle between %g s and %g s",
+          i, start_steps * t.step_s, (start_steps + t.steps[i]) * t.step_s));
+    }
+    start_steps += t.steps[i];
   }
   if (goal != nullptr) {
     double d = 0.0;

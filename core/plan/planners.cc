@@ -184,28 +184,33 @@ PlannerEntry Entry(std::string name, std::string description, bool needs_control
   return e;
 }
 
+// A DIRT planner's entry: it plans in time (PlannerInfo::timed).
+PlannerEntry DirtEntry(std::string name, std::string description, bool needs_controller,
+                       std::vector<ParamSpec> params, ExpanderFactory expander) {
+  PlannerEntry e = Entry(name, std::move(description), needs_controller, std::move(params),
+                         DirtFactory(name, std::move(expander)));
+  e.info.timed = true;
+  return e;
+}
+
 std::vector<PlannerEntry> BuildRegistry() {
   std::vector<PlannerEntry> list;
-  list.push_back(Entry(
+  list.push_back(DirtEntry(
       "dirt_rand", "DIRT with blossom, random controls and durations", false, DirtParamSpecs(false),
-      DirtFactory("dirt_rand",
-                  [](const PlanWorld& world, const PlanQuery&,
-                     const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
-                    return std::make_unique<RandomExpander>(world.robot);
-                  })));
-  list.push_back(Entry(
+      [](const PlanWorld& world, const PlanQuery&,
+         const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
+        return std::make_unique<RandomExpander>(world.robot);
+      }));
+  list.push_back(DirtEntry(
       "dirt_lc",
       "DIRT with blossom, learned controls towards waypoints sampled in the "
       "reachable set",
       true, DirtParamSpecs(true, kLcRandomFraction, kLcRefineRandomFraction),
-      DirtFactory("dirt_lc",
-                  [](const PlanWorld& world, const PlanQuery&,
-                     const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
-                    if (absl::Status s = NeedsController(world, "expansion 'lc_sample'"); !s.ok()) {
-                      return s;
-                    }
-                    return std::make_unique<LcSampleExpander>(world.controller);
-                  })));
+      [](const PlanWorld& world, const PlanQuery&,
+         const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
+        if (absl::Status s = NeedsController(world, "expansion 'lc_sample'"); !s.ok()) return s;
+        return std::make_unique<LcSampleExpander>(world.controller);
+      }));
   std::vector<ParamSpec> ma = DirtParamSpecs(true, kMaRandomFraction, kMaRefineRandomFraction);
   ma.push_back(Param("medial_weight", Type::kDouble, medial::VectorFieldOptions{}.w, "0.:0.05:1.",
                      "w of U_int = w U_rep + (1 - w) U_att for the medial-axis waypoint"));
@@ -216,17 +221,20 @@ std::vector<PlannerEntry> BuildRegistry() {
                      "second order: aim at the state nearest to the medial-axis waypoint that the "
                      "robot reaches from its current wheel speeds (the model's waypoint groups), "
                      "with that state's wheel speeds; 0: the waypoint itself"));
-  list.push_back(Entry(
+  ma.push_back(Param("medial_avoid_obstacles", Type::kBool, 1, "0,1",
+                     "cut the medial axis where the request's static obstacles and occupancy "
+                     "patch block it, and follow the cost-to-go around them (0: the map's)"));
+  list.push_back(DirtEntry(
       "dirt_ma",
       "DIRT with blossom, first blossom edge towards the medial-axis waypoint, the "
       "rest as dirt_lc",
       true, std::move(ma),
-      DirtFactory("dirt_ma",
-                  [](const PlanWorld& world, const PlanQuery& query, const ParamValues& params) {
-                    return MakeMedialExpander(world, query.goal, params.Double("medial_weight"),
-                                              params.Bool("medial_forward_speed"),
-                                              params.Bool("medial_reachable"));
-                  })));
+      [](const PlanWorld& world, const PlanQuery& query, const ParamValues& params) {
+        return MakeMedialExpander(world, query.goal, params.Double("medial_weight"),
+                                  params.Bool("medial_forward_speed"),
+                                  params.Bool("medial_reachable"),
+                                  params.Bool("medial_avoid_obstacles"));
+      }));
   list.push_back(
       Entry("rrt_lc", "OMPL control RRT with the learned DirectedControlSampler", true,
             {GoalBias("RRT"),

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lcplan/bundle/bundle.h"
+#include "lcplan/scene/scene.h"
 
 namespace lcplan::plan {
 
@@ -14,7 +15,7 @@ double StepMarginM(const dynamics::Robot& robot) {
   return 0.5 * robot.max_speed_mps() * robot.step_s();
 }
 
-WorldChecker::WorldChecker(const PlanWorld& world) : bundle_(world.bundle) {
+WorldChecker::WorldChecker(const PlanWorld& world) : bundle_(world.bundle), scene_(world.scene) {
   if (bundle_ != nullptr) {
     radius_m_ = bundle_->radius_m();
     const map::GridFrame& f = bundle_->map().frame();
@@ -57,6 +58,24 @@ bool WorldChecker::PathFree(const std::vector<dynamics::State>& states) const {
   // Obstacle-free world: the border is convex, so the polyline's vertices decide.
   return std::all_of(states.begin(), states.end(),
                      [this](const dynamics::State& s) { return DiscFree(s.x, s.y); });
+}
+
+bool WorldChecker::SceneStepsFree(std::span<const dynamics::State> states,
+                                  long start_steps) const {
+  return scene_ == nullptr || scene_->PathFree(states, start_steps);
+}
+
+bool WorldChecker::SceneStaticFree(double x_m, double y_m, double margin_m) const {
+  return scene_ == nullptr || scene_->StaticallyFree(x_m, y_m, margin_m);
+}
+
+bool WorldChecker::EdgeFree(const dynamics::Robot& robot, std::span<const dynamics::State> states,
+                            long start_steps) const {
+  const double margin_m = StepMarginM(robot);
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    if (!StateFree(robot, states[i], margin_m)) return false;
+  }
+  return SceneStepsFree(states, start_steps);
 }
 
 bool WorldChecker::SameComponent(double ax_m, double ay_m, double bx_m, double by_m) const {

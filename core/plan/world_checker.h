@@ -1,5 +1,7 @@
 // Collision geometry of a PlanWorld for the planners: a disc robot of radius_m against the map
-// bundle's obstacles (or an obstacle-free rectangle when the world has no bundle).
+// bundle's obstacles (or an obstacle-free rectangle when the world has no bundle), and against the
+// request's scene (lcplan/scene/scene.h) where the world has one: the map methods below see the
+// map only, the Scene* ones the scene only.
 //
 // Thread-safety: immutable after construction; every method is const and thread-safe. The checker
 // borrows the world's bundle (keeps a shared_ptr to it).
@@ -7,6 +9,7 @@
 #define LCPLAN_CORE_PLAN_WORLD_CHECKER_H_
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "lcplan/dynamics/dynamics.h"
@@ -33,6 +36,20 @@ class WorldChecker {
                  double margin_m = 0.0) const;
   // True iff the disc is free along the polyline through `states` (positions), segments included.
   bool PathFree(const std::vector<dynamics::State>& states) const;
+
+  // The scene's step rule for step states starting at start_steps (Scene::PathFree); true
+  // without a scene.
+  bool SceneStepsFree(std::span<const dynamics::State> states, long start_steps) const;
+  // The disc plus margin_m keeps off the scene's static obstacles and patch (true without a
+  // scene). REQUIRES: margin_m <= StepMarginM-style bounds (Scene::StaticallyFree).
+  bool SceneStaticFree(double x_m, double y_m, double margin_m = 0.0) const;
+  const scene::Scene* scene() const { return scene_.get(); }
+
+  // The planners' edge rule (DIRT's edge validator, the warm start's prefix): every step state
+  // after the first free of the map with StepMarginM(robot) and within the robot's bounds, and
+  // the steps free of the scene (SceneStepsFree) from start_steps on.
+  bool EdgeFree(const dynamics::Robot& robot, std::span<const dynamics::State> states,
+                long start_steps) const;
   // True iff (a) and (b) are in the same connected component of the free space for the disc
   // (always true in an obstacle-free world).
   bool SameComponent(double ax_m, double ay_m, double bx_m, double by_m) const;
@@ -42,6 +59,7 @@ class WorldChecker {
 
  private:
   std::shared_ptr<const bundle::Bundle> bundle_;
+  std::shared_ptr<const scene::Scene> scene_;
   dynamics::Extent extent_;
   double radius_m_;
 };

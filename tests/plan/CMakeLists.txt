@@ -5,3 +5,5 @@ lcplan_test(plan_dead_end_test SOURCES dead_end_test.cc DEPS lcplan_plan lcplan_
             TIMEOUT 200)
 lcplan_test(plan_sample_test SOURCES sample_test.cc DEPS lcplan_plan TIMEOUT 60)
 lcplan_test(plan_heuristic_test SOURCES heuristic_test.cc DEPS lcplan_plan TIMEOUT 60)
+lcplan_test(plan_obstacles_test SOURCES obstacles_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle lcplan_scene
+            TIMEOUT 300)

@@ -35,3 +35,5 @@ set_tests_properties(server_reload_sighup_test PROPERTIES TIMEOUT 120)
 # both shipped models through a real server, every trajectory independently checked.
 lcplan_test(server_ros_map_e2e_test SOURCES ros_map_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_building_map lcplan_trajectory_check TIMEOUT 400)
+lcplan_test(server_obstacles_test SOURCES server_obstacles_test.cc DEPS lcplan_loopback_server
+            TIMEOUT 120)

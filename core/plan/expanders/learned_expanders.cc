@@ -5,6 +5,7 @@
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/medial/vector_field.h"
+#include "lcplan/scene/scene.h"
 
 namespace lcplan::plan {
 
@@ -78,15 +79,25 @@ class MedialExpander : public Expander {
 absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
                                                              const GoalSpec& goal,
                                                              double medial_weight,
-                                                             bool forward_speed, bool reachable) {
+                                                             bool forward_speed, bool reachable,
+                                                             bool avoid_obstacles) {
   if (world.controller == nullptr) {
     return absl::FailedPreconditionError("dirt_ma needs a learned controller");
   }
   if (world.bundle == nullptr) {
     return absl::FailedPreconditionError("dirt_ma needs a map bundle (medial axis)");
   }
+  // A request's static obstacles close what they cover: the medial axis's cost-to-go is computed
+  // around them (and sight lines stop at them), so the exploit edge does not lead into a street
+  // they close. Without a scene (or one that moves only) it is the bundle's cached field.
+  medial::PointBlockedFn blocked;
+  if (avoid_obstacles && world.scene != nullptr && world.scene->has_static()) {
+    blocked = [scene = world.scene](double x_m, double y_m) {
+      return !scene->StaticallyFree(x_m, y_m, 0.0);
+    };
+  }
   absl::StatusOr<std::shared_ptr<const medial::AttractiveField>> field =
-      world.bundle->fields().ForGoal(goal.x_m, goal.y_m);
+      world.bundle->fields().ForGoal(goal.x_m, goal.y_m, std::move(blocked));
   if (!field.ok()) return field.status();
   return std::unique_ptr<Expander>(new MedialExpander(
       world.controller, world.bundle, *std::move(field), medial_weight, forward_speed,

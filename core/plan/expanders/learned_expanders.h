@@ -35,11 +35,14 @@ class LcSampleExpander : public Expander {
 // groups, projected onto the nearest state the robot reaches from its current wheel speeds,
 // Controller::NearestReachable) and is marked exploit (DIRT tries it first and follows it
 // greedily); the others and later single expansions are lc_sample; when U_int vanishes the medial
-// edge is an lc_sample one. FAILED_PRECONDITION when the world has no controller or no bundle.
+// edge is an lc_sample one. With `avoid_obstacles` and a world scene that has static obstacles or
+// a patch, the medial field is computed around them (medial::PointBlockedFn); else the bundle's.
+// FAILED_PRECONDITION when the world has no controller or no bundle.
 absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& world,
                                                              const GoalSpec& goal,
                                                              double medial_weight,
-                                                             bool forward_speed, bool reachable);
+                                                             bool forward_speed, bool reachable,
+                                                             bool avoid_obstacles);
 
 }  // namespace lcplan::plan
 

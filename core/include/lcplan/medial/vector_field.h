@@ -22,6 +22,7 @@
 #define LCPLAN_MEDIAL_VECTOR_FIELD_H_
 
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -87,6 +88,10 @@ struct MedialWaypoint {
 
 class VectorFields;
 
+// Obstacles the map does not have (a request's): true iff the robot's centre may not be at
+// (x, y) for ever. Must be thread-safe.
+using PointBlockedFn = std::function<bool(double x_m, double y_m)>;
+
 // The attractive field of one goal. Immutable; thread-safe.
 class AttractiveField {
  public:
@@ -121,9 +126,15 @@ class AttractiveField {
   friend class VectorFields;
   AttractiveField(const VectorFields* fields, double gx, double gy);
 
+  // True iff the cell of (x, y) is free for the robot: the map's clearance and blocked_.
+  bool CellFree(double x_m, double y_m) const;
+
   const VectorFields* fields_;
   double goal_x_m_;
   double goal_y_m_;
+  // Extra obstacles (empty: none): nodes where they block are unreachable, and sight lines and
+  // the waypoint march stop at them.
+  PointBlockedFn blocked_;
   std::vector<float> cost_m_;
   int goal_links_ = 0;
   // Radius within which the goal linked into the graph, metres.
@@ -152,18 +163,26 @@ class VectorFields {
   // its cell's clearance is below radius_m (message gives the goal and its clearance).
   absl::StatusOr<std::shared_ptr<const AttractiveField>> ForGoal(double goal_x_m,
                                                                  double goal_y_m) const;
+  // The same among extra obstacles (a request's): computed now, never cached; the cached field
+  // when `blocked` is empty. The field keeps `blocked` (and what it captures).
+  absl::StatusOr<std::shared_ptr<const AttractiveField>> ForGoal(double goal_x_m, double goal_y_m,
+                                                                 PointBlockedFn blocked) const;
 
   // True iff every cell the segment a-b passes through has clearance >= radius_m and both ends
   // lie inside the map. Where the segment runs exactly through a cell corner, one of the two
   // cells it only touches there must be clear too (the 4-connected rule of map::FreeSpace).
   bool LineOfSight(double ax_m, double ay_m, double bx_m, double by_m) const;
+  // The same, where a cell whose centre `blocked` blocks is not clear either (null: none).
+  bool LineOfSight(double ax_m, double ay_m, double bx_m, double by_m,
+                   const PointBlockedFn* blocked) const;
 
   // Medial node ids whose cell centre lies within radius_m of (x, y) (bucket lookup).
   void NodesNear(double x_m, double y_m, double radius_m, std::vector<uint32_t>* out) const;
 
  private:
   friend class AttractiveField;
-  std::shared_ptr<const AttractiveField> Compute(double gx, double gy) const;
+  std::shared_ptr<const AttractiveField> Compute(double gx, double gy,
+                                                 PointBlockedFn blocked) const;
   // Calls fn(node id, squared distance m^2) for the nodes within radius_m (defined in the .cc).
   template <typename Fn>
   void ForEachNodeNear(double x_m, double y_m, double radius_m, Fn&& fn) const;

@@ -47,6 +47,11 @@ class Bundle;
 namespace lcplan::learn {
 class Controller;
 }  // namespace lcplan::learn
+namespace lcplan::scene {
+class Scene;
+struct SceneSpec;
+struct SceneLimits;
+}  // namespace lcplan::scene
 
 namespace lcplan::plan {
 
@@ -78,6 +83,19 @@ struct GoalSpec {
 // set). Distance to the goal position in metres into *distance_m when non-null.
 bool GoalSatisfied(const GoalSpec& goal, const dynamics::State& s, double* distance_m = nullptr);
 
+struct Trajectory;
+
+// What is left of an earlier answer's trajectory, to apply from the query's start (replanning;
+// mirrors PlanRequest.warm_start / switch_margin; WarmStartFrom makes one). Plan() re-propagates
+// the controls from the start, keeps the longest prefix of whole steps that is valid in the world
+// (with the planner's own edge check, the scene at each step's time), seeds DIRT's tree with it
+// and, when it reaches the goal, takes it as the incumbent from iteration 0.
+struct WarmStart {
+  std::vector<dynamics::Control> controls;
+  std::vector<int> steps;     // whole steps per control, each >= 1
+  double switch_margin = 0.0;  // [0, 1): the answer stays the warm start unless cheaper by more
+};
+
 // One planning problem and how to solve it. Mirrors lcplan.v1.PlanRequest.
 struct PlanQuery {
   std::string planner = "dirt_ma";  // one of ListPlanners()
@@ -90,6 +108,35 @@ struct PlanQuery {
   std::uint64_t max_iterations = 0;  // 0 = no cap
   std::uint64_t seed = 1;
   bool stop_at_first_solution = false;
+  std::optional<WarmStart> warm_start;  // DIRT planners only
+};
+
+// The remainder of `trajectory` (an earlier answer for this world's model) after offset_s
+// seconds (rounded to a whole step), as a WarmStart with `switch_margin`. INVALID_ARGUMENT naming
+// the field ("warm_start.controls[2]: ...", "warm_start_offset_s: ...", "switch_margin: ...")
+// when: it has no controls, its step_s is not the robot's, a control is not finite or outside the
+// robot's bounds, a duration is < 1 step, a state does not re-propagate bit for bit from the one
+// before it (a trajectory of another model or robot), the offset is not finite or outside
+// [0, duration], or the margin is not finite or outside [0, 1). The world's obstacles are not
+// checked here (Plan does, at this request's times).
+absl::StatusOr<WarmStart> WarmStartFrom(const PlanWorld& world, const Trajectory& trajectory,
+                                        double offset_s, double switch_margin);
+
+// What became of a query's warm start (mirrors lcplan.v1.WarmStartOutcome).
+enum class WarmOutcome {
+  kNone,             // the query had none
+  kKept,             // the answer is the warm start: nothing cheaper by more than the margin
+  kReplacedCheaper,  // it reaches the goal, but something cheaper by more than the margin won
+  kReplacedInvalid,  // its remainder no longer reaches the goal in this world
+};
+// "none", "kept", "replaced_cheaper", "replaced_invalid".
+const char* WarmOutcomeName(WarmOutcome outcome);
+
+struct WarmStartReport {
+  WarmOutcome outcome = WarmOutcome::kNone;
+  long valid_steps = 0;  // of the remainder, from the start, that stayed valid
+  double cost_s = 0.0;   // the valid prefix's duration (its cost when it reaches the goal)
+  std::string reason;
 };
 
 // A piecewise-constant-control trajectory: applying controls[i] for steps[i] * step_s from
@@ -154,6 +201,7 @@ struct PlanResult {
   Trajectory trajectory;
   PlanStats stats;
   std::string message;  // human-readable detail of the outcome
+  WarmStartReport warm_start;
 };
 
 // What planning happens in. Shared, immutable, borrowed by every Plan() call.
@@ -173,7 +221,18 @@ struct PlanWorld {
   // Used only when bundle is null: width and height of the free world, origin (0, 0).
   double free_width_m = 25.6;
   double free_height_m = 25.6;
+  // What one request adds to the map (lcplan/scene/scene.h): obstacles in space and time and an
+  // occupancy patch; null for none. Built for this world's robot (radius, top speed, step) by
+  // the caller; every planner, the validator and the statistics see it. Moving obstacles need a
+  // planner with PlannerInfo::timed (ValidQuery::Create refuses others).
+  std::shared_ptr<const scene::Scene> scene;
 };
+
+// Sets world->scene to the scene of `spec` (null when spec is empty), built for the world's robot:
+// its radius (the bundle's radius_m, else world->radius_m or 0.3 m), top speed and step, over the
+// map's extent. INVALID_ARGUMENT naming the field (Scene::Create) otherwise, world unchanged.
+absl::Status SetScene(PlanWorld* world, const scene::SceneSpec& spec,
+                      const scene::SceneLimits& limits);
 
 // A planner parameter, OMPL declareParam style.
 struct ParamInfo {
@@ -187,6 +246,9 @@ struct PlannerInfo {
   std::string name;
   std::string description;
   bool needs_controller = false;
+  // Plans in time: every step of its trajectories is checked at its time, so it can plan among
+  // moving obstacles (the DIRT planners; OMPL's plan without time).
+  bool timed = false;
   std::vector<ParamInfo> params;  // accepted in PlanQuery::params (blossom is separate)
 };
 // The planners this library knows, in a fixed order.
@@ -218,8 +280,9 @@ class ValidQuery {
   // unknown planner, an unknown parameter for that planner or a value it cannot parse / outside
   // its range. FAILED_PRECONDITION when the planner needs a controller and the world has none, or
   // the controller's robot differs from world.robot, or the controller's footprint radius differs
-  // from the bundle's radius_m (whatever the planner). A start or goal in collision is NOT an error
-  // (Plan reports it as an outcome).
+  // from the bundle's radius_m (whatever the planner). INVALID_ARGUMENT naming "obstacles" when the
+  // world's scene has moving obstacles and the planner is not timed. A start or goal in collision
+  // (with the map or the scene) is NOT an error (Plan reports it as an outcome).
   static absl::StatusOr<ValidQuery> Create(const PlanWorld& world, PlanQuery query);
 
   const PlanQuery& query() const { return query_; }
@@ -258,8 +321,10 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& query, const Cancelled
 // Checks a trajectory: sizes consistent, step_s equal to the robot's, every steps[i] >= 1, the
 // start within the robot's bounds, every control within bounds, re-propagating controls[i] for
 // steps[i] from states[i] gives states[i + 1] bit for bit, every propagated step state is free of
-// collision with the world's disc checker (world.radius_m), and, when goal is non-null, the last
-// state satisfies it. INVALID_ARGUMENT naming the first offending index otherwise.
+// collision with the world's disc checker (world.radius_m), every step is free of the world's
+// scene at its time (Scene::PathFree, the trajectory starting at t = 0), and, when goal is
+// non-null, the last state satisfies it. INVALID_ARGUMENT naming the first offending index
+// otherwise.
 absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& trajectory,
                                 const GoalSpec* goal);
 

@@ -1,0 +1,279 @@
+// Planning among the request's obstacles (PlanWorld::scene), both robots: a group of people
+// walking down a corridor towards the robot, and a street that a request obstacle closes. Every
+// returned trajectory is checked by Plan() (ValidateTrajectory sees the scene) and again here by
+// brute force: the robot's centre, interpolated between the step states at 1/50 of a step, against
+// every obstacle at that instant.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "lcplan/bundle/bundle.h"
+#include "lcplan/learn/controller.h"
+#include "lcplan/plan/plan.h"
+#include "lcplan/scene/scene.h"
+
+namespace lcplan::plan {
+namespace {
+
+// A map of w x h metres at 0.1 m whose blocked rectangles are `blocks` (x0, y0, x1, y1).
+std::shared_ptr<const bundle::Bundle> MapOf(double w_m, double h_m,
+                                            const std::vector<std::vector<double>>& blocks) {
+  const int w = static_cast<int>(w_m * 10), h = static_cast<int>(h_m * 10);
+  std::vector<uint8_t> cells(static_cast<size_t>(w) * h, 0);
+  for (const std::vector<double>& b : blocks) {
+    for (int r = static_cast<int>(b[1] * 10); r < static_cast<int>(b[3] * 10); ++r) {
+      for (int c = static_cast<int>(b[0] * 10); c < static_cast<int>(b[2] * 10); ++c) {
+        cells[static_cast<size_t>(r) * w + c] = 1;
+      }
+    }
+  }
+  auto grid = map::GridMap::Create("test", w, h, 0.1, std::move(cells));
+  EXPECT_TRUE(grid.ok()) << grid.status();
+  auto bundle = bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
+  EXPECT_TRUE(bundle.ok()) << bundle.status();
+  return *bundle;
+}
+
+void WorldFor(const char* model, std::shared_ptr<const bundle::Bundle> map, PlanWorld* world) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  auto controller =
+      learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + model + ".lcm");
+  ASSERT_TRUE(controller.ok()) << controller.status();
+  world->bundle = std::move(map);
+  world->controller = *controller;
+  world->robot = (*controller)->robot();
+}
+
+scene::ObstacleSpec Disc(double x, double y, double r) {
+  scene::ObstacleSpec o;
+  o.centre = {x, y};
+  o.radius_m = r;
+  return o;
+}
+
+scene::ObstacleSpec Box(double x0, double y0, double x1, double y1) {
+  scene::ObstacleSpec o;
+  o.shape = scene::ShapeKind::kPolygon;
+  o.vertices = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  return o;
+}
+
+PlanQuery Query(const char* planner, double sx, double sy, double gx, double gy, int seed,
+                std::uint64_t iterations) {
+  PlanQuery q;
+  q.planner = planner;
+  q.start = {sx, sy, 0.0};
+  q.goal.x_m = gx;
+  q.goal.y_m = gy;
+  q.budget_ms = 120000;  // the iteration cap decides, not the clock
+  q.max_iterations = iterations;
+  q.seed = static_cast<std::uint64_t>(seed);
+  return q;
+}
+
+PlanResult PlanIt(const PlanWorld& world, const PlanQuery& q) {
+  absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+  EXPECT_TRUE(valid.ok()) << valid.status();
+  if (!valid.ok()) return {};
+  return Plan(world, *valid, nullptr, nullptr);
+}
+
+// The smallest clearance (scene::Scene::ClearanceM, every obstacle, no index) of the robot's centre
+// along `t`, interpolated linearly between consecutive step states at 1/50 of a step. The chord
+// of a step leaves the robot's arc by at most (0.07 m)^2 * 2.3 rad/m / 8 < 2 mm.
+double SmallestClearanceM(const PlanWorld& world, const Trajectory& t) {
+  double best = INFINITY;
+  long steps_before = 0;
+  for (std::size_t i = 0; i < t.controls.size(); ++i) {
+    std::vector<dynamics::State> s;
+    world.robot.Propagate(t.states[i], t.controls[i], t.steps[i], &s);
+    for (std::size_t k = 0; k + 1 < s.size(); ++k) {
+      for (int f = 0; f <= 50; ++f) {
+        const double a = f / 50.0;
+        const double x = s[k].x + a * (s[k + 1].x - s[k].x), y = s[k].y + a * (s[k + 1].y - s[k].y);
+        const double time_s = (steps_before + static_cast<long>(k) + a) * t.step_s;
+        best = std::min(best, world.scene->ClearanceM(x, y, time_s));
+      }
+    }
+    steps_before += t.steps[i];
+  }
+  return best;
+}
+
+class Obstacles : public ::testing::TestWithParam<const char*> {};
+
+// A corridor 40 m long and 3 m wide (free y in [1, 4]); a group of people (a 0.6 m disc) walks
+// down its middle towards the robot at 1 m/s. The robot must get past them: every returned plan is
+// clear of them at every instant, reaches the goal, and is slower than the plan of the same seed
+// without them.
+TEST_P(Obstacles, PassesPeopleWalkingTowardsItInACorridor) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(40, 5, {{0, 0, 40, 1}, {0, 4, 40, 5}}),
+                                   &world));
+  const PlanWorld empty = world;
+  scene::SceneSpec spec;
+  scene::ObstacleSpec people = Disc(30, 2.5, 0.6);
+  people.id = "group";
+  people.motion = scene::MotionKind::kVelocity;
+  people.vx_mps = -1.0;
+  spec.obstacles = {people};
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  int solved = 0, slower = 0;
+  std::vector<std::string> notes;
+  for (int seed = 1; seed <= 4; ++seed) {
+    const PlanQuery q = Query("dirt_ma", 3, 2.5, 37, 2.5, seed, 30000);
+    const PlanResult with = PlanIt(world, q);
+    const PlanResult without = PlanIt(empty, q);
+    notes.push_back(absl::StrCat("seed ", seed, ": ", OutcomeName(with.outcome), " ",
+                                 with.stats.cost_s, " s vs ", without.stats.cost_s, " s"));
+    if (with.outcome != Outcome::kExactSolution) continue;
+    ++solved;
+    EXPECT_GE(SmallestClearanceM(world, with.trajectory), world.scene->robot().radius_m - 2e-3)
+        << notes.back();
+    if (without.outcome == Outcome::kExactSolution && with.stats.cost_s > without.stats.cost_s) {
+      ++slower;
+    }
+  }
+  EXPECT_GE(solved, 3) << absl::StrJoin(notes, "\n");
+  EXPECT_GE(slower, solved - 1) << absl::StrJoin(notes, "\n");
+}
+
+// Two streets around a block (x 8..22, y 5..13): the upper one (y 13..16) is the short way from
+// (3, 12) to (27, 12), and the medial axis prefers it. Road works close it; dirt_ma must take the
+// lower street within a bounded number of iterations for almost every seed, and cutting the
+// medial axis at the road works (medial_avoid_obstacles, the default) gets there in fewer
+// iterations than following the map's medial axis into the closed street.
+TEST_P(Obstacles, GoesAroundAStreetThatARequestObstacleCloses) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(30, 16, {{8, 5, 22, 13}}), &world));
+  const PlanWorld open = world;
+  scene::SceneSpec spec;
+  spec.obstacles = {Box(14, 12.5, 15, 16.5)};
+  spec.obstacles[0].id = "road_works";
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  constexpr int kSeeds = 10;
+  constexpr std::uint64_t kCap = 6000;
+  int solved = 0, open_upper = 0;
+  std::vector<double> first[2];  // iterations to the first solution: cut, not cut
+  std::vector<std::string> failures;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    PlanQuery q = Query("dirt_ma", 3, 12, 27, 12, seed, kCap);
+    q.stop_at_first_solution = true;
+    for (int cut = 1; cut >= 0; --cut) {
+      q.params["medial_avoid_obstacles"] = cut ? "1" : "0";
+      const PlanResult r = PlanIt(world, q);
+      first[1 - cut].push_back(r.outcome == Outcome::kExactSolution
+                                   ? static_cast<double>(*r.stats.first_solution_iteration)
+                                   : static_cast<double>(kCap));
+      if (!cut) continue;
+      if (r.outcome != Outcome::kExactSolution) {
+        failures.push_back(absl::StrCat("seed ", seed, ": ", OutcomeName(r.outcome)));
+        continue;
+      }
+      ++solved;
+      EXPECT_GE(SmallestClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
+      const auto lowest = std::min_element(
+          r.trajectory.states.begin(), r.trajectory.states.end(),
+          [](const dynamics::State& a, const dynamics::State& b) { return a.y < b.y; });
+      EXPECT_LT(lowest->y, 5.0) << "seed " << seed << " did not take the lower street";
+    }
+    // Without the road works the first solution takes the upper street (the medial axis's way).
+    q.params.clear();
+    const PlanResult o = PlanIt(open, q);
+    if (o.outcome == Outcome::kExactSolution) {
+      const auto highest = std::max_element(
+          o.trajectory.states.begin(), o.trajectory.states.end(),
+          [](const dynamics::State& a, const dynamics::State& b) { return a.y < b.y; });
+      open_upper += highest->y > 13.0 ? 1 : 0;
+    }
+  }
+  std::sort(first[0].begin(), first[0].end());
+  std::sort(first[1].begin(), first[1].end());
+  std::printf("%s: median iterations to the first solution, medial axis cut / not cut: %g / %g\n",
+              GetParam(), first[0][kSeeds / 2], first[1][kSeeds / 2]);
+  EXPECT_GE(solved, kSeeds - 1) << absl::StrJoin(failures, "\n");
+  EXPECT_GE(open_upper, kSeeds / 2) << "the upper street is the way without road works";
+  EXPECT_LT(first[0][kSeeds / 2], first[1][kSeeds / 2]);
+}
+
+// No obstacles, answers as before: an empty scene changes nothing, bit for bit.
+TEST_P(Obstacles, AnEmptySceneLeavesAnswersUnchangedBitForBit) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(30, 16, {{8, 5, 22, 13}}), &world));
+  PlanWorld with_empty = world;
+  ASSERT_TRUE(SetScene(&with_empty, scene::SceneSpec{}, {}).ok());
+  EXPECT_EQ(with_empty.scene, nullptr);
+  // A scene whose only obstacle is far from everything the plan touches: the same tree.
+  PlanWorld with_far = world;
+  scene::SceneSpec far;
+  far.obstacles = {Disc(29.5, 0.5, 0.1)};
+  ASSERT_TRUE(SetScene(&with_far, far, {}).ok());
+  const PlanQuery q = Query("dirt_ma", 3, 10, 27, 10, 3, 4000);
+  const PlanResult a = PlanIt(world, q), b = PlanIt(with_empty, q);
+  ASSERT_EQ(a.outcome, Outcome::kExactSolution);
+  EXPECT_EQ(a.stats.cost_s, b.stats.cost_s);
+  EXPECT_EQ(a.stats.tree_size, b.stats.tree_size);
+  ASSERT_EQ(a.trajectory.states.size(), b.trajectory.states.size());
+  for (std::size_t i = 0; i < a.trajectory.states.size(); ++i) {
+    EXPECT_EQ(a.trajectory.states[i].x, b.trajectory.states[i].x);
+    EXPECT_EQ(a.trajectory.states[i].y, b.trajectory.states[i].y);
+  }
+}
+
+TEST_P(Obstacles, StartAndGoalInvalidAndPlannersWithoutTime) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(30, 16, {{8, 5, 22, 13}}), &world));
+  scene::SceneSpec spec;
+  spec.obstacles = {Disc(3.5, 10, 0.3), Box(26, 9, 28, 11)};
+  spec.obstacles[1].id = "van";
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  PlanResult r = PlanIt(world, Query("dirt_rand", 3, 10, 27, 2, 1, 100));
+  EXPECT_EQ(r.outcome, Outcome::kStartInvalid) << r.message;
+  EXPECT_NE(r.message.find("request obstacle 0"), std::string::npos) << r.message;
+  r = PlanIt(world, Query("dirt_rand", 3, 3, 27, 10, 1, 100));
+  EXPECT_EQ(r.outcome, Outcome::kGoalInvalid) << r.message;
+  EXPECT_NE(r.message.find("request obstacle 1 ('van')"), std::string::npos) << r.message;
+  // A moving obstacle over the goal is no reason to refuse it: it moves on.
+  spec.obstacles = {Disc(27, 10, 0.5)};
+  spec.obstacles[0].motion = scene::MotionKind::kVelocity;
+  spec.obstacles[0].vy_mps = 1.0;
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  r = PlanIt(world, Query("dirt_rand", 3, 3, 27, 10, 1, 100));
+  EXPECT_NE(r.outcome, Outcome::kGoalInvalid) << r.message;
+  // OMPL's planners plan without time: moving obstacles are refused, naming the field.
+  absl::StatusOr<ValidQuery> sst = ValidQuery::Create(world, Query("sst", 3, 3, 27, 10, 1, 100));
+  ASSERT_FALSE(sst.ok());
+  EXPECT_EQ(sst.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(sst.status().message().find("obstacles: moving obstacles need"), std::string::npos);
+}
+
+// OMPL's planners among static request obstacles: the validity checker sees them.
+TEST_P(Obstacles, OmplPlannersSeeStaticObstacles) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(30, 16, {{8, 5, 22, 13}}), &world));
+  scene::SceneSpec spec;
+  spec.obstacles = {Box(14, 12.5, 15, 16.5)};
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  int solved = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    PlanQuery q = Query("rrt", 3, 10, 27, 10, seed, 20000);
+    const PlanResult r = PlanIt(world, q);
+    if (r.outcome != Outcome::kExactSolution) continue;
+    ++solved;
+    EXPECT_GE(SmallestClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
+  }
+  EXPECT_GE(solved, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, Obstacles, ::testing::Values("first_order", "second_order"));
+
+}  // namespace
+}  // namespace lcplan::plan
