@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -167,6 +168,12 @@ const char* VerdictName(Verdict v) {
       return "state_mismatch";
     case Verdict::kCollision:
       return "collision";
+    case Verdict::kObstacleCollision:
+      return "obstacle_collision";
+    case Verdict::kStartMismatch:
+      return "start_mismatch";
+    case Verdict::kGoalMissed:
+      return "goal_missed";
   }
   return "unknown";
 }
@@ -354,16 +361,30 @@ bool LoadRosMapGrid(const std::string& yaml_path, Grid* grid, std::string* error
   return true;
 }
 
-double ExactClearanceM(const Grid& grid, double x_m, double y_m, double cap_m) {
+namespace {
+
+// Exact distance from (x_m, y_m) to the nearest blocked square of `grid`, capped at cap_m; cells
+// outside the grid are blocked when outside_blocked (a map), free otherwise (a patch).
+double GridClearanceM(const Grid& grid, double x_m, double y_m, double cap_m,
+                      bool outside_blocked) {
   x_m -= grid.origin_x_m;  // from here on, metres from the grid's lower-left corner
   y_m -= grid.origin_y_m;
   const double res = grid.resolution_m;
   const int reach = static_cast<int>(std::ceil(cap_m / res)) + 1;
-  const int col0 = static_cast<int>(std::floor(x_m / res));
-  const int row0 = static_cast<int>(std::floor(y_m / res));
+  // Clamped to a range that cannot overflow int; a point far away sees only outside cells.
+  const double fx = std::clamp(std::floor(x_m / res), -1e8, 1e8);
+  const double fy = std::clamp(std::floor(y_m / res), -1e8, 1e8);
+  const int col0 = static_cast<int>(fx), row0 = static_cast<int>(fy);
+  int row_lo = row0 - reach, row_hi = row0 + reach, col_lo = col0 - reach, col_hi = col0 + reach;
+  if (!outside_blocked) {
+    row_lo = std::max(row_lo, 0);
+    col_lo = std::max(col_lo, 0);
+    row_hi = std::min(row_hi, grid.height - 1);
+    col_hi = std::min(col_hi, grid.width - 1);
+  }
   double best2 = cap_m * cap_m;
-  for (int row = row0 - reach; row <= row0 + reach; ++row) {
-    for (int col = col0 - reach; col <= col0 + reach; ++col) {
+  for (int row = row_lo; row <= row_hi; ++row) {
+    for (int col = col_lo; col <= col_hi; ++col) {
       const bool outside = col < 0 || row < 0 || col >= grid.width || row >= grid.height;
       if (!outside && grid.blocked[static_cast<size_t>(row) * grid.width + col] == 0) continue;
       // Distance from the point to the square [col, col + 1) x [row, row + 1) * res.
@@ -375,31 +396,239 @@ double ExactClearanceM(const Grid& grid, double x_m, double y_m, double cap_m) {
   return std::sqrt(best2);
 }
 
+double SegmentDistanceM(double px, double py, const Point& a, const Point& b) {
+  const double ex = b.x_m - a.x_m, ey = b.y_m - a.y_m;
+  const double len2 = ex * ex + ey * ey;
+  double u = len2 > 0 ? ((px - a.x_m) * ex + (py - a.y_m) * ey) / len2 : 0.0;
+  u = std::clamp(u, 0.0, 1.0);
+  return std::hypot(px - (a.x_m + u * ex), py - (a.y_m + u * ey));
+}
+
+// Even-odd rule (a horizontal ray to the right).
+bool InsidePolygon(const std::vector<Point>& v, double px, double py) {
+  bool inside = false;
+  for (size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+    const Point& a = v[i];
+    const Point& b = v[j];
+    if ((a.y_m > py) != (b.y_m > py)) {
+      const double x_cross = a.x_m + (py - a.y_m) / (b.y_m - a.y_m) * (b.x_m - a.x_m);
+      if (px < x_cross) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+}  // namespace
+
+double ExactClearanceM(const Grid& grid, double x_m, double y_m, double cap_m) {
+  return GridClearanceM(grid, x_m, y_m, cap_m, /*outside_blocked=*/true);
+}
+
+double ExactPatchClearanceM(const Grid& patch, double x_m, double y_m, double cap_m) {
+  return GridClearanceM(patch, x_m, y_m, cap_m, /*outside_blocked=*/false);
+}
+
+Point ObstacleOffsetAt(const Obstacle& o, double t_s) {
+  switch (o.motion) {
+    case Obstacle::Motion::kStatic:
+      return {};
+    case Obstacle::Motion::kVelocity:
+      return {o.vx_mps * t_s, o.vy_mps * t_s};
+    case Obstacle::Motion::kPath:
+      break;
+  }
+  if (o.path.empty()) return {};
+  const PathPoint& first = o.path.front();
+  if (t_s <= first.t_s) return {};
+  if (t_s >= o.path.back().t_s) {
+    return {o.path.back().x_m - first.x_m, o.path.back().y_m - first.y_m};
+  }
+  const auto after = std::upper_bound(o.path.begin(), o.path.end(), t_s,
+                                      [](double t, const PathPoint& q) { return t < q.t_s; });
+  const PathPoint& b = *after;
+  const PathPoint& a = *(after - 1);
+  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return {a.x_m + u * (b.x_m - a.x_m) - first.x_m, a.y_m + u * (b.y_m - a.y_m) - first.y_m};
+}
+
+double ObstacleDistanceM(const Obstacle& o, double t_s, double x_m, double y_m) {
+  const Point off = ObstacleOffsetAt(o, t_s);
+  // Move the point back instead of the shape forward.
+  const double px = x_m - off.x_m, py = y_m - off.y_m;
+  if (o.shape == Obstacle::Shape::kDisc) {
+    return std::max(0.0, std::hypot(px - o.centre.x_m, py - o.centre.y_m) - o.radius_m);
+  }
+  if (o.vertices.size() < 3 || InsidePolygon(o.vertices, px, py)) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < o.vertices.size(); ++i) {
+    best = std::min(best, SegmentDistanceM(px, py, o.vertices[i],
+                                           o.vertices[(i + 1) % o.vertices.size()]));
+  }
+  return best;
+}
+
+namespace {
+
+// An obstacle with what lets the sampler skip it cheaply: a reference point of its shape (at
+// offset 0) and the largest distance from it to any point of the shape.
+struct PreparedObstacle {
+  const Obstacle* obstacle;
+  Point ref;
+  double bound_m;
+};
+
+std::vector<PreparedObstacle> Prepare(const std::vector<Obstacle>& obstacles) {
+  std::vector<PreparedObstacle> out;
+  for (const Obstacle& o : obstacles) {
+    PreparedObstacle p{&o, o.centre, o.radius_m};
+    if (o.shape == Obstacle::Shape::kPolygon) {
+      p.ref = o.vertices.empty() ? Point{} : o.vertices.front();
+      p.bound_m = 0.0;
+      for (const Point& v : o.vertices) {
+        p.bound_m = std::max(p.bound_m, std::hypot(v.x_m - p.ref.x_m, v.y_m - p.ref.y_m));
+      }
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+// The first failure decides the verdict; later ones are not reported.
+void Fail(CheckResult* r, Verdict verdict, const std::string& detail, double time_s) {
+  if (r->verdict != Verdict::kValid) return;
+  r->verdict = verdict;
+  r->detail = detail;
+  r->violation_time_s = time_s;
+}
+
+// Samples the clearances at one position and time, recording the first violation.
+class Sampler {
+ public:
+  Sampler(const Grid& grid, const RobotModel& robot, const Request& request,
+          const CheckOptions& options, CheckResult* r)
+      : grid_(grid),
+        robot_(robot),
+        request_(request),
+        options_(options),
+        obstacles_(Prepare(request.obstacles)),
+        cap_m_(robot.radius_m + kClearanceCapExtraM),
+        r_(r) {}
+
+  void Sample(double x_m, double y_m, double t_s, size_t segment) {
+    if (options_.polyline_every > 0 && r_->samples % options_.polyline_every == 0) {
+      r_->polyline.emplace_back(x_m, y_m);
+    }
+    ++r_->samples;
+    SampleMap(x_m, y_m, t_s, segment);
+    for (size_t i = 0; i < obstacles_.size(); ++i) SampleObstacle(i, x_m, y_m, t_s, segment);
+  }
+
+ private:
+  void SampleMap(double x_m, double y_m, double t_s, size_t segment) {
+    const double map_c = ExactClearanceM(grid_, x_m, y_m, cap_m_);
+    const double patch_c =
+        request_.patch ? ExactPatchClearanceM(*request_.patch, x_m, y_m, cap_m_) : cap_m_;
+    const double c = std::min(map_c, patch_c);
+    r_->min_clearance_m = std::min(r_->min_clearance_m, c);
+    if (c >= robot_.radius_m - options_.clearance_eps_m) return;
+    std::ostringstream out;
+    out << (patch_c < map_c ? "occupancy patch" : "map") << " clearance " << c << " m < radius "
+        << robot_.radius_m << " m at (" << x_m << ", " << y_m << "), t = " << t_s
+        << " s, segment " << segment;
+    Fail(r_, Verdict::kCollision, out.str(), t_s);
+  }
+
+  void SampleObstacle(size_t i, double x_m, double y_m, double t_s, size_t segment) {
+    const PreparedObstacle& p = obstacles_[i];
+    const Point off = ObstacleOffsetAt(*p.obstacle, t_s);
+    const double lower_m =
+        std::hypot(x_m - p.ref.x_m - off.x_m, y_m - p.ref.y_m - off.y_m) - p.bound_m;
+    if (lower_m - request_.safety_margin_m >= cap_m_) return;  // cannot lower the minimum
+    const double d = ObstacleDistanceM(*p.obstacle, t_s, x_m, y_m);
+    const double c = std::min(cap_m_, d - request_.safety_margin_m);
+    r_->min_obstacle_clearance_m = std::min(r_->min_obstacle_clearance_m, c);
+    if (c >= robot_.radius_m - options_.clearance_eps_m || r_->verdict != Verdict::kValid) return;
+    std::ostringstream out;
+    out << "obstacle " << i;
+    if (!p.obstacle->id.empty()) out << " (" << p.obstacle->id << ")";
+    out << " at t = " << t_s << " s: distance " << d << " m < radius " << robot_.radius_m
+        << " m + safety margin " << request_.safety_margin_m << " m at (" << x_m << ", " << y_m
+        << "), segment " << segment;
+    Fail(r_, Verdict::kObstacleCollision, out.str(), t_s);
+    r_->obstacle_index = static_cast<int>(i);
+    r_->obstacle_id = p.obstacle->id;
+  }
+
+  const Grid& grid_;
+  const RobotModel& robot_;
+  const Request& request_;
+  const CheckOptions& options_;
+  const std::vector<PreparedObstacle> obstacles_;
+  const double cap_m_;
+  CheckResult* r_;
+};
+
+void CheckStart(const RobotModel& robot, const Request& request, const Trajectory& t,
+                const CheckOptions& options, CheckResult* r) {
+  if (request.start.empty()) return;
+  if (request.start.size() != t.states[0].size()) {
+    Fail(r, Verdict::kStartMismatch,
+         "the requested start has " + std::to_string(request.start.size()) +
+             " values, the trajectory's states " + std::to_string(t.states[0].size()),
+         0.0);
+    return;
+  }
+  const double err = StateError(PoseOf(request.start, robot.system), t.states[0], robot.system);
+  if (err > options.state_tolerance) {
+    Fail(r, Verdict::kStartMismatch, Describe("first state differs from the requested start", 0, err),
+         0.0);
+  }
+}
+
+void CheckGoal(const RobotModel& robot, const Goal& g, const Trajectory& t, double end_s,
+               CheckResult* r) {
+  constexpr double kSlack = 1e-9;  // rounding of the server's own comparison
+  const std::vector<double>& s = t.states.back();
+  std::ostringstream out;
+  out.precision(9);
+  const double d = std::hypot(s[0] - g.x_m, s[1] - g.y_m);
+  if (d > g.tolerance_m + kSlack) {
+    out << "the last state (" << s[0] << ", " << s[1] << ") is " << d << " m from the goal ("
+        << g.x_m << ", " << g.y_m << "), tolerance " << g.tolerance_m << " m";
+  } else if (g.theta_rad &&
+             std::abs(WrapAngle(s[2] - *g.theta_rad)) > g.heading_tolerance_rad + kSlack) {
+    out << "the last heading " << s[2] << " rad is " << std::abs(WrapAngle(s[2] - *g.theta_rad))
+        << " rad from the goal's " << *g.theta_rad << ", tolerance " << g.heading_tolerance_rad;
+  } else if (g.wheel_speed_tolerance_mps && robot.system == System::kSecondOrder &&
+             std::max(std::abs(s[3]), std::abs(s[4])) > *g.wheel_speed_tolerance_mps + kSlack) {
+    out << "the last wheel speeds (" << s[3] << ", " << s[4] << ") m/s exceed the goal's "
+        << "wheel-speed tolerance " << *g.wheel_speed_tolerance_mps << " m/s";
+  } else {
+    return;
+  }
+  Fail(r, Verdict::kGoalMissed, out.str(), end_s);
+}
+
+}  // namespace
+
 CheckResult CheckTrajectory(const Grid& grid, const RobotModel& robot, const Trajectory& t,
                             const CheckOptions& options) {
+  return CheckPlan(grid, robot, Request{}, t, options);
+}
+
+CheckResult CheckPlan(const Grid& grid, const RobotModel& robot, const Request& request,
+                      const Trajectory& t, const CheckOptions& options) {
   CheckResult r;
   const double cap = robot.radius_m + kClearanceCapExtraM;
   r.min_clearance_m = cap;
+  r.min_obstacle_clearance_m = cap;
   if (t.states.empty() && t.controls.empty()) return r;
   if (!CheckShapes(robot, t, &r)) return r;
+  CheckStart(robot, request, t, options, &r);
   const System sys = robot.system;
+  Sampler sampler(grid, robot, request, options, &r);
   Pose p = PoseOf(t.states[0], sys);
-  auto sample = [&](size_t segment) {
-    if (options.polyline_every > 0 && r.samples % options.polyline_every == 0) {
-      r.polyline.emplace_back(p.x, p.y);
-    }
-    const double c = ExactClearanceM(grid, p.x, p.y, cap);
-    ++r.samples;
-    r.min_clearance_m = std::min(r.min_clearance_m, c);
-    if (c < robot.radius_m - options.clearance_eps_m && r.verdict == Verdict::kValid) {
-      r.verdict = Verdict::kCollision;
-      std::ostringstream out;
-      out << "clearance " << c << " m < radius " << robot.radius_m << " m at (" << p.x << ", "
-          << p.y << "), segment " << segment;
-      r.detail = out.str();
-    }
-  };
-  sample(0);
+  sampler.Sample(p.x, p.y, 0.0, 0);
   for (size_t i = 0; i < t.controls.size(); ++i) {
     const Pose seg_start = sys == System::kFirstOrder
                                ? Pose{p.x, p.y, p.theta, t.controls[i][0], t.controls[i][1]}
@@ -408,22 +637,24 @@ CheckResult CheckTrajectory(const Grid& grid, const RobotModel& robot, const Tra
     const int n =
         std::max(1, static_cast<int>(std::lround(t.durations_s[i] / options.fine_step_s)));
     const double h = t.durations_s[i] / n;
+    const double t0 = r.duration_s;
     p = seg_start;
     for (int k = 0; k < n; ++k) {
       Rk4Step(robot, seg_start, accel, k * h, h, &p);
-      sample(i);
+      sampler.Sample(p.x, p.y, t0 + (k + 1) * h, i);
     }
     r.duration_s += t.durations_s[i];
     const double err = StateError(p, t.states[i + 1], sys);
     r.max_state_error = std::max(r.max_state_error, err);
-    if (err > options.state_tolerance && r.verdict == Verdict::kValid) {
-      r.verdict = Verdict::kStateMismatch;
-      r.detail = Describe("re-propagated state differs from the returned one", i, err);
+    if (err > options.state_tolerance) {
+      Fail(&r, Verdict::kStateMismatch,
+           Describe("re-propagated state differs from the returned one", i, err), r.duration_s);
     }
     if (sys == System::kFirstOrder) {
       p.vl = p.vr = 0.0;
     }
   }
+  if (request.goal) CheckGoal(robot, *request.goal, t, r.duration_s, &r);
   return r;
 }
 

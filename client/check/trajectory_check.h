@@ -11,11 +11,17 @@
 // Between two fine samples the centre moves at most wheel_speed_max_mps * fine_step_s, so the true
 // minimum clearance is at most half that below the smallest sampled one (0.35 mm by default).
 //
+// Request obstacles (discs, polygons; static, constant velocity or a timed path) and the occupancy
+// patch are checked in space and time with the checker's own geometry (CheckPlan), and so are the
+// requested start and goal.
+//
 // Thread-safety: pure functions of their arguments.
 #ifndef LCPLAN_CLIENT_CHECK_TRAJECTORY_CHECK_H_
 #define LCPLAN_CLIENT_CHECK_TRAJECTORY_CHECK_H_
 
 #include <cstdint>
+#include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -85,17 +91,96 @@ enum class Verdict {
   kMalformed,          // sizes inconsistent, wrong state/control dimension, non-finite values
   kControlOutOfRange,  // |control| above the robot's bound, or a duration not a whole step
   kStateMismatch,      // a returned state is not where the controls lead
-  kCollision,          // clearance below radius_m - clearance_eps_m somewhere
+  kCollision,          // map (or patch) clearance below radius_m - clearance_eps_m somewhere
+  kObstacleCollision,  // a request obstacle nearer than radius_m + safety margin - clearance_eps_m
+  kStartMismatch,      // the first state is not the requested start
+  kGoalMissed,         // the last state does not satisfy the requested goal
+};
+
+// A point in the map's world frame, metres.
+struct Point {
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+// One point of a timed path: time on the request's clock (t = 0 at the start state), position.
+struct PathPoint {
+  double t_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+// A request obstacle (lcplan.v1.Obstacle in the checker's own types): a disc or a polygon that
+// translates rigidly, never rotates.
+//   kStatic    where it is given, always.
+//   kVelocity  at time t the shape moved by (vx_mps * t, vy_mps * t).
+//   kPath      at time t moved by p(t) - path[0], p interpolating linearly between the points
+//              around t; HELD at path[0] before it and at path.back() after it.
+// REQUIRES: disc radius_m > 0; a polygon has >= 3 vertices (even-odd inside); a path has >= 1
+// point with strictly increasing t_s; every number finite.
+struct Obstacle {
+  enum class Shape { kDisc, kPolygon };
+  enum class Motion { kStatic, kVelocity, kPath };
+  std::string id;  // for messages (may be empty)
+  Shape shape = Shape::kDisc;
+  Point centre;                  // kDisc
+  double radius_m = 0.0;         // kDisc
+  std::vector<Point> vertices;   // kPolygon, in order
+  Motion motion = Motion::kStatic;
+  double vx_mps = 0.0;           // kVelocity
+  double vy_mps = 0.0;           // kVelocity
+  std::vector<PathPoint> path;   // kPath
+};
+
+// How far the shape has moved at time t_s (see Obstacle).
+Point ObstacleOffsetAt(const Obstacle& obstacle, double t_s);
+
+// Distance from (x_m, y_m) to the obstacle's shape at time t_s, metres: a disc's centre distance
+// less its radius, a polygon's distance to its nearest edge; 0 on or inside the shape.
+double ObstacleDistanceM(const Obstacle& obstacle, double t_s, double x_m, double y_m);
+
+// The goal the plan had to reach (lcplan.v1.Goal with its defaults already applied).
+struct Goal {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double tolerance_m = 0.5;                       // > 0
+  std::optional<double> theta_rad;                // heading, only checked when set
+  double heading_tolerance_rad = std::numbers::pi / 6;  // with theta_rad
+  std::optional<double> wheel_speed_tolerance_mps;      // second order: |v_l|, |v_r| at the end
+};
+
+// What the request asked for besides the map; every part optional (empty: not checked).
+struct Request {
+  // When non-empty, states[0] must equal it (CheckOptions::state_tolerance, theta wrapped).
+  std::vector<double> start;
+  // When set, the last state must satisfy it (give it for exact solutions only).
+  std::optional<Goal> goal;
+  // Checked at every fine step at that step's time: distance to each obstacle's shape must be at
+  // least radius_m + safety_margin_m - clearance_eps_m.
+  std::vector<Obstacle> obstacles;
+  double safety_margin_m = 0.0;
+  // The request's occupancy patch as a Grid whose blocked cells are the patch's blocked ones
+  // (value >= its threshold, or unknown); outside the patch is NOT blocked. Merged with the map:
+  // the clearance is the smaller of the two.
+  std::optional<Grid> patch;
 };
 
 struct CheckResult {
   Verdict verdict = Verdict::kValid;
-  std::string detail;            // what failed, where (empty when valid)
+  std::string detail;            // what failed, where, when (empty when valid)
   double max_state_error = 0.0;  // largest |re-propagated - returned| component
   double min_clearance_m = 0.0;  // smallest sampled clearance (capped at radius_m + 1 m)
   double duration_s = 0.0;       // sum of durations_s
   std::uint64_t samples = 0;     // positions checked
   std::vector<std::pair<double, double>> polyline;  // see CheckOptions::polyline_every
+  // The first violation: its time on the request's clock (-1 when none or not tied to a time)
+  // and, for kObstacleCollision, the obstacle's index in Request::obstacles (else -1) and id.
+  double violation_time_s = -1.0;
+  int obstacle_index = -1;
+  std::string obstacle_id;
+  // Smallest sampled distance from the centre to any request obstacle less the safety margin
+  // (capped at radius_m + 1 m; the cap when there are none).
+  double min_obstacle_clearance_m = 0.0;
 };
 
 const char* VerdictName(Verdict v);
@@ -109,6 +194,19 @@ double ExactClearanceM(const Grid& grid, double x_m, double y_m, double cap_m);
 // step. The first failure decides the verdict; the measurements cover what was checked.
 CheckResult CheckTrajectory(const Grid& grid, const RobotModel& robot, const Trajectory& trajectory,
                             const CheckOptions& options = {});
+
+// CheckTrajectory, and the request: states[0] against request.start (before anything else), at
+// every fine step (time t on the request's clock: the sum of the earlier durations plus the time
+// into the segment) the patch merged with the map and each obstacle at time t, then the last
+// state against request.goal. Between two fine samples the distance to an obstacle moving at up
+// to s m/s changes by at most (wheel_speed_max_mps + s) * fine_step_s, so a contact deeper than
+// clearance_eps_m plus half that is always found (1.1 mm for a person at 1.5 m/s). An empty
+// trajectory is valid (nothing to check). The first violation in time decides the verdict.
+CheckResult CheckPlan(const Grid& grid, const RobotModel& robot, const Request& request,
+                      const Trajectory& trajectory, const CheckOptions& options = {});
+
+// ExactClearanceM for a patch: outside the grid is free, not blocked.
+double ExactPatchClearanceM(const Grid& patch, double x_m, double y_m, double cap_m);
 
 }  // namespace lcplan::check
 
