@@ -461,8 +461,8 @@ double ObstacleDistanceM(const Obstacle& o, double t_s, double x_m, double y_m) 
   if (o.vertices.size() < 3 || InsidePolygon(o.vertices, px, py)) return 0.0;
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < o.vertices.size(); ++i) {
-    best = std::min(best, SegmentDistanceM(px, py, o.vertices[i],
-                                           o.vertices[(i + 1) % o.vertices.size()]));
+    best = std::min(
+        best, SegmentDistanceM(px, py, o.vertices[i], o.vertices[(i + 1) % o.vertices.size()]));
   }
   return best;
 }
@@ -533,8 +533,8 @@ class Sampler {
     if (c >= robot_.radius_m - options_.clearance_eps_m) return;
     std::ostringstream out;
     out << (patch_c < map_c ? "occupancy patch" : "map") << " clearance " << c << " m < radius "
-        << robot_.radius_m << " m at (" << x_m << ", " << y_m << "), t = " << t_s
-        << " s, segment " << segment;
+        << robot_.radius_m << " m at (" << x_m << ", " << y_m << "), t = " << t_s << " s, segment "
+        << segment;
     Fail(r_, Verdict::kCollision, out.str(), t_s);
   }
 
@@ -580,8 +580,8 @@ void CheckStart(const RobotModel& robot, const Request& request, const Trajector
   }
   const double err = StateError(PoseOf(request.start, robot.system), t.states[0], robot.system);
   if (err > options.state_tolerance) {
-    Fail(r, Verdict::kStartMismatch, Describe("first state differs from the requested start", 0, err),
-         0.0);
+    Fail(r, Verdict::kStartMismatch,
+         Describe("first state differs from the requested start", 0, err), 0.0);
   }
 }
 

@@ -123,13 +123,13 @@ struct Obstacle {
   enum class Motion { kStatic, kVelocity, kPath };
   std::string id;  // for messages (may be empty)
   Shape shape = Shape::kDisc;
-  Point centre;                  // kDisc
-  double radius_m = 0.0;         // kDisc
-  std::vector<Point> vertices;   // kPolygon, in order
+  Point centre;                 // kDisc
+  double radius_m = 0.0;        // kDisc
+  std::vector<Point> vertices;  // kPolygon, in order
   Motion motion = Motion::kStatic;
-  double vx_mps = 0.0;           // kVelocity
-  double vy_mps = 0.0;           // kVelocity
-  std::vector<PathPoint> path;   // kPath
+  double vx_mps = 0.0;          // kVelocity
+  double vy_mps = 0.0;          // kVelocity
+  std::vector<PathPoint> path;  // kPath
 };
 
 // How far the shape has moved at time t_s (see Obstacle).
@@ -143,8 +143,8 @@ double ObstacleDistanceM(const Obstacle& obstacle, double t_s, double x_m, doubl
 struct Goal {
   double x_m = 0.0;
   double y_m = 0.0;
-  double tolerance_m = 0.5;                       // > 0
-  std::optional<double> theta_rad;                // heading, only checked when set
+  double tolerance_m = 0.5;                             // > 0
+  std::optional<double> theta_rad;                      // heading, only checked when set
   double heading_tolerance_rad = std::numbers::pi / 6;  // with theta_rad
   std::optional<double> wheel_speed_tolerance_mps;      // second order: |v_l|, |v_r| at the end
 };
