@@ -1,6 +1,7 @@
 # lcplan: the thin client. It depends on the generated proto code (lcplan_grpc and the gRPC
 # health stubs generated here from Debian's grpc-proto) and CLI11; --png also uses core/image and
-# core/mapfile's map readers (nothing of the planning core).
+# core/mapfile's map readers (nothing of the planning core); --obstacles yaml-cpp; --check the
+# independent checker (check/).
 set(HEALTH_PROTO_DIR /usr/share/grpc-proto)
 set(HEALTH_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(HEALTH_SRCS ${HEALTH_GEN_DIR}/grpc/health/v1/health.pb.cc
@@ -25,10 +26,14 @@ file(READ ${SERVICE_CONFIG_JSON} LCPLAN_SERVICE_CONFIG_JSON)
 configure_file(default_service_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/gen/client/default_service_config.h
                @ONLY)
 
-add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc requests.cc stats.cc)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_library(lcplan_client STATIC channel.cc commands.cc draw.cc draw_scene.cc json.cc load.cc plan_check.cc
+                                 requests.cc scene.cc stats.cc)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
                                            lcplan_image lcplan_mapfile lcplan_stats
+                                           lcplan_trajectory_check yaml-cpp
                                            nlohmann_json::nlohmann_json Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 
@@ -39,8 +44,6 @@ target_include_directories(lcplan_trajectory_check PUBLIC ${PROJECT_SOURCE_DIR})
 lcplan_target_defaults(lcplan_trajectory_check)
 
 # `lcplan experiment`: configs (yaml-cpp), results (nlohmann-json), the report's aggregation.
-find_package(yaml-cpp REQUIRED)
-find_package(nlohmann_json REQUIRED)
 add_library(lcplan_experiment STATIC experiment/aggregate.cc experiment/config.cc
                                      experiment/ompl_log.cc experiment/progress.cc
                                      experiment/report.cc experiment/results.cc experiment/run.cc)

@@ -12,6 +12,8 @@
 #include "client/channel.h"
 #include "client/draw.h"
 #include "client/json.h"
+#include "client/plan_check.h"
+#include "client/scene.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "lcplan/v1/planner.grpc.pb.h"
 
@@ -102,7 +104,9 @@ int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
   if (!flags.csv.empty() && !(flags.plan.sample_period_s > 0)) {
     return Usage("--csv writes the answer's samples: give --sample-period-s too");
   }
-  if (flags.png.empty() && flags.csv.empty() && !(flags.plan.sample_period_s > 0)) return 0;
+  if (flags.png.empty() && flags.csv.empty() && !flags.check && !(flags.plan.sample_period_s > 0)) {
+    return 0;
+  }
   grpc::Status status;
   if (!FindModelInfo(stub, common, request->model(), model, &status)) return RpcFailed(status);
   if (!flags.png.empty() && request->sample_period_s() == 0.0) {
@@ -114,6 +118,51 @@ int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
 // The model's state names with units, the samples' columns.
 std::vector<std::string> StateNames(const v1::ModelInfo& model) {
   return {model.state_names().begin(), model.state_names().end()};
+}
+
+// The map file to draw and check: --map-file, else <map-dir>/<map>.map.
+std::string MapFileOf(const PlanCommandFlags& flags, const std::string& map) {
+  return flags.map_file.empty() ? flags.map_dir + "/" + map + ".map" : flags.map_file;
+}
+
+// The request from the flags and the files they name, all checked before anything is sent.
+// Returns an exit code (0: go on).
+int BuildRequest(const PlanCommandFlags& flags, v1::PlanRequest* request) {
+  std::string error;
+  if (!BuildPlanRequest(flags.plan, request, &error) ||
+      !AddSceneFiles(flags.obstacles, flags.occupancy, request, &error)) {
+    return Usage(error);
+  }
+  return 0;
+}
+
+// --check after the answer arrived: the independent checker's verdict on stdout (--json: a
+// CheckJson line) or stderr. Returns an exit code (3: rejected).
+int CheckOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+                 const v1::PlanRequest& request, const v1::PlanResponse& response,
+                 const v1::ModelInfo& model) {
+  if (!flags.check) return 0;
+  v1::MapInfo info;
+  grpc::Status status;
+  if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
+  check::Grid grid;
+  std::string error;
+  if (!LoadCheckGrid(MapFileOf(flags, request.map()), info, &grid, &error)) {
+    std::cerr << "check: " << error << "\n";
+    return 1;
+  }
+  const check::CheckResult r = CheckAnswer(grid, info, model, request, response);
+  if (common.json) {
+    PrintLine(CheckJson(r));
+  } else {
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "check: %s (%llu samples, map clearance %.3f m, obstacle clearance %.3f m)",
+                  check::VerdictName(r.verdict), static_cast<unsigned long long>(r.samples),
+                  r.min_clearance_m, r.min_obstacle_clearance_m);
+    std::cerr << line << (r.detail.empty() ? "" : ": " + r.detail) << "\n";
+  }
+  return r.verdict == check::Verdict::kValid ? 0 : 3;
 }
 
 // --csv and --png after the answer arrived. Returns an exit code.
@@ -134,8 +183,7 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
   v1::MapInfo info;
   grpc::Status status;
   if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
-  const std::string file =
-      flags.map_file.empty() ? flags.map_dir + "/" + request.map() + ".map" : flags.map_file;
+  const std::string file = MapFileOf(flags, request.map());
   std::string error;
   if (!DrawPlanPng(file, info, model, request, response, flags.png, &error)) {
     std::cerr << "png: " << error << "\n";
@@ -240,11 +288,11 @@ int RunModels(const CommonFlags& common) {
 }
 
 int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
+  v1::PlanRequest request;
+  if (int code = BuildRequest(flags, &request); code != 0) return code;
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  v1::PlanRequest request;
-  if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
   v1::ModelInfo model;
   if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
     return code;
@@ -263,15 +311,18 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
     if (flags.plan.sample_period_s > 0)
       PrintLine(SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kText));
   }
-  return WriteOutputs(stub.get(), common, flags, request, response, model);
+  if (int code = WriteOutputs(stub.get(), common, flags, request, response, model); code != 0) {
+    return code;
+  }
+  return CheckOutputs(stub.get(), common, flags, request, response, model);
 }
 
 int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
+  v1::PlanRequest request;
+  if (int code = BuildRequest(flags, &request); code != 0) return code;
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  v1::PlanRequest request;
-  if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
   v1::ModelInfo model;
   if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
     return code;
@@ -318,7 +369,11 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
     return RpcFailed(
         grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"));
   }
-  return WriteOutputs(stub.get(), common, flags, request, final_response, model);
+  if (int code = WriteOutputs(stub.get(), common, flags, request, final_response, model);
+      code != 0) {
+    return code;
+  }
+  return CheckOutputs(stub.get(), common, flags, request, final_response, model);
 }
 
 int RunPredict(const CommonFlags& common, const PredictFlags& flags) {

@@ -1,6 +1,7 @@
 // The client's subcommands, callable from main.cc and from tests. Each returns the process exit
 // code: 0 success, 1 an RPC failed (one stderr line "CODE: message") or health is not SERVING,
-// 2 bad usage.
+// 2 bad usage (a bad --obstacles or --occupancy file included, found before any request is sent),
+// 3 plan|stream --check: the independent checker rejected the answer.
 #ifndef LCPLAN_CLIENT_COMMANDS_H_
 #define LCPLAN_CLIENT_COMMANDS_H_
 
@@ -33,6 +34,9 @@ struct PlanCommandFlags {
   std::string
       map_file;  // the map file to draw (.map, ROS .yaml, .png/.pgm); default <map_dir>/<map>.map
   std::string map_dir = "data/maps";
+  std::string obstacles;  // request obstacles and safety margin, YAML or JSON (client/scene.h)
+  std::string occupancy;  // a map_server YAML + PGM/PNG occupancy patch (client/scene.h)
+  bool check = false;     // check the answer with the independent checker (client/plan_check.h)
 };
 
 struct PredictFlags {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "client/draw_scene.h"
 #include "client/requests.h"
 #include "lcplan/image/image.h"
 #include "lcplan/map/grid_map.h"
@@ -21,17 +22,9 @@ constexpr image::Rgb kFootprint{0, 150, 190};
 constexpr image::Rgb kSwitch{20, 20, 20};
 constexpr image::Rgb kInk{20, 20, 20};
 constexpr double kFooterPx = 72.0;
+constexpr double kSceneLegendPx = 28.0;  // the extra legend line for obstacles and the patch
+constexpr int kSnapshots = 6;            // about this many snapshot times with moving obstacles
 constexpr double kFontPx = 14.0;
-
-// World metres -> pixel coordinates (y flipped: the image's row 0 is the map's top), from the
-// map's origin (its bottom-left corner).
-struct Projection {
-  double px_per_m;
-  double height_px;  // of the map area
-  map::MapOrigin origin;
-  double X(double x_m) const { return (x_m - origin.x_m) * px_per_m; }
-  double Y(double y_m) const { return height_px - (y_m - origin.y_m) * px_per_m; }
-};
 
 // The map to draw: a MovingAI .map at the bundle's resolution, a plain image at the bundle's
 // resolution and origin, a ROS map as its YAML says.
@@ -48,23 +41,23 @@ absl::StatusOr<map::GridMap> LoadDrawnMap(const std::string& map_file, const v1:
   return std::move(loaded->map);
 }
 
-// One point of the drawn path: position, heading and body speed.
-struct PathPoint {
-  double x_m, y_m, theta_rad, speed_mps;
-};
-
-// The samples when the answer has them (the true path), else the control-switch states.
+// The samples when the answer has them (the true path), else the control-switch states, each
+// with its time on the request's clock.
 std::vector<PathPoint> PathOf(const v1::Trajectory& t) {
   std::vector<PathPoint> path;
-  const auto add = [&path](const v1::State& s) {
+  const auto add = [&path](double time_s, const v1::State& s) {
     const auto& v = s.values();
     if (v.size() < 3) return;
-    path.push_back({v[0], v[1], v[2], v.size() >= 5 ? 0.5 * (v[3] + v[4]) : 0.0});
+    path.push_back({time_s, v[0], v[1], v[2], v.size() >= 5 ? 0.5 * (v[3] + v[4]) : 0.0});
   };
   if (t.samples_size() > 0) {
-    for (const v1::TimedState& s : t.samples()) add(s.state());
+    for (const v1::TimedState& s : t.samples()) add(s.time_s(), s.state());
   } else {
-    for (const v1::State& s : t.states()) add(s);
+    double time_s = 0.0;
+    for (int i = 0; i < t.states_size(); ++i) {
+      add(time_s, t.states(i));
+      if (i < t.durations_s_size()) time_s += t.durations_s(i);
+    }
   }
   return path;
 }
@@ -209,21 +202,34 @@ bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1:
   }
   const int scale = std::max(1, 1024 / std::max(grid->width(), grid->height()));
   const int map_w = grid->width() * scale, map_h = grid->height() * scale;
-  image::Canvas canvas(std::max(map_w, 900), map_h + static_cast<int>(kFooterPx), colors::kWhite);
+  const double footer_px = kFooterPx + (HasScene(request) ? kSceneLegendPx : 0.0);
+  image::Canvas canvas(std::max(map_w, 900), map_h + static_cast<int>(footer_px), colors::kWhite);
   DrawGrid(*grid, scale, &canvas);
   const Projection p{scale / grid->resolution_m(), static_cast<double>(map_h), grid->origin()};
   const double radius_m = info.radius_m() > 0 ? info.radius_m() : 0.3;
+  if (request.has_occupancy()) DrawPatch(request.occupancy(), p, &canvas);
+  DrawStaticObstacles(request, p, &canvas);
 
   const v1::Trajectory& t = response.trajectory();
   const std::vector<PathPoint> path = PathOf(t);
+  const double end_s = path.empty() ? 0.0 : path.back().time_s;
+  const bool moving = HasMovingObstacles(request);
+  // Moving obstacles: their tracks over the trajectory's time (10 s without one).
+  const double track_end_s = end_s > 0 ? end_s : 10.0;
+  if (moving) DrawTracks(request, track_end_s, p, &canvas);
   const bool by_speed = model.system() == "second_order" && model.wheel_speed_max_mps() > 0;
   double length_m = 0.0;
   for (size_t i = 1; i < path.size(); ++i) {
     length_m += std::hypot(path[i].x_m - path[i - 1].x_m, path[i].y_m - path[i - 1].y_m);
   }
-  DrawFootprints(path, p, radius_m, std::max(2 * radius_m, length_m / 40), &canvas);
+  // With moving obstacles the footprints are the snapshots' (at the obstacles' times).
+  if (!moving) DrawFootprints(path, p, radius_m, std::max(2 * radius_m, length_m / 40), &canvas);
   DrawPath(path, p, by_speed, model.wheel_speed_max_mps(), std::max(3.0, p.px_per_m * 0.12),
            &canvas);
+  const std::vector<double> times =
+      moving ? SnapshotTimesWithEncounters(request, path, track_end_s, kSnapshots)
+             : std::vector<double>{};
+  DrawSnapshots(request, path, times, radius_m, p, &canvas);
   for (const v1::State& s : t.states()) {
     if (s.values_size() >= 2) canvas.Disc(p.X(s.values(0)), p.Y(s.values(1)), 3, kSwitch);
   }
@@ -247,6 +253,7 @@ bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1:
   const double bar_end = DrawScaleBar(12, footer_y, p, grid->width_m(), &canvas);
   if (by_speed) DrawColourBar(bar_end + 40, footer_y - 4, model.wheel_speed_max_mps(), &canvas);
   DrawLegend(12, footer_y + 40, t.samples_size() > 0, by_speed, &canvas);
+  DrawSceneLegend(12, footer_y + 40 + kSceneLegendPx, request, times, &canvas);
   absl::Status written = canvas.Write(out_path);
   if (!written.ok()) {
     *error = std::string(written.message());

@@ -16,7 +16,10 @@ namespace lcplan::client {
 // (the legend says which); the footprint disc of info.radius_m at regular distances along it; the
 // control-switch states as dots; the start (green) and the goal with its tolerance (red), each
 // with its heading when it has one. For second-order models the path is coloured by the body's
-// speed (viridis, 0 to model.wheel_speed_max_mps) with a colour bar. The format follows
+// speed (viridis, 0 to model.wheel_speed_max_mps) with a colour bar. The request's world is
+// drawn too (client/draw_scene.h): the occupancy patch as a translucent overlay, static obstacles
+// filled, moving ones as their tracks with a dot every second, and at a few times each moving
+// obstacle and the robot's footprint at that time in one colour, labelled. The format follows
 // out_path's extension (.svg: SVG, else PNG). False with *error on failure.
 bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1::ModelInfo& model,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,

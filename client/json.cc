@@ -105,6 +105,21 @@ std::string FinalJson(const v1::PlanResponse& response, double latency_ms) {
   return JsonLine(out);
 }
 
+std::string CheckJson(const check::CheckResult& r) {
+  Json out;
+  out["type"] = "check";
+  out["verdict"] = check::VerdictName(r.verdict);
+  out["detail"] = r.detail;
+  out["violation_time_s"] = r.violation_time_s >= 0 ? Json(r.violation_time_s) : Json(nullptr);
+  out["obstacle_index"] = r.obstacle_index >= 0 ? Json(r.obstacle_index) : Json(nullptr);
+  out["obstacle_id"] = r.obstacle_id;
+  out["min_clearance_m"] = r.min_clearance_m;
+  out["min_obstacle_clearance_m"] = r.min_obstacle_clearance_m;
+  out["max_state_error"] = r.max_state_error;
+  out["samples"] = r.samples;
+  return JsonLine(out);
+}
+
 std::string HealthJson(const std::string& service, const std::string& status) {
   Json out;
   out["service"] = service;

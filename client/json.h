@@ -12,6 +12,7 @@
 
 #include <string>
 
+#include "client/check/trajectory_check.h"
 #include "google/protobuf/message.h"
 #include "lcplan/v1/planner.pb.h"
 #include "nlohmann/json.hpp"
@@ -43,6 +44,10 @@ std::string PlanJson(const v1::PlanResponse& response, double latency_ms);
 // trajectory} per improvement, then {"type": "final", the plan's fields, latency_ms}.
 std::string ImprovementJson(const v1::Improvement& improvement, double received_ms);
 std::string FinalJson(const v1::PlanResponse& response, double latency_ms);
+// `lcplan plan|stream --check --json`: {"type": "check", verdict (check::VerdictName), detail,
+// violation_time_s and obstacle_index (null when none), obstacle_id, min_clearance_m,
+// min_obstacle_clearance_m, max_state_error, samples}.
+std::string CheckJson(const check::CheckResult& result);
 // `lcplan health --json`: {"service": ..., "status": ...}.
 std::string HealthJson(const std::string& service, const std::string& status);
 // `lcplan maps --json`: {"maps": [MapInfo fields, in proto order]}. Written field by field, not by

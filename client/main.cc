@@ -59,6 +59,16 @@ void AddDrawFlags(CLI::App* cmd, lcplan::client::PlanCommandFlags* f) {
       "--map-file", f->map_file,
       "the map file to draw: .map, a ROS map .yaml, .png/.pgm (default: <map-dir>/<map>.map)");
   cmd->add_option("--map-dir", f->map_dir, "where the .map files are")->capture_default_str();
+  cmd->add_option("--obstacles", f->obstacles,
+                  "request obstacles: a YAML or JSON file with `obstacles: [...]` (discs, "
+                  "polygons; static, `velocity` or timed `path`) and optionally "
+                  "`safety_margin_m`, in planner.proto's field names (examples/obstacles/)");
+  cmd->add_option("--occupancy", f->occupancy,
+                  "a local occupancy patch: a map_server YAML (+ PGM/PNG) in the map's frame, "
+                  "merged with the map for this request (unknown counts as blocked)");
+  cmd->add_flag("--check", f->check,
+                "check the answer with the independent checker (map or --map-file, obstacles, "
+                "patch, start, goal); exit 3 if it rejects it");
 }
 
 }  // namespace
