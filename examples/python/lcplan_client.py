@@ -3,7 +3,8 @@
 
 Lists the maps and models, asks the learned controller for one control (Predict) and plans one
 trajectory (Plan) with its states sampled in time (PlanRequest.sample_period_s: the poses a
-tracking controller follows), printing one JSON object per answer. It draws nothing. It uses the same gRPC
+tracking controller follows) around one moving obstacle (PlanRequest.obstacles: a person walking
+at a constant velocity from t = 0, the start state's time), printing one JSON object per answer. It draws nothing. It uses the same gRPC
 service config as the C++ client (deploy/service-config.json: round_robin over every address of
 the target, retries of UNAVAILABLE and RESOURCE_EXHAUSTED with backoff), so it spreads over
 replicas and retries on another one the same way.
@@ -75,6 +76,17 @@ def values(text):
     return [float(v) for v in text.split(",")]
 
 
+def person_gap_m(person, samples):
+    """Smallest distance between the person's disc and the robot's centre at the sample times
+    (the person at time t is at its given place moved by velocity * t), metres; None without
+    samples. The server keeps it above the robot's radius plus the safety margin at every
+    instant; at the samples, this shows it."""
+    gaps = [((s.state.values[0] - person.disc.x_m - person.velocity.vx_mps * s.time_s) ** 2 +
+             (s.state.values[1] - person.disc.y_m - person.velocity.vy_mps * s.time_s) ** 2) ** 0.5
+            - person.disc.radius_m for s in samples]
+    return min(gaps) if gaps else None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--target", default="127.0.0.1:50051",
@@ -91,6 +103,8 @@ def main():
     ap.add_argument("--goal", default="21.45,11.15", help="x,y")
     ap.add_argument("--budget-ms", type=float, default=2000)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--person", type=values, default=values("36,51.2,-1.0,0"),
+                    help="the moving obstacle: x,y (m) at t = 0 and its velocity vx,vy (m/s)")
     ap.add_argument("--sample-period-s", type=float, default=1.0,
                     help="answer the states every this many seconds (0: off)")
     args = ap.parse_args()
@@ -116,16 +130,22 @@ def main():
                                       "position_error_m": p.position_error_m}}))
 
         goal = values(args.goal)
+        person = pb.Obstacle(id="walker", disc=pb.Disc(x_m=args.person[0], y_m=args.person[1],
+                                                       radius_m=0.3),
+                             velocity=pb.Velocity(vx_mps=args.person[2], vy_mps=args.person[3]))
         request = pb.PlanRequest(map=args.map, model=args.model, planner=args.planner,
                                  start=pb.State(values=start),
                                  goal=pb.Goal(x_m=goal[0], y_m=goal[1], tolerance_m=0.5),
                                  budget_ms=args.budget_ms, seed=args.seed,
-                                 sample_period_s=args.sample_period_s)
+                                 sample_period_s=args.sample_period_s,
+                                 obstacles=[person], safety_margin_m=0.1)
         r = stub.Plan(request, timeout=args.budget_ms / 1000.0 + 10)
         print(json.dumps({"plan": {"outcome": pb.Outcome.Name(r.outcome),
                                    "cost_s": r.statistics.cost_s,
                                    "states": len(r.trajectory.states),
-                                   "iterations": r.statistics.iterations}}))
+                                   "iterations": r.statistics.iterations,
+                                   "obstacles": len(request.obstacles),
+                                   "person_gap_m": person_gap_m(person, r.trajectory.samples)}}))
         # One line per sample: time since the start (s), then the state in the model's layout.
         names = next(m.state_names for m in models if m.name == args.model)
         print(json.dumps({"samples": {"columns": ["time_s"] + list(names),

@@ -28,6 +28,10 @@ assert len(p["control"]) == 2 and 0.5 - 1e-9 <= p["duration_s"] <= 5.0 + 1e-9, p
 plan = lines[3]["plan"]
 assert plan["outcome"] == "OUTCOME_EXACT_SOLUTION", plan
 assert plan["cost_s"] > 0 and plan["states"] >= 2, plan
+# The one moving obstacle (a person, radius 0.3 m, safety margin 0.1 m) was sent, and at every
+# sample the robot's centre keeps more than the robot's radius (0.3 m) + the margin from it.
+assert plan["obstacles"] == 1, plan
+assert plan["person_gap_m"] is not None and plan["person_gap_m"] >= 0.3 + 0.1 - 1e-9, plan
 # Samples every 1 s (the example's default): times 0, 1, 2, ..., the last at the trajectory's end.
 s = lines[4]["samples"]
 assert s["columns"] == ["time_s", "x_m", "y_m", "theta_rad", "v_left_mps", "v_right_mps"], s["columns"]
