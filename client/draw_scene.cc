@@ -266,18 +266,18 @@ void DrawSceneLegend(double x, double y, const v1::PlanRequest& request,
   if (request.obstacles_size() > 0) {
     canvas->Disc(x + 8, y, 8, kObstacle, 0.85);
     x += 22;
-    label(request.safety_margin_m() > 0 ? "obstacle (pink: safety margin)" : "obstacle");
+    label(request.safety_margin_m() > 0 ? "obstacle (pink: margin)" : "obstacle");
   }
   if (HasMovingObstacles(request)) {
     canvas->Line(x, y, x + 26, y, kTrack, 2.0);
     canvas->Disc(x + 13, y, 2.5, kTrack);
     x += 32;
-    label("moving obstacle's track (dot every 1 s)");
+    label("track (dot every 1 s)");
     for (size_t i = 0; i < times.size(); ++i) {
       canvas->Circle(x + 7, y, 7, SnapshotColor(i, times.size()), 2.5);
       x += 18;
     }
-    label("obstacles and robot at the same times (labelled)");
+    label("obstacle and robot at one time");
   }
   if (request.occupancy().width() > 0) {
     canvas->FillRect(x, y - 7, 14, 14, kPatchOccupied, 0.45);
