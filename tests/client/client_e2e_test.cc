@@ -166,6 +166,60 @@ TEST_F(ClientTest, PlanPngIsWritten) {
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
 }
 
+// The request's world from files (--obstacles, --occupancy): read and checked before anything is
+// sent. Port 1 has no server: a request sent there would fail UNAVAILABLE (exit 1), not exit 2.
+TEST_F(ClientTest, BadObstacleOrPatchFileIsRefusedBeforeAnythingIsSent) {
+  server::TempDir dir;
+  const std::string bad = (dir.path() / "bad.yaml").string();
+  std::ofstream(bad) << "obstacles: [{disc: {x_m: 1, y_m: 1, radius_m: -1}}]\n";
+  const std::string dead = "--server 127.0.0.1:1 --deadline-ms 3000 ";
+  CliResult r = RunCli("plan " + dead + PlanArgs(300) + " --obstacles " + bad);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(bad + ": obstacles[0].disc.radius_m: -1 is not a finite number"));
+  const std::string none = (dir.path() / "none.yaml").string();
+  r = RunCli("stream " + dead + PlanArgs(300) + " --occupancy " + none);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(none + ": cannot read"));
+  // The control: good files go on to the (dead) server.
+  std::ofstream(bad) << "obstacles: [{disc: {x_m: 1, y_m: 1, radius_m: 1}}]\n";
+  r = RunCli("plan " + dead + PlanArgs(300) + " --obstacles " + bad);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, StartsWith("UNAVAILABLE"));
+}
+
+// --check: the independent checker's verdict on the answer, against the map file, the request's
+// obstacles and patch (here all outside the robot's reach, so that the answer is the same with or
+// without them), the requested start and the goal.
+TEST_F(ClientTest, CheckGivesTheIndependentVerdictWithTheRequestsWorld) {
+  server::TempDir dir;
+  const std::string obstacles = (dir.path() / "o.json").string();
+  std::ofstream(obstacles) << R"({"safety_margin_m": 0.1, "obstacles": [
+      {"id": "far", "disc": {"x_m": -5, "y_m": -5, "radius_m": 0.5}},
+      {"id": "leaving", "disc": {"x_m": -3, "y_m": -3, "radius_m": 0.3},
+       "velocity": {"vx_mps": -1, "vy_mps": 0}}]})";
+  std::ofstream(dir.path() / "p.pgm", std::ios::binary) << "P5\n2 2\n255\n"
+                                                        << std::string(4, static_cast<char>(254));
+  const std::string patch = (dir.path() / "p.yaml").string();
+  std::ofstream(patch) << "image: p.pgm\nresolution: 0.1\norigin: [0.2, 0.2, 0.0]\nnegate: 0\n"
+                          "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::string world = " --map-dir " LCPLAN_SOURCE_DIR "/data/maps --obstacles " + obstacles +
+                            " --occupancy " + patch + " --check";
+  CliResult r = RunCli("plan --json " + Server() + " " + CappedPlanArgs() + world);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  EXPECT_THAT(lines[0], HasSubstr("\"outcome\":\"exact_solution\""));
+  const nlohmann::json check = nlohmann::json::parse(lines[1]);
+  EXPECT_EQ(check["type"], "check");
+  EXPECT_EQ(check["verdict"], "valid") << lines[1];
+  EXPECT_TRUE(check["obstacle_index"].is_null());
+  EXPECT_GT(check["samples"].get<int>(), 100);
+  EXPECT_GT(check["min_obstacle_clearance_m"].get<double>(), 1.0);
+  r = RunCli("stream " + Server() + " " + CappedPlanArgs() + world);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("check: valid ("));
+}
+
 TEST_F(ClientTest, PlanSamplesInJsonTextAndCsv) {
   const std::string args = PlanArgs(300) + " --stop-at-first-solution --sample-period-s 0.5";
   CliResult r = RunCli("plan --json " + Server() + " " + args);
