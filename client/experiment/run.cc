@@ -22,6 +22,7 @@
 #include "client/experiment/ompl_log.h"
 #include "client/experiment/progress.h"
 #include "client/experiment/results.h"
+#include "client/plan_check.h"
 #include "client/requests.h"
 #include "google/protobuf/util/json_util.h"
 #include "lcplan/v1/planner.grpc.pb.h"
@@ -155,18 +156,6 @@ v1::PlanRequest MakeRequest(const ExperimentConfig& config, const RunSpec& run, 
   return r;
 }
 
-check::Trajectory FromProto(const v1::Trajectory& t) {
-  check::Trajectory out;
-  for (const v1::State& s : t.states())
-    out.states.emplace_back(s.values().begin(), s.values().end());
-  for (const v1::Control& c : t.controls()) {
-    out.controls.emplace_back(c.values().begin(), c.values().end());
-  }
-  out.durations_s.assign(t.durations_s().begin(), t.durations_s().end());
-  out.step_s = t.step_s();
-  return out;
-}
-
 std::string Fnv1a64Hex(const std::string& bytes) {
   uint64_t h = 1469598103934665603ull;
   for (unsigned char c : bytes) {
@@ -294,8 +283,11 @@ bool MakeRun(Shared* s, const RunSpec& run, std::mt19937_64* rng) {
   options.polyline_every = keep_path ? 100 : 0;
   check::RobotModel robot = s->check->robots.at(run.robot);
   robot.radius_m = s->check->radius_m.at(run.map);
-  const check::CheckResult c = check::CheckTrajectory(s->check->grids.at(run.map), robot,
-                                                      FromProto(response.trajectory()), options);
+  // The requested start, and the goal for exact solutions, are checked too.
+  const bool exact = response.outcome() == v1::OUTCOME_EXACT_SOLUTION;
+  const check::CheckResult c =
+      check::CheckPlan(s->check->grids.at(run.map), robot, CheckRequestOf(request, exact),
+                       CheckTrajectoryOf(response.trajectory()), options);
   if (c.verdict != check::Verdict::kValid) {
     ++s->check_failures;
     std::cerr << "check: " << run.key() << ": " << check::VerdictName(c.verdict) << ": " << c.detail
