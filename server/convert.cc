@@ -359,6 +359,54 @@ void ResultToResponse(const plan::PlanResult& result, const dynamics::Robot& rob
   for (const plan::CostSample& c : st.cost_trace) SampleToProto(c, out->add_cost_trace());
   out->set_goal_distance_m(st.goal_distance_m);
   out->set_straight_line_bound_s(st.straight_line_bound_s);
+  if (result.warm_start.outcome != plan::WarmOutcome::kNone) {
+    WarmStartToProto(result.warm_start, robot, response->mutable_warm_start());
+  }
+}
+
+void WarmStartToProto(const plan::WarmStartReport& report, const dynamics::Robot& robot,
+                      v1::WarmStartReport* proto) {
+  switch (report.outcome) {
+    case plan::WarmOutcome::kNone:
+      proto->set_outcome(v1::WARM_START_NONE);
+      break;
+    case plan::WarmOutcome::kKept:
+      proto->set_outcome(v1::WARM_START_KEPT);
+      break;
+    case plan::WarmOutcome::kReplacedCheaper:
+      proto->set_outcome(v1::WARM_START_REPLACED_CHEAPER);
+      break;
+    case plan::WarmOutcome::kReplacedInvalid:
+      proto->set_outcome(v1::WARM_START_REPLACED_INVALID);
+      break;
+  }
+  proto->set_valid_steps(static_cast<std::uint32_t>(report.valid_steps));
+  proto->set_valid_duration_s(static_cast<double>(report.valid_steps) * robot.step_s());
+  proto->set_cost_s(report.outcome == plan::WarmOutcome::kReplacedInvalid ? 0.0 : report.cost_s);
+  proto->set_reason(report.reason);
+}
+
+absl::Status WarmStartFromRequest(const v1::PlanRequest& request, const plan::PlanWorld& world,
+                                  plan::PlanQuery* query) {
+  if (!std::isfinite(request.switch_margin()) || request.switch_margin() < 0.0 ||
+      request.switch_margin() >= 1.0) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("switch_margin: %g is outside [0, 1)", request.switch_margin()));
+  }
+  if (!request.has_warm_start()) {
+    if (request.warm_start_offset_s() != 0.0) {
+      return absl::InvalidArgumentError("warm_start_offset_s: set without a warm_start");
+    }
+    return absl::OkStatus();
+  }
+  absl::StatusOr<plan::Trajectory> t =
+      TrajectoryFromProto(request.warm_start(), world.robot, "warm_start");
+  if (!t.ok()) return t.status();
+  absl::StatusOr<plan::WarmStart> warm = plan::WarmStartFrom(
+      world, *t, request.warm_start_offset_s(), request.switch_margin());
+  if (!warm.ok()) return warm.status();
+  query->warm_start = *std::move(warm);
+  return absl::OkStatus();
 }
 
 }  // namespace lcplan::server

@@ -103,7 +103,17 @@ absl::StatusOr<plan::Trajectory> TrajectoryFromProto(const v1::Trajectory& proto
                                                      const dynamics::Robot& robot,
                                                      std::string_view field);
 void SampleToProto(const plan::CostSample& sample, v1::CostSample* proto);
-// Fills outcome, trajectory, statistics and message (not request_id / seed).
+// The request's warm_start, warm_start_offset_s and switch_margin into query->warm_start
+// (plan::WarmStartFrom for the world's robot); nothing without a warm start. INVALID_ARGUMENT
+// naming the field: the trajectory's sizes, NaN, states of another layout, durations that are not
+// whole steps (TrajectoryFromProto), then WarmStartFrom's checks; an offset without a warm start;
+// a switch_margin outside [0, 1).
+absl::Status WarmStartFromRequest(const v1::PlanRequest& request, const plan::PlanWorld& world,
+                                  plan::PlanQuery* query);
+void WarmStartToProto(const plan::WarmStartReport& report, const dynamics::Robot& robot,
+                      v1::WarmStartReport* proto);
+// Fills outcome, trajectory, statistics, message and (with a warm start) warm_start (not
+// request_id / seed).
 void ResultToResponse(const plan::PlanResult& result, const dynamics::Robot& robot,
                       double effective_budget_ms, v1::PlanResponse* response);
 

@@ -325,8 +325,9 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   absl::StatusOr<plan::PlanQuery> query = QueryFromRequest(request, job->world.robot, NewSeed());
   absl::StatusOr<scene::SceneSpec> scene =
       query.ok() ? SceneSpecFromRequest(request) : query.status();
-  const absl::Status world =
+  absl::Status world =
       scene.ok() ? plan::SetScene(&job->world, *scene, scene_limits()) : scene.status();
+  if (world.ok()) world = WarmStartFromRequest(request, job->world, &*query);
   absl::StatusOr<plan::ValidQuery> valid =
       world.ok() ? plan::ValidQuery::Create(job->world, *std::move(query)) : world;
   absl::StatusOr<SamplePeriod> samples =

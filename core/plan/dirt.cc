@@ -448,6 +448,30 @@ class Search {
     return nullptr;
   }
 
+  // Grows the warm start's edges from the root (Dirt::SetWarmStart), recording each child; true
+  // when one of them became the best exact solution.
+  bool SeedChain(const std::vector<Edge>& edges) {
+    Node* n = m_.root;
+    bool improved = false;
+    for (const Edge& e : edges) {
+      Candidate c{e, robot_.Propagate(n->x, e.control, e.steps), 0.0};
+      c.h = m_.goal->HeuristicS(c.end);
+      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
+      if (!edge_valid_(m_.traj, n->total_steps)) break;
+      const long total_steps = n->total_steps + c.edge.steps;
+      double r = DistanceE(c.end, n->x);
+      m_.nbrs.clear();
+      m_.grid->Within(c.end.x, c.end.y, std::max(r, m_.max_radius), &m_.nbrs);
+      Node* v = AddChild(n, c, total_steps, static_cast<double>(total_steps) * step_s_, r);
+      tree_.Activate(v);
+      improved = Record(v) || improved;
+      n = v;
+    }
+    m_.sel = n;
+    m_.child_ext = true;
+    return improved;
+  }
+
   // Updates the closest node and, when v reaches the goal cheaper than the best so far, the best
   // path (with branch and bound). True when v is the new best exact solution.
   bool Record(Node* v) {
@@ -546,6 +570,10 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
               &tree);
   }
   Search search(&m, &tree, robot_, params_, expander_.get(), edge_valid_);
+  if (!warm_start_.empty() && m.root->children.empty() && search.SeedChain(warm_start_) &&
+      on_improvement_) {
+    on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
+  }
   while (!ptc) {
     if (params_.stop_at_first_solution && m.best_goal != nullptr) break;
     ++iterations_;

@@ -82,6 +82,12 @@ class Dirt : public ompl::base::Planner {
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
   void SetImprovementCallback(ImprovementFn fn) { on_improvement_ = std::move(fn); }
+  // Edges to grow from the root, in order, before the first iteration (a warm start's valid
+  // prefix): each is propagated, checked with the edge validator (the chain stops at the first
+  // that fails) and added as a node; a node that reaches the goal becomes the incumbent (reported
+  // through the improvement callback at iteration 0), so branch and bound starts from its cost.
+  // Used by the next solve() that starts a tree.
+  void SetWarmStart(std::vector<Edge> edges) { warm_start_ = std::move(edges); }
   void SetEdgeValidator(EdgeValidFn fn) { edge_valid_ = std::move(fn); }
 
   const DirtParams& dirt_params() const { return params_; }
@@ -128,6 +134,7 @@ class Dirt : public ompl::base::Planner {
   DirtParams params_;
   ImprovementFn on_improvement_;
   EdgeValidFn edge_valid_;
+  std::vector<Edge> warm_start_;
   std::uint64_t iterations_ = 0;
 };
 

@@ -19,6 +19,7 @@
 #include "core/plan/dirt.h"
 #include "core/plan/goal.h"
 #include "core/plan/planners.h"
+#include "core/plan/warm_start.h"
 #include "core/plan/world_checker.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/ompl_space.h"
@@ -157,6 +158,11 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
         "obstacles: moving obstacles need a planner that plans in time (dirt_rand, dirt_lc, "
         "dirt_ma); ",
         query.planner, " plans without time"));
+  }
+  if (query.warm_start.has_value() && !entry->info.timed) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "warm_start: needs a DIRT planner (dirt_rand, dirt_lc, dirt_ma); ", query.planner,
+        " cannot be seeded"));
   }
   if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
@@ -348,6 +354,33 @@ void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
       });
 }
 
+// The edges of a warm start's valid prefix, for Dirt::SetWarmStart.
+std::vector<Edge> WarmEdges(const Trajectory& prefix) {
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < prefix.controls.size(); ++i) {
+    edges.push_back({prefix.controls[i], prefix.steps[i]});
+  }
+  return edges;
+}
+
+// The switch-margin decision (ChooseAnswer) on the planner's answer in *result; a kept warm start
+// is checked like every answer (it passed the planners' stricter edge rule, so it always does).
+void KeepWarmStart(const PlanWorld& world, const PlanQuery& query, const WarmPrefix& warm,
+                   PlanResult* result, std::string* message) {
+  PlanResult chosen = *result;
+  ChooseAnswer(warm, query.goal, query.warm_start->switch_margin, &chosen);
+  if (chosen.warm_start.outcome == WarmOutcome::kKept) {
+    if (absl::Status s = ValidateTrajectory(world, chosen.trajectory, &query.goal); !s.ok()) {
+      result->warm_start = chosen.warm_start;
+      result->warm_start.outcome = WarmOutcome::kReplacedInvalid;
+      result->warm_start.reason = absl::StrCat("invalid: ", s.message());
+      return;
+    }
+    *message = absl::StrCat(*message, "; warm start ", chosen.warm_start.reason);
+  }
+  *result = std::move(chosen);
+}
+
 // Stops at the cap, the deadline, a cancel, or the first solution when asked to; counts the
 // iterations that go on.
 ob::PlannerTerminationCondition Termination(Run* run, const CancelledFn& cancelled) {
@@ -448,6 +481,11 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   if (dirt != nullptr) {
     AttachDirt(dirt, world, checker, query.goal, &run, on_improvement, &improvements);
   }
+  std::optional<WarmPrefix> warm;
+  if (dirt != nullptr && query.warm_start.has_value()) {
+    warm = ValidWarmPrefix(world, checker, query.start, query.goal, *query.warm_start);
+    dirt->SetWarmStart(WarmEdges(warm->trajectory));
+  }
   (*planner)->setProblemDefinition(pdef);
   (*planner)->setup();
 
@@ -477,7 +515,9 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
     }
   }
   if (run.cancelled) outcome = Outcome::kCancelled;
-  return finish(outcome, std::move(message));
+  result.outcome = outcome;
+  if (warm.has_value()) KeepWarmStart(world, query, *warm, &result, &message);
+  return finish(result.outcome, std::move(message));
 }
 
 absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& t, const GoalSpec* goal) {

@@ -7,3 +7,5 @@ lcplan_test(plan_sample_test SOURCES sample_test.cc DEPS lcplan_plan TIMEOUT 60)
 lcplan_test(plan_heuristic_test SOURCES heuristic_test.cc DEPS lcplan_plan TIMEOUT 60)
 lcplan_test(plan_obstacles_test SOURCES obstacles_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle lcplan_scene
             TIMEOUT 300)
+lcplan_test(plan_warm_start_test SOURCES warm_start_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle lcplan_scene
+            TIMEOUT 200)

@@ -11,46 +11,17 @@
 #include <string>
 #include <vector>
 
-#include <ompl/util/Console.h>
-
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "lcplan/bundle/bundle.h"
-#include "lcplan/learn/controller.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/scene/scene.h"
+#include "tests/support/test_worlds.h"
 
 namespace lcplan::plan {
 namespace {
 
-// A map of w x h metres at 0.1 m whose blocked rectangles are `blocks` (x0, y0, x1, y1).
-std::shared_ptr<const bundle::Bundle> MapOf(double w_m, double h_m,
-                                            const std::vector<std::vector<double>>& blocks) {
-  const int w = static_cast<int>(w_m * 10), h = static_cast<int>(h_m * 10);
-  std::vector<uint8_t> cells(static_cast<size_t>(w) * h, 0);
-  for (const std::vector<double>& b : blocks) {
-    for (int r = static_cast<int>(b[1] * 10); r < static_cast<int>(b[3] * 10); ++r) {
-      for (int c = static_cast<int>(b[0] * 10); c < static_cast<int>(b[2] * 10); ++c) {
-        cells[static_cast<size_t>(r) * w + c] = 1;
-      }
-    }
-  }
-  auto grid = map::GridMap::Create("test", w, h, 0.1, std::move(cells));
-  EXPECT_TRUE(grid.ok()) << grid.status();
-  auto bundle = bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
-  EXPECT_TRUE(bundle.ok()) << bundle.status();
-  return *bundle;
-}
-
-void WorldFor(const char* model, std::shared_ptr<const bundle::Bundle> map, PlanWorld* world) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  auto controller =
-      learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + model + ".lcm");
-  ASSERT_TRUE(controller.ok()) << controller.status();
-  world->bundle = std::move(map);
-  world->controller = *controller;
-  world->robot = (*controller)->robot();
-}
+using testing::MapOf;
+using testing::WorldFor;
 
 scene::ObstacleSpec Disc(double x, double y, double r) {
   scene::ObstacleSpec o;

@@ -265,5 +265,53 @@ TEST_F(ObstaclesTest, WithoutObstaclesTheAnswerIsByteIdentical) {
   EXPECT_EQ(a.statistics().iterations(), b.statistics().iterations());
 }
 
+// Replanning through the server: the previous answer as warm start from where the robot is now
+// (its state 2 s along, from the answer's samples) comes back kept under a large margin, with
+// its first solution at iteration 0; malformed warm starts are INVALID_ARGUMENT naming the field.
+TEST_F(ObstaclesTest, AWarmStartIsKeptUnderALargeMarginAndBadOnesAreNamed) {
+  v1::PlanRequest first = Request(1, 3000);
+  first.set_sample_period_s(0.1);
+  v1::PlanResponse answer;
+  ASSERT_TRUE(Plan(first, &answer).ok());
+  ASSERT_EQ(answer.outcome(), v1::OUTCOME_EXACT_SOLUTION);
+  ASSERT_GT(answer.trajectory().samples_size(), 20);
+  v1::PlanRequest replan = Request(1, 3000);
+  *replan.mutable_start() = answer.trajectory().samples(20).state();
+  *replan.mutable_warm_start() = answer.trajectory();
+  replan.mutable_warm_start()->clear_samples();
+  replan.set_warm_start_offset_s(2.0);
+  replan.set_switch_margin(0.9);
+  replan.set_seed(7);
+  v1::PlanResponse again;
+  ASSERT_TRUE(Plan(replan, &again).ok());
+  ASSERT_EQ(again.outcome(), v1::OUTCOME_EXACT_SOLUTION) << again.message();
+  EXPECT_EQ(again.warm_start().outcome(), v1::WARM_START_KEPT) << again.warm_start().reason();
+  EXPECT_EQ(again.statistics().first_solution_iteration(), 0u);
+  EXPECT_NEAR(again.statistics().cost_s(), answer.statistics().cost_s() - 2.0, 1e-9);
+  EXPECT_NEAR(again.warm_start().valid_duration_s(), again.statistics().cost_s(), 1e-9);
+
+  v1::PlanRequest bad = replan;
+  bad.mutable_warm_start()->mutable_states(1)->add_values(1.0);  // one value too many
+  EXPECT_THAT(Refusal(bad), HasSubstr("warm_start.states[1]"));
+  bad = replan;
+  bad.mutable_warm_start()->mutable_controls(0)->set_values(0, NAN);
+  EXPECT_THAT(Refusal(bad), HasSubstr("warm_start.controls[0]"));
+  bad = replan;
+  bad.mutable_warm_start()->mutable_controls(0)->set_values(0, 50.0);
+  EXPECT_THAT(Refusal(bad), HasSubstr("warm_start.controls[0]"));
+  bad = replan;
+  bad.mutable_warm_start()->set_durations_s(0, 0.0);
+  EXPECT_THAT(Refusal(bad), HasSubstr("warm_start.durations_s[0]"));
+  bad = replan;
+  bad.set_warm_start_offset_s(answer.statistics().cost_s() + 5.0);
+  EXPECT_THAT(Refusal(bad), HasSubstr("warm_start_offset_s"));
+  bad = replan;
+  bad.mutable_warm_start()->mutable_states(2)->set_values(0, answer.trajectory().states(2).values(0) + 1e-6);
+  EXPECT_THAT(Refusal(bad), HasSubstr("warm_start.states[2]: does not re-propagate"));
+  bad = replan;
+  bad.set_switch_margin(1.5);
+  EXPECT_THAT(Refusal(bad), HasSubstr("switch_margin"));
+}
+
 }  // namespace
 }  // namespace lcplan::server

@@ -83,8 +83,6 @@ struct GoalSpec {
 // set). Distance to the goal position in metres into *distance_m when non-null.
 bool GoalSatisfied(const GoalSpec& goal, const dynamics::State& s, double* distance_m = nullptr);
 
-struct Trajectory;
-
 // What is left of an earlier answer's trajectory, to apply from the query's start (replanning;
 // mirrors PlanRequest.warm_start / switch_margin; WarmStartFrom makes one). Plan() re-propagates
 // the controls from the start, keeps the longest prefix of whole steps that is valid in the world
@@ -110,17 +108,6 @@ struct PlanQuery {
   bool stop_at_first_solution = false;
   std::optional<WarmStart> warm_start;  // DIRT planners only
 };
-
-// The remainder of `trajectory` (an earlier answer for this world's model) after offset_s
-// seconds (rounded to a whole step), as a WarmStart with `switch_margin`. INVALID_ARGUMENT naming
-// the field ("warm_start.controls[2]: ...", "warm_start_offset_s: ...", "switch_margin: ...")
-// when: it has no controls, its step_s is not the robot's, a control is not finite or outside the
-// robot's bounds, a duration is < 1 step, a state does not re-propagate bit for bit from the one
-// before it (a trajectory of another model or robot), the offset is not finite or outside
-// [0, duration], or the margin is not finite or outside [0, 1). The world's obstacles are not
-// checked here (Plan does, at this request's times).
-absl::StatusOr<WarmStart> WarmStartFrom(const PlanWorld& world, const Trajectory& trajectory,
-                                        double offset_s, double switch_margin);
 
 // What became of a query's warm start (mirrors lcplan.v1.WarmStartOutcome).
 enum class WarmOutcome {
@@ -233,6 +220,17 @@ struct PlanWorld {
 // map's extent. INVALID_ARGUMENT naming the field (Scene::Create) otherwise, world unchanged.
 absl::Status SetScene(PlanWorld* world, const scene::SceneSpec& spec,
                       const scene::SceneLimits& limits);
+
+// The remainder of `trajectory` (an earlier answer for this world's model) after offset_s
+// seconds (rounded to a whole step), as a WarmStart with `switch_margin`. INVALID_ARGUMENT naming
+// the field ("warm_start.controls[2]: ...", "warm_start_offset_s: ...", "switch_margin: ...")
+// when: it has no controls, its step_s is not the robot's, a control is not finite or outside the
+// robot's bounds, a duration is < 1 step, a state does not re-propagate bit for bit from the one
+// before it (a trajectory of another model or robot), the offset is not finite or outside
+// [0, duration], or the margin is not finite or outside [0, 1). The world's obstacles are not
+// checked here (Plan does, at this request's times).
+absl::StatusOr<WarmStart> WarmStartFrom(const PlanWorld& world, const Trajectory& trajectory,
+                                        double offset_s, double switch_margin);
 
 // A planner parameter, OMPL declareParam style.
 struct ParamInfo {
