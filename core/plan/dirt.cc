@@ -546,8 +546,14 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
               &tree);
   }
   Search search(&m, &tree, robot_, params_, expander_.get(), edge_valid_);
+  hit_node_cap_ = false;
   while (!ptc) {
     if (params_.stop_at_first_solution && m.best_goal != nullptr) break;
+    // An iteration adds at most one node: checked here, the tree never holds more than the cap.
+    if (params_.max_tree_nodes != 0 && m.storage.size() >= params_.max_tree_nodes) {
+      hit_node_cap_ = true;
+      break;
+    }
     ++iterations_;
     Node* n = search.Select();
     if (n->pending.empty()) search.Expand(n);

@@ -60,6 +60,9 @@ struct DirtParams {
   // The share once an exact solution exists (refining it); negative: random_fraction throughout.
   double refine_random_fraction = -1.0;
   bool stop_at_first_solution = false;
+  // Nodes the tree may hold, 0 = no cap: at the cap solve() stops and returns its best solution
+  // (hit_node_cap() then says so). The memory bound of a plan (PlanQuery::max_tree_nodes).
+  std::uint64_t max_tree_nodes = 0;
 };
 
 class Dirt : public ompl::base::Planner {
@@ -98,6 +101,8 @@ class Dirt : public ompl::base::Planner {
   bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
   std::uint64_t iterations() const { return iterations_; }
   std::size_t tree_size() const;
+  // True when the last solve() stopped because the tree held dirt_params().max_tree_nodes nodes.
+  bool hit_node_cap() const { return hit_node_cap_; }
   // Cost of the best exact solution, seconds; +inf when none.
   double best_cost_s() const;
 
@@ -127,6 +132,7 @@ class Dirt : public ompl::base::Planner {
   ImprovementFn on_improvement_;
   EdgeValidFn edge_valid_;
   std::uint64_t iterations_ = 0;
+  bool hit_node_cap_ = false;
 };
 
 }  // namespace lcplan::plan

@@ -212,6 +212,11 @@ struct Run {
   Clock::time_point deadline;
   std::uint64_t max_iterations = 0;
   std::uint64_t iterations = 0;  // ptc evaluations that let planning go on
+  std::uint64_t max_tree_nodes = 0;
+  // OMPL's planners' tree size (sst, rrt, rrt_lc: 1 + goal tests, see Plan); empty for DIRT,
+  // which checks its cap where it adds nodes.
+  std::function<std::uint64_t()> tree_nodes;
+  bool hit_node_cap = false;
   bool cancelled = false;
   bool stop_at_first = false;
   std::optional<double> first_solution_s;
@@ -306,6 +311,10 @@ void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
 ob::PlannerTerminationCondition Termination(Run* run, const CancelledFn& cancelled) {
   return ob::PlannerTerminationCondition([run, &cancelled] {
     if (run->max_iterations != 0 && run->iterations >= run->max_iterations) return true;
+    if (run->max_tree_nodes != 0 && run->tree_nodes && run->tree_nodes() >= run->max_tree_nodes) {
+      run->hit_node_cap = true;
+      return true;
+    }
     if (Clock::now() >= run->deadline) return true;
     if (cancelled && cancelled()) {
       run->cancelled = true;
@@ -353,6 +362,7 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
                                  std::chrono::duration<double, std::milli>(query.budget_ms));
   run.max_iterations = query.max_iterations;
   run.stop_at_first = query.stop_at_first_solution;
+  run.max_tree_nodes = query.max_tree_nodes;
 
   PlanResult result;
   result.trajectory.step_s = robot.step_s();
@@ -394,7 +404,11 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
         checker.radius_m(), query.start.x, query.start.y));
   }
   auto goal = std::make_shared<SpecGoal>(si, robot, query.goal, cost_to_go);
-  if (dirt == nullptr) goal->SetObserver([&run] { run.MarkFirstSolution(); });
+  if (dirt == nullptr) {
+    goal->SetObserver([&run] { run.MarkFirstSolution(); });
+    // Each node OMPL's RRT and SST add is goal-tested once, before the next ptc evaluation.
+    run.tree_nodes = [g = goal.get()] { return 1 + g->tests(); };
+  }
   const ob::ProblemDefinitionPtr pdef = MakeProblem(si, robot, query.start, goal);
   Improvements improvements;
   improvements.trace = &result.stats.cost_trace;
@@ -416,6 +430,10 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   // nodes, see plan.h), so 1 + tests counts their tree without the cost of getPlannerData.
   result.stats.tree_size = dirt != nullptr ? dirt->tree_size() : 1 + goal->tests();
   message = absl::StrCat("planner status: ", status.asString());
+  if (run.hit_node_cap || (dirt != nullptr && dirt->hit_node_cap())) {
+    absl::StrAppend(&message, "; stopped early: the tree reached its cap of ", query.max_tree_nodes,
+                    " nodes (max_tree_nodes, the plan's memory bound)");
+  }
   Outcome outcome = TakeSolution(world, *pdef, query.goal, improvements.checked, &result, &message);
   if (!result.trajectory.empty()) {
     const dynamics::State& end = result.trajectory.states.back();

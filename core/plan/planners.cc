@@ -109,6 +109,7 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
     p.random_fraction = params.Double("random_fraction");
     p.refine_random_fraction = params.Double("refine_random_fraction");  // 0 for dirt_rand
     p.stop_at_first_solution = query.stop_at_first_solution;
+    p.max_tree_nodes = query.max_tree_nodes;
     auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
     dirt->setName(name);
     return dirt;

@@ -88,6 +88,9 @@ struct PlanQuery {
   GoalSpec goal;
   double budget_ms = 1000.0;         // > 0, wall time
   std::uint64_t max_iterations = 0;  // 0 = no cap
+  // Nodes the planner's tree may hold, 0 = no cap: a plan's memory bound. A plan that reaches it
+  // stops there with its best solution (exact, else approximate) and its message says so.
+  std::uint64_t max_tree_nodes = 0;
   std::uint64_t seed = 1;
   bool stop_at_first_solution = false;
 };
