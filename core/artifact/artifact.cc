@@ -2,10 +2,10 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "absl/strings/str_format.h"
 #include "lcplan/v1/artifacts.pb.h"
@@ -98,16 +98,31 @@ absl::Status DecodeArtifact(std::string_view bytes, std::string_view name,
   return absl::OkStatus();
 }
 
-absl::Status ReadArtifact(const std::string& path, google::protobuf::Message* payload) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Fail(std::filesystem::exists(path) ? absl::StatusCode::kPermissionDenied
-                                              : absl::StatusCode::kNotFound,
-                path, "cannot open");
+absl::Status ReadArtifact(const std::string& path, google::protobuf::Message* payload,
+                          std::uint64_t max_bytes) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    return Fail(absl::StatusCode::kNotFound, path, "cannot open (no such file)");
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return DecodeArtifact(buffer.str(), path, payload);
+  if (!std::filesystem::is_regular_file(status)) {
+    return Fail(absl::StatusCode::kFailedPrecondition, path, "not a regular file");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return Fail(absl::StatusCode::kPermissionDenied, path, "cannot read its size");
+  if (size > max_bytes) {
+    return Fail(absl::StatusCode::kFailedPrecondition, path,
+                absl::StrFormat("%d bytes, larger than the %d bytes an artifact may have", size,
+                                max_bytes));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Fail(absl::StatusCode::kPermissionDenied, path, "cannot open");
+  // Exactly the size checked above: a file that grows meanwhile is read no further (it is then
+  // truncated, and the envelope says so).
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  bytes.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  return DecodeArtifact(bytes, path, payload);
 }
 
 }  // namespace lcplan::artifact

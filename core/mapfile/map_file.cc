@@ -30,6 +30,24 @@ bool IsFree(uint16_t color_sum, int channels, const OccupancyRule& rule) {
   return !(p > rule.occupied_thresh) && p < rule.free_thresh;
 }
 
+// The file at `path` when it is a regular file (after links) of at most max_bytes; its size is
+// checked before a byte is read. kFailedPrecondition naming the path otherwise.
+absl::StatusOr<std::string> ReadRegularFile(const std::string& path, int64_t max_bytes) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status)) {
+    if (!std::filesystem::is_regular_file(status)) {
+      return absl::FailedPreconditionError(absl::StrCat(path, ": not a regular file"));
+    }
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > static_cast<std::uintmax_t>(max_bytes)) {
+      return absl::FailedPreconditionError(absl::StrCat(path, ": ", size, " bytes, more than the ",
+                                                        max_bytes, " bytes a map file may have"));
+    }
+  }
+  return map::ReadFileToString(path);  // kNotFound naming the path when it cannot be opened
+}
+
 absl::Status Prefixed(std::string_view source, const absl::Status& s) {
   return absl::Status(s.code(), absl::StrCat(Sv(source), ": ", s.message()));
 }
@@ -41,14 +59,14 @@ absl::StatusOr<LoadedMap> LoadRos(const std::string& path, const LoadOptions& op
   }
   LoadedMap out;
   out.format = MapFormat::kRosYaml;
-  absl::StatusOr<std::string> yaml_text = map::ReadFileToString(path);
+  absl::StatusOr<std::string> yaml_text = ReadRegularFile(path, options.max_file_bytes);
   if (!yaml_text.ok()) return yaml_text.status();
   absl::StatusOr<RosMapYaml> yaml = ParseRosMapYaml(*yaml_text, path);
   if (!yaml.ok()) return yaml.status();
   std::filesystem::path image_path(yaml->image);
   if (image_path.is_relative()) image_path = std::filesystem::path(path).parent_path() / image_path;
   const std::string image_file = image_path.string();
-  absl::StatusOr<std::string> image_bytes = map::ReadFileToString(image_file);
+  absl::StatusOr<std::string> image_bytes = ReadRegularFile(image_file, options.max_file_bytes);
   if (!image_bytes.ok()) {
     return absl::Status(image_bytes.status().code(),
                         absl::StrCat(path, ": image: ", image_bytes.status().message()));
@@ -76,7 +94,7 @@ absl::StatusOr<LoadedMap> LoadImage(const std::string& path, MapFormat format,
   }
   LoadedMap out;
   out.format = format;
-  absl::StatusOr<std::string> bytes = map::ReadFileToString(path);
+  absl::StatusOr<std::string> bytes = ReadRegularFile(path, options.max_file_bytes);
   if (!bytes.ok()) return bytes.status();
   absl::StatusOr<RasterImage> image = format == MapFormat::kPng
                                           ? DecodePng(*bytes, path, options.max_image_pixels)
@@ -98,7 +116,7 @@ absl::StatusOr<LoadedMap> LoadMovingAi(const std::string& path, const LoadOption
         absl::StrCat(path, ": a MovingAI map lies at the origin (0, 0); do not give an origin"));
   }
   LoadedMap out;
-  absl::StatusOr<std::string> text = map::ReadFileToString(path);
+  absl::StatusOr<std::string> text = ReadRegularFile(path, options.max_file_bytes);
   if (!text.ok()) return text.status();
   const double resolution =
       options.resolution_m == 0.0 ? map::kDefaultResolutionM : options.resolution_m;

@@ -32,11 +32,17 @@ absl::Status WriteArtifact(const std::string& path, const google::protobuf::Mess
 // Same, into a byte string (for tests and fuzzers).
 std::string EncodeArtifact(const google::protobuf::Message& payload);
 
-// Reads `path` into `*payload`, whose type must match the stored payload type.
-// Errors (each message starts with the path): kNotFound (no such file), kDataLoss (truncated,
-// bad checksum, not an lcplan artifact, unparsable payload), kFailedPrecondition (format version
-// or payload type mismatch).
-absl::Status ReadArtifact(const std::string& path, google::protobuf::Message* payload);
+// The largest file ReadArtifact reads by default, bytes (1 GiB; Protobuf parses at most 2 GiB).
+inline constexpr std::uint64_t kMaxArtifactBytes = std::uint64_t{1} << 30;
+
+// Reads `path` into `*payload`, whose type must match the stored payload type. Only a regular
+// file (after symbolic links) of at most max_bytes is read; its size is checked before any byte
+// is, and no more than that size is read.
+// Errors (each message starts with the path): kNotFound (no such file), kFailedPrecondition (not
+// a regular file, larger than max_bytes, format version or payload type mismatch), kDataLoss
+// (truncated, bad checksum, not an lcplan artifact, unparsable payload).
+absl::Status ReadArtifact(const std::string& path, google::protobuf::Message* payload,
+                          std::uint64_t max_bytes = kMaxArtifactBytes);
 
 // Same, from bytes; `name` stands for the path in messages.
 absl::Status DecodeArtifact(std::string_view bytes, std::string_view name,

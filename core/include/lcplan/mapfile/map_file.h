@@ -115,6 +115,10 @@ struct LoadOptions {
   // lower-left corner lies, metres.
   map::MapOrigin origin;
   int64_t max_image_pixels = kDefaultMaxImagePixels;
+  // The largest file read (the YAML, its image, a plain image or a .map), bytes; only regular
+  // files are read (a YAML's `image: /dev/zero` is refused, naming the key), their size checked
+  // before reading. 256 MiB: a 16384 x 16384 8-bit PGM.
+  int64_t max_file_bytes = int64_t{256} << 20;
 };
 
 struct LoadedMap {
