@@ -8,7 +8,7 @@ target_link_libraries(lcplan_server_base PUBLIC
   gRPC::grpc++ prometheus-cpp::core absl::status absl::time Threads::Threads)
 lcplan_target_defaults(lcplan_server_base)
 
-add_library(lcplan_server STATIC catalog.cc convert.cc reloader.cc server.cc service.cc)
+add_library(lcplan_server STATIC catalog.cc convert.cc names.cc plan_limits.cc reloader.cc server.cc service.cc)
 target_link_libraries(lcplan_server PUBLIC
   lcplan_server_base lcplan_grpc lcplan_plan lcplan_bundle lcplan_map lcplan_learn
   gRPC::grpc++ gRPC::grpc++_reflection prometheus-cpp::pull spdlog::spdlog

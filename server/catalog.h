@@ -1,7 +1,14 @@
 // What the server has loaded: every controller model (*.lcm) and map bundle (*.lcmap) of two
 // directories, named by file stem, with the facts ListModels / ListMaps report. Load() builds the
 // start-up catalog (strict); Rescan() builds the next one from the directories' current content,
-// reusing the previous catalog's unchanged artifacts (the reload on SIGHUP).
+// reusing the previous catalog's unchanged artifacts (the reload on SIGHUP); Rescan() of Empty()
+// is the lenient start-up, which skips bad files as a reload does.
+//
+// Which files are read (CatalogOptions): regular files (after links) whose stem is a valid name
+// (server/names.h; others are skipped with a failure naming the file), of at most
+// max_artifact_bytes (checked before reading), and, for a symbolic link, only when its target
+// lies inside the directory (a link out of it is refused unless allow_links_outside). A file that
+// failed is remembered with its stamp and not read again until it changes.
 //
 // Thread-safety: a Catalog is immutable once built; share it freely (the server hands out
 // shared_ptr snapshots, so a plan keeps the artifacts it started with across reloads).
@@ -29,6 +36,12 @@ struct FileStamp {
   bool operator==(const FileStamp&) const = default;
 };
 
+// What a catalog reads; the server's come from ServerOptions.
+struct CatalogOptions {
+  std::uint64_t max_artifact_bytes = std::uint64_t{256} << 20;  // per file
+  bool allow_links_outside = false;  // follow links whose target is outside the directory
+};
+
 struct MapEntry {
   std::shared_ptr<const bundle::Bundle> bundle;
   v1::MapInfo info;
@@ -54,6 +67,8 @@ struct RescanResult {
   std::vector<absl::Status> model_failures;
   std::vector<absl::Status> map_failures;
   std::vector<absl::Status> directory_failures;
+  // Files that failed before and have not changed since: not read again, not in *_failures.
+  int still_failing = 0;
 };
 
 class Catalog {
@@ -63,7 +78,10 @@ class Catalog {
   // names the file), a directory that cannot be read, or a directory with no artifact
   // (kFailedPrecondition naming the directory).
   static absl::StatusOr<std::unique_ptr<const Catalog>> Load(const std::string& models_dir,
-                                                             const std::string& maps_dir);
+                                                             const std::string& maps_dir,
+                                                             const CatalogOptions& options = {});
+  // A catalog with nothing in it (the `previous` of a lenient start-up's Rescan).
+  static std::shared_ptr<const Catalog> Empty();
 
   // The catalog of the directories' current content: every artifact whose file is unchanged
   // (FileStamp) is shared with `previous`, new and changed files are loaded and validated as
@@ -72,7 +90,7 @@ class Catalog {
   // (not an error); an unreadable directory gives a null catalog. Slow (loads files): call it off
   // the request path.
   static RescanResult Rescan(const Catalog& previous, const std::string& models_dir,
-                             const std::string& maps_dir);
+                             const std::string& maps_dir, const CatalogOptions& options = {});
 
   // nullptr when unknown.
   const MapEntry* FindMap(const std::string& name) const;
@@ -80,11 +98,21 @@ class Catalog {
 
   const std::map<std::string, MapEntry>& maps() const { return maps_; }
   const std::map<std::string, ModelEntry>& models() const { return models_; }
+  // Something to plan with: at least one model and one map.
+  bool serving() const { return !models_.empty() && !maps_.empty(); }
+
+  // A file that failed to load, by path, with the stamp it had (a rescan reads it again only
+  // once the stamp changes) and why.
+  struct Failed {
+    FileStamp stamp;
+    absl::Status status;
+  };
 
  private:
   Catalog() = default;
   std::map<std::string, MapEntry> maps_;
   std::map<std::string, ModelEntry> models_;
+  std::map<std::string, Failed> failed_;
 };
 
 }  // namespace lcplan::server

@@ -27,9 +27,27 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--metrics-listen", o.metrics_listen,
                  "Prometheus /metrics address, e.g. 0.0.0.0:9464 (empty: off)")
       ->capture_default_str();
+  app.add_option("--metrics-threads", o.metrics_threads,
+                 "HTTP threads of /metrics (a connection holds one while it sends its request)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--metrics-request-timeout-ms", o.metrics_request_timeout_ms,
+                 "a /metrics connection that has not sent its request within this is closed, ms")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--models", o.models_dir, "directory of controller models (*.lcm)")
       ->capture_default_str();
   app.add_option("--maps", o.maps_dir, "directory of map bundles (*.lcmap)")->capture_default_str();
+  app.add_option("--max-artifact-mb", o.max_artifact_mb,
+                 "artifact files larger than this are skipped unread, MiB")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--allow-artifact-links-outside", o.allow_artifact_links_outside,
+               "follow symbolic links in --models/--maps whose target is outside the directory "
+               "(default: refused)");
+  app.add_flag("--strict-artifacts", o.strict_artifacts,
+               "exit at start-up when an artifact fails to load (default: skip it, as reload "
+               "does; NOT_SERVING until a model and a map are loaded)");
   app.add_option("--reload-interval-s", o.reload_interval_s,
                  "also re-scan --models and --maps every this many seconds (0: only on SIGHUP)")
       ->capture_default_str()
@@ -42,6 +60,11 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--admission-wait-ms", o.admission_wait_ms,
                  "a plan that finds every slot taken waits this long for one (at most half its "
                  "budget, at most --max-inflight waiting) before RESOURCE_EXHAUSTED, ms")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-plan-memory-mb", o.max_plan_memory_mb,
+                 "memory one plan's tree may take, MiB (a node cap per planner and blossom); a "
+                 "plan that reaches it ends with its best solution. 0: no cap")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--max-budget-ms", o.max_budget_ms, "upper bound on any plan's budget, ms")
@@ -74,6 +97,11 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--max-connection-age-grace-ms", o.max_connection_age_grace_ms,
                  "calls on a recycled connection may finish for this long, ms")
       ->capture_default_str();
+  app.add_option("--max-inflight-predicts", o.max_inflight_predicts,
+                 "Predict calls at once; more get RESOURCE_EXHAUSTED. 0: hardware threads less "
+                 "--max-inflight, at least 1")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--max-predict-queries", o.max_predict_queries, "largest Predict batch")
       ->capture_default_str();
   app.add_option("--max-sample-period-s", o.max_sample_period_s,
@@ -91,6 +119,10 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--tls-key", o.tls_key_file, "TLS: PEM private key file of --tls-cert");
   app.add_option("--tls-client-ca", o.tls_client_ca_file,
                  "mutual TLS: PEM CA file; clients must present a certificate it signed");
+  app.add_option("--reflection", o.reflection,
+                 "serve gRPC reflection on --listen (true/false; off where the port faces "
+                 "clients you do not run)")
+      ->capture_default_str();
   app.add_flag("!--no-request-log", o.log_requests, "do not log one line per request");
 }
 

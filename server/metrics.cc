@@ -28,8 +28,8 @@ constexpr std::array<std::string_view, kNumCodes> kCanonicalNames = {
     "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
     "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
     "DATA_LOSS", "UNAUTHENTICATED"};
-constexpr std::array<std::string_view, 5> kRejectNames = {"capacity", "draining", "deadline",
-                                                          "invalid_argument", "not_found"};
+constexpr std::array<std::string_view, 6> kRejectNames = {
+    "capacity", "draining", "deadline", "invalid_argument", "not_found", "predict_capacity"};
 constexpr std::array<std::string_view, 3> kWaitResults = {"admitted", "refused", "cancelled"};
 constexpr std::array<std::string_view, 3> kArtifactKinds = {"model", "map", "directory"};
 constexpr std::array<std::string_view, 6> kOutcomeNames = {"exact_solution", "approximate_solution",
@@ -96,7 +96,9 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
   }
   auto& rejected = BuildCounter()
                        .Name("lcplan_rejected_total")
-                       .Help("Plans refused before planning, by reason.")
+                       .Help(
+                           "Calls refused before any work, by reason (predict_capacity: "
+                           "Predict calls; the others: Plan and PlanStream).")
                        .Register(*registry_);
   for (size_t r = 0; r < kRejectNames.size(); ++r) {
     rejected_[r] = &rejected.Add({{"reason", std::string(kRejectNames[r])}});
@@ -150,6 +152,11 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                    .Help("Plan and PlanStream calls being planned now.")
                    .Register(*registry_)
                    .Add({});
+  inflight_predicts_ = &BuildGauge()
+                            .Name("lcplan_inflight_predicts")
+                            .Help("Predict calls being answered now.")
+                            .Register(*registry_)
+                            .Add({});
   reloads_ = &BuildCounter()
                   .Name("lcplan_artifact_reloads_total")
                   .Help("Re-scans of the model and map directories (SIGHUP or interval).")

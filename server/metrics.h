@@ -33,8 +33,16 @@ std::string_view GoCodeName(grpc::StatusCode code);
 // The canonical name ("OK", "CANCELLED", "INVALID_ARGUMENT", ...), used in logs and by clients.
 std::string_view CodeName(grpc::StatusCode code);
 
-// Why an RPC was refused before any planning (label of lcplan_rejected_total).
-enum class RejectReason { kCapacity, kDraining, kDeadline, kInvalidArgument, kNotFound };
+// Why an RPC was refused before any planning (label of lcplan_rejected_total). kPredictCapacity:
+// a Predict past --max-inflight-predicts (the others are Plan / PlanStream reasons).
+enum class RejectReason {
+  kCapacity,
+  kDraining,
+  kDeadline,
+  kInvalidArgument,
+  kNotFound,
+  kPredictCapacity
+};
 // How a plan's wait for a free slot ended (label of lcplan_admission_waits_total).
 enum class WaitResult { kAdmitted, kRefused, kCancelled };
 
@@ -63,6 +71,8 @@ class ServiceMetrics {
   // The artifacts being served now (lcplan_artifacts_loaded{kind="model"|"map"}).
   void ArtifactsLoaded(double models, double maps);
   prometheus::Gauge& inflight_plans() { return *inflight_; }
+  // Predict calls being answered now (lcplan_inflight_predicts).
+  prometheus::Gauge& inflight_predicts() { return *inflight_predicts_; }
   // Plans waiting for a slot now (lcplan_admission_waiting).
   prometheus::Gauge& waiting_plans() { return *waiting_; }
 
@@ -78,7 +88,7 @@ class ServiceMetrics {
   std::array<prometheus::Counter*, kNumMethods> started_{};
   std::array<std::array<prometheus::Counter*, kNumCodes>, kNumMethods> handled_{};
   std::array<prometheus::Histogram*, kNumMethods> handling_{};
-  std::array<prometheus::Counter*, 5> rejected_{};
+  std::array<prometheus::Counter*, 6> rejected_{};
   prometheus::Family<prometheus::Counter>* outcomes_ = nullptr;
   prometheus::Histogram* iterations_ = nullptr;
   prometheus::Histogram* first_solution_ = nullptr;
@@ -87,6 +97,7 @@ class ServiceMetrics {
   std::array<prometheus::Counter*, 3> waits_{};  // admitted, refused, cancelled
   prometheus::Histogram* wait_seconds_ = nullptr;
   prometheus::Gauge* inflight_ = nullptr;
+  prometheus::Gauge* inflight_predicts_ = nullptr;
   prometheus::Gauge* waiting_ = nullptr;
   prometheus::Counter* reloads_ = nullptr;
   std::array<prometheus::Counter*, 3> reload_failures_{};  // model, map, directory

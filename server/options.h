@@ -13,10 +13,28 @@ struct ServerOptions {
   // Prometheus /metrics listen address; empty disables the HTTP exposer (the registry still
   // exists, so tests can serialise it).
   std::string metrics_listen = "";
+  // The exposer's HTTP threads: each connection holds one while it sends its request, so one
+  // slow or idle client can take at most one of them.
+  int metrics_threads = 4;
+  // A metrics connection that has not sent its whole request within this long is closed,
+  // milliseconds (civetweb's request_timeout_ms; its default is 30 s): idle sockets cannot keep
+  // every thread, and so every scrape, for longer than this.
+  int metrics_request_timeout_ms = 2000;
   // Directories scanned (non-recursively) at start-up (and on reload) for *.lcm models and *.lcmap
   // bundles.
   std::string models_dir = "models";
   std::string maps_dir = "build/maps";
+  // Artifact files larger than this are skipped unread, MiB (a 512 x 512 map's bundle is 3.9 MB,
+  // so a 1024 x 1024 map's about 16 MB; the shipped models are a few kB).
+  double max_artifact_mb = 256.0;
+  // Follow a symbolic link in --models / --maps whose target lies outside that directory; off:
+  // such links are refused (skipped with an error naming the link). Links within the directory
+  // (a Kubernetes ConfigMap's ..data) are always followed.
+  bool allow_artifact_links_outside = false;
+  // Start-up: exit with an error when any artifact fails to load or a directory has none. Off:
+  // bad files are skipped as a reload skips them, and health stays NOT_SERVING until at least
+  // one model and one map are loaded.
+  bool strict_artifacts = false;
   // Both directories are re-scanned on SIGHUP and, when this is > 0, every reload_interval_s
   // seconds: new and changed artifacts are loaded, removed ones dropped (CatalogReloader).
   double reload_interval_s = 0.0;
@@ -31,6 +49,11 @@ struct ServerOptions {
   // plan on a descheduled worker, which the same client's next call would otherwise find taken.
   // 0 refuses at once.
   double admission_wait_ms = 50.0;
+  // Memory one plan's tree may take, MiB (server/plan_memory.h turns it into a node cap per
+  // planner and blossom); a plan that reaches it ends with its best solution and says so in its
+  // message. 0: no cap. 256 MiB: --max-inflight 4 plans and the nine shipped bundles (151 MB)
+  // fit the Deployment's 2 GiB limit with room to spare (README "Capacity").
+  double max_plan_memory_mb = 256.0;
   // Upper bound on any plan's budget, milliseconds.
   double max_budget_ms = 60000.0;
   // Time kept back from the client's deadline for validation, serialisation and the network,
@@ -59,6 +82,11 @@ struct ServerOptions {
   int max_connection_age_grace_ms = 70000;
   // Largest request accepted, bytes (a 4096-query Predict is ~0.5 MB).
   int max_receive_message_bytes = 8 * 1024 * 1024;
+  // Predict calls answered at once; more are refused with RESOURCE_EXHAUSTED
+  // (lcplan_rejected_total{reason="predict_capacity"}). Predict runs on gRPC's threads, outside
+  // the plan slots: this keeps a flood of batches from taking the cores the plans run on. 0: the
+  // hardware threads less max_inflight's, at least 1.
+  int max_inflight_predicts = 0;
   // Largest Predict batch.
   int max_predict_queries = 4096;
   // PlanRequest.sample_period_s: the longest period, seconds, and the most samples one
@@ -74,6 +102,11 @@ struct ServerOptions {
   std::string tls_cert_file;
   std::string tls_key_file;
   std::string tls_client_ca_file;
+  // Serve gRPC server reflection (grpc.reflection.v1alpha) on the gRPC port, so grpcurl and other
+  // generic clients can discover the API. On by default, in the image too: the API is public
+  // (planner.proto) and the port is meant to stay inside the cluster (deploy/k8s's
+  // NetworkPolicy); turn it off where the port faces clients you do not run.
+  bool reflection = true;
   // Log one line per request (spdlog, info level).
   bool log_requests = true;
 };

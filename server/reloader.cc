@@ -3,6 +3,7 @@
 #include <chrono>
 #include <utility>
 
+#include "server/names.h"
 #include "spdlog/spdlog.h"
 
 namespace lcplan::server {
@@ -11,7 +12,7 @@ namespace {
 void LogFailures(const char* what, const std::vector<absl::Status>& failures) {
   for (const absl::Status& s : failures) {
     spdlog::error("reload: {} skipped (the previous version, if any, keeps serving): {}", what,
-                  s.ToString());
+                  LogEscape(s.ToString()));
   }
 }
 
@@ -19,12 +20,13 @@ void LogFailures(const char* what, const std::vector<absl::Status>& failures) {
 
 CatalogReloader::CatalogReloader(std::string models_dir, std::string maps_dir, double interval_s,
                                  std::shared_ptr<const Catalog> initial, ServiceMetrics* metrics,
-                                 PublishFn publish)
+                                 PublishFn publish, CatalogOptions options)
     : models_dir_(std::move(models_dir)),
       maps_dir_(std::move(maps_dir)),
       interval_s_(interval_s),
       metrics_(metrics),
       publish_(std::move(publish)),
+      options_(options),
       current_(std::move(initial)) {
   thread_ = std::thread([this] { Loop(); });
 }
@@ -54,9 +56,9 @@ std::shared_ptr<const Catalog> CatalogReloader::current() const {
 RescanResult CatalogReloader::ReloadNow() {
   std::lock_guard rescan(rescan_mu_);
   const auto start = std::chrono::steady_clock::now();
-  RescanResult result = Catalog::Rescan(*current(), models_dir_, maps_dir_);
+  RescanResult result = Catalog::Rescan(*current(), models_dir_, maps_dir_, options_);
   for (const absl::Status& s : result.directory_failures) {
-    spdlog::error("reload: {}; keeping every artifact loaded before", s.ToString());
+    spdlog::error("reload: {}; keeping every artifact loaded before", LogEscape(s.ToString()));
   }
   LogFailures("model", result.model_failures);
   LogFailures("map", result.map_failures);

@@ -28,7 +28,7 @@ class CatalogReloader {
   // only on Request() / ReloadNow().
   CatalogReloader(std::string models_dir, std::string maps_dir, double interval_s,
                   std::shared_ptr<const Catalog> initial, ServiceMetrics* metrics,
-                  PublishFn publish);
+                  PublishFn publish, CatalogOptions options = {});
   ~CatalogReloader();
   CatalogReloader(const CatalogReloader&) = delete;
   CatalogReloader& operator=(const CatalogReloader&) = delete;
@@ -53,6 +53,7 @@ class CatalogReloader {
   const double interval_s_;
   ServiceMetrics* const metrics_;
   const PublishFn publish_;
+  const CatalogOptions options_;
   std::mutex rescan_mu_;  // held for a whole rescan: rescans never overlap
   // mu_ guards current_, requested_ and stop_; wake_ is notified when requested_ or stop_ is set.
   mutable std::mutex mu_;

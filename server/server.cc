@@ -12,6 +12,7 @@
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 #include "prometheus/exposer.h"
+#include "server/names.h"
 #include "spdlog/spdlog.h"
 
 namespace lcplan::server {
@@ -94,7 +95,12 @@ absl::Status LcplanServer::Init() {
 
   if (!options_.metrics_listen.empty()) {
     try {
-      exposer_ = std::make_unique<prometheus::Exposer>(options_.metrics_listen, 1);
+      // civetweb's options (civetweb 1.15 docs/UserManual.md); keep-alive stays off (its
+      // default), so a scraper's idle connection never keeps a thread.
+      exposer_ = std::make_unique<prometheus::Exposer>(std::vector<std::string>{
+          "listening_ports", options_.metrics_listen, "num_threads",
+          std::to_string(std::max(1, options_.metrics_threads)), "request_timeout_ms",
+          std::to_string(std::max(1, options_.metrics_request_timeout_ms))});
     } catch (const std::exception& e) {
       return absl::UnavailableError(absl::StrFormat("--metrics-listen %s: cannot listen: %s",
                                                     options_.metrics_listen, e.what()));
@@ -107,7 +113,9 @@ absl::Status LcplanServer::Init() {
   if (!credentials.ok()) return credentials.status();
 
   grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  // The plugin is process-wide once initialised: a server built after one with reflection in the
+  // same process serves it too (tests only; the program builds one server).
+  if (options_.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options_.listen, *credentials, &port_);
   ApplyChannelArgs(options_, &builder);
@@ -129,19 +137,44 @@ absl::Status LcplanServer::Init() {
       workers, options_.models_dir, options_.maps_dir);
 
   const auto load_start = std::chrono::steady_clock::now();
-  absl::StatusOr<std::unique_ptr<const Catalog>> catalog =
-      Catalog::Load(options_.models_dir, options_.maps_dir);
-  if (!catalog.ok()) return catalog.status();
-  std::shared_ptr<const Catalog> loaded = *std::move(catalog);
+  CatalogOptions catalog_options;
+  catalog_options.max_artifact_bytes =
+      static_cast<std::uint64_t>(std::max(0.0, options_.max_artifact_mb) * 1024.0 * 1024.0);
+  catalog_options.allow_links_outside = options_.allow_artifact_links_outside;
+  std::shared_ptr<const Catalog> loaded;
+  if (options_.strict_artifacts) {
+    absl::StatusOr<std::unique_ptr<const Catalog>> catalog =
+        Catalog::Load(options_.models_dir, options_.maps_dir, catalog_options);
+    if (!catalog.ok()) return catalog.status();
+    loaded = *std::move(catalog);
+  } else {
+    // As a reload does: a bad file is skipped (and remembered), the rest is served. An unreadable
+    // directory is a configuration error.
+    RescanResult result =
+        Catalog::Rescan(*Catalog::Empty(), options_.models_dir, options_.maps_dir, catalog_options);
+    if (!result.directory_failures.empty()) return result.directory_failures.front();
+    for (const auto& [what, failures] :
+         {std::pair{"model", &result.model_failures}, std::pair{"map", &result.map_failures}}) {
+      for (const absl::Status& s : *failures) {
+        spdlog::error("start-up: {} skipped (--strict-artifacts makes this fatal): {}", what,
+                      LogEscape(s.ToString()));
+      }
+    }
+    loaded = std::move(result.catalog);
+  }
   service_->SetCatalog(loaded);
   metrics_->ArtifactsLoaded(loaded->models().size(), loaded->maps().size());
   reloader_ = std::make_unique<CatalogReloader>(
       options_.models_dir, options_.maps_dir, options_.reload_interval_s, loaded, metrics_.get(),
-      [service = service_.get()](std::shared_ptr<const Catalog> next) {
+      [service = service_.get(), health](std::shared_ptr<const Catalog> next) {
+        const bool serving = next->serving();
         service->SetCatalog(std::move(next));
-      });
-  health->SetServingStatus(kServiceName, true);
-  spdlog::info("SERVING: {} models, {} maps loaded in {:.2f} s; metrics on port {}",
+        health->SetServingStatus(kServiceName, serving);
+      },
+      catalog_options);
+  health->SetServingStatus(kServiceName, loaded->serving());
+  spdlog::info("{}: {} models, {} maps loaded in {:.2f} s; metrics on port {}",
+               loaded->serving() ? "SERVING" : "NOT_SERVING (no model or no map; reload to serve)",
                loaded->models().size(), loaded->maps().size(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count(),
                metrics_port_);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <mutex>
 #include <random>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -11,6 +12,8 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/time.h"
 #include "server/convert.h"
+#include "server/names.h"
+#include "server/plan_limits.h"
 #include "server/status.h"
 #include "spdlog/spdlog.h"
 
@@ -201,7 +204,14 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
 
 PlannerService::PlannerService(const ServerOptions& options, ServiceMetrics* metrics,
                                WorkerPool* pool)
-    : options_(options), metrics_(metrics), pool_(pool), instance_(std::random_device{}()) {}
+    : options_(options),
+      metrics_(metrics),
+      pool_(pool),
+      predict_limit_(options.max_inflight_predicts > 0
+                         ? options.max_inflight_predicts
+                         : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) -
+                                           pool->capacity())),
+      instance_(std::random_device{}()) {}
 
 grpc::Status PlannerService::Unavailable() const {
   return ToGrpcStatus(absl::UnavailableError(
@@ -298,7 +308,9 @@ grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, Plan
 grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
                                      const v1::PlanRequest& request, PlanJob* job) {
   // Bounds first: nothing reads (or logs) a field before its size is checked.
-  if (absl::Status bounds = CheckPlanRequestBounds(request); !bounds.ok()) {
+  absl::Status bounds = CheckPlanRequestBounds(request);
+  if (bounds.ok()) bounds = CheckPlanRequestNames(request);
+  if (!bounds.ok()) {
     metrics_->Rejected(RejectReason::kInvalidArgument);
     return ToGrpcStatus(bounds);
   }
@@ -323,11 +335,21 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   job->world.controller = model->controller;
   job->world.robot = model->controller->robot();
   absl::StatusOr<plan::PlanQuery> query = QueryFromRequest(request, job->world.robot, NewSeed());
+  if (query.ok()) {
+    query->max_tree_nodes =
+        MaxTreeNodes(options_.max_plan_memory_mb, query->planner, query->blossom);
+  }
   absl::StatusOr<plan::ValidQuery> valid =
       query.ok() ? plan::ValidQuery::Create(job->world, *std::move(query)) : query.status();
   absl::StatusOr<SamplePeriod> samples =
       valid.ok() ? SamplePeriodFromRequest(request, job->world.robot, sample_limits())
                  : valid.status();
+  if (samples.ok()) {
+    // Refused before planning when no answer could carry its samples (plan_limits.h).
+    const absl::Status fits =
+        CheckSamplesCanFit(valid->query(), job->world.robot, *samples, sample_limits());
+    if (!fits.ok()) samples = fits;
+  }
   if (!samples.ok()) {
     metrics_->Rejected(RejectReason::kInvalidArgument);
     return ToGrpcStatus(samples.status());
@@ -388,11 +410,13 @@ void PlannerService::Finished(Method method, const grpc::Status& status, Clock::
   metrics_->RpcHandled(method, status.error_code(), seconds);
   if (!options_.log_requests) return;  // the detail is only formatted for the log
   const std::string_view name = MethodName(method);
+  // Names in the detail passed CheckPlanRequestNames (or the call was refused, and they are
+  // logged as sent); error messages repeat parameter values: both escaped, one line per call.
   if (status.ok()) {
-    spdlog::info("{} {} code=OK elapsed_ms={:.1f}", name, detail(), seconds * 1e3);
+    spdlog::info("{} {} code=OK elapsed_ms={:.1f}", name, LogEscape(detail()), seconds * 1e3);
   } else {
-    spdlog::info("{} {} code={} elapsed_ms={:.1f} error=\"{}\"", name, detail(),
-                 CodeName(status.error_code()), seconds * 1e3, status.error_message());
+    spdlog::info("{} {} code={} elapsed_ms={:.1f} error=\"{}\"", name, LogEscape(detail()),
+                 CodeName(status.error_code()), seconds * 1e3, LogEscape(status.error_message()));
   }
 }
 
@@ -436,9 +460,9 @@ grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
                                        v1::PredictResponse* response) {
   const std::shared_ptr<const Catalog> catalog = catalog_.load();
   if (catalog == nullptr || draining_.load()) return Unavailable();
-  if (absl::Status bounds = CheckPredictRequestBounds(request); !bounds.ok()) {
-    return ToGrpcStatus(bounds);
-  }
+  absl::Status bounds = CheckPredictRequestBounds(request);
+  if (bounds.ok()) bounds = CheckPredictRequestNames(request);
+  if (!bounds.ok()) return ToGrpcStatus(bounds);
   const ModelEntry* model = catalog->FindModel(request.model());
   if (model == nullptr) {
     return ToGrpcStatus(absl::NotFoundError(absl::StrFormat(
@@ -487,7 +511,18 @@ grpc::ServerUnaryReactor* PlannerService::Predict(grpc::CallbackServerContext* c
                                                   v1::PredictResponse* response) {
   const Clock::time_point received = Clock::now();
   metrics_->RpcStarted(Method::kPredict);
-  const grpc::Status status = DoPredict(*request, response);
+  grpc::Status status;
+  if (predicts_.fetch_add(1) >= predict_limit_) {
+    metrics_->Rejected(RejectReason::kPredictCapacity);
+    status = ToGrpcStatus(absl::ResourceExhaustedError(absl::StrFormat(
+        "%d Predict calls are being answered (--max-inflight-predicts); retry with backoff",
+        predict_limit_)));
+  } else {
+    metrics_->inflight_predicts().Increment();
+    status = DoPredict(*request, response);
+    metrics_->inflight_predicts().Decrement();
+  }
+  predicts_.fetch_sub(1);
   if (status.ok()) metrics_->PredictServed(SecondsSince(received));
   Finished(Method::kPredict, status, received, [&] {
     return absl::StrFormat("model=%s queries=%d", Clipped(request->model()),

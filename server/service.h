@@ -121,6 +121,8 @@ class PlannerService final : public v1::Planner::CallbackService {
   std::atomic<bool> cancel_all_{false};
   std::atomic<std::uint64_t> counter_{0};
   LatenessTracker lateness_;      // of plans that ran to their budget (RunPlan records them)
+  const int predict_limit_;       // Predict calls answered at once
+  std::atomic<int> predicts_{0};  // Predict calls in Predict() now, refused ones included
   const std::uint64_t instance_;  // random per process: request ids and seeds differ per run
 };
 

@@ -75,6 +75,8 @@ absl::StatusOr<std::unique_ptr<LoopbackServer>> LoopbackServer::Start(
   options.listen = "127.0.0.1:0";
   options.models_dir = models.string();
   options.maps_dir = maps.string();
+  // The artifacts are links to the shipped files, outside the temporary directories.
+  options.allow_artifact_links_outside = true;
   absl::StatusOr<std::unique_ptr<LcplanServer>> started = LcplanServer::Start(options);
   if (!started.ok()) return started.status();
   s->server_ = *std::move(started);
