@@ -20,6 +20,7 @@ RUN make build BUILD_DIR=/src/build \
       CMAKE_FLAGS="-DLCPLAN_BUILD_TESTS=OFF -DLCPLAN_BUILD_BENCHMARKS=OFF" \
     && mkdir -p /opt/lcplan/bin /opt/lcplan/maps /opt/lcplan/models \
     && install -m 0755 -s build/bin/lcplan-server build/bin/lcplan /opt/lcplan/bin/ \
+    && install -m 0644 bench/experiments/plot_experiment.py /opt/lcplan/bin/ \
     && install -m 0644 build/maps/*.lcmap /opt/lcplan/maps/ \
     && install -m 0644 models/*.lcm /opt/lcplan/models/
 

@@ -53,3 +53,9 @@ target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_c
 lcplan_target_defaults(lcplan_experiment)
 
 lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_experiment CLI11::CLI11)
+# The report's plot script goes next to the client, where an installed or containerised lcplan
+# finds it (report.h FindPlotScript).
+add_custom_command(TARGET lcplan POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E copy_if_different
+                           ${PROJECT_SOURCE_DIR}/bench/experiments/plot_experiment.py
+                           $<TARGET_FILE_DIR:lcplan>/plot_experiment.py)

@@ -165,7 +165,9 @@ int main(int argc, char** argv) {
   ep->add_option("--map-dir", report.map_dir, "the .map files, for the path figure")
       ->capture_default_str();
   ep->add_option("--python", report.python, "python with matplotlib")->capture_default_str();
-  ep->add_option("--plot-script", report.plot_script, "the plot script (default: built in path)");
+  ep->add_option(
+      "--plot-script", report.plot_script,
+      "the plot script (default: plot_experiment.py next to lcplan, else the source tree's)");
   bool no_figures = false;
   ep->add_flag("--no-figures", no_figures, "tables and curve data only");
   ep->callback([&] {

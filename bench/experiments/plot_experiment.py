@@ -12,6 +12,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -124,6 +125,9 @@ def main():
     ap.add_argument("--dir", required=True)
     ap.add_argument("--robot", required=True)
     a = ap.parse_args()
+    # The robot name becomes part of file names: a plain component only (no "/", "..").
+    if not re.fullmatch(r"[A-Za-z0-9._-]{1,128}", a.robot) or a.robot in (".", ".."):
+        ap.error(f"--robot {a.robot!r} is not a plain file name ([A-Za-z0-9._-])")
     with open(os.path.join(a.dir, f"curves_{a.robot}.json")) as f:
         curves = json.load(f)
     results_figure(curves, a.robot, os.path.join(a.dir, f"{a.robot}_results"))

@@ -79,7 +79,9 @@ bool WriteFile(const std::string& path, const std::string& text) {
 }
 
 int RunPlot(const ReportFlags& flags, const std::string& out_dir, const std::string& robot) {
-  const std::string script = flags.plot_script.empty() ? LCPLAN_PLOT_SCRIPT : flags.plot_script;
+  std::error_code ec;
+  const std::string script =
+      FindPlotScript(flags.plot_script, std::filesystem::read_symlink("/proc/self/exe", ec));
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
@@ -94,12 +96,44 @@ int RunPlot(const ReportFlags& flags, const std::string& out_dir, const std::str
 
 }  // namespace
 
+bool IsPlainFileNameComponent(const std::string& name) {
+  if (name.empty() || name == "." || name == ".." || name.size() > 128) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
+  });
+}
+
+std::string FindPlotScript(const std::string& flag, const std::filesystem::path& exe) {
+  if (!flag.empty()) return flag;
+  std::error_code ec;
+  if (!exe.empty()) {
+    for (const std::filesystem::path& p :
+         {exe.parent_path() / kPlotScriptName,
+          exe.parent_path().parent_path() / "share" / "lcplan" / kPlotScriptName}) {
+      if (std::filesystem::is_regular_file(p, ec)) return p.string();
+    }
+  }
+  return LCPLAN_PLOT_SCRIPT;
+}
+
 int RunReport(const ReportFlags& flags) {
   std::string error;
   const std::vector<Json> lines = ReadResults(flags.in_dir, &error);
   if (lines.empty()) {
     std::cerr << "error: no runs in " << flags.in_dir << "/" << kRunsFile << "\n";
     return 1;
+  }
+  // Robot names become parts of output paths (and the plot script's arguments): only plain file
+  // name components, refused before anything is written.
+  for (const Json& l : lines) {
+    const std::string robot = l.value("robot", "");
+    if (!IsPlainFileNameComponent(robot)) {
+      std::cerr << "error: " << flags.in_dir << "/" << kRunsFile << ": robot " << Json(robot).dump()
+                << " is not a plain file name ([A-Za-z0-9._-], not . or ..)"
+                << "; nothing written\n";
+      return 1;
+    }
   }
   const std::string out_dir = flags.out_dir.empty() ? flags.in_dir : flags.out_dir;
   std::error_code ec;
