@@ -26,8 +26,8 @@ cleanup() {
 }
 trap cleanup EXIT
 mkdir -p "$work/models" "$work/maps"
-ln -s "$(realpath "$root/models/second_order.lcm")" "$work/models/"
-ln -s "$(realpath "$build_dir/maps/$map.lcmap")" "$work/maps/"
+cp "$root/models/second_order.lcm" "$work/models/"  # copies: links out are refused
+cp "$build_dir/maps/$map.lcmap" "$work/maps/"
 
 base=$((20000 + (RANDOM % 2000) * 10))
 port() { echo $((base + $1)); }

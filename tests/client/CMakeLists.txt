@@ -10,3 +10,7 @@ if(TARGET lcplan-server)
                    $<TARGET_FILE_DIR:lcplan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/maps)
   set_tests_properties(experiment_e2e_test PROPERTIES TIMEOUT 180)
 endif()
+# Hardening (issue 33): robot names in report paths, ROS `image:` files, the plot script's place.
+lcplan_test(client_files_hardening_test SOURCES files_hardening_test.cc
+            DEPS lcplan_experiment lcplan_mapfile TIMEOUT 60)
+add_dependencies(client_files_hardening_test lcplan)

@@ -24,7 +24,7 @@ stop_all_servers() {
   for pid in "${SERVER_PIDS[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
 }
 
-# A directory with the given artifacts linked in: artifact_dir NAME FILE...
+# A directory with the given artifacts copied in: artifact_dir NAME FILE...
 artifact_dir() {
   local dir="$WORK/$1"
   shift
@@ -32,7 +32,7 @@ artifact_dir() {
   local f
   for f in "$@"; do
     [ -f "$f" ] || fail "missing test artifact $f (make build bundles the maps)"
-    ln -sf "$f" "$dir/"
+    cp -f "$f" "$dir/"  # copies: the server refuses links out of its directories
   done
   echo "$dir"
 }

@@ -7,7 +7,7 @@ lcplan_test(server_reload_test SOURCES server_reload_test.cc
 lcplan_test(server_other_robot_test SOURCES other_robot_test.cc
             DEPS lcplan_loopback_server lcplan_train TIMEOUT 300)
 lcplan_test(server_concurrency_test SOURCES server_concurrency_test.cc
-            DEPS lcplan_loopback_server TIMEOUT 300)
+            DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 300)
 lcplan_test(server_samples_test SOURCES server_samples_test.cc DEPS lcplan_loopback_server
             TIMEOUT 120)
 
@@ -35,3 +35,8 @@ set_tests_properties(server_reload_sighup_test PROPERTIES TIMEOUT 120)
 # both shipped models through a real server, every trajectory independently checked.
 lcplan_test(server_ros_map_e2e_test SOURCES ros_map_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_building_map lcplan_trajectory_check TIMEOUT 400)
+
+# Hardening (issue 33): log injection, the metrics socket, plan memory, Predict admission,
+# artifact loading, the sample cap; each attack on a real server over loopback.
+lcplan_test(server_hardening_test SOURCES server_hardening_test.cc
+            DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 300)

@@ -16,6 +16,7 @@ import argparse
 import math
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -143,7 +144,7 @@ def start_server(binary, models, maps, model, map_name, tmp):
                      (os.path.join(maps, map_name + ".lcmap"), bdir)):
         if not os.path.exists(src):
             sys.exit("missing test artifact %s (make models / make build)" % src)
-        os.symlink(os.path.abspath(src), os.path.join(dst, os.path.basename(src)))
+        shutil.copy(src, dst)
     proc = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--models", mdir, "--maps", bdir,
                              "--max-inflight", "2"],
                             stderr=subprocess.PIPE, text=True)
