@@ -23,6 +23,8 @@ const KINDS = {
   "v1/Service": "kubernetes-models/_schemas/IoK8sApiCoreV1Service",
   "v1/ConfigMap": "kubernetes-models/_schemas/IoK8sApiCoreV1ConfigMap",
   "policy/v1/PodDisruptionBudget": "kubernetes-models/_schemas/IoK8sApiPolicyV1PodDisruptionBudget",
+  "networking.k8s.io/v1/NetworkPolicy":
+    "kubernetes-models/_schemas/IoK8sApiNetworkingV1NetworkPolicy",
   "autoscaling/v2/HorizontalPodAutoscaler":
     "kubernetes-models/_schemas/IoK8sApiAutoscalingV2HorizontalPodAutoscaler",
   "monitoring.coreos.com/v1/ServiceMonitor":

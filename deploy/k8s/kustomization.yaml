@@ -8,6 +8,7 @@ kind: Kustomization
 resources:
   - lcplan.yaml
   - hpa.yaml
+  - networkpolicy.yaml
 images:
   - name: lcplan-server
     newName: registry.example.com/lcplan/lcplan-server
