@@ -46,11 +46,18 @@ TEST(ReportPathsTest, RobotNamesThatAreNotPlainFileNamesAreRefused) {
   const fs::path in = dir.path() / "runs";
   const fs::path escape = dir.path() / "escaped";
   fs::create_directories(in);
-  // An absolute robot name: curves_<robot>.json would land in `escape`.
-  const std::string robot = (escape / "x").string();
-  Write(in / "runs.jsonl", "{\"key\":\"a\",\"robot\":\"" + robot +
-                               "\",\"planner\":\"dirt_ma\",\"problem\":0,\"seed\":1}\n");
+  // A robot name with "..": curves_<robot>.json and paths_<robot>.json land in `escape` once
+  // curves_a/ and paths_a/ exist (the plot script's os.path.join takes an absolute name as is).
+  const std::string robot = "a/../../escaped/x";
+  Write(in / "runs.jsonl",
+        "{\"key\":\"a\",\"robot\":\"" + robot +
+            "\",\"map\":\"m\",\"planner\":\"dirt_ma\",\"blossom\":8,\"problem\":0,\"seed\":1,"
+            "\"solved\":false,\"cost_s\":null,\"first_solution_s\":null,"
+            "\"first_solution_iteration\":null,\"first_solution_cost_s\":null,\"iterations\":1,"
+            "\"elapsed_s\":1,\"lower_bound_s\":1,\"bottleneck_clearance_m\":1}\n");
   fs::create_directories(escape);
+  fs::create_directories(in / "curves_a");
+  fs::create_directories(in / "paths_a");
   client::experiment::ReportFlags flags;
   flags.in_dir = in.string();
   flags.figures = false;

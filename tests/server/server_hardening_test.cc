@@ -252,7 +252,8 @@ TEST(PlanMemoryTest, EveryPlannerStopsAtItsNodeCap) {
     const Clock::time_point start = Clock::now();
     ASSERT_TRUE(stub->Plan(&ctx, request, &response).ok()) << planner;
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
-    if (response.outcome() == v1::OUTCOME_EXACT_SOLUTION &&
+    const bool rrt = std::string(planner).rfind("rrt", 0) == 0;
+    if (rrt && response.outcome() == v1::OUTCOME_EXACT_SOLUTION &&
         response.message().find("cap") == std::string::npos) {
       continue;  // rrt / rrt_lc stop at their first solution, which may come before the cap
     }
