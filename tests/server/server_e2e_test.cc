@@ -1461,6 +1461,7 @@ TEST(ServerLifecycleTest, StartUpRefusesEmptyDirectoriesAndCorruptArtifacts) {
     options.log_requests = false;
     options.models_dir = models.string();
     options.maps_dir = maps.string();
+    options.strict_artifacts = true;  // the default skips bad files (server_hardening_test)
     auto started = LcplanServer::Start(options);
     ASSERT_FALSE(started.ok());
     EXPECT_THAT(std::string(started.status().message()), HasSubstr(c.message_part));
@@ -1476,6 +1477,7 @@ TEST(ServerLifecycleTest, BadArtifactStopsStartUpNamingTheFile) {
   options.listen = "127.0.0.1:0";
   options.models_dir = (dir.path() / "models").string();
   options.maps_dir = (dir.path() / "maps").string();
+  options.strict_artifacts = true;  // the default skips bad files (server_hardening_test)
   auto s = LcplanServer::Start(options);
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(std::string(s.status().message()), HasSubstr("broken.lcm"));
