@@ -15,3 +15,7 @@ endif()
 lcplan_test(client_scene_test SOURCES client_scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
 lcplan_test(obstacle_check_test SOURCES obstacle_check_test.cc DEPS lcplan_trajectory_check LABELS client
             TIMEOUT 120)
+# Hardening (issue 33): robot names in report paths, ROS `image:` files, the plot script's place.
+lcplan_test(client_files_hardening_test SOURCES files_hardening_test.cc
+            DEPS lcplan_experiment lcplan_mapfile TIMEOUT 60)
+add_dependencies(client_files_hardening_test lcplan)
