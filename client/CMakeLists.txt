@@ -29,7 +29,7 @@ add_library(lcplan_client STATIC channel.cc commands.cc draw.cc json.cc load.cc 
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
                                            lcplan_image lcplan_mapfile lcplan_stats
-                                           nlohmann_json::nlohmann_json Threads::Threads)
+                                           lcplan_jsonl Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 
 # The independent trajectory checker: standard library only (no planning code), so that the client

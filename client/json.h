@@ -1,8 +1,6 @@
-// The client's --json output: one JSON line per answer, built with nlohmann::json (strings are
-// escaped by construction). Objects keep their fields in insertion order (nlohmann::ordered_json),
-// which is the documented order. Numbers: integers exactly, doubles in their shortest form that
-// reads back exactly; NaN and infinities become null. Invalid UTF-8 in a string is replaced by
-// U+FFFD rather than failing.
+// The client's --json output: one JSON line per answer, printed by lcplan/jsonl (the printer of
+// every --json output: fields in insertion order, the documented order; doubles in their shortest
+// exact form, NaN and infinities as null; invalid UTF-8 as U+FFFD).
 //
 // Field names are the documented ones; tests/client holds them.
 //
@@ -13,15 +11,14 @@
 #include <string>
 
 #include "google/protobuf/message.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/v1/planner.pb.h"
-#include "nlohmann/json.hpp"
 
 namespace lcplan::client {
 
-using Json = nlohmann::ordered_json;
-
+using jsonl::Json;
 // `value` as one compact line (no trailing newline).
-std::string JsonLine(const Json& value);
+using jsonl::JsonLine;
 
 // A proto message through protobuf's JSON printer, as one compact line: the proto field names
 // (snake_case, as in planner.proto), every field present (defaults included, repeated fields as

@@ -3,6 +3,7 @@
 add_subdirectory(artifact)
 add_subdirectory(dynamics)
 add_subdirectory(image)
+add_subdirectory(jsonl)
 add_subdirectory(map)
 add_subdirectory(mapfile)
 add_subdirectory(medial)

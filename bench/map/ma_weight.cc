@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lcplan/bundle/bundle.h"
-#include "nlohmann/json.hpp"
+#include "lcplan/jsonl/json_line.h"
 
 namespace {
 
@@ -86,7 +86,7 @@ int main() {
     const double ratio = r.successes ? r.ratio_sum / r.successes : 0.0;
     const double valid = r.moves ? static_cast<double>(r.valid_moves) / r.moves : 0.0;
     const double clearance = r.moves ? r.clearance_sum / r.moves : 0.0;
-    nlohmann::ordered_json line;
+    lcplan::jsonl::Json line;
     line["w"] = weights[k];
     line["runs"] = r.runs;
     line["success_share"] = success;
@@ -94,7 +94,7 @@ int main() {
     line["valid_move_share"] = valid;
     line["mean_waypoint_clearance_m"] = clearance;
     line["moves"] = r.moves;
-    std::printf("%s\n", line.dump().c_str());
+    lcplan::jsonl::PrintJsonLine(line);
     // Success first, then collision-free moves, then path length.
     const double score = 10.0 * success + 2.0 * valid - (ratio > 0 ? ratio : 10.0) * 0.5;
     if (score > best_score) {
@@ -102,9 +102,9 @@ int main() {
       best = k;
     }
   }
-  nlohmann::ordered_json choice;
+  lcplan::jsonl::Json choice;
   choice["chosen_w"] = weights[best];
   choice["rule"] = "10*success_share + 2*valid_move_share - 0.5*length_over_shortest";
-  std::printf("%s\n", choice.dump().c_str());
+  lcplan::jsonl::PrintJsonLine(choice);
   return 0;
 }

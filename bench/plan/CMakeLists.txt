@@ -5,7 +5,7 @@ lcplan_executable(lcplan-plan-bench
 
 lcplan_executable(lcplan-bench-edges
   SOURCES edge_quality.cc
-  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_stats CLI11::CLI11 absl::strings absl::str_format
-       nlohmann_json::nlohmann_json)
+  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_stats lcplan_jsonl CLI11::CLI11 absl::strings
+       absl::str_format)
 # It measures the plan module's expansion functions themselves (private, like the tests do).
 target_include_directories(lcplan-bench-edges PRIVATE ${PROJECT_SOURCE_DIR})

@@ -37,12 +37,12 @@
 #include "core/plan/expanders/learned_expanders.h"
 #include "core/plan/planners.h"
 #include "lcplan/bundle/bundle.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/learn/random.h"
 #include "lcplan/medial/vector_field.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/stats/quantile.h"
-#include "nlohmann/json.hpp"
 
 namespace lcplan {
 namespace {
@@ -274,7 +274,7 @@ int RunModel(const Args& a, const std::string& model_path) {
       const double reach = s->aimed ? static_cast<double>(s->reached) / s->aimed : NAN;
       const double n = std::max<long>(1, s->edges), c = std::max<long>(1, s->chosen);
       if (a.json) {
-        nlohmann::ordered_json j;
+        jsonl::Json j;
         j["robot"] = robot_name;
         j["expansion"] = ex;
         j["speed_class"] = cls;
@@ -287,9 +287,7 @@ int RunModel(const Args& a, const std::string& model_path) {
         j["best_efficiency"] = s->best_eff / c;
         j["best_duration_mean_s"] = s->best_dur_s / c;
         j["best_end_speed_mps"] = s->end_speed / c;
-        std::printf(
-            "%s\n",
-            j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
+        jsonl::PrintJsonLine(j);
       } else {
         std::printf("%-10s %-6s %7ld %9.3f %9.3f %8.2f %8.3f %8.3f %9.3f %9.2f %9.3f\n", ex.c_str(),
                     cls.c_str(), s->edges, reach, stats::Median(s->pos_err), s->duration_s / n,

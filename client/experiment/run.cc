@@ -24,6 +24,7 @@
 #include "client/experiment/results.h"
 #include "client/requests.h"
 #include "google/protobuf/util/json_util.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/v1/planner.grpc.pb.h"
 
 namespace lcplan::client::experiment {
@@ -397,7 +398,7 @@ int RunExperiment(const RunFlags& flags) {
                     {"inflight", inflight},
                     {"elapsed_s", elapsed_s},
                     {"error", shared.error}};
-    std::cout << summary.dump() << "\n";
+    std::cout << jsonl::JsonLine(jsonl::Json(summary)) << "\n";
   } else {
     std::cout << progress.done() << " runs made, " << all.size() - pending.size()
               << " already done, " << results.size() << "/" << all.size() << " in " << flags.out_dir

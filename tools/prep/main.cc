@@ -16,20 +16,16 @@
 
 #include "absl/strings/str_format.h"
 #include "lcplan/bundle/bundle.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/map/grid_map.h"
 #include "lcplan/mapfile/map_file.h"
-#include "nlohmann/json.hpp"
 #include "render.h"
 
 namespace lcplan::prep {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-// One compact JSON line on stdout; invalid UTF-8 (e.g. in a file name) prints as U+FFFD.
-void PrintJsonLine(const Json& j) {
-  std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
-}
+using jsonl::Json;
+using jsonl::PrintJsonLine;
 
 std::string Sha256Hex(const std::string& bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];

@@ -7,20 +7,16 @@
 #include <string>
 
 #include "lcplan/dynamics/dynamics.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/eval.h"
 #include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
-#include "nlohmann/json.hpp"
 
 namespace lcplan::train {
 
-using Json = nlohmann::ordered_json;
-
-// One compact JSON line on stdout (--json); invalid UTF-8 (e.g. in a file name) prints as U+FFFD.
-inline void PrintJsonLine(const Json& j) {
-  std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
-}
+using jsonl::Json;
+using jsonl::PrintJsonLine;
 
 struct DatagenArgs {
   std::string system;
