@@ -48,7 +48,7 @@ target_include_directories(lcplan_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(
   lcplan_experiment PRIVATE
   LCPLAN_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/bench/experiments/plot_experiment.py")
-target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check
+target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check lcplan_ompl_log
                                                lcplan_stats yaml-cpp nlohmann_json::nlohmann_json)
 lcplan_target_defaults(lcplan_experiment)
 

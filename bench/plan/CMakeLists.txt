@@ -1,7 +1,7 @@
 lcplan_executable(lcplan-plan-bench
   SOURCES plan_bench.cc
-  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_stats CLI11::CLI11 absl::strings absl::str_format
-       nlohmann_json::nlohmann_json)
+  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_stats lcplan_jsonl lcplan_ompl_log CLI11::CLI11
+       absl::status absl::statusor absl::strings)
 
 lcplan_executable(lcplan-bench-edges
   SOURCES edge_quality.cc

@@ -2,14 +2,17 @@
 // server). One JSON line per run with --json; a summary per map and planner at the end (a JSON
 // line with "summary" under --json, a table otherwise). --ompl-log writes OMPL's benchmark log
 // format (one experiment per map) for ompl_benchmark_statistics / Planner Arena.
+//
+// --param name=value applies to the selected planners that declare `name`; a name that none of
+// them declares is refused (exit 1, naming it and the planners that do declare it), so that a
+// misspelt parameter cannot measure the default. Each run line records the parameter values the
+// run used ("params": every parameter its planner declares, given or default).
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,22 +23,26 @@
 #include <thread>
 #include <vector>
 
-#include <ompl/base/PlannerStatus.h>
 #include <ompl/util/Console.h>
 #include <CLI/CLI.hpp>
 
+#include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "lcplan/bundle/bundle.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/ompl_log/ompl_log.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/stats/quantile.h"
-#include "nlohmann/json.hpp"
 
 namespace lcplan::plan {
 namespace {
+
+using jsonl::Json;
+using Params = std::map<std::string, std::string>;  // name -> value as text
 
 struct Args {
   std::string maps_dir = "data/maps";
@@ -68,11 +75,20 @@ struct Run {
   bool valid = false;
 };
 
-using Json = nlohmann::ordered_json;
+// What every run is planned in and on.
+struct Setup {
+  PlanWorld base;     // robot and controller, no map
+  std::string robot;  // dynamics::SystemName of base.robot
+  std::vector<std::string> maps;
+  std::vector<std::string> planners;
+  Params params;  // --param, every name declared by a selected planner
+  std::map<std::string, PlanWorld> worlds;
+  std::map<std::string, std::vector<Problem>> problems;
+};
 
-// One compact JSON line; NaN and infinities print as null, invalid UTF-8 as U+FFFD.
-std::string JsonLine(const Json& j) {
-  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+int Fail(const absl::Status& s) {
+  std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
+  return 1;
 }
 
 template <typename T>
@@ -80,15 +96,78 @@ Json Opt(const std::optional<T>& v) {
   return v.has_value() ? Json(*v) : Json();
 }
 
-Json RunJson(const Args& a, const std::string& robot, const Run& r) {
+// The planners of ListPlanners() that declare a parameter `name`.
+std::vector<std::string> PlannersDeclaring(const std::string& name) {
+  std::vector<std::string> out;
+  for (const PlannerInfo& info : ListPlanners()) {
+    for (const ParamInfo& p : info.params) {
+      if (p.name == name) out.push_back(info.name);
+    }
+  }
+  return out;
+}
+
+// --param's name=value pairs. INVALID_ARGUMENT for a pair without '=', an unknown planner, or a
+// name that none of `planners` declares (naming the planners that do declare it, if any).
+absl::StatusOr<Params> ParseParams(const std::vector<std::string>& pairs,
+                                   const std::vector<std::string>& planners) {
+  for (const std::string& p : planners) {
+    if (FindPlanner(p) == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat("unknown planner '", p, "'"));
+    }
+  }
+  Params params;
+  for (const std::string& kv : pairs) {
+    const std::vector<std::string> parts = absl::StrSplit(kv, absl::MaxSplits('=', 1));
+    if (parts.size() != 2 || parts[0].empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("--param '", kv, "' is not name=value"));
+    }
+    const std::vector<std::string> declaring = PlannersDeclaring(parts[0]);
+    const bool selected = std::any_of(planners.begin(), planners.end(), [&](const std::string& p) {
+      return std::find(declaring.begin(), declaring.end(), p) != declaring.end();
+    });
+    if (!selected) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "unknown parameter '", parts[0], "': none of the selected planners (",
+          absl::StrJoin(planners, ", "), ") declares it; ",
+          declaring.empty() ? "no planner declares a parameter of that name"
+                            : absl::StrCat("declared by ", absl::StrJoin(declaring, ", "))));
+    }
+    params[parts[0]] = parts[1];
+  }
+  return params;
+}
+
+// The parameters of `params` that `planner` declares (what its queries get).
+Params ParamsFor(const std::string& planner, const Params& params) {
+  Params out;
+  const PlannerInfo* info = FindPlanner(planner);
+  for (const ParamInfo& p : info->params) {
+    if (auto it = params.find(p.name); it != params.end()) out[p.name] = it->second;
+  }
+  return out;
+}
+
+// Every parameter `planner` declares with the value a run of it used: given, else the default.
+Json ParamsUsed(const std::string& planner, const Params& given) {
+  Json out = Json::object();
+  for (const ParamInfo& p : FindPlanner(planner)->params) {
+    const auto it = given.find(p.name);
+    out[p.name] = it != given.end() ? it->second : p.default_value;
+  }
+  return out;
+}
+
+Json RunJson(const Args& a, const Setup& setup, const Run& r) {
   const PlanStats& s = r.result.stats;
   const bool solved = r.result.outcome == Outcome::kExactSolution;
   const double ips = s.elapsed_s > 0 ? s.iterations / s.elapsed_s : 0.0;
   Json j;
   j["map"] = r.map;
-  j["robot"] = robot;
+  j["robot"] = setup.robot;
   j["planner"] = r.planner;
   j["blossom"] = a.blossom;
+  j["params"] = ParamsUsed(r.planner, setup.params);
   j["problem"] = r.problem.index;
   j["seed"] = r.seed;
   j["budget_ms"] = a.budget_ms;
@@ -148,132 +227,111 @@ Summary Summarise(const std::vector<const Run*>& runs) {
   return s;
 }
 
-ompl::base::PlannerStatus::StatusType StatusOf(Outcome o) {
-  using S = ompl::base::PlannerStatus;
-  switch (o) {
-    case Outcome::kExactSolution:
-      return S::EXACT_SOLUTION;
-    case Outcome::kApproximateSolution:
-      return S::APPROXIMATE_SOLUTION;
-    case Outcome::kNoSolution:
-      return S::TIMEOUT;
-    case Outcome::kStartInvalid:
-      return S::INVALID_START;
-    case Outcome::kGoalInvalid:
-      return S::INVALID_GOAL;
-    case Outcome::kCancelled:
-      return S::ABORT;
+std::vector<const Run*> RunsOf(const std::vector<Run>& runs, const std::string& map,
+                               const std::string& planner) {
+  std::vector<const Run*> mine;
+  for (const Run& r : runs) {
+    if (r.map == map && r.planner == planner) mine.push_back(&r);
   }
-  return S::UNKNOWN;
+  return mine;
 }
 
-// Writes one OMPL benchmark log (doc/markdown/benchmark.md, "The benchmark logfile format").
-bool WriteOmplLog(const std::string& path, const Args& a, const std::string& robot,
-                  const std::string& map, const std::vector<std::string>& planners,
-                  const std::vector<Run>& runs, double total_s) {
-  std::ofstream out(path);
-  if (!out) return false;
-  char host[256] = "unknown";
-  gethostname(host, sizeof(host) - 1);
-  const std::time_t now = std::time(nullptr);
-  char date[64];
-  std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
-  out << "OMPL version 1.5.2\n";
-  out << "Experiment lcplan_" << map << "_" << robot << "\n";
-  out << "3 experiment properties\n";
-  out << "blossom INTEGER = " << a.blossom << "\n";
-  out << "problems INTEGER = " << a.problems << "\n";
-  out << "seeds INTEGER = " << a.seeds << "\n";
-  out << "Running on " << host << "\n";
-  out << "Starting at " << date << "\n";
-  out << "<<<|\nlcplan-plan-bench map " << map << " robot " << robot << " budget_ms " << a.budget_ms
-      << " blossom " << a.blossom << "\n|>>>\n";
-  out << "<<<|\n" << std::thread::hardware_concurrency() << " hardware threads\n|>>>\n";
-  out << a.problem_seed << " is the random seed\n";
-  out << a.budget_ms / 1000.0 << " seconds per run\n";
-  out << "4096 MB per run\n";
-  out << a.problems * a.seeds << " runs per planner\n";
-  out << total_s << " seconds spent to collect the data\n";
-  out << "1 enum type\nstatus";
-  for (int i = 0; i < ompl::base::PlannerStatus::TYPE_COUNT; ++i) {
-    out << '|'
-        << ompl::base::PlannerStatus(static_cast<ompl::base::PlannerStatus::StatusType>(i))
-               .asString();
-  }
-  out << "\n" << planners.size() << " planners\n";
-  for (const std::string& p : planners) {
-    std::vector<const Run*> mine;
-    for (const Run& r : runs) {
-      if (r.planner == p && r.map == map) mine.push_back(&r);
+// One run's values, in the order of the log's run_properties (OmplLogOf).
+std::vector<std::string> OmplRunValues(const Run& r) {
+  using ompl_log::Bool;
+  using ompl_log::Number;
+  const PlanStats& s = r.result.stats;
+  const bool has = !r.result.trajectory.empty();
+  return {Bool(r.result.outcome == Outcome::kApproximateSolution),
+          has ? Bool(r.valid) : "",
+          s.first_solution_iteration ? absl::StrCat(*s.first_solution_iteration) : "",
+          s.first_solution_s ? Number(*s.first_solution_s) : "",
+          absl::StrCat(s.tree_size),
+          absl::StrCat(s.iterations),
+          Number(r.problem.lower_bound_s),
+          absl::StrCat(r.problem.index),
+          absl::StrCat(r.seed),
+          Number(has ? s.goal_distance_m : 0.0),
+          has ? Number(s.cost_s) : "",
+          absl::StrCat(r.result.trajectory.controls.size()),
+          Bool(r.result.outcome == Outcome::kExactSolution),
+          absl::StrCat(ompl_log::StatusOf(OutcomeName(r.result.outcome))),
+          Number(s.elapsed_s)};
+}
+
+// The OMPL benchmark log of `map`'s runs (doc/markdown/benchmark.md).
+ompl_log::Log OmplLogOf(const Args& a, const Setup& setup, const std::string& map,
+                        const std::vector<Run>& runs, double total_s) {
+  ompl_log::Log log;
+  log.experiment = absl::StrCat("lcplan_", map, "_", setup.robot);
+  log.experiment_properties = {absl::StrCat("blossom INTEGER = ", a.blossom),
+                               absl::StrCat("problems INTEGER = ", a.problems),
+                               absl::StrCat("seeds INTEGER = ", a.seeds)};
+  log.host = ompl_log::HostName();
+  log.start_date = ompl_log::UtcNow();
+  log.setup = absl::StrCat("lcplan-plan-bench map ", map, " robot ", setup.robot, " budget_ms ",
+                           ompl_log::Number(a.budget_ms), " blossom ", a.blossom);
+  log.machine = absl::StrCat(std::thread::hardware_concurrency(), " hardware threads");
+  log.random_seed = a.problem_seed;
+  log.time_limit_s = a.budget_ms / 1000.0;
+  log.runs_per_planner = static_cast<std::uint64_t>(a.problems) * a.seeds;
+  log.total_s = total_s;
+  log.run_properties = {"approximate solution BOOLEAN",
+                        "correct solution BOOLEAN",
+                        "first solution iterations INTEGER",
+                        "first solution time REAL",
+                        "graph states INTEGER",
+                        "iterations INTEGER",
+                        "lower bound REAL",
+                        "problem INTEGER",
+                        "seed INTEGER",
+                        "solution difference REAL",
+                        "solution length REAL",
+                        "solution segments INTEGER",
+                        "solved BOOLEAN",
+                        "status ENUM",
+                        "time REAL"};
+  for (const std::string& p : setup.planners) {
+    ompl_log::Planner planner;
+    planner.name = p;
+    planner.common_properties = {absl::StrCat("blossom = ", a.blossom)};
+    for (const auto& [name, value] : ParamsFor(p, setup.params)) {
+      planner.common_properties.push_back(absl::StrCat(name, " = ", value));
     }
-    out << p << "\n1 common properties\nblossom = " << a.blossom << "\n";
-    static const char* const kProps[] = {"approximate solution BOOLEAN",
-                                         "correct solution BOOLEAN",
-                                         "first solution iterations INTEGER",
-                                         "first solution time REAL",
-                                         "graph states INTEGER",
-                                         "iterations INTEGER",
-                                         "lower bound REAL",
-                                         "problem INTEGER",
-                                         "seed INTEGER",
-                                         "solution difference REAL",
-                                         "solution length REAL",
-                                         "solution segments INTEGER",
-                                         "solved BOOLEAN",
-                                         "status ENUM",
-                                         "time REAL"};
-    out << std::size(kProps) << " properties for each run\n";
-    for (const char* name : kProps) out << name << "\n";
-    out << mine.size() << " runs\n";
-    for (const Run* r : mine) {
-      const PlanStats& s = r->result.stats;
-      const bool exact = r->result.outcome == Outcome::kExactSolution;
-      const bool approx = r->result.outcome == Outcome::kApproximateSolution;
-      const bool has = !r->result.trajectory.empty();
-      out << (approx ? 1 : 0) << "; " << (has ? (r->valid ? "1" : "0") : "") << "; "
-          << (s.first_solution_iteration ? absl::StrCat(*s.first_solution_iteration) : "") << "; "
-          << (s.first_solution_s ? absl::StrCat(*s.first_solution_s) : "") << "; " << s.tree_size
-          << "; " << s.iterations << "; " << r->problem.lower_bound_s << "; " << r->problem.index
-          << "; " << r->seed << "; " << (has ? s.goal_distance_m : 0.0) << "; "
-          << (has ? absl::StrCat(s.cost_s) : "") << "; " << r->result.trajectory.controls.size()
-          << "; " << (exact ? 1 : 0) << "; " << static_cast<int>(StatusOf(r->result.outcome))
-          << "; " << s.elapsed_s << "; \n";
-    }
-    out << "2 progress properties for each run\nbest cost REAL\ntime REAL\n";
-    out << mine.size() << " runs\n";
-    for (const Run* r : mine) {
+    for (const Run* r : RunsOf(runs, map, p)) {
+      planner.runs.push_back(OmplRunValues(*r));
+      std::vector<std::pair<double, double>> progress;
       for (const CostSample& c : r->result.stats.cost_trace) {
-        out << c.cost_s << "," << c.time_s << ",;";
+        progress.emplace_back(c.cost_s, c.time_s);
       }
-      out << "\n";
+      planner.progress.push_back(std::move(progress));
     }
-    out << ".\n";
+    log.planners.push_back(std::move(planner));
   }
-  return static_cast<bool>(out);
+  return log;
 }
 
 // The problems as the `problems:` mapping of an `lcplan experiment` config (map -> list), with the
 // generator's arguments in a comment so that the list can be reproduced.
-bool WriteProblemsYaml(const std::string& path, const Args& a, const std::string& robot,
-                       const std::vector<std::string>& maps,
-                       const std::map<std::string, std::vector<Problem>>& lists) {
+absl::Status WriteProblemsYaml(const std::string& path, const Args& a, const Setup& setup) {
   std::ofstream out(path);
-  if (!out) return false;
   out.precision(17);
-  out << "# lcplan-plan-bench --problems-yaml: robot " << robot << ", problem seed "
+  out << "# lcplan-plan-bench --problems-yaml: robot " << setup.robot << ", problem seed "
       << a.problem_seed << ", min separation " << a.min_separation_m << " m, "
       << (a.scen ? "from NAME.map.scen" : "generated") << "\n";
   out << "problems:\n";
-  for (const std::string& m : maps) {
+  for (const std::string& m : setup.maps) {
     out << "  " << m << ":\n";
-    for (const Problem& p : lists.at(m)) {
+    for (const Problem& p : setup.problems.at(m)) {
       out << "    - {start: [" << p.start.x << ", " << p.start.y << ", " << p.start.theta
           << "], goal: [" << p.goal.x_m << ", " << p.goal.y_m
           << "], tolerance_m: " << p.goal.tolerance_m << ", lower_bound_s: " << p.lower_bound_s
           << ", bottleneck_clearance_m: " << p.bottleneck_clearance_m << "}\n";
     }
   }
-  return static_cast<bool>(out);
+  out.close();
+  if (!out) return absl::InternalError(absl::StrCat("cannot write ", path));
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::shared_ptr<const bundle::Bundle>> LoadMap(const std::string& dir,
@@ -289,9 +347,7 @@ absl::StatusOr<std::shared_ptr<const bundle::Bundle>> LoadMap(const std::string&
   return bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
 }
 
-int Main(int argc, char** argv) {
-  Args a;
-  CLI::App app{"lcplan-plan-bench: planners on map problems (core only)"};
+void AddFlags(CLI::App& app, Args& a) {
   app.add_option("--maps", a.maps_dir, "directory of NAME.lcmap bundles or NAME.map files");
   app.add_option("--map", a.maps, "map names, comma separated (e.g. Berlin_1_512,Boston_1_512)");
   app.add_option("--model", a.model, "controller model (.lcm); fixes the robot");
@@ -307,70 +363,71 @@ int Main(int argc, char** argv) {
   app.add_flag("--scen", a.scen, "take problems from NAME.map.scen instead of generating them");
   app.add_flag("--stop-at-first", a.stop_at_first, "stop each run at its first solution");
   app.add_option("--threads", a.threads, "runs in parallel (each planner is single-threaded)");
-  app.add_option("--param", a.params, "planner parameter key=value (repeatable)");
+  app.add_option("--param", a.params,
+                 "planner parameter name=value (repeatable): applied to the selected planners "
+                 "that declare it; refused when none does");
   app.add_flag("--json", a.json, "one JSON line per run, then one summary line");
   app.add_option("--ompl-log", a.ompl_log, "write OMPL benchmark log(s) to this file");
   app.add_option("--problems-yaml", a.problems_yaml,
                  "write the problems as an experiment config's `problems:` list and exit");
-  CLI11_PARSE(app, argc, argv);
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
 
-  PlanWorld base;
-  std::shared_ptr<const learn::Controller> controller;
+// The robot, controller, planners and parameters; no map yet.
+absl::StatusOr<Setup> MakeSetup(const Args& a) {
+  Setup setup;
   if (!a.model.empty()) {
-    auto c = learn::Controller::Load(a.model);
-    if (!c.ok()) {
-      std::fprintf(stderr, "error: %s\n", std::string(c.status().message()).c_str());
-      return 1;
-    }
-    controller = *c;
-    base.robot = controller->robot();
+    absl::StatusOr<std::shared_ptr<const learn::Controller>> c = learn::Controller::Load(a.model);
+    if (!c.ok()) return c.status();
+    setup.base.controller = *c;
+    setup.base.robot = (*c)->robot();
   } else if (a.robot == "second_order") {
-    base.robot = dynamics::Robot(dynamics::SecondOrderParams{});
+    setup.base.robot = dynamics::Robot(dynamics::SecondOrderParams{});
   } else if (a.robot != "first_order") {
-    std::fprintf(stderr, "error: --robot must be first_order or second_order\n");
-    return 1;
+    return absl::InvalidArgumentError("--robot must be first_order or second_order");
   }
-  base.controller = controller;
-  const std::string robot(dynamics::SystemName(base.robot.system()));
-  const std::vector<std::string> maps = absl::StrSplit(a.maps, ',', absl::SkipEmpty());
-  const std::vector<std::string> planners = absl::StrSplit(a.planners, ',', absl::SkipEmpty());
+  setup.robot = std::string(dynamics::SystemName(setup.base.robot.system()));
+  setup.maps = absl::StrSplit(a.maps, ',', absl::SkipEmpty());
+  setup.planners = absl::StrSplit(a.planners, ',', absl::SkipEmpty());
+  absl::StatusOr<Params> params = ParseParams(a.params, setup.planners);
+  if (!params.ok()) return params.status();
+  setup.params = *std::move(params);
+  return setup;
+}
 
-  // Build the run list.
-  std::vector<Run> runs;
-  std::map<std::string, PlanWorld> worlds;
-  std::map<std::string, std::vector<Problem>> problem_lists;
-  for (const std::string& name : maps) {
-    auto bundle = LoadMap(a.maps_dir, name);
-    if (!bundle.ok()) {
-      std::fprintf(stderr, "error: %s\n", std::string(bundle.status().message()).c_str());
-      return 1;
-    }
-    PlanWorld w = base;
+// Loads every map and makes its problems (generated, or from NAME.map.scen).
+absl::Status LoadMapsAndProblems(const Args& a, Setup* setup) {
+  for (const std::string& name : setup->maps) {
+    absl::StatusOr<std::shared_ptr<const bundle::Bundle>> bundle = LoadMap(a.maps_dir, name);
+    if (!bundle.ok()) return bundle.status();
+    PlanWorld w = setup->base;
     w.bundle = *bundle;
     ProblemOptions po;
     po.min_separation_m = a.min_separation_m;
     absl::StatusOr<std::vector<Problem>> problems;
     if (a.scen) {
       auto entries = map::LoadScenarios(absl::StrCat(a.maps_dir, "/", name, ".map.scen"));
-      if (!entries.ok()) {
-        std::fprintf(stderr, "error: %s\n", std::string(entries.status().message()).c_str());
-        return 1;
-      }
+      if (!entries.ok()) return entries.status();
       problems = ProblemsFromScenarios(w, *entries, a.problems, po);
     } else {
       problems = GenerateProblems(w, a.problems, a.problem_seed, po);
     }
     if (!problems.ok()) {
-      std::fprintf(stderr, "error: %s: %s\n", name.c_str(),
-                   std::string(problems.status().message()).c_str());
-      return 1;
+      return absl::Status(problems.status().code(),
+                          absl::StrCat(name, ": ", problems.status().message()));
     }
-    worlds[name] = w;
-    problem_lists[name] = *problems;
-    for (const Problem& p : *problems) {
+    setup->worlds[name] = w;
+    setup->problems[name] = *std::move(problems);
+  }
+  return absl::OkStatus();
+}
+
+// Every run: map x problem x seed x planner.
+std::vector<Run> MakeRuns(const Args& a, const Setup& setup) {
+  std::vector<Run> runs;
+  for (const std::string& name : setup.maps) {
+    for (const Problem& p : setup.problems.at(name)) {
       for (int s = 1; s <= a.seeds; ++s) {
-        for (const std::string& planner : planners) {
+        for (const std::string& planner : setup.planners) {
           Run r;
           r.map = name;
           r.planner = planner;
@@ -381,59 +438,48 @@ int Main(int argc, char** argv) {
       }
     }
   }
-  if (!a.problems_yaml.empty()) {
-    if (!WriteProblemsYaml(a.problems_yaml, a, robot, maps, problem_lists)) {
-      std::fprintf(stderr, "error: cannot write %s\n", a.problems_yaml.c_str());
-      return 1;
-    }
-    return 0;
-  }
-  // Validate every query before spending time.
-  std::map<std::string, std::string> params;
-  for (const std::string& kv : a.params) {
-    std::pair<std::string, std::string> p = absl::StrSplit(kv, absl::MaxSplits('=', 1));
-    params[p.first] = p.second;
-  }
-  auto make_query = [&](const Run& r) {
+  return runs;
+}
+
+// Every run's query, validated before any time is spent (queries[i] is runs[i]'s).
+absl::StatusOr<std::vector<ValidQuery>> MakeQueries(const Args& a, const Setup& setup,
+                                                    const std::vector<Run>& runs) {
+  std::vector<ValidQuery> queries;
+  queries.reserve(runs.size());
+  for (const Run& r : runs) {
     PlanQuery q;
     q.planner = r.planner;
     q.blossom = a.blossom;
+    q.params = ParamsFor(r.planner, setup.params);
     q.start = r.problem.start;
     q.goal = r.problem.goal;
     q.budget_ms = a.budget_ms;
     q.max_iterations = a.max_iterations;
     q.seed = r.seed;
     q.stop_at_first_solution = a.stop_at_first;
-    for (const auto& [k, v] : params) {
-      const PlannerInfo* info = FindPlanner(r.planner);
-      if (info == nullptr) continue;
-      for (const ParamInfo& pinfo : info->params) {
-        if (pinfo.name == k) q.params[k] = v;
-      }
+    absl::StatusOr<ValidQuery> valid = ValidQuery::Create(setup.worlds.at(r.map), std::move(q));
+    if (!valid.ok()) {
+      return absl::Status(valid.status().code(),
+                          absl::StrCat(r.map, " / ", r.planner, ": ", valid.status().message()));
     }
-    return q;
-  };
-  std::vector<ValidQuery> queries;  // queries[i] is runs[i]'s
-  queries.reserve(runs.size());
-  for (const Run& r : runs) {
-    absl::StatusOr<ValidQuery> q = ValidQuery::Create(worlds[r.map], make_query(r));
-    if (!q.ok()) {
-      std::fprintf(stderr, "error: %s / %s: %s\n", r.map.c_str(), r.planner.c_str(),
-                   std::string(q.status().message()).c_str());
-      return 1;
-    }
-    queries.push_back(*std::move(q));
+    queries.push_back(*std::move(valid));
   }
+  return queries;
+}
 
+// Plans every run on `threads` threads, printing its JSON line as it ends (--json) and the count
+// of runs done on a terminal's stderr. Returns the wall time, seconds.
+double PlanAll(const Args& a, const Setup& setup, const std::vector<ValidQuery>& queries,
+               std::vector<Run>& runs) {
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
+  std::size_t done = 0;
   std::mutex out_mu;
   const bool tty = isatty(2) == 1;
   auto worker = [&] {
     for (std::size_t i = next++; i < runs.size(); i = next++) {
       Run& r = runs[i];
-      const PlanWorld& w = worlds[r.map];
+      const PlanWorld& w = setup.worlds.at(r.map);
       const PlanQuery& q = queries[i].query();
       r.result = Plan(w, queries[i], nullptr, nullptr);
       r.valid = !r.result.trajectory.empty() &&
@@ -442,10 +488,9 @@ int Main(int argc, char** argv) {
                     .ok();
       std::lock_guard<std::mutex> lock(out_mu);
       ++done;
-      if (a.json) std::printf("%s\n", JsonLine(RunJson(a, robot, r)).c_str());
-      std::fflush(stdout);
+      if (a.json) jsonl::PrintJsonLine(RunJson(a, setup, r));
       if (tty) {
-        std::fprintf(stderr, "\r%zu/%zu runs\033[K", done.load(), runs.size());
+        std::fprintf(stderr, "\r%zu/%zu runs\033[K", done, runs.size());
         std::fflush(stderr);
       }
     }
@@ -454,21 +499,19 @@ int Main(int argc, char** argv) {
   for (int t = 0; t < std::max(1, a.threads); ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (tty) std::fprintf(stderr, "\n");
-  const double total_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
+// The summary per map and planner: one JSON line under --json, a table otherwise.
+void PrintSummary(const Args& a, const Setup& setup, const std::vector<Run>& runs, double total_s) {
   Json summary_json = Json::array();
   if (!a.json) {
     std::printf("%-14s %-10s %6s %10s %8s %9s %10s %10s\n", "map", "planner", "solved",
                 "med_cost_s", "cost/lb", "first_s", "first_it", "it/s");
   }
-  for (const std::string& m : maps) {
-    for (const std::string& p : planners) {
-      std::vector<const Run*> mine;
-      for (const Run& r : runs) {
-        if (r.map == m && r.planner == p) mine.push_back(&r);
-      }
-      const Summary s = Summarise(mine);
+  for (const std::string& m : setup.maps) {
+    for (const std::string& p : setup.planners) {
+      const Summary s = Summarise(RunsOf(runs, m, p));
       if (a.json) {
         Json j;
         j["map"] = m;
@@ -491,22 +534,45 @@ int Main(int argc, char** argv) {
   if (a.json) {
     Json j;
     j["summary"] = std::move(summary_json);
-    j["robot"] = robot;
+    j["robot"] = setup.robot;
+    j["params"] = setup.params;  // --param as given (each run line has the values it used)
     j["total_s"] = total_s;
-    std::printf("%s\n", JsonLine(j).c_str());
+    jsonl::PrintJsonLine(j);
   }
-  if (!a.ompl_log.empty()) {
-    for (const std::string& m : maps) {
-      std::string path = a.ompl_log;
-      if (maps.size() > 1) {
-        const std::filesystem::path p(a.ompl_log);
-        path = (p.parent_path() / (p.stem().string() + "_" + m + p.extension().string())).string();
-      }
-      if (!WriteOmplLog(path, a, robot, m, planners, runs, total_s)) {
-        std::fprintf(stderr, "error: cannot write %s\n", path.c_str());
-        return 1;
-      }
+}
+
+absl::Status WriteOmplLogs(const Args& a, const Setup& setup, const std::vector<Run>& runs,
+                           double total_s) {
+  for (const std::string& m : setup.maps) {
+    const std::string path = ompl_log::PathFor(a.ompl_log, setup.maps.size() == 1, m);
+    if (absl::Status s = ompl_log::Write(path, OmplLogOf(a, setup, m, runs, total_s)); !s.ok()) {
+      return s;
     }
+  }
+  return absl::OkStatus();
+}
+
+int Main(int argc, char** argv) {
+  Args a;
+  CLI::App app{"lcplan-plan-bench: planners on map problems (core only)"};
+  AddFlags(app, a);
+  CLI11_PARSE(app, argc, argv);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+
+  absl::StatusOr<Setup> setup = MakeSetup(a);
+  if (!setup.ok()) return Fail(setup.status());
+  if (absl::Status s = LoadMapsAndProblems(a, &*setup); !s.ok()) return Fail(s);
+  if (!a.problems_yaml.empty()) {
+    absl::Status s = WriteProblemsYaml(a.problems_yaml, a, *setup);
+    return s.ok() ? 0 : Fail(s);
+  }
+  std::vector<Run> runs = MakeRuns(a, *setup);
+  absl::StatusOr<std::vector<ValidQuery>> queries = MakeQueries(a, *setup, runs);
+  if (!queries.ok()) return Fail(queries.status());
+  const double total_s = PlanAll(a, *setup, *queries, runs);
+  PrintSummary(a, *setup, runs, total_s);
+  if (!a.ompl_log.empty()) {
+    if (absl::Status s = WriteOmplLogs(a, *setup, runs, total_s); !s.ok()) return Fail(s);
   }
   return 0;
 }

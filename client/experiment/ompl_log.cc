@@ -1,118 +1,89 @@
 #include "client/experiment/ompl_log.h"
 
-#include <unistd.h>
-
-#include <ctime>
-#include <filesystem>
-#include <fstream>
-#include <map>
+#include "lcplan/ompl_log/ompl_log.h"
 
 namespace lcplan::client::experiment {
 namespace {
 
 using Json = nlohmann::json;
 
-// OMPL 1.5.2's ompl::base::PlannerStatus::StatusType, in enum order, as asString() spells them.
-constexpr const char* kStatusNames[] = {
-    "Unknown status",         "Invalid start", "Invalid goal",
-    "Unrecognized goal type", "Timeout",       "Approximate solution",
-    "Exact solution",         "Crash",         "Abort"};
-
-int StatusOf(const std::string& outcome) {
-  if (outcome == "exact_solution") return 6;
-  if (outcome == "approximate_solution") return 5;
-  if (outcome == "no_solution") return 4;
-  if (outcome == "start_invalid") return 1;
-  if (outcome == "goal_invalid") return 2;
-  if (outcome == "cancelled") return 8;
-  return 0;
-}
-
-std::string Num(const Json& j) {
+// A number, integer or boolean of a runs.jsonl line as a log value ("" for null).
+std::string Value(const Json& j) {
   if (j.is_null()) return "";
-  if (j.is_boolean()) return j.get<bool>() ? "1" : "0";
+  if (j.is_boolean()) return ompl_log::Bool(j.get<bool>());
+  if (j.is_number_float()) return ompl_log::Number(j.get<double>());
   return j.dump();
 }
 
-bool WriteOne(const std::string& path, const ExperimentConfig& config, const std::string& robot,
-              const std::string& map, const std::vector<const Json*>& runs) {
-  std::ofstream out(path);
-  if (!out) return false;
-  out.precision(17);
-  char host[256] = "unknown";
-  gethostname(host, sizeof(host) - 1);
-  const std::time_t now = std::time(nullptr);
-  char date[64];
-  std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+// One run's values, in the order of kRunProperties.
+std::vector<std::string> RunValues(const Json& r) {
+  const std::string outcome = r["outcome"];
+  const bool has_path = !r["cost_s"].is_null();
+  return {ompl_log::Bool(outcome == "approximate_solution"),
+          has_path ? ompl_log::Bool(r["check"]["verdict"] == "valid") : "",
+          Value(r["first_solution_iteration"]),
+          Value(r["first_solution_s"]),
+          Value(r["iterations"]),
+          Value(r["lower_bound_s"]),
+          Value(r["problem"]),
+          Value(r["seed"]),
+          Value(r["cost_s"]),
+          ompl_log::Bool(r["solved"].get<bool>()),
+          std::to_string(ompl_log::StatusOf(outcome)),
+          Value(r["elapsed_s"])};
+}
+
+ompl_log::Log MakeLog(const ExperimentConfig& config, const std::string& robot,
+                      const std::string& map, const std::vector<const Json*>& runs) {
+  ompl_log::Log log;
+  const std::size_t problems = config.problems.at(map).size();
+  log.experiment = "lcplan_" + config.name + "_" + map + "_" + robot;
+  log.experiment_properties = {"problems INTEGER = " + std::to_string(problems),
+                               "seeds INTEGER = " + std::to_string(config.seeds.size())};
+  log.host = ompl_log::HostName();
+  log.start_date = ompl_log::UtcNow();
+  log.setup = "lcplan experiment " + config.name + " map " + map + " robot " + robot +
+              " budget_ms " + ompl_log::Number(config.budget_ms);
+  log.machine = "run through the lcplan.v1.Planner service";
+  log.random_seed = config.seeds.front();
+  log.time_limit_s = config.budget_ms / 1000.0;
+  log.runs_per_planner = problems * config.seeds.size();
+  for (const Json* r : runs) log.total_s += (*r)["elapsed_s"].get<double>();
+  log.run_properties = {"approximate solution BOOLEAN",
+                        "correct solution BOOLEAN",
+                        "first solution iterations INTEGER",
+                        "first solution time REAL",
+                        "iterations INTEGER",
+                        "lower bound REAL",
+                        "problem INTEGER",
+                        "seed INTEGER",
+                        "solution length REAL",
+                        "solved BOOLEAN",
+                        "status ENUM",
+                        "time REAL"};
   // Planner labels in config order.
-  std::vector<std::string> labels;
   for (const PlannerSpec& p : config.planners) {
-    for (uint32_t b : p.blossom) labels.push_back(PlannerLabel(p.name, b));
+    for (uint32_t b : p.blossom) {
+      ompl_log::Planner planner;
+      planner.name = PlannerLabel(p.name, b);
+      for (const Json* rp : runs) {
+        const Json& r = *rp;
+        if (PlannerLabel(r["planner"].get<std::string>(), r["blossom"].get<uint32_t>()) !=
+            planner.name) {
+          continue;
+        }
+        planner.runs.push_back(RunValues(r));
+        // cost_trace entries are [time_s, iteration, cost_s].
+        std::vector<std::pair<double, double>> progress;
+        for (const Json& c : r["cost_trace"]) {
+          progress.emplace_back(c[2].get<double>(), c[0].get<double>());
+        }
+        planner.progress.push_back(std::move(progress));
+      }
+      log.planners.push_back(std::move(planner));
+    }
   }
-  double total_s = 0.0;
-  for (const Json* r : runs) total_s += (*r)["elapsed_s"].get<double>();
-  out << "OMPL version 1.5.2\n";
-  out << "Experiment lcplan_" << config.name << "_" << map << "_" << robot << "\n";
-  out << "2 experiment properties\n";
-  out << "problems INTEGER = " << config.problems.at(map).size() << "\n";
-  out << "seeds INTEGER = " << config.seeds.size() << "\n";
-  out << "Running on " << host << "\n";
-  out << "Starting at " << date << "\n";
-  out << "<<<|\nlcplan experiment " << config.name << " map " << map << " robot " << robot
-      << " budget_ms " << config.budget_ms << "\n|>>>\n";
-  out << "<<<|\nrun through the lcplan.v1.Planner service\n|>>>\n";
-  out << config.seeds.front() << " is the random seed\n";
-  out << config.budget_ms / 1000.0 << " seconds per run\n";
-  out << "4096 MB per run\n";
-  out << config.problems.at(map).size() * config.seeds.size() << " runs per planner\n";
-  out << total_s << " seconds spent to collect the data\n";
-  out << "1 enum type\nstatus";
-  for (const char* s : kStatusNames) out << '|' << s;
-  out << "\n" << labels.size() << " planners\n";
-  for (const std::string& label : labels) {
-    std::vector<const Json*> mine;
-    for (const Json* r : runs) {
-      if (PlannerLabel((*r)["planner"].get<std::string>(), (*r)["blossom"].get<uint32_t>()) ==
-          label)
-        mine.push_back(r);
-    }
-    out << label << "\n0 common properties\n";
-    static const char* const kProps[] = {"approximate solution BOOLEAN",
-                                         "correct solution BOOLEAN",
-                                         "first solution iterations INTEGER",
-                                         "first solution time REAL",
-                                         "iterations INTEGER",
-                                         "lower bound REAL",
-                                         "problem INTEGER",
-                                         "seed INTEGER",
-                                         "solution length REAL",
-                                         "solved BOOLEAN",
-                                         "status ENUM",
-                                         "time REAL"};
-    out << std::size(kProps) << " properties for each run\n";
-    for (const char* name : kProps) out << name << "\n";
-    out << mine.size() << " runs\n";
-    for (const Json* rp : mine) {
-      const Json& r = *rp;
-      const std::string outcome = r["outcome"];
-      const bool has_path = !r["cost_s"].is_null();
-      out << (outcome == "approximate_solution" ? 1 : 0) << "; "
-          << (has_path ? (r["check"]["verdict"] == "valid" ? "1" : "0") : "") << "; "
-          << Num(r["first_solution_iteration"]) << "; " << Num(r["first_solution_s"]) << "; "
-          << Num(r["iterations"]) << "; " << Num(r["lower_bound_s"]) << "; " << Num(r["problem"])
-          << "; " << Num(r["seed"]) << "; " << Num(r["cost_s"]) << "; "
-          << (r["solved"].get<bool>() ? 1 : 0) << "; " << StatusOf(outcome) << "; "
-          << Num(r["elapsed_s"]) << "; \n";
-    }
-    out << "2 progress properties for each run\nbest cost REAL\ntime REAL\n";
-    out << mine.size() << " runs\n";
-    for (const Json* r : mine) {
-      for (const Json& c : (*r)["cost_trace"]) out << c[2].dump() << "," << c[0].dump() << ",;";
-      out << "\n";
-    }
-    out << ".\n";
-  }
-  return static_cast<bool>(out);
+  return log;
 }
 
 }  // namespace
@@ -130,15 +101,9 @@ bool WriteOmplLogs(const std::string& path, const ExperimentConfig& config,
       for (const Json& r : results) {
         if (r["robot"] == robot && r["map"] == map) runs.push_back(&r);
       }
-      std::string file = path;
-      if (!single) {
-        const std::filesystem::path p(path);
-        file = (p.parent_path() /
-                (p.stem().string() + "_" + robot + "_" + map + p.extension().string()))
-                   .string();
-      }
-      if (!WriteOne(file, config, robot, map, runs)) {
-        *error = "cannot write " + file;
+      const std::string file = ompl_log::PathFor(path, single, robot + "_" + map);
+      if (absl::Status s = ompl_log::Write(file, MakeLog(config, robot, map, runs)); !s.ok()) {
+        *error = std::string(s.message());
         return false;
       }
     }

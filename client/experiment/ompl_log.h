@@ -1,7 +1,8 @@
-// OMPL's benchmark log format (OMPL 1.5 doc/markdown/benchmark.md, "The benchmark logfile
-// format"), as ompl_benchmark_statistics reads it into a Planner Arena database: one experiment
-// per robot and map, one "planner" per planner and blossom size ("dirt_ma_b8", "sst"), one run
-// per problem and seed, with a progress section (best cost over time) from the cost trace.
+// An experiment's runs as OMPL benchmark logs (written by lcplan/ompl_log, the writer
+// lcplan-plan-bench uses too), as ompl_benchmark_statistics reads them into a Planner Arena
+// database: one experiment per robot and map, one "planner" per planner and blossom size
+// ("dirt_ma_b8", "sst"), one run per problem and seed, with a progress section (best cost over
+// time) from the cost trace.
 #ifndef LCPLAN_CLIENT_EXPERIMENT_OMPL_LOG_H_
 #define LCPLAN_CLIENT_EXPERIMENT_OMPL_LOG_H_
 

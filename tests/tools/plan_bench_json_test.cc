@@ -81,5 +81,81 @@ TEST_F(ToolsJsonTest, PlanBenchCostTraceIsTheAnytimeCurveOfTheRun) {
   EXPECT_GE(traced, 2);
 }
 
+class PlanBenchParamsTest : public ToolsJsonTest {
+ protected:
+  void SetUp() override {
+    ToolsJsonTest::SetUp();
+    const RunResult r = RunTool(dir_.path(), "lcplan-prep",
+                                {"bundle", map_path_.string(), "-o",
+                                 (dir_.path() / "block.lcmap").string(), "--resolution-m", "0.5"});
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+  }
+  // One problem, one seed, 200 iterations on the block map, with `args` added.
+  RunResult Bench(std::vector<std::string> args) {
+    std::vector<std::string> all = {"--maps",
+                                    dir_.path().string(),
+                                    "--map",
+                                    "block",
+                                    "--robot",
+                                    "first_order",
+                                    "--problems",
+                                    "1",
+                                    "--seeds",
+                                    "1",
+                                    "--min-separation-m",
+                                    "12",
+                                    "--max-iterations",
+                                    "200",
+                                    "--budget-ms",
+                                    "60000",
+                                    "--json"};
+    all.insert(all.end(), args.begin(), args.end());
+    return RunTool(dir_.path(), "lcplan-plan-bench", all);
+  }
+};
+
+// A misspelt parameter must not measure the default: it is refused before any run, naming it.
+TEST_F(PlanBenchParamsTest, RefusesAParameterNoPlannerDeclares) {
+  const RunResult r = Bench({"--planners", "dirt_rand", "--param", "use_prunning=0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "");  // no run was made
+  EXPECT_NE(r.err.find("unknown parameter 'use_prunning': none of the selected planners "
+                       "(dirt_rand) declares it; no planner declares a parameter of that name"),
+            std::string::npos)
+      << r.err;
+}
+
+// A parameter of another planner than the selected ones is refused too, naming who declares it.
+TEST_F(PlanBenchParamsTest, RefusesAParameterOnlyUnselectedPlannersDeclare) {
+  const RunResult r = Bench({"--planners", "dirt_rand,sst", "--param", "medial_weight=0.5"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("unknown parameter 'medial_weight': none of the selected planners "
+                       "(dirt_rand, sst) declares it; declared by dirt_ma"),
+            std::string::npos)
+      << r.err;
+}
+
+// A parameter some of the selected planners declare applies to those only, and every run line
+// records the values its planner used (given or default).
+TEST_F(PlanBenchParamsTest, EachRunRecordsTheParametersItUsed) {
+  const RunResult r = Bench({"--planners", "dirt_rand,sst", "--param", "use_pruning=0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<Json> lines = JsonLines(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Json& params = lines[i].at("params");
+    if (lines[i].at("planner") == "dirt_rand") {
+      EXPECT_EQ(params.at("use_pruning"), "0");
+      EXPECT_EQ(params.at("map_heuristic"), "0");  // the default
+    } else {
+      EXPECT_EQ(lines[i].at("planner"), "sst");
+      EXPECT_FALSE(params.contains("use_pruning")) << params;
+      EXPECT_TRUE(params.contains("pruning_radius")) << params;
+    }
+  }
+  EXPECT_EQ(lines[2].at("params"), Json({{"use_pruning", "0"}}));
+}
+
 }  // namespace
 }  // namespace lcplan::tools_test

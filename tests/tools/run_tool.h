@@ -43,13 +43,23 @@ class TempDir {
 struct RunResult {
   int exit_code = -1;
   std::string out;
+  std::string err;
 };
 
-// Runs build/bin/`program` with `args` as they are (no shell: no quoting), stdout captured.
+inline std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs build/bin/`program` with `args` as they are (no shell: no quoting), stdout and stderr
+// captured.
 inline RunResult RunTool(const fs::path& dir, const std::string& program,
                          std::vector<std::string> args) {
   const std::string binary = std::string(LCPLAN_BINARY_DIR) + "/bin/" + program;
   const fs::path out_path = dir / "stdout";
+  const fs::path err_path = dir / "stderr";
   args.insert(args.begin(), binary);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -59,16 +69,16 @@ inline RunResult RunTool(const fs::path& dir, const std::string& program,
   if (pid == 0) {
     const int fd = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0) _exit(127);
+    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (err < 0 || dup2(err, STDERR_FILENO) < 0) _exit(127);
     execv(binary.c_str(), argv.data());
     _exit(127);
   }
   int status = 0;
   if (pid < 0 || waitpid(pid, &status, 0) != pid) return r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out_path);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.out = s.str();
+  r.out = ReadFile(out_path);
+  r.err = ReadFile(err_path);
   return r;
 }
 
