@@ -20,7 +20,9 @@ map_dir: data/maps
 maps: [Berlin_1_512, London_1_512, Boston_1_512]
 # Controller model names, as `lcplan models` lists them; each fixes its robot.
 robots: [first_order, second_order]
-# A planner name, or {name, blossom: [sizes]} (blossom 0 or absent: the planner's default).
+# A planner name, or {name, blossom: [sizes], params: {name: value}} (blossom 0 or absent: the
+# planner's default; params as `lcplan plan --param`, refused by the server, which stops the
+# experiment, when the planner does not declare them; each runs.jsonl line records its params).
 planners:
   - {name: dirt_rand, blossom: [1, 8, 32]}
   - {name: dirt_lc, blossom: [1, 8, 32]}

@@ -87,6 +87,20 @@ PlannerSpec ParsePlanner(const YAML::Node& node) {
     p.name = As<std::string>(node, "planners entry");
   } else if (node.IsMap() && node["name"]) {
     p.name = As<std::string>(node["name"], "planners[].name");
+    for (const auto& kv : node) {
+      const std::string key = As<std::string>(kv.first, "a planners[] key");
+      if (key != "name" && key != "blossom" && key != "params") {
+        throw Error{"planners[] entry " + p.name + ": unknown key \"" + key +
+                    "\" (an entry has name, blossom and params)"};
+      }
+    }
+    if (const YAML::Node params = node["params"]) {
+      if (!params.IsMap()) throw Error{"planners[].params of " + p.name + " must be a mapping"};
+      for (const auto& kv : params) {
+        const std::string key = As<std::string>(kv.first, "planners[].params key");
+        p.params[key] = As<std::string>(kv.second, "planners[].params." + key);
+      }
+    }
     if (const YAML::Node b = node["blossom"]) {
       if (b.IsScalar()) {
         p.blossom.push_back(As<uint32_t>(b, "planners[].blossom"));
@@ -95,7 +109,7 @@ PlannerSpec ParsePlanner(const YAML::Node& node) {
       }
     }
   } else {
-    throw Error{"planners entries are a name or {name, blossom}"};
+    throw Error{"planners entries are a name or {name, blossom, params}"};
   }
   if (p.blossom.empty()) p.blossom.push_back(0);
   return p;
@@ -176,7 +190,14 @@ void ParseRoot(const YAML::Node& root, const std::string& base_dir, ExperimentCo
   if (root["robots"]) c->robots = StringList(root["robots"], "robots");
   if (const YAML::Node p = root["planners"]) {
     if (!p.IsSequence()) throw Error{"planners must be a list"};
-    for (const YAML::Node& n : p) c->planners.push_back(ParsePlanner(n));
+    std::set<std::string> seen;
+    for (const YAML::Node& n : p) {
+      c->planners.push_back(ParsePlanner(n));
+      for (uint32_t b : c->planners.back().blossom) {
+        const std::string label = c->planners.back().name + " blossom " + std::to_string(b);
+        if (!seen.insert(label).second) throw Error{"planners lists " + label + " twice"};
+      }
+    }
   }
   if (const YAML::Node s = root["seeds"]) {
     if (s.IsScalar()) {
@@ -262,8 +283,12 @@ std::string CanonicalJson(const ExperimentConfig& c) {
   j["maps"] = c.maps;
   j["robots"] = c.robots;
   nlohmann::ordered_json planners = nlohmann::ordered_json::array();
-  for (const PlannerSpec& p : c.planners)
-    planners.push_back({{"name", p.name}, {"blossom", p.blossom}});
+  for (const PlannerSpec& p : c.planners) {
+    nlohmann::ordered_json planner = {{"name", p.name}, {"blossom", p.blossom}};
+    // Only when given, so that a config without parameters keeps its canonical text.
+    if (!p.params.empty()) planner["params"] = p.params;
+    planners.push_back(std::move(planner));
+  }
   j["planners"] = planners;
   j["seeds"] = c.seeds;
   j["budget_ms"] = c.budget_ms;
@@ -295,7 +320,7 @@ std::vector<RunSpec> ExpandRuns(const ExperimentConfig& c) {
         for (uint64_t seed : c.seeds) {
           for (const PlannerSpec& p : c.planners) {
             for (uint32_t b : p.blossom) {
-              runs.push_back(RunSpec{robot, map, p.name, b, problem, seed});
+              runs.push_back(RunSpec{robot, map, p.name, b, problem, seed, p.params});
             }
           }
         }

@@ -30,6 +30,10 @@ struct ProblemSpec {
 struct PlannerSpec {
   std::string name;               // dirt_rand, dirt_lc, dirt_ma, sst, rrt, rrt_lc
   std::vector<uint32_t> blossom;  // {0}: the planner's default
+  // Planner parameters, name -> value as text (PlanRequest.planner_params), for every run of this
+  // entry. The client knows no planner's parameters: the server refuses a name the planner does
+  // not declare (INVALID_ARGUMENT naming it), which stops the experiment at its first run.
+  std::map<std::string, std::string> params;
 };
 
 struct ExperimentConfig {
@@ -52,10 +56,13 @@ struct RunSpec {
   uint32_t blossom = 0;
   int problem = 0;
   uint64_t seed = 0;
+  std::map<std::string, std::string> params;  // the planner entry's
   std::string key() const;
 };
 
-// Parses the file; false with *error naming the file and the key that is wrong.
+// Parses the file; false with *error naming the file and the key that is wrong. A planner entry
+// is a name or {name, blossom, params}; any other key in it is refused, and so are two entries
+// with the same name and blossom size (their runs would share keys).
 bool LoadConfig(const std::string& path, ExperimentConfig* config, std::string* error);
 // Same, from text; `base_dir` resolves problems_file.
 bool ParseConfig(const std::string& text, const std::string& base_dir, ExperimentConfig* config,

@@ -142,6 +142,7 @@ v1::PlanRequest MakeRequest(const ExperimentConfig& config, const RunSpec& run, 
   r.set_model(run.robot);
   r.set_planner(run.planner);
   r.set_blossom(run.blossom);
+  for (const auto& [name, value] : run.params) (*r.mutable_planner_params())[name] = value;
   for (double v : p.start) r.mutable_start()->add_values(v);
   if (second_order) {
     r.mutable_start()->add_values(0.0);
@@ -203,6 +204,7 @@ Json ResultLine(const ExperimentConfig& config, const RunSpec& run, const v1::Pl
   j["problem"] = run.problem;
   j["planner"] = run.planner;
   j["blossom"] = run.blossom;
+  j["params"] = run.params;  // the planner parameters the run was asked for (defaults otherwise)
   j["seed"] = run.seed;
   j["budget_ms"] = config.budget_ms;
   j["lower_bound_s"] = p.lower_bound_s;

@@ -103,6 +103,25 @@ grep -q 'different config (differs in: budget_ms)' "$WORK/run3.err" \
   || fail "unclear refusal: $(cat "$WORK/run3.err")"
 [ "$(wc -l <"$OUT/runs.jsonl")" -eq "$RUNS" ] || fail "runs.jsonl changed by the refused run"
 
+# A planner parameter the planner does not declare stops the experiment at its first run, named
+# by the server; nothing is measured with the default instead.
+sed 's/{name: dirt_ma, blossom: 8}/{name: dirt_ma, blossom: 8, params: {use_prunning: 0}}/' \
+  "$WORK/tiny.yaml" >"$WORK/bogus.yaml"
+code=0
+"$BIN/lcplan" experiment run --server "127.0.0.1:$P1" --config "$WORK/bogus.yaml" \
+  --out "$WORK/bogus-out" >"$WORK/run4.out" 2>"$WORK/run4.err" || code=$?
+[ "$code" -ne 0 ] || fail "an undeclared planner parameter ran: $(cat "$WORK/run4.out")"
+grep -q "unknown parameter 'use_prunning' for planner dirt_ma" "$WORK/run4.err" \
+  || fail "unclear refusal of an undeclared parameter: $(cat "$WORK/run4.err")"
+if [ -s "$WORK/bogus-out/runs.jsonl" ] && grep -q '"planner":"dirt_ma"' "$WORK/bogus-out/runs.jsonl"; then
+  fail "a dirt_ma run was recorded despite its undeclared parameter"
+fi
+$PY - "$OUT/runs.jsonl" <<'PY'
+import json, sys
+for l in map(json.loads, open(sys.argv[1])):
+    assert l["params"] == {}, f"{l['key']}: params {l['params']}, want {{}}"
+PY
+
 # The report: tables per robot and the figures (PNG and SVG).
 "$BIN/lcplan" experiment report --in "$OUT" --map-dir "$ROOT/data/maps" >"$WORK/report.md" \
   2>"$WORK/report.err" || { cat "$WORK/report.err" >&2; fail "report failed"; }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "client/experiment/aggregate.h"
 #include "client/experiment/config.h"
@@ -76,6 +78,49 @@ TEST(Config, ParsesAndNamesWhatIsWrong) {
                   "[{start: [1], goal: [3, 4]}]}\n",
                   ".", &c, &error));
   EXPECT_NE(error.find("problems.M[0].start"), std::string::npos) << error;
+}
+
+// A planner entry takes parameters (sent as planner_params; the server refuses a name the planner
+// does not declare); any other key in an entry is refused, so that a parameter written beside
+// name and blossom cannot be ignored and measure the default.
+TEST(Config, PlannerEntriesTakeParamsAndRefuseOtherKeys) {
+  const std::string rest =
+      "maps: [M]\nrobots: [a]\nseeds: 1\nproblems: {M: [{start: [1, 2, 0], goal: [3, 4]}]}\n";
+  ExperimentConfig c;
+  std::string error;
+  ASSERT_TRUE(
+      ParseConfig("planners: [{name: dirt_ma, blossom: 8, params: {use_pruning: 0, "
+                  "medial_weight: 0.25}}, sst]\n" +
+                      rest,
+                  ".", &c, &error))
+      << error;
+  const std::map<std::string, std::string> want = {{"medial_weight", "0.25"}, {"use_pruning", "0"}};
+  EXPECT_EQ(c.planners[0].params, want);
+  EXPECT_TRUE(c.planners[1].params.empty());
+  const std::vector<RunSpec> runs = ExpandRuns(c);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].params, want);
+  EXPECT_TRUE(runs[1].params.empty());
+  EXPECT_NE(CanonicalJson(c).find(R"("params":{"medial_weight":"0.25","use_pruning":"0"})"),
+            std::string::npos)
+      << CanonicalJson(c);
+
+  EXPECT_FALSE(
+      ParseConfig("planners: [{name: dirt_ma, use_prunning: 0}]\n" + rest, ".", &c, &error));
+  EXPECT_NE(error.find("planners[] entry dirt_ma: unknown key \"use_prunning\""), std::string::npos)
+      << error;
+  EXPECT_FALSE(ParseConfig("planners: [{name: dirt_ma, params: [1]}]\n" + rest, ".", &c, &error));
+  EXPECT_NE(error.find("planners[].params of dirt_ma must be a mapping"), std::string::npos)
+      << error;
+  EXPECT_FALSE(
+      ParseConfig("planners: [{name: dirt_ma, blossom: [1, 8]}, {name: dirt_ma, "
+                  "blossom: 8, params: {use_pruning: 0}}]\n" +
+                      rest,
+                  ".", &c, &error));
+  EXPECT_NE(error.find("planners lists dirt_ma blossom 8 twice"), std::string::npos) << error;
+  // A config without parameters keeps its canonical text.
+  ASSERT_TRUE(ParseConfig(kTiny, ".", &c, &error));
+  EXPECT_EQ(CanonicalJson(c).find("params"), std::string::npos);
 }
 
 // problems_file must name a regular file: a device or a pipe would be read without end.
