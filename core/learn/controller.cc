@@ -10,8 +10,10 @@
 #include <immintrin.h>
 #endif
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lcplan/artifact/artifact.h"
+#include "lcplan/learn/features.h"
 #include "lcplan/learn/random.h"
 
 namespace lcplan::learn {
@@ -148,14 +150,28 @@ absl::Status Controller::Init(std::string_view name) {
   if (!robot.ok()) return robot.status();
   robot_ = *robot;
   use_avx2_ = CpuHasAvx2();
-  input_dim_ = robot_.system() == dynamics::System::kFirstOrder ? 3 : 7;
+  input_dim_ = FeatureCount(robot_.system());
   for (absl::Status (Controller::*step)(std::string_view) :
-       {&Controller::InitNormalisation, &Controller::InitLayers, &Controller::InitDurations,
-        &Controller::InitVelocityHistogram, &Controller::InitWaypointGroups,
-        &Controller::InitReachableRegion}) {
+       {&Controller::InitInputNames, &Controller::InitNormalisation, &Controller::InitLayers,
+        &Controller::InitDurations, &Controller::InitVelocityHistogram,
+        &Controller::InitWaypointGroups, &Controller::InitReachableRegion}) {
     if (absl::Status s = (this->*step)(name); !s.ok()) return s;
   }
   return absl::OkStatus();
+}
+
+absl::Status Controller::InitInputNames(std::string_view name) {
+  const std::span<const std::string_view> want = FeatureNames(robot_.system());
+  const auto& have = model_.input_names();
+  if (std::equal(have.begin(), have.end(), want.begin(), want.end())) return absl::OkStatus();
+  const auto join = [](const auto& names) {
+    std::string out;
+    for (const auto& n : names) absl::StrAppend(&out, out.empty() ? "" : ", ", std::string(n));
+    return out;
+  };
+  return Invalid(name, absl::StrFormat("input_names [%s] differ from the feature layout [%s] "
+                                       "(lcplan/learn/features.h)",
+                                       join(have), join(want)));
 }
 
 absl::Status Controller::InitNormalisation(std::string_view name) {
@@ -420,16 +436,15 @@ void Controller::Features(const dynamics::State& from, const dynamics::State& wa
                           std::span<double> f) const {
   const double dx = waypoint.x - from.x, dy = waypoint.y - from.y;
   const double c = std::cos(from.theta), s = std::sin(from.theta);
-  const double bx = c * dx + s * dy, by = -s * dx + c * dy;
-  f[0] = std::sqrt(bx * bx + by * by);
-  f[1] = std::atan2(by, bx);
-  f[2] = dynamics::WrapAngle(waypoint.theta - from.theta);
-  if (input_dim_ == 7) {
-    f[3] = waypoint.v_left;
-    f[4] = waypoint.v_right;
-    f[5] = from.v_left;
-    f[6] = from.v_right;
-  }
+  BodyFrameMove move;
+  move.dx_m = c * dx + s * dy;
+  move.dy_m = -s * dx + c * dy;
+  move.dtheta_rad = waypoint.theta - from.theta;
+  move.goal_v_left_mps = waypoint.v_left;
+  move.goal_v_right_mps = waypoint.v_right;
+  move.init_v_left_mps = from.v_left;
+  move.init_v_right_mps = from.v_right;
+  MoveFeatures(robot_.system(), move, f);
 }
 
 void Controller::NormalizeInputs(const double* features, float* inputs) const {

@@ -8,10 +8,14 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <span>
+#include <string>
+#include <string_view>
 #include <utility>
 
 #include "absl/strings/str_format.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/learn/features.h"
 #include "lcplan/learn/random.h"
 #include "lcplan/train/datagen.h"
 #include "lcplan/train/diff_dynamics.h"
@@ -71,7 +75,7 @@ absl::StatusOr<Problem> MakeProblem(const v1::ControlDataset& data) {
   Problem p;
   p.robot = *robot;
   const bool second = p.robot.system() == dynamics::System::kSecondOrder;
-  p.input_dim = second ? 7 : 3;
+  p.input_dim = learn::FeatureCount(p.robot.system());
   p.state_dim = second ? 5 : 3;
   const int n = data.steps_size();
   const auto same = [&](int size) { return size == n; };
@@ -106,7 +110,7 @@ absl::StatusOr<Problem> MakeProblem(const v1::ControlDataset& data) {
   p.t.resize(3, n);
   p.target.resize(p.state_dim, n);
   p.init.resize(2, n);
-  double f[7];
+  double f[learn::kMaxFeatures];
   for (int i = 0; i < n; ++i) {
     ExampleFeatures(data, i, f);
     for (int k = 0; k < p.input_dim; ++k) p.x(k, i) = Normalize(f[k], p.in_min[k], p.in_max[k]);
@@ -217,15 +221,21 @@ absl::Status CheckOptions(const TrainOptions& o) {
 }  // namespace
 
 void ExampleFeatures(const v1::ControlDataset& data, int i, double* f) {
-  f[0] = std::hypot(data.end_x_m(i), data.end_y_m(i));
-  f[1] = std::atan2(data.end_y_m(i), data.end_x_m(i));
-  f[2] = dynamics::WrapAngle(data.end_theta_rad(i));
-  if (data.robot().system() == v1::ROBOT_SYSTEM_SECOND_ORDER) {
-    f[3] = data.end_v_left_mps(i);
-    f[4] = data.end_v_right_mps(i);
-    f[5] = data.init_v_left_mps(i);
-    f[6] = data.init_v_right_mps(i);
+  // The dataset's moves start at the origin with heading 0: their end states are body-frame.
+  learn::BodyFrameMove move;
+  move.dx_m = data.end_x_m(i);
+  move.dy_m = data.end_y_m(i);
+  move.dtheta_rad = data.end_theta_rad(i);
+  const bool second = data.robot().system() == v1::ROBOT_SYSTEM_SECOND_ORDER;
+  if (second) {
+    move.goal_v_left_mps = data.end_v_left_mps(i);
+    move.goal_v_right_mps = data.end_v_right_mps(i);
+    move.init_v_left_mps = data.init_v_left_mps(i);
+    move.init_v_right_mps = data.init_v_right_mps(i);
   }
+  const dynamics::System system =
+      second ? dynamics::System::kSecondOrder : dynamics::System::kFirstOrder;
+  learn::MoveFeatures(system, move, std::span<double>(f, learn::FeatureCount(system)));
 }
 
 double TrainingLoss(const v1::ControlDataset& data, const TrainOptions& options,
@@ -336,11 +346,9 @@ class BestEpoch {
 void WriteModel(const Problem& p, const v1::ControlDataset& data, const Mlp& mlp,
                 v1::ControllerModel* model) {
   *model->mutable_robot() = data.robot();
-  const char* in_names[7] = {"delta_r_m",       "delta_phi_rad",    "delta_theta_rad",
-                             "v_goal_left_mps", "v_goal_right_mps", "v_init_left_mps",
-                             "v_init_right_mps"};
+  const std::span<const std::string_view> in_names = learn::FeatureNames(p.robot.system());
   for (int k = 0; k < p.input_dim; ++k) {
-    model->add_input_names(in_names[k]);
+    model->add_input_names(std::string(in_names[k]));
     model->add_input_min(p.in_min[k]);
     model->add_input_max(p.in_max[k]);
   }

@@ -10,8 +10,10 @@
 //   second order (delta_r_m, delta_phi_rad, delta_theta_rad, v_goal_left_mps, v_goal_right_mps,
 //                 v_init_left_mps, v_init_right_mps)
 // with delta_r = |(dx, dy)|, delta_phi = atan2(dy, dx) of the body-frame offset, delta_theta =
-// wrap(waypoint.theta - from.theta). Every input is clipped to the range the model was trained on
-// (so a far target gives the saturated, "bang-bang" control towards it), scaled to [-1, 1].
+// wrap(waypoint.theta - from.theta): the layout of lcplan/learn/features.h, which the trainer
+// computes too (a model whose input_names differ is refused). Every input is clipped to the range
+// the model was trained on (so a far target gives the saturated, "bang-bang" control towards it),
+// scaled to [-1, 1].
 //
 // Ownership and thread-safety. A Controller is immutable after Load(); every const method may be
 // called from any number of threads at once. Predict / PredictBatch / SampleWaypoint allocate no
@@ -59,14 +61,15 @@ class Controller {
  public:
   // Reads a model file (*.lcm, an artifact holding a lcplan.v1.ControllerModel) and checks it:
   // envelope (magic, format version, payload type, size, CRC; see core/artifact), robot
-  // parameters, layer chain shapes (first layer takes 3 (first order) or 7 (second order) inputs,
-  // each layer takes the previous one's outputs, the last has 3 outputs, at most kMaxLayers layers
-  // of at most kMaxLayerWidth), weight and bias counts, every number finite, normalisation ranges
-  // (min < max), t_min/t_max (whole steps within the robot's duration range), the velocity
-  // histogram (second order: bins^2 counts, non-zero total) and the reachable region.
-  // Errors, each message starting with `path`: kNotFound (no file), kDataLoss (truncated, bad
-  // checksum, not an artifact, or invalid content such as NaN weights or wrong layer shapes, the
-  // message names the field), kFailedPrecondition (format version or payload type mismatch).
+  // parameters, input_names (the feature layout's, in order), layer chain shapes (first layer takes
+  // 3 (first order) or 7 (second order) inputs, each layer takes the previous one's outputs, the
+  // last has 3 outputs, at most kMaxLayers layers of at most kMaxLayerWidth), weight and bias
+  // counts, every number finite, normalisation ranges (min < max), t_min/t_max (whole steps within
+  // the robot's duration range), the velocity histogram (second order: bins^2 counts, non-zero
+  // total) and the reachable region. Errors, each message starting with `path`: kNotFound (no
+  // file), kDataLoss (truncated, bad checksum, not an artifact, or invalid content such as NaN
+  // weights or wrong layer shapes, the message names the field), kFailedPrecondition (format
+  // version or payload type mismatch).
   static absl::StatusOr<std::shared_ptr<const Controller>> Load(const std::string& path);
 
   // The same checks on an in-memory model; `name` stands for the path in messages.
@@ -158,6 +161,8 @@ class Controller {
   // Validates model_ and builds the run-time members from it, in named steps (each an error
   // naming `name` and what is wrong).
   absl::Status Init(std::string_view name);
+  // model_.input_names must be FeatureNames() of the robot (lcplan/learn/features.h).
+  absl::Status InitInputNames(std::string_view name);
   absl::Status InitNormalisation(std::string_view name);
   absl::Status InitLayers(std::string_view name);
   absl::Status CheckLayer(std::string_view name, int layer, int inputs) const;

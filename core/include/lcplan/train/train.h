@@ -89,7 +89,8 @@ double TrainingLoss(const v1::ControlDataset& data, const TrainOptions& options,
                     Eigen::MatrixXd* d_outputs, double* control_duration_mse = nullptr,
                     double* state_mse = nullptr);
 
-// Physical network inputs of example i of `data` (input_dim entries).
+// Physical network inputs of example i of `data` (input_dim entries): learn::MoveFeatures of the
+// example's move (the dataset's moves start at the origin, heading 0), the layout inference uses.
 void ExampleFeatures(const v1::ControlDataset& data, int i, double* features);
 
 }  // namespace lcplan::train
