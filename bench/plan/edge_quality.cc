@@ -95,7 +95,7 @@ struct Aimed {
 };
 
 struct Args {
-  std::string maps_dir = "build/maps";
+  std::string maps_dir = bundle::kDefaultBundleDir;
   std::string maps = "Berlin_1_512,Boston_1_512,London_1_512";
   std::string models = "models/first_order.lcm,models/second_order.lcm";
   std::string expansions = "random,lc_sample,lc_ma";

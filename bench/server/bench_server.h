@@ -11,6 +11,7 @@
 #include <string>
 
 #include "CLI/CLI.hpp"
+#include "lcplan/bundle/bundle.h"
 #include "server/options.h"
 #include "tests/support/loopback_server.h"
 
@@ -20,7 +21,7 @@ namespace lcplan::bench {
 // defaults in their constructor.
 struct BenchTarget {
   std::string models_dir = "models";
-  std::string maps_dir = "build/maps";
+  std::string maps_dir = bundle::kDefaultBundleDir;
   std::string model = "second_order";
   std::string map = "Berlin_1_512";
   std::string planner = "dirt_ma";

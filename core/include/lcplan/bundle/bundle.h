@@ -34,6 +34,10 @@ class MapBundle;
 
 namespace lcplan::bundle {
 
+// Where `make build` writes the shipped maps' bundles (deploy/bundle-maps.sh), relative to the
+// repository root: the default --maps directory of the server and the bench programs.
+inline constexpr char kDefaultBundleDir[] = "build/maps";
+
 struct BundleOptions {
   // Robot disc radius the bundle is prepared for, metres (copied into medial.radius_m).
   double radius_m = 0.3;
