@@ -33,7 +33,7 @@ add_library(lcplan_client STATIC channel.cc commands.cc draw.cc draw_scene.cc js
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
                                            lcplan_image lcplan_mapfile lcplan_stats
-                                           lcplan_trajectory_check yaml-cpp
+                                           lcplan_trajectory_check yaml-cpp lcplan_jsonl
                                            nlohmann_json::nlohmann_json Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 
@@ -51,7 +51,7 @@ target_include_directories(lcplan_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(
   lcplan_experiment PRIVATE
   LCPLAN_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/bench/experiments/plot_experiment.py")
-target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check
+target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check lcplan_ompl_log
                                                lcplan_stats yaml-cpp nlohmann_json::nlohmann_json)
 lcplan_target_defaults(lcplan_experiment)
 
