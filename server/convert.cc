@@ -172,7 +172,8 @@ absl::StatusOr<scene::ObstacleSpec> ObstacleFromProto(const v1::Obstacle& o, int
       break;
     case v1::Obstacle::kPolygon:
       spec.shape = scene::ShapeKind::kPolygon;
-      for (const v1::Point2& p : o.polygon().vertices()) spec.vertices.push_back({p.x_m(), p.y_m()});
+      for (const v1::Point2& p : o.polygon().vertices())
+        spec.vertices.push_back({p.x_m(), p.y_m()});
       break;
     case v1::Obstacle::SHAPE_NOT_SET:
       return absl::InvalidArgumentError(
@@ -402,8 +403,8 @@ absl::Status WarmStartFromRequest(const v1::PlanRequest& request, const plan::Pl
   absl::StatusOr<plan::Trajectory> t =
       TrajectoryFromProto(request.warm_start(), world.robot, "warm_start");
   if (!t.ok()) return t.status();
-  absl::StatusOr<plan::WarmStart> warm = plan::WarmStartFrom(
-      world, *t, request.warm_start_offset_s(), request.switch_margin());
+  absl::StatusOr<plan::WarmStart> warm =
+      plan::WarmStartFrom(world, *t, request.warm_start_offset_s(), request.switch_margin());
   if (!warm.ok()) return warm.status();
   query->warm_start = *std::move(warm);
   return absl::OkStatus();

@@ -127,8 +127,8 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                     .Name("lcplan_plan_request_obstacles")
                     .Help("Obstacles in the request of each plan (PlanRequest.obstacles).")
                     .Register(*registry_)
-                    .Add({}, prometheus::Histogram::BucketBoundaries{0, 1, 2, 4, 8, 16, 32, 64,
-                                                                     128, 256, 512, 1024});
+                    .Add({}, prometheus::Histogram::BucketBoundaries{0, 1, 2, 4, 8, 16, 32, 64, 128,
+                                                                     256, 512, 1024});
   with_patch_ = &BuildCounter()
                      .Name("lcplan_plans_with_occupancy_total")
                      .Help("Plans whose request carried an occupancy patch.")

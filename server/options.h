@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "lcplan/bundle/bundle.h"
+
 namespace lcplan::server {
 
 struct ServerOptions {
@@ -24,7 +26,7 @@ struct ServerOptions {
   // Directories scanned (non-recursively) at start-up (and on reload) for *.lcm models and *.lcmap
   // bundles.
   std::string models_dir = "models";
-  std::string maps_dir = "build/maps";
+  std::string maps_dir = bundle::kDefaultBundleDir;
   // Artifact files larger than this are skipped unread, MiB (a 512 x 512 map's bundle is 3.9 MB,
   // so a 1024 x 1024 map's about 16 MB; the shipped models are a few kB).
   double max_artifact_mb = 256.0;

@@ -12,5 +12,5 @@ target_include_directories(lcplan-bench-edges PRIVATE ${PROJECT_SOURCE_DIR})
 
 lcplan_executable(lcplan-bench-obstacles
   SOURCES obstacles_bench.cc
-  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_scene lcplan_stats CLI11::CLI11 absl::strings
-       nlohmann_json::nlohmann_json)
+  DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_scene lcplan_stats lcplan_jsonl CLI11::CLI11
+       absl::strings)

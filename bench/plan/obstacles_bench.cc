@@ -29,13 +29,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "lcplan/bundle/bundle.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/plan/scenarios.h"
 #include "lcplan/scene/scene.h"
 #include "lcplan/stats/quantile.h"
-#include "nlohmann/json.hpp"
 
 namespace lcplan::plan {
 namespace {
@@ -62,15 +62,15 @@ struct Args {
   int patch_repeats = 20;
 };
 
-void Print(const nlohmann::json& j) { std::printf("%s\n", j.dump().c_str()); }
+void Print(const jsonl::Json& j) { jsonl::PrintJsonLine(j); }
 
 absl::StatusOr<PlanWorld> LoadWorld(const Args& a, const std::string& map,
                                     const std::string& robot) {
   const std::string bundle_path = absl::StrCat(a.maps_dir, "/", map, ".lcmap");
-  absl::StatusOr<std::shared_ptr<const bundle::Bundle>> bundle =
-      bundle::LoadBundle(bundle_path);
+  absl::StatusOr<std::shared_ptr<const bundle::Bundle>> bundle = bundle::LoadBundle(bundle_path);
   if (!bundle.ok()) {
-    absl::StatusOr<map::GridMap> grid = map::LoadMovingAiMap(absl::StrCat(a.maps_dir, "/", map, ".map"));
+    absl::StatusOr<map::GridMap> grid =
+        map::LoadMovingAiMap(absl::StrCat(a.maps_dir, "/", map, ".map"));
     if (!grid.ok()) return grid.status();
     bundle = bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
     if (!bundle.ok()) return bundle.status();
@@ -150,9 +150,14 @@ double IterationRate(const PlanWorld& world, const std::vector<Problem>& problem
       const PlanResult r = RunQuery(world, QueryOf(p, "dirt_ma", seed, 600000.0, a.iterations));
       iterations += static_cast<double>(r.stats.iterations);
       seconds += r.stats.elapsed_s;
-      Print({{"part", "speed"}, {"world", label}, {"problem", p.index}, {"seed", seed},
-             {"outcome", OutcomeName(r.outcome)}, {"iterations", r.stats.iterations},
-             {"elapsed_s", r.stats.elapsed_s}, {"cost_s", r.stats.cost_s}});
+      Print({{"part", "speed"},
+             {"world", label},
+             {"problem", p.index},
+             {"seed", seed},
+             {"outcome", OutcomeName(r.outcome)},
+             {"iterations", r.stats.iterations},
+             {"elapsed_s", r.stats.elapsed_s},
+             {"cost_s", r.stats.cost_s}});
     }
   }
   return iterations / std::max(seconds, 1e-9);
@@ -203,7 +208,8 @@ int SpeedPart(const Args& a) {
     return 1;
   }
   PlanWorld crowded = *world;
-  if (absl::Status s = SetScene(&crowded, RandomDiscs(*world, *problems, a.statics, a.moving, 3), {});
+  if (absl::Status s =
+          SetScene(&crowded, RandomDiscs(*world, *problems, a.statics, a.moving, 3), {});
       !s.ok()) {
     std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
     return 1;
@@ -211,12 +217,19 @@ int SpeedPart(const Args& a) {
   const double none = IterationRate(*world, *problems, a, "none");
   const double with = IterationRate(crowded, *problems, a, "discs");
   const double patch_ms = PatchMergeMs(*world, a);
-  Print({{"summary", "speed"}, {"map", maps.front()}, {"robot", "second_order"},
-         {"planner", "dirt_ma"}, {"iterations_cap", a.iterations},
-         {"static_discs", a.statics}, {"moving_discs", a.moving},
-         {"iterations_per_s_none", none}, {"iterations_per_s_discs", with},
-         {"ratio", with / none}, {"target_ratio_min", 0.7},
-         {"patch_cells", a.patch_cells * a.patch_cells}, {"patch_merge_ms_median", patch_ms},
+  Print({{"summary", "speed"},
+         {"map", maps.front()},
+         {"robot", "second_order"},
+         {"planner", "dirt_ma"},
+         {"iterations_cap", a.iterations},
+         {"static_discs", a.statics},
+         {"moving_discs", a.moving},
+         {"iterations_per_s_none", none},
+         {"iterations_per_s_discs", with},
+         {"ratio", with / none},
+         {"target_ratio_min", 0.7},
+         {"patch_cells", a.patch_cells * a.patch_cells},
+         {"patch_merge_ms_median", patch_ms},
          {"target_patch_merge_ms_max", 5.0}});
   return 0;
 }
@@ -232,9 +245,10 @@ double SmallestSceneClearanceM(const PlanWorld& world, const Trajectory& t) {
     for (std::size_t k = 0; k + 1 < s.size(); ++k) {
       for (int f = 0; f <= 50; ++f) {
         const double u = f / 50.0;
-        best = std::min(best, world.scene->ClearanceM(s[k].x + u * (s[k + 1].x - s[k].x),
-                                                      s[k].y + u * (s[k + 1].y - s[k].y),
-                                                      (before + static_cast<long>(k) + u) * t.step_s));
+        best =
+            std::min(best, world.scene->ClearanceM(s[k].x + u * (s[k + 1].x - s[k].x),
+                                                   s[k].y + u * (s[k + 1].y - s[k].y),
+                                                   (before + static_cast<long>(k) + u) * t.step_s));
       }
     }
     before += t.steps[i];
@@ -274,18 +288,28 @@ void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& 
     const bool rejected = exact && clearance < w.scene->robot().radius_m - 2e-3;
     tally->rejected += rejected ? 1 : 0;
     if (planner == "dirt_ma" && exact) ++tally->ma_solved;
-    Print({{"part", "quality"}, {"map", map}, {"robot", robot}, {"kind", SceneKindName(kind)},
-           {"problem", p.index}, {"obstacles", spec->obstacles.size()}, {"planner", planner},
-           {"outcome", OutcomeName(r.outcome)}, {"cost_s", r.stats.cost_s},
+    Print({{"part", "quality"},
+           {"map", map},
+           {"robot", robot},
+           {"kind", SceneKindName(kind)},
+           {"problem", p.index},
+           {"obstacles", spec->obstacles.size()},
+           {"planner", planner},
+           {"outcome", OutcomeName(r.outcome)},
+           {"cost_s", r.stats.cost_s},
            {"first_solution_s", r.stats.first_solution_s.value_or(-1.0)},
-           {"iterations", r.stats.iterations}, {"free_plan_cost_s", free_plan.cost_s()},
-           {"check_clearance_m", exact ? clearance : -1.0}, {"check_rejected", rejected},
-           {"solvable", any}, {"reference_run", reference}});
+           {"iterations", r.stats.iterations},
+           {"free_plan_cost_s", free_plan.cost_s()},
+           {"check_clearance_m", exact ? clearance : -1.0},
+           {"check_rejected", rejected},
+           {"solvable", any},
+           {"reference_run", reference}});
   }
   if (result.count("dirt_ma") && result.count("dirt_rand") &&
       result["dirt_ma"].outcome == Outcome::kExactSolution &&
       result["dirt_rand"].outcome == Outcome::kExactSolution) {
-    tally->log_ratio.push_back(std::log(result["dirt_ma"].stats.cost_s / result["dirt_rand"].stats.cost_s));
+    tally->log_ratio.push_back(
+        std::log(result["dirt_ma"].stats.cost_s / result["dirt_rand"].stats.cost_s));
   }
 }
 
@@ -310,18 +334,25 @@ int QualityPart(const Args& a) {
         for (const std::string& name : kinds) {
           absl::StatusOr<SceneKind> kind = SceneKindFromName(name);
           if (!kind.ok()) return 1;
-          QualityProblem(*world, p, free.trajectory, *kind, planners, a, map, robot, &tallies[name]);
+          QualityProblem(*world, p, free.trajectory, *kind, planners, a, map, robot,
+                         &tallies[name]);
         }
       }
       for (const auto& [kind, t] : tallies) {
         double mean = 0.0;
         for (double v : t.log_ratio) mean += v / std::max<std::size_t>(1, t.log_ratio.size());
-        Print({{"summary", "quality"}, {"map", map}, {"robot", robot}, {"kind", kind},
-               {"budget_ms", a.budget_ms}, {"problems", t.problems}, {"solvable", t.solvable},
+        Print({{"summary", "quality"},
+               {"map", map},
+               {"robot", robot},
+               {"kind", kind},
+               {"budget_ms", a.budget_ms},
+               {"problems", t.problems},
+               {"solvable", t.solvable},
                {"dirt_ma_solved", t.ma_solved},
                {"dirt_ma_share_of_solvable", t.solvable ? double(t.ma_solved) / t.solvable : 0.0},
                {"paired_cost_ma_over_rand", t.log_ratio.empty() ? 0.0 : std::exp(mean)},
-               {"paired_problems", t.log_ratio.size()}, {"check_rejected", t.rejected}});
+               {"paired_problems", t.log_ratio.size()},
+               {"check_rejected", t.rejected}});
       }
     }
   }
@@ -336,7 +367,8 @@ int Main(int argc, char** argv) {
   app.add_option("--map", a.maps, "map names, comma separated (speed: the first)");
   app.add_option("--models", a.models_dir, "directory of ROBOT.lcm models");
   app.add_option("--robots", a.robots, "quality: first_order,second_order");
-  app.add_option("--planners", a.planners, "quality: planners (dirt_ma and dirt_rand for the pairs)");
+  app.add_option("--planners", a.planners,
+                 "quality: planners (dirt_ma and dirt_rand for the pairs)");
   app.add_option("--kinds", a.kinds, "quality: blocking,crossing,both");
   app.add_option("--problems", a.problems, "problems per map");
   app.add_option("--seeds", a.seeds, "speed: seeds per problem");

@@ -160,9 +160,9 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
         query.planner, " plans without time"));
   }
   if (query.warm_start.has_value() && !entry->info.timed) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "warm_start: needs a DIRT planner (dirt_rand, dirt_lc, dirt_ma); ", query.planner,
-        " cannot be seeded"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("warm_start: needs a DIRT planner (dirt_rand, dirt_lc, dirt_ma); ",
+                     query.planner, " cannot be seeded"));
   }
   if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
@@ -341,10 +341,10 @@ void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
                 const GoalSpec& goal, Run* run, const ImprovementFn& on_improvement,
                 Improvements* out) {
   const dynamics::Robot& robot = world.robot;
-  dirt->SetEdgeValidator([&checker, &robot](const std::vector<dynamics::State>& s,
-                                            long start_steps) {
-    return checker.EdgeFree(robot, s, start_steps);
-  });
+  dirt->SetEdgeValidator(
+      [&checker, &robot](const std::vector<dynamics::State>& s, long start_steps) {
+        return checker.EdgeFree(robot, s, start_steps);
+      });
   dirt->SetImprovementCallback(
       [&world, &goal, run, &on_improvement, out](const oc::PathControl& path, double /*cost_s*/,
                                                  std::uint64_t /*iteration*/) {

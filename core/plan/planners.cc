@@ -196,22 +196,23 @@ PlannerEntry DirtEntry(std::string name, std::string description, bool needs_con
 
 std::vector<PlannerEntry> BuildRegistry() {
   std::vector<PlannerEntry> list;
-  list.push_back(DirtEntry(
-      "dirt_rand", "DIRT with blossom, random controls and durations", false, DirtParamSpecs(false),
-      [](const PlanWorld& world, const PlanQuery&,
-         const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
-        return std::make_unique<RandomExpander>(world.robot);
-      }));
-  list.push_back(DirtEntry(
-      "dirt_lc",
-      "DIRT with blossom, learned controls towards waypoints sampled in the "
-      "reachable set",
-      true, DirtParamSpecs(true, kLcRandomFraction, kLcRefineRandomFraction),
-      [](const PlanWorld& world, const PlanQuery&,
-         const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
-        if (absl::Status s = NeedsController(world, "expansion 'lc_sample'"); !s.ok()) return s;
-        return std::make_unique<LcSampleExpander>(world.controller);
-      }));
+  list.push_back(DirtEntry("dirt_rand", "DIRT with blossom, random controls and durations", false,
+                           DirtParamSpecs(false),
+                           [](const PlanWorld& world, const PlanQuery&,
+                              const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
+                             return std::make_unique<RandomExpander>(world.robot);
+                           }));
+  list.push_back(DirtEntry("dirt_lc",
+                           "DIRT with blossom, learned controls towards waypoints sampled in the "
+                           "reachable set",
+                           true, DirtParamSpecs(true, kLcRandomFraction, kLcRefineRandomFraction),
+                           [](const PlanWorld& world, const PlanQuery&,
+                              const ParamValues&) -> absl::StatusOr<std::unique_ptr<Expander>> {
+                             if (absl::Status s = NeedsController(world, "expansion 'lc_sample'");
+                                 !s.ok())
+                               return s;
+                             return std::make_unique<LcSampleExpander>(world.controller);
+                           }));
   std::vector<ParamSpec> ma = DirtParamSpecs(true, kMaRandomFraction, kMaRefineRandomFraction);
   ma.push_back(Param("medial_weight", Type::kDouble, medial::VectorFieldOptions{}.w, "0.:0.05:1.",
                      "w of U_int = w U_rep + (1 - w) U_att for the medial-axis waypoint"));
@@ -231,10 +232,9 @@ std::vector<PlannerEntry> BuildRegistry() {
       "rest as dirt_lc",
       true, std::move(ma),
       [](const PlanWorld& world, const PlanQuery& query, const ParamValues& params) {
-        return MakeMedialExpander(world, query.goal, params.Double("medial_weight"),
-                                  params.Bool("medial_forward_speed"),
-                                  params.Bool("medial_reachable"),
-                                  params.Bool("medial_avoid_obstacles"));
+        return MakeMedialExpander(
+            world, query.goal, params.Double("medial_weight"), params.Bool("medial_forward_speed"),
+            params.Bool("medial_reachable"), params.Bool("medial_avoid_obstacles"));
       }));
   list.push_back(
       Entry("rrt_lc", "OMPL control RRT with the learned DirectedControlSampler", true,

@@ -84,7 +84,7 @@ scene::ObstacleSpec BlockingObstacle(const WorldChecker& checker, const PathSamp
   switch (rng() % 3) {
     case 0:
       return Rectangle(p, along, left, right);  // closes the street
-    case 1: {  // from one wall to just past the path
+    case 1: {                                   // from one wall to just past the path
       const bool from_left = rng() % 2 == 0;
       return from_left ? Rectangle(p, along, left, 0.3) : Rectangle(p, along, 0.3, right);
     }
@@ -176,14 +176,15 @@ absl::StatusOr<scene::SceneSpec> MakeScene(const PlanWorld& world, const Problem
   scene::SceneSpec spec;
   if (kind != SceneKind::kCrossing) {
     const int blocks = 1 + static_cast<int>(rng() % 3);
-    AddObstacles(world, problem, path, blocks, 0.25, 0.75, rng,
-                 [&checker](const PathSample& p, Rng& r) { return BlockingObstacle(checker, p, r); },
-                 &spec);
+    AddObstacles(
+        world, problem, path, blocks, 0.25, 0.75, rng,
+        [&checker](const PathSample& p, Rng& r) { return BlockingObstacle(checker, p, r); }, &spec);
   }
   if (kind != SceneKind::kBlocking) {
     const int people = 5 + static_cast<int>(rng() % 16);
-    AddObstacles(world, problem, path, people, 0.1, 0.9, rng,
-                 [](const PathSample& p, Rng& r) { return CrossingPerson(p, r); }, &spec);
+    AddObstacles(
+        world, problem, path, people, 0.1, 0.9, rng,
+        [](const PathSample& p, Rng& r) { return CrossingPerson(p, r); }, &spec);
   }
   return spec;
 }

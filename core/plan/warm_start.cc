@@ -34,13 +34,13 @@ absl::Status CheckOwnDynamics(const dynamics::Robot& robot, const Trajectory& t)
     const dynamics::Control c = robot.ClampControl(u);
     if (!std::isfinite(u.left) || !std::isfinite(u.right) || c.left != u.left ||
         c.right != u.right) {
-      return Invalid(absl::StrFormat(
-          "warm_start.controls[%d]: (%g, %g) is outside the model's control bounds", i, u.left,
-          u.right));
+      return Invalid(
+          absl::StrFormat("warm_start.controls[%d]: (%g, %g) is outside the model's control bounds",
+                          i, u.left, u.right));
     }
     if (t.steps[i] < 1) {
-      return Invalid(absl::StrFormat("warm_start.durations_s[%d]: %d steps, need >= 1", i,
-                                     t.steps[i]));
+      return Invalid(
+          absl::StrFormat("warm_start.durations_s[%d]: %d steps, need >= 1", i, t.steps[i]));
     }
     if (!SameState(robot.Propagate(t.states[i], u, t.steps[i]), t.states[i + 1])) {
       return Invalid(absl::StrFormat(
@@ -167,9 +167,10 @@ void ChooseAnswer(const WarmPrefix& prefix, const GoalSpec& goal, double switch_
   }
   report.outcome = WarmOutcome::kKept;
   report.reason = exact && result->stats.cost_s < warm_cost
-                      ? absl::StrFormat("kept: the best new trajectory (%.1f s) is not %g%% "
-                                        "cheaper than %.1f s",
-                                        result->stats.cost_s, 100.0 * switch_margin, warm_cost)
+                      ? absl::StrFormat(
+                            "kept: the best new trajectory (%.1f s) is not %g%% "
+                            "cheaper than %.1f s",
+                            result->stats.cost_s, 100.0 * switch_margin, warm_cost)
                       : absl::StrFormat("kept: nothing cheaper than %.1f s was found", warm_cost);
   result->trajectory = prefix.trajectory;
   result->stats.cost_s = warm_cost;

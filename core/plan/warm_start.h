@@ -14,10 +14,10 @@ namespace lcplan::plan {
 // The warm start's controls applied from `start`, whole step by whole step, up to the first step
 // the planners' edge rule (WorldChecker::EdgeFree, the trajectory starting at t = 0) rejects.
 struct WarmPrefix {
-  Trajectory trajectory;       // states[0] = start; controls may be cut short (steps >= 1)
-  long steps = 0;              // whole steps kept
-  bool reaches_goal = false;   // its last state satisfies the goal
-  std::string why_not;         // when !reaches_goal: where it stopped, in words
+  Trajectory trajectory;      // states[0] = start; controls may be cut short (steps >= 1)
+  long steps = 0;             // whole steps kept
+  bool reaches_goal = false;  // its last state satisfies the goal
+  std::string why_not;        // when !reaches_goal: where it stopped, in words
 };
 WarmPrefix ValidWarmPrefix(const PlanWorld& world, const WorldChecker& checker,
                            const dynamics::State& start, const GoalSpec& goal,

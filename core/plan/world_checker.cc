@@ -60,8 +60,7 @@ bool WorldChecker::PathFree(const std::vector<dynamics::State>& states) const {
                      [this](const dynamics::State& s) { return DiscFree(s.x, s.y); });
 }
 
-bool WorldChecker::SceneStepsFree(std::span<const dynamics::State> states,
-                                  long start_steps) const {
+bool WorldChecker::SceneStepsFree(std::span<const dynamics::State> states, long start_steps) const {
   return scene_ == nullptr || scene_->PathFree(states, start_steps);
 }
 

@@ -82,15 +82,15 @@ absl::Status CheckSimplePolygon(std::span<const Point> polygon, const std::strin
     // Adjacent edges a-b, b-c meet only at b: they must not fold back onto each other.
     if (Cross(a, b, c) == 0.0 &&
         (b.x_m - a.x_m) * (c.x_m - b.x_m) + (b.y_m - a.y_m) * (c.y_m - b.y_m) <= 0.0) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "%s: edges %d and %d overlap (vertex %d repeats or folds back)", field, i, (i + 1) % n,
-          (i + 1) % n));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s: edges %d and %d overlap (vertex %d repeats or folds back)", field, i,
+                          (i + 1) % n, (i + 1) % n));
     }
     for (std::size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through vertex 0
       if (SegmentsMeet(a, b, polygon[j], polygon[(j + 1) % n])) {
-        return absl::InvalidArgumentError(absl::StrFormat(
-            "%s: the polygon is not simple (edges %d and %d meet)", field, i, j));
+        return absl::InvalidArgumentError(
+            absl::StrFormat("%s: the polygon is not simple (edges %d and %d meet)", field, i, j));
       }
     }
   }

@@ -52,9 +52,9 @@ struct Scene::Body {
   Point centre;
   double radius_m = 0.0;
   std::vector<Point> vertices;
-  Box box;                         // the shape's bounding box at offset 0
-  std::vector<TimedPoint> track;   // offsets (t, dx, dy), t increasing; empty: static
-  double speed_mps = 0.0;          // top speed over the track
+  Box box;                        // the shape's bounding box at offset 0
+  std::vector<TimedPoint> track;  // offsets (t, dx, dy), t increasing; empty: static
+  double speed_mps = 0.0;         // top speed over the track
 
   bool moving() const { return !track.empty(); }
 
@@ -74,7 +74,8 @@ struct Scene::Body {
   double Distance(double x_m, double y_m, double t_s) const {
     const Point d = Offset(t_s);
     const Point p{x_m - d.x_m, y_m - d.y_m};
-    if (shape == ShapeKind::kDisc) return std::hypot(p.x_m - centre.x_m, p.y_m - centre.y_m) - radius_m;
+    if (shape == ShapeKind::kDisc)
+      return std::hypot(p.x_m - centre.x_m, p.y_m - centre.y_m) - radius_m;
     return PolygonDistance(vertices, p);
   }
 
@@ -97,8 +98,8 @@ struct Scene::Index {
   double x0_m = 0.0, y0_m = 0.0, cell_m = kIndexCellM;
   int nx = 1, ny = 1;
   double slab_s = kSlabS;
-  int slabs = 0;             // moving[k] covers [k * slab_s, (k + 1) * slab_s)
-  Table statics;             // the static obstacles
+  int slabs = 0;              // moving[k] covers [k * slab_s, (k + 1) * slab_s)
+  Table statics;              // the static obstacles
   std::vector<Table> moving;  // slabs + 1 tables; the last covers t >= slabs * slab_s
 
   int CellX(double x_m) const {
@@ -131,7 +132,8 @@ struct Scene::Index {
         }
       }
     };
-    for (const auto& [body, box] : boxes) for_cells(box, [&t](std::size_t c) { ++t.offsets[c + 1]; });
+    for (const auto& [body, box] : boxes)
+      for_cells(box, [&t](std::size_t c) { ++t.offsets[c + 1]; });
     for (std::size_t c = 1; c < t.offsets.size(); ++c) t.offsets[c] += t.offsets[c - 1];
     t.items.resize(t.offsets.back());
     std::vector<std::uint32_t> fill(t.offsets.begin(), t.offsets.end() - 1);
@@ -151,7 +153,7 @@ struct Scene::Patch {
   double x0_m = 0.0, y0_m = 0.0, res_m = 0.05;  // the padded grid's lower-left corner and cell
   int w = 0, h = 0;
   std::vector<double> dist_m;  // centre distance to the nearest blocked centre (huge: none)
-  Box near;                   // beyond it every distance is >= cap_m
+  Box near;                    // beyond it every distance is >= cap_m
   double cap_m = 0.0;
 
   double Clearance(double x_m, double y_m) const {
@@ -165,8 +167,8 @@ struct Scene::Patch {
       for (int c = c0; c <= c0 + 1; ++c) {
         if (c < 0 || r < 0 || c >= w || r >= h) continue;
         const double cx = x0_m + (c + 0.5) * res_m, cy = y0_m + (r + 0.5) * res_m;
-        best = std::max(best, dist_m[static_cast<std::size_t>(r) * w + c] -
-                                  std::hypot(x_m - cx, y_m - cy));
+        best = std::max(
+            best, dist_m[static_cast<std::size_t>(r) * w + c] - std::hypot(x_m - cx, y_m - cy));
       }
     }
     return std::min(best - res_m * std::sqrt(0.5), cap_m);
@@ -264,8 +266,9 @@ Scene::Body MakeBody(int index, const ObstacleSpec& o, const Box& map, double re
       return kInf;
     };
     const double t_exit = std::max(
-        1e-3, std::min(exit_time(o.vx_mps, b.box.x_min_m, b.box.x_max_m, far.x_min_m, far.x_max_m),
-                       exit_time(o.vy_mps, b.box.y_min_m, b.box.y_max_m, far.y_min_m, far.y_max_m)));
+        1e-3,
+        std::min(exit_time(o.vx_mps, b.box.x_min_m, b.box.x_max_m, far.x_min_m, far.x_max_m),
+                 exit_time(o.vy_mps, b.box.y_min_m, b.box.y_max_m, far.y_min_m, far.y_max_m)));
     b.track = {{0.0, 0.0, 0.0}, {t_exit, o.vx_mps * t_exit, o.vy_mps * t_exit}};
     b.speed_mps = std::hypot(o.vx_mps, o.vy_mps);
   } else if (o.motion == MotionKind::kPath && o.path.size() > 1) {
@@ -273,7 +276,8 @@ Scene::Body MakeBody(int index, const ObstacleSpec& o, const Box& map, double re
     for (const TimedPoint& p : o.path) b.track.push_back({p.t_s, p.x_m - p0.x_m, p.y_m - p0.y_m});
     for (std::size_t i = 1; i < o.path.size(); ++i) {
       const TimedPoint &a = o.path[i - 1], &c = o.path[i];
-      b.speed_mps = std::max(b.speed_mps, std::hypot(c.x_m - a.x_m, c.y_m - a.y_m) / (c.t_s - a.t_s));
+      b.speed_mps =
+          std::max(b.speed_mps, std::hypot(c.x_m - a.x_m, c.y_m - a.y_m) / (c.t_s - a.t_s));
     }
   }
   return b;
@@ -319,8 +323,8 @@ std::unique_ptr<Scene::Index> BuildIndex(const std::vector<Scene::Body>& bodies,
     std::vector<std::pair<std::uint32_t, Box>> boxes;
     for (std::uint32_t i = 0; i < bodies.size(); ++i) {
       if (!bodies[i].moving()) continue;
-      const Box swept = t1 == kInf ? Shifted(bodies[i].box, bodies[i].Offset(kInf))
-                                   : bodies[i].Swept(t0, t1);
+      const Box swept =
+          t1 == kInf ? Shifted(bodies[i].box, bodies[i].Offset(kInf)) : bodies[i].Swept(t0, t1);
       boxes.push_back({i, Inflated(swept, inflate_m)});
     }
     ix.moving.push_back(ix.Build(boxes));
@@ -338,7 +342,8 @@ std::unique_ptr<Scene::Patch> BuildPatch(const OccupancySpec& p, double radius_m
   patch->h = static_cast<int>(p.height) + 2 * pad;
   patch->x0_m = p.origin_x_m - pad * p.resolution_m;
   patch->y0_m = p.origin_y_m - pad * p.resolution_m;
-  const int threshold = p.occupied_threshold == 0 ? kDefaultOccupiedThreshold : p.occupied_threshold;
+  const int threshold =
+      p.occupied_threshold == 0 ? kDefaultOccupiedThreshold : p.occupied_threshold;
   std::vector<std::uint8_t> blocked(static_cast<std::size_t>(patch->w) * patch->h, 0);
   for (std::int64_t r = 0; r < p.height; ++r) {
     for (std::int64_t c = 0; c < p.width; ++c) {
@@ -420,8 +425,7 @@ bool Scene::StaticallyFree(double x_m, double y_m, double margin_m) const {
 
 namespace {
 
-void Keep(double clearance_m, int obstacle, const std::string& id, double* best,
-          Contact* contact) {
+void Keep(double clearance_m, int obstacle, const std::string& id, double* best, Contact* contact) {
   if (!(clearance_m < *best)) return;
   *best = clearance_m;
   if (contact != nullptr) *contact = {obstacle, id, clearance_m};

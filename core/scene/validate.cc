@@ -54,21 +54,20 @@ absl::Status CheckShape(const std::string& field, const ObstacleSpec& o,
   if (o.shape == ShapeKind::kDisc) {
     if (absl::Status s = CheckPoint(field + ".disc", o.centre); !s.ok()) return s;
     if (!std::isfinite(o.radius_m) || o.radius_m <= 0.0 || o.radius_m > kMaxAbsCoordinateM) {
-      return Invalid(field + ".disc.radius_m",
-                     absl::StrFormat("must be finite, > 0 and <= %g, got %g", kMaxAbsCoordinateM,
-                                     o.radius_m));
+      return Invalid(
+          field + ".disc.radius_m",
+          absl::StrFormat("must be finite, > 0 and <= %g, got %g", kMaxAbsCoordinateM, o.radius_m));
     }
     return absl::OkStatus();
   }
   const std::string vertices = field + ".polygon.vertices";
   const int n = static_cast<int>(o.vertices.size());
   if (n < 3 || n > limits.max_polygon_vertices) {
-    return Invalid(vertices, absl::StrFormat("%d vertices, need 3..%d", n,
-                                             limits.max_polygon_vertices));
+    return Invalid(vertices,
+                   absl::StrFormat("%d vertices, need 3..%d", n, limits.max_polygon_vertices));
   }
   for (int i = 0; i < n; ++i) {
-    if (absl::Status s = CheckPoint(absl::StrCat(vertices, "[", i, "]"), o.vertices[i]);
-        !s.ok()) {
+    if (absl::Status s = CheckPoint(absl::StrCat(vertices, "[", i, "]"), o.vertices[i]); !s.ok()) {
       return s;
     }
   }
@@ -139,9 +138,8 @@ absl::Status CheckPatch(const OccupancySpec& p, const Box& map, const SceneLimit
   if (absl::Status s = CheckCoordinate("occupancy.origin_x_m", p.origin_x_m); !s.ok()) return s;
   if (absl::Status s = CheckCoordinate("occupancy.origin_y_m", p.origin_y_m); !s.ok()) return s;
   if (!std::isfinite(p.resolution_m) || p.resolution_m < kMinPatchResolutionM) {
-    return Invalid("occupancy.resolution_m",
-                   absl::StrFormat("must be finite and >= %g m, got %g", kMinPatchResolutionM,
-                                   p.resolution_m));
+    return Invalid("occupancy.resolution_m", absl::StrFormat("must be finite and >= %g m, got %g",
+                                                             kMinPatchResolutionM, p.resolution_m));
   }
   if (p.width < 1 || p.width > kMaxPatchSideCells || p.height < 1 ||
       p.height > kMaxPatchSideCells) {
@@ -188,9 +186,9 @@ absl::Status CheckSpec(const SceneSpec& spec, const Box& map, const SceneLimits&
   }
   if (!std::isfinite(spec.safety_margin_m) || spec.safety_margin_m < 0.0 ||
       spec.safety_margin_m > limits.max_safety_margin_m) {
-    return Invalid("safety_margin_m", absl::StrFormat("must be finite and in [0, %g] m, got %g",
-                                                      limits.max_safety_margin_m,
-                                                      spec.safety_margin_m));
+    return Invalid("safety_margin_m",
+                   absl::StrFormat("must be finite and in [0, %g] m, got %g",
+                                   limits.max_safety_margin_m, spec.safety_margin_m));
   }
   if (spec.occupancy.has_value()) return CheckPatch(*spec.occupancy, map, limits);
   return absl::OkStatus();

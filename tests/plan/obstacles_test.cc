@@ -87,8 +87,8 @@ class Obstacles : public ::testing::TestWithParam<const char*> {};
 // without them.
 TEST_P(Obstacles, PassesPeopleWalkingTowardsItInACorridor) {
   PlanWorld world;
-  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(40, 5, {{0, 0, 40, 1}, {0, 4, 40, 5}}),
-                                   &world));
+  ASSERT_NO_FATAL_FAILURE(
+      WorldFor(GetParam(), MapOf(40, 5, {{0, 0, 40, 1}, {0, 4, 40, 5}}), &world));
   const PlanWorld empty = world;
   scene::SceneSpec spec;
   scene::ObstacleSpec people = Disc(30, 2.5, 0.6);

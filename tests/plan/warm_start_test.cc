@@ -42,7 +42,8 @@ PlanResult PlanIt(const PlanWorld& world, const PlanQuery& q) {
 // The state of `t` after `steps` steps from its start.
 dynamics::State StateAfter(const dynamics::Robot& robot, const Trajectory& t, long steps) {
   for (std::size_t i = 0; i < t.controls.size(); ++i) {
-    if (steps <= t.steps[i]) return robot.Propagate(t.states[i], t.controls[i], static_cast<int>(steps));
+    if (steps <= t.steps[i])
+      return robot.Propagate(t.states[i], t.controls[i], static_cast<int>(steps));
     steps -= t.steps[i];
   }
   return t.states.back();
@@ -105,7 +106,9 @@ TEST_P(WarmStartTest, AnObstacleOnTheWarmStartGetsItReplacedByAValidTrajectory) 
   scene::ObstacleSpec box;
   box.id = "road_works";
   box.shape = scene::ShapeKind::kPolygon;
-  box.vertices = {{at.x - 0.4, at.y - 0.4}, {at.x + 0.4, at.y - 0.4}, {at.x + 0.4, at.y + 0.4},
+  box.vertices = {{at.x - 0.4, at.y - 0.4},
+                  {at.x + 0.4, at.y - 0.4},
+                  {at.x + 0.4, at.y + 0.4},
                   {at.x - 0.4, at.y + 0.4}};
   spec.obstacles = {box};
   PlanWorld world = world_;

@@ -30,8 +30,8 @@ ObstacleSpec Disc(double x, double y, double r) {
 ObstacleSpec Square(double x, double y, double half) {
   ObstacleSpec o;
   o.shape = ShapeKind::kPolygon;
-  o.vertices = {{x - half, y - half}, {x + half, y - half}, {x + half, y + half},
-                {x - half, y + half}};
+  o.vertices = {
+      {x - half, y - half}, {x + half, y - half}, {x + half, y + half}, {x - half, y + half}};
   return o;
 }
 
@@ -153,8 +153,8 @@ TEST(Scene, TimedPathIsHeldBeforeItsFirstAndAfterItsLastPoint) {
   person.path = {{2.0, 10, 10}, {4.0, 14, 10}};
   auto scene = Make(One(person));
   ASSERT_NE(scene, nullptr);
-  EXPECT_NEAR(scene->ClearanceM(10, 10, 0.0), -0.3, 1e-12);  // held at the first point
-  EXPECT_NEAR(scene->ClearanceM(12, 10, 3.0), -0.3, 1e-12);  // halfway
+  EXPECT_NEAR(scene->ClearanceM(10, 10, 0.0), -0.3, 1e-12);    // held at the first point
+  EXPECT_NEAR(scene->ClearanceM(12, 10, 3.0), -0.3, 1e-12);    // halfway
   EXPECT_NEAR(scene->ClearanceM(14, 10, 100.0), -0.3, 1e-12);  // held at the last point
   EXPECT_NEAR(scene->ClearanceM(10, 10, 100.0), 3.7, 1e-12);
   EXPECT_TRUE(scene->has_moving());
@@ -201,7 +201,8 @@ SceneSpec RandomScene(std::mt19937_64& rng) {
   SceneSpec spec;
   const int n = 1 + static_cast<int>(rng() % 12);
   for (int i = 0; i < n; ++i) {
-    ObstacleSpec o = rng() % 2 ? Disc(ux(rng), uy(rng), ur(rng)) : Square(ux(rng), uy(rng), ur(rng));
+    ObstacleSpec o =
+        rng() % 2 ? Disc(ux(rng), uy(rng), ur(rng)) : Square(ux(rng), uy(rng), ur(rng));
     switch (rng() % 3) {
       case 0:
         break;
@@ -235,8 +236,8 @@ TEST(ScenePathFree, AgreesWithBruteForceAtAFineTimeStep) {
     const SceneSpec spec = RandomScene(rng);
     auto scene = Make(spec);
     ASSERT_NE(scene, nullptr);
-    std::uniform_real_distribution<double> ux(10, 30), uy(6, 24), uth(-M_PI, M_PI),
-        uv(-0.7, 0.7), uw(-1.5, 1.5);
+    std::uniform_real_distribution<double> ux(10, 30), uy(6, 24), uth(-M_PI, M_PI), uv(-0.7, 0.7),
+        uw(-1.5, 1.5);
     const Motion m{ux(rng), uy(rng), uth(rng), uv(rng), rng() % 3 ? uw(rng) : 0.0};
     const long start_steps = static_cast<long>(rng() % 40);
     const int steps = 1 + static_cast<int>(rng() % 40);
@@ -249,7 +250,8 @@ TEST(ScenePathFree, AgreesWithBruteForceAtAFineTimeStep) {
     for (int f = 0; f <= steps * 200; ++f) {
       const double tau = f * kRobot.step_s / 200.0;
       const dynamics::State s = m.At(tau);
-      min_clearance = std::min(min_clearance, scene->ClearanceM(s.x, s.y, start_steps * kRobot.step_s + tau));
+      min_clearance =
+          std::min(min_clearance, scene->ClearanceM(s.x, s.y, start_steps * kRobot.step_s + tau));
     }
     const bool free = scene->PathFree(states, start_steps);
     if (free) {
@@ -362,7 +364,7 @@ TEST(ScenePatch, ClearanceIsALowerBoundOfTheDistanceToBlockedSquares) {
 TEST(Geometry, PolygonDistanceIsZeroInsideAndExactOutside) {
   const std::vector<Point> l = {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {0, 3}};  // an L
   EXPECT_EQ(PolygonDistance(l, {0.5, 2.0}), 0.0);
-  EXPECT_EQ(PolygonDistance(l, {4, 0.5}), 0.0);  // on the boundary
+  EXPECT_EQ(PolygonDistance(l, {4, 0.5}), 0.0);         // on the boundary
   EXPECT_NEAR(PolygonDistance(l, {2, 2}), 1.0, 1e-12);  // in the notch
   EXPECT_NEAR(PolygonDistance(l, {5, 2}), std::sqrt(2.0), 1e-12);
   EXPECT_TRUE(CheckSimplePolygon(l, "p").ok());

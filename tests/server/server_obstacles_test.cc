@@ -171,9 +171,10 @@ double SmallestClearanceM(const plan::PlanWorld& world, const v1::Trajectory& wi
     for (std::size_t k = 0; k + 1 < s.size(); ++k) {
       for (int f = 0; f <= 50; ++f) {
         const double u = f / 50.0;
-        best = std::min(best, world.scene->ClearanceM(s[k].x + u * (s[k + 1].x - s[k].x),
-                                                      s[k].y + u * (s[k + 1].y - s[k].y),
-                                                      (before + static_cast<long>(k) + u) * t->step_s));
+        best = std::min(best,
+                        world.scene->ClearanceM(s[k].x + u * (s[k + 1].x - s[k].x),
+                                                s[k].y + u * (s[k + 1].y - s[k].y),
+                                                (before + static_cast<long>(k) + u) * t->step_s));
       }
     }
     before += t->steps[i];
@@ -189,7 +190,8 @@ void AddPeople(const plan::Problem& p, v1::PlanRequest* r) {
   for (int k = 1; k <= 4; ++k) {
     const double u = k / 5.0, at_s = u * len / 0.35;
     const double vx = -dy / len * 1.2, vy = dx / len * 1.2;  // across the line at 1.2 m/s
-    v1::Obstacle* o = AddDisc(r, p.start.x + u * dx - vx * at_s, p.start.y + u * dy - vy * at_s, 0.3);
+    v1::Obstacle* o =
+        AddDisc(r, p.start.x + u * dx - vx * at_s, p.start.y + u * dy - vy * at_s, 0.3);
     o->set_id("person_" + std::to_string(k));
     o->mutable_velocity()->set_vx_mps(vx);
     o->mutable_velocity()->set_vy_mps(vy);
@@ -306,7 +308,8 @@ TEST_F(ObstaclesTest, AWarmStartIsKeptUnderALargeMarginAndBadOnesAreNamed) {
   bad.set_warm_start_offset_s(answer.statistics().cost_s() + 5.0);
   EXPECT_THAT(Refusal(bad), HasSubstr("warm_start_offset_s"));
   bad = replan;
-  bad.mutable_warm_start()->mutable_states(2)->set_values(0, answer.trajectory().states(2).values(0) + 1e-6);
+  bad.mutable_warm_start()->mutable_states(2)->set_values(
+      0, answer.trajectory().states(2).values(0) + 1e-6);
   EXPECT_THAT(Refusal(bad), HasSubstr("warm_start.states[2]: does not re-propagate"));
   bad = replan;
   bad.set_switch_margin(1.5);

@@ -19,8 +19,8 @@
 namespace lcplan::testing {
 
 // A map of w x h metres at 0.1 m whose blocked rectangles are `blocks` ({x0, y0, x1, y1}, m).
-inline std::shared_ptr<const bundle::Bundle> MapOf(
-    double w_m, double h_m, const std::vector<std::vector<double>>& blocks) {
+inline std::shared_ptr<const bundle::Bundle> MapOf(double w_m, double h_m,
+                                                   const std::vector<std::vector<double>>& blocks) {
   const int w = static_cast<int>(w_m * 10), h = static_cast<int>(h_m * 10);
   std::vector<uint8_t> cells(static_cast<size_t>(w) * h, 0);
   for (const std::vector<double>& b : blocks) {

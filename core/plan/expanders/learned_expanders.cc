@@ -100,8 +100,7 @@ absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& wo
       world.bundle->fields().ForGoal(goal.x_m, goal.y_m, std::move(blocked));
   if (!field.ok()) return field.status();
   return std::unique_ptr<Expander>(new MedialExpander(
-      world.controller, world.bundle, *std::move(field), medial_weight, forward_speed,
-      reachable));
+      world.controller, world.bundle, *std::move(field), medial_weight, forward_speed, reachable));
 }
 
 }  // namespace lcplan::plan

@@ -90,7 +90,7 @@ bool GoalSatisfied(const GoalSpec& goal, const dynamics::State& s, double* dista
 // and, when it reaches the goal, takes it as the incumbent from iteration 0.
 struct WarmStart {
   std::vector<dynamics::Control> controls;
-  std::vector<int> steps;     // whole steps per control, each >= 1
+  std::vector<int> steps;      // whole steps per control, each >= 1
   double switch_margin = 0.0;  // [0, 1): the answer stays the warm start unless cheaper by more
 };
 

@@ -62,8 +62,8 @@ enum class MotionKind { kStatic, kVelocity, kPath };
 struct ObstacleSpec {
   std::string id;
   ShapeKind shape = ShapeKind::kDisc;
-  Point centre;               // disc
-  double radius_m = 0.0;      // disc, > 0
+  Point centre;                 // disc
+  double radius_m = 0.0;        // disc, > 0
   std::vector<Point> vertices;  // polygon: >= 3, simple
   MotionKind motion = MotionKind::kStatic;
   double vx_mps = 0.0;  // velocity
@@ -100,7 +100,7 @@ struct SceneLimits {
   int max_polygon_vertices = 256;
   int max_path_points = 1024;
   double max_safety_margin_m = 5.0;
-  double max_obstacle_speed_mps = 50.0;  // a velocity or a path segment
+  double max_obstacle_speed_mps = 50.0;                      // a velocity or a path segment
   std::int64_t max_occupancy_cells = std::int64_t{1} << 22;  // 4,194,304
 };
 
@@ -114,15 +114,15 @@ struct Box {
 
 // The robot the scene is checked for.
 struct RobotDisc {
-  double radius_m = 0.3;        // footprint radius, > 0
-  double max_speed_mps = 0.7;   // top speed of the disc's centre, > 0
-  double step_s = 0.1;          // propagation step, > 0
+  double radius_m = 0.3;       // footprint radius, > 0
+  double max_speed_mps = 0.7;  // top speed of the disc's centre, > 0
+  double step_s = 0.1;         // propagation step, > 0
 };
 
 // Why a state is not free, for messages.
 struct Contact {
-  int obstacle = -1;  // index into SceneSpec::obstacles; -1: the occupancy patch
-  std::string id;     // the obstacle's id (may be empty)
+  int obstacle = -1;         // index into SceneSpec::obstacles; -1: the occupancy patch
+  std::string id;            // the obstacle's id (may be empty)
   double clearance_m = 0.0;  // distance from the robot's centre to it, less the margin
 };
 
@@ -135,8 +135,7 @@ class Scene {
   // obstacles or path points than the limits, a margin outside [0, max_safety_margin_m], patch
   // data size != width * height, values outside -1..100, a threshold outside 0..100, resolution
   // <= 0, a patch with more cells than the limit or wholly outside `map`.
-  static absl::StatusOr<std::shared_ptr<const Scene>> Create(const SceneSpec& spec,
-                                                             const Box& map,
+  static absl::StatusOr<std::shared_ptr<const Scene>> Create(const SceneSpec& spec, const Box& map,
                                                              const RobotDisc& robot,
                                                              const SceneLimits& limits = {});
   ~Scene();
