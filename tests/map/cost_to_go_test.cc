@@ -103,16 +103,29 @@ TEST(CostToGoTest, StraightClearSegmentsIntoTheGoalAreNeverShorterThanTheBound) 
 
 TEST(CostToGoTest, AHorizonKeepsTheFieldALowerBound) {
   // The search stops at 2 x the start's distance + 10 m; far cells then get the frontier's value,
-  // which must not exceed their true distance and must not be 0 either.
+  // which must not exceed their true distance and must not be 0 either. The true distance is
+  // independent of the field: in open space the straight line into the goal disc (every test point
+  // is at least 0.5 m from the map's edge, so the disc fits along it), in every direction up to the
+  // octile stretch's worst (22.5 degrees) and beyond.
   const DistanceField f = DistanceField::Compute(Open(1000, 100));
   const double gx = 2.0, gy = 5.0;
   const CostToGo near = CostToGo::Compute(f, gx, gy, kTol, kRadius, 4.0, 5.0);
-  const CostToGo all = CostToGo::Compute(f, gx, gy, kTol, kRadius, 95.0, 5.0);
-  for (double x : {10.0, 20.0, 40.0, 60.0, 90.0}) {
-    EXPECT_LE(near.LowerBoundM(x, 5.0), all.LowerBoundM(x, 5.0) + 1e-9) << x;
-    EXPECT_GT(near.LowerBoundM(x, 5.0), 5.0) << x;
+  const auto straight = [&](double x, double y) {
+    return std::max(0.0, std::hypot(x - gx, y - gy) - kTol);
+  };
+  int beyond_the_horizon = 0;
+  for (double x : {3.0, 4.5, 6.0, 8.0, 10.0, 12.0, 14.0, 20.0, 40.0, 60.0, 90.0}) {
+    for (double y : {0.5, 2.0, 5.0, 8.0, 9.5}) {
+      const double lb = near.LowerBoundM(x, y);
+      EXPECT_LE(lb, straight(x, y) + 1e-9) << "at (" << x << ", " << y << ")";
+      if (x >= 20.0) {
+        EXPECT_GT(lb, 5.0) << "at (" << x << ", " << y << ")";
+        ++beyond_the_horizon;
+      }
+    }
   }
-  EXPECT_LT(near.LowerBoundM(90.0, 5.0), 0.5 * all.LowerBoundM(90.0, 5.0)) << "no horizon";
+  EXPECT_EQ(beyond_the_horizon, 20);
+  EXPECT_LT(near.LowerBoundM(90.0, 5.0), 0.5 * straight(90.0, 5.0)) << "no horizon";
 }
 
 }  // namespace
