@@ -73,39 +73,72 @@ PlanQuery CupQuery(const char* planner, int seed, std::uint64_t iterations) {
 
 class DeadEnd : public ::testing::TestWithParam<const char*> {};
 
+// Iterations to the first solution of `planner` in the cup for seeds 1..kSeeds, capped at
+// `iterations` (the cap where none was found); the count solved into *solved.
+std::vector<std::uint64_t> FirstSolutionIterations(const PlanWorld& world, const char* planner,
+                                                   int seeds, std::uint64_t iterations,
+                                                   int* solved) {
+  std::vector<std::uint64_t> first;
+  *solved = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const PlanQuery q = CupQuery(planner, seed, iterations);
+    absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+    EXPECT_TRUE(valid.ok()) << valid.status();
+    if (!valid.ok()) return first;
+    const PlanResult r = Plan(world, *valid, nullptr, nullptr);
+    const bool exact = r.outcome == Outcome::kExactSolution;
+    *solved += exact ? 1 : 0;
+    first.push_back(exact ? r.stats.first_solution_iteration.value_or(0) : iterations);
+  }
+  return first;
+}
+
+// The medial-axis edge is what gets dirt_ma out: at a cap where dirt_ma solves (almost) every
+// seed, the same seeds with the same cap leave random-control DIRT in the cup for most of them, by
+// a margin of 5 seeds; for first order, dirt_lc too (the same learned controls without the
+// medial-axis edge). Measured (first-solution iterations, seeds 1..10): first order dirt_ma
+// 47..185, dirt_lc 196..2755, dirt_rand 1998..6708; second order dirt_ma 30..620 and 1093,
+// dirt_lc 67..1050 (second-order learned controls leave the cup nearly as well without the medial
+// axis), dirt_rand 450..3391.
 TEST_P(DeadEnd, DirtMaGetsAroundTheCup) {
   PlanWorld world;
   ASSERT_NO_FATAL_FAILURE(CupWorld(GetParam(), &world));
   constexpr int kSeeds = 10;
-  constexpr std::uint64_t kIterations = 3000;
-  int solved = 0;
-  std::vector<std::string> failures;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    const PlanQuery q = CupQuery("dirt_ma", seed, kIterations);
-    absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
-    ASSERT_TRUE(valid.ok()) << valid.status();
-    const PlanResult r = Plan(world, *valid, nullptr, nullptr);
-    if (r.outcome == Outcome::kExactSolution) {
-      ++solved;
-    } else {
-      failures.push_back(absl::StrCat("seed ", seed, ": ", OutcomeName(r.outcome), " after ",
-                                      r.stats.iterations, " iterations"));
-    }
+  constexpr int kMargin = 5;
+  const bool second = std::string(GetParam()) == "second_order";
+  const std::uint64_t cap = second ? 700 : 250;
+  std::vector<const char*> planners = {"dirt_ma", "dirt_rand"};
+  if (!second) planners.push_back("dirt_lc");
+  std::vector<int> solved(planners.size(), 0);
+  for (std::size_t k = 0; k < planners.size(); ++k) {
+    const std::vector<std::uint64_t> first =
+        FirstSolutionIterations(world, planners[k], kSeeds, cap, &solved[k]);
+    std::string line;
+    for (std::uint64_t f : first) absl::StrAppend(&line, " ", f);
+    std::printf("%s %s: %d of %d seeds solved within %llu iterations; first solutions at%s\n",
+                GetParam(), planners[k], solved[k], kSeeds, static_cast<unsigned long long>(cap),
+                line.c_str());
   }
-  EXPECT_GE(solved, kSeeds - 1) << absl::StrJoin(failures, "\n");
+  EXPECT_GE(solved[0], kSeeds - 1) << "dirt_ma";
+  for (std::size_t k = 1; k < planners.size(); ++k) {
+    EXPECT_LE(solved[k], solved[0] - kMargin) << planners[k] << ", the control, vs dirt_ma";
+  }
 }
 
 // Random-control DIRT pulled into the cup by the straight-line heuristic: with the map's cost-to-go
-// bound (map_heuristic=1) the heuristic itself leads around the cup. Every returned
-// trajectory also checks the bound's contract: from each state, the rest of the trajectory is at
-// least LowerBoundM long.
+// bound (map_heuristic=1) the heuristic itself leads around the cup, so at a cap where few seeds
+// get out without it, the same seeds get out with it by a margin of 4 of 40 (measured, seeds
+// 1..40: first order at 1000 iterations 1 without, 8 with; second order at 300 iterations 4
+// without, 10 with; at 6000 iterations both solve 36 (first order) or 40 (second order), where the
+// comparison says nothing). Every returned trajectory also checks the bound's contract: from each
+// state, the rest of the trajectory is at least LowerBoundM long.
 TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
   PlanWorld world;
   ASSERT_NO_FATAL_FAILURE(CupWorld(GetParam(), &world));
   constexpr int kSeeds = 40;
-  constexpr std::uint64_t kIterations = 6000;
+  constexpr int kMargin = 4;
+  const std::uint64_t kIterations = std::string(GetParam()) == "second_order" ? 300 : 1000;
   int solved[2] = {0, 0};
-  std::vector<double> first_iterations[2];
   for (int with_map = 0; with_map <= 1; ++with_map) {
     for (int seed = 1; seed <= kSeeds; ++seed) {
       PlanQuery q = CupQuery("dirt_rand", seed, kIterations);
@@ -113,9 +146,6 @@ TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
       absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
       ASSERT_TRUE(valid.ok()) << valid.status();
       const PlanResult r = Plan(world, *valid, nullptr, nullptr);
-      first_iterations[with_map].push_back(r.outcome == Outcome::kExactSolution
-                                               ? r.stats.first_solution_iteration.value_or(0)
-                                               : kIterations);
       if (r.outcome != Outcome::kExactSolution) continue;
       ++solved[with_map];
       const map::CostToGo field = map::CostToGo::Compute(
@@ -136,16 +166,12 @@ TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
       }
     }
   }
-  std::sort(first_iterations[0].begin(), first_iterations[0].end());
-  std::sort(first_iterations[1].begin(), first_iterations[1].end());
-  // Medians of the iterations to the first solution (the cap where none was found).
-  const double without = first_iterations[0][kSeeds / 2], with = first_iterations[1][kSeeds / 2];
   std::printf(
-      "dirt_rand in the cup, straight line / map heuristic: solved %d / %d of %d, median "
-      "first-solution iteration %g / %g\n",
-      solved[0], solved[1], kSeeds, without, with);
-  EXPECT_GE(solved[1], solved[0]) << "of " << kSeeds << " seeds, with the map heuristic vs without";
-  EXPECT_LT(with, without) << "median iterations to the first solution";
+      "dirt_rand in the cup within %llu iterations, straight line / map heuristic: solved %d / %d "
+      "of %d\n",
+      static_cast<unsigned long long>(kIterations), solved[0], solved[1], kSeeds);
+  EXPECT_GE(solved[1], solved[0] + kMargin)
+      << "of " << kSeeds << " seeds, with the map heuristic vs without";
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, DeadEnd, ::testing::Values("first_order", "second_order"));

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -182,43 +183,76 @@ TEST(Plan, StartAndGoalInCollisionAreOutcomes) {
   EXPECT_EQ(Plan(w, Valid(w, q), nullptr, nullptr).outcome, Outcome::kGoalInvalid);
 }
 
-// Each planner solves >= 90 % of 20 seeded problems on a 256 map within 1 s (first solution),
-// and every solution validates. Two threads share the world. The budget is wall-clock, so it is
-// scaled by the slack factor (tests/support/timing.h): 1 s in the normal build, more under a
-// sanitizer that runs the planner several times slower.
-class Statistical : public ::testing::TestWithParam<std::string> {};
+// Learning, seen against random controls: each learned DIRT planner (dirt_lc, dirt_ma) and
+// dirt_rand plan the same 20 seeded problems with the same seeds under the same iteration cap (so
+// the result is the same on any machine: the budget never ends a search, and DIRT is
+// deterministic), until their first solution. The learned planner must solve at least kMargin more
+// problems than dirt_rand, and every solution validates. Two threads share the world. The cap is
+// where the difference shows: measured first-solution iterations on these problems put dirt_lc at
+// 6, dirt_ma at 7 and dirt_rand at 2 of 20 within 1000 iterations, while at 30000 every planner
+// solves (almost) every problem and the comparison would say nothing. (rrt_lc is not compared
+// with rrt: per iteration, rrt's k = 8 random controls out-solve the one learned control, 20
+// against 10 of 20 within 4000 iterations in one run.)
+struct PairedCase {
+  std::string learned;
+  std::string random;
+  std::uint64_t max_iterations;
+};
 
-TEST_P(Statistical, SolvesNinetyPercentWithinOneSecond) {
+class Statistical : public ::testing::TestWithParam<PairedCase> {};
+
+// Solved problems of MapProblems() by `planner`, seed 100 + i, capped at `max_iterations`; also
+// counts trajectories that fail validation.
+int SolvedWithinCap(const std::string& planner, std::uint64_t max_iterations, int* invalid,
+                    std::string* failures) {
   const PlanWorld& w = MapWorld();
   const std::vector<Problem>& problems = MapProblems();
-  std::atomic<int> next{0}, solved{0}, invalid{0};
+  std::atomic<int> next{0}, solved{0}, bad{0};
   std::mutex mu;
-  std::vector<std::string> failures;
   auto worker = [&] {
     for (int i = next++; i < static_cast<int>(problems.size()); i = next++) {
-      PlanQuery q = QueryFor(GetParam(), problems[i], lcplan::testing::ThresholdMs(1000), 100 + i);
+      PlanQuery q = QueryFor(planner, problems[i], 120000, 100 + i);
+      q.max_iterations = max_iterations;
       q.stop_at_first_solution = true;
       const PlanResult r = Plan(w, Valid(w, q), nullptr, nullptr);
       if (r.outcome != Outcome::kExactSolution) {
         std::lock_guard<std::mutex> lock(mu);
-        failures.push_back(
-            absl::StrCat("problem ", i, ": ", OutcomeName(r.outcome), " ", r.message));
+        absl::StrAppend(failures, planner, " problem ", i, ": ", OutcomeName(r.outcome), "\n");
         continue;
       }
       ++solved;
-      if (!ValidateTrajectory(w, r.trajectory, &q.goal).ok()) ++invalid;
+      if (!ValidateTrajectory(w, r.trajectory, &q.goal).ok()) ++bad;
     }
   };
   std::thread a(worker), b(worker);
   a.join();
   b.join();
-  EXPECT_GE(solved.load(), 18) << absl::StrJoin(failures, "\n");
-  EXPECT_EQ(invalid.load(), 0);
+  *invalid += bad.load();
+  return solved.load();
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPlanners, Statistical,
-                         ::testing::Values("dirt_rand", "dirt_lc", "dirt_ma", "rrt_lc", "sst",
-                                           "rrt"));
+TEST_P(Statistical, LearnedControlsSolveMoreThanRandomOnesAtTheSameIterationCap) {
+  constexpr int kMargin = 3;
+  const PairedCase& c = GetParam();
+  int invalid = 0;
+  std::string failures;
+  const int learned = SolvedWithinCap(c.learned, c.max_iterations, &invalid, &failures);
+  const int random = SolvedWithinCap(c.random, c.max_iterations, &invalid, &failures);
+  std::printf("%s vs %s at %llu iterations: %d vs %d of %zu solved\n", c.learned.c_str(),
+              c.random.c_str(), static_cast<unsigned long long>(c.max_iterations), learned, random,
+              MapProblems().size());
+  EXPECT_GE(learned, random + kMargin)
+      << c.learned << " " << learned << ", " << c.random << " " << random << "\n"
+      << failures;
+  EXPECT_EQ(invalid, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AgainstRandomControls, Statistical,
+                         ::testing::Values(PairedCase{"dirt_lc", "dirt_rand", 1000},
+                                           PairedCase{"dirt_ma", "dirt_rand", 1000}),
+                         [](const ::testing::TestParamInfo<PairedCase>& info) {
+                           return info.param.learned;
+                         });
 
 // Every part of two trajectories is bit-identical: states (position, heading, wheel speeds),
 // controls, steps and the step length.
@@ -267,65 +301,65 @@ TEST(Determinism, SameSeedAndIterationCapGiveTheSameResult) {
   }
 }
 
-// Wall-clock checks (tests/support/timing.h: slack factor, one retry).
+// Wall-clock checks (tests/support/timing.h: slack factor, one retry), timed around Plan() by
+// the test's own clock. The goal tolerance is 1 mm, so no planner can end on its own before the
+// cancel (rrt and rrt_lc stop at their first solution) and every planner must be cancelled.
 TEST(Cancellation, StopsWithinTenMilliseconds) {
   const PlanWorld& w = MapWorld();
   for (const char* planner : kPlanners) {
     SCOPED_TRACE(planner);
+    PlanQuery q = QueryFor(planner, MapProblems()[2], 3000, 3);
+    q.goal.tolerance_m = 1e-3;
+    const ValidQuery valid = Valid(w, q);
     PlanResult r;
-    bool seen = false;
-    // One attempt: cancels 40 ms in; returns the ms from the first poll that saw the cancel to
-    // Plan's return (0 when the plan ended before the cancel).
+    // One attempt: sets the flag 40 ms after Plan() started; returns the ms from setting the
+    // flag to Plan()'s return.
     auto attempt = [&] {
       std::atomic<bool> flag{false};
-      Clock::time_point first_seen{};
-      auto cancelled = [&] {
-        if (!flag.load()) return false;
-        if (first_seen == Clock::time_point{}) first_seen = Clock::now();
-        return true;
-      };
-      const PlanQuery q = QueryFor(planner, MapProblems()[2], 10000, 3);
+      std::atomic<Clock::rep> flagged_at{0};
       std::thread canceller([&] {
         std::this_thread::sleep_for(std::chrono::milliseconds(40));
+        flagged_at = Clock::now().time_since_epoch().count();
         flag = true;
       });
-      r = Plan(w, Valid(w, q), cancelled, nullptr);
+      r = Plan(
+          w, valid, [&] { return flag.load(); }, nullptr);
       const Clock::time_point returned = Clock::now();
       canceller.join();
-      seen = first_seen != Clock::time_point{};
-      return seen ? std::chrono::duration<double, std::milli>(returned - first_seen).count() : 0.0;
+      const Clock::time_point flagged{Clock::duration(flagged_at.load())};
+      return std::chrono::duration<double, std::milli>(returned - flagged).count();
     };
     const double limit_ms = lcplan::testing::ThresholdMs(10.0);
     const double after_ms = lcplan::testing::MeasureWithRetryMs(attempt, limit_ms);
-    // rrt / rrt_lc may finish (first solution) before the cancel arrives.
-    if (!seen) {
-      EXPECT_EQ(r.outcome, Outcome::kExactSolution);
-      continue;
-    }
-    EXPECT_EQ(r.outcome, Outcome::kCancelled);
-    EXPECT_LE(after_ms, limit_ms);
-    EXPECT_LT(r.stats.elapsed_s, 1.0);
+    EXPECT_EQ(r.outcome, Outcome::kCancelled) << OutcomeName(r.outcome) << " " << r.message;
+    EXPECT_GE(after_ms, 0.0) << "Plan() returned before the cancel";
+    EXPECT_LE(after_ms, limit_ms) << "ms from the cancel to Plan()'s return";
   }
 }
 
+// Timed around Plan() by the test's clock: time spent before the planner's own clock starts
+// counts too.
 TEST(Budget, EndsWithinBudgetPlusOneExpansion) {
   const PlanWorld& w = MapWorld();
   for (const char* planner : kPlanners) {
     for (double budget_ms : {10.0, 100.0}) {
       const PlanQuery q = QueryFor(planner, MapProblems()[3], budget_ms, 9);
+      const ValidQuery valid = Valid(w, q);
       PlanResult r;
       SCOPED_TRACE(absl::StrCat(planner, " ", budget_ms, " ms"));
       // One expansion is well under a millisecond; the 25 ms margin covers it plus setup (the
       // goal's attractive field for dirt_ma), result assembly and scheduling noise on a loaded
       // machine. The budget is wall time, so this is a wall-clock check.
       const double limit_ms = budget_ms + lcplan::testing::ThresholdMs(25.0);
-      lcplan::testing::MeasureWithRetryMs(
+      const double wall_ms = lcplan::testing::MeasureWithRetryMs(
           [&] {
-            r = Plan(w, Valid(w, q), nullptr, nullptr);
-            return r.stats.elapsed_s * 1000.0;
+            const Clock::time_point t0 = Clock::now();
+            r = Plan(w, valid, nullptr, nullptr);
+            return lcplan::testing::MsSince(t0);
           },
           limit_ms);
-      EXPECT_LE(r.stats.elapsed_s * 1000.0, limit_ms);
+      EXPECT_LE(wall_ms, limit_ms) << "wall time of Plan()";
+      EXPECT_LE(r.stats.elapsed_s * 1000.0, wall_ms + 1e-6) << "the planner's clock vs the test's";
       if (r.outcome != Outcome::kExactSolution) {
         EXPECT_GE(r.stats.elapsed_s * 1000.0, budget_ms);
       }
@@ -335,10 +369,13 @@ TEST(Budget, EndsWithinBudgetPlusOneExpansion) {
 
 // Runs DIRT directly to look at its tree: branch and bound never removes the best path, every
 // improvement keeps the tree's invariants, and h never exceeds the true cost-to-go on the
-// solution path.
+// solution path. An iteration cap ends each search (the same trees on any machine: 4 of the 6
+// reach the goal within it), and the checks must have run on at least those 4.
 TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
+  constexpr std::uint64_t kIterations = 10000;
   const PlanWorld& w = MapWorld();
   const WorldChecker checker(w);
+  int checked = 0;
   for (const char* planner : {"dirt_rand", "dirt_ma"}) {
     for (int k = 0; k < 3; ++k) {
       const Problem& p = MapProblems()[4 + k];
@@ -368,10 +405,13 @@ TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
         last = cost;
         EXPECT_TRUE(dirt->CheckInvariants());
       });
-      const auto status = dirt->solve(ompl::base::timedPlannerTerminationCondition(0.4));
+      std::uint64_t iterations = 0;
+      const auto status = dirt->solve(ompl::base::PlannerTerminationCondition(
+          [&iterations] { return iterations++ >= kIterations; }));
       SCOPED_TRACE(absl::StrCat(planner, " problem ", 4 + k));
       EXPECT_TRUE(dirt->CheckInvariants());
       if (status != ompl::base::PlannerStatus::EXACT_SOLUTION) continue;
+      ++checked;
       EXPECT_GE(improvements, 1);
       EXPECT_EQ(dirt->best_cost_s(), last);
       const auto costs = dirt->BestPathCosts();
@@ -381,6 +421,7 @@ TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
       EXPECT_GE(best, p.lower_bound_s - 1e-9);
     }
   }
+  EXPECT_GE(checked, 4) << "searches with an exact solution, of 6: the checks above ran";
 }
 
 // Results that only need a solution use an iteration cap (the budget never ends these searches),
