@@ -1,11 +1,12 @@
 # lcplan-server tests. All loopback (127.0.0.1), all bounded in time and count.
 lcplan_test(server_base_test SOURCES server_base_test.cc DEPS lcplan_server_base TIMEOUT 60)
 lcplan_test(server_e2e_test SOURCES server_e2e_test.cc
-            DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 120 SERIAL)
+            DEPS lcplan_loopback_server lcplan_health_grpc lcplan_trajectory_check TIMEOUT 120
+            SERIAL)
 lcplan_test(server_reload_test SOURCES server_reload_test.cc
-            DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 120)
+            DEPS lcplan_loopback_server lcplan_health_grpc lcplan_trajectory_check TIMEOUT 120)
 lcplan_test(server_other_robot_test SOURCES other_robot_test.cc
-            DEPS lcplan_loopback_server lcplan_train TIMEOUT 300)
+            DEPS lcplan_loopback_server lcplan_train lcplan_trajectory_check TIMEOUT 300)
 lcplan_test(server_concurrency_test SOURCES server_concurrency_test.cc
             DEPS lcplan_loopback_server TIMEOUT 300)
 lcplan_test(server_samples_test SOURCES server_samples_test.cc DEPS lcplan_loopback_server

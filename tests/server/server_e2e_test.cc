@@ -32,6 +32,7 @@
 #include "gtest/gtest.h"
 #include "lcplan/bundle/bundle.h"
 #include "server/convert.h"
+#include "tests/support/check_trajectory.h"
 #include "tests/support/loopback_server.h"
 #include "tests/support/timing.h"
 
@@ -243,12 +244,16 @@ TEST_F(ServerTest, PlanReturnsAValidExactTrajectory) {
   EXPECT_DOUBLE_EQ(response.statistics().effective_budget_ms(), kLongBudgetMs);
   EXPECT_TRUE(response.statistics().has_first_solution_s());
   EXPECT_GE(response.statistics().cost_s(), response.statistics().straight_line_bound_s());
-  // Re-check the trajectory with the core validator, from the wire format.
-  const plan::PlanWorld world = server_->World();
-  const absl::StatusOr<plan::Trajectory> back = TrajectoryFromProto(t, world.robot, "trajectory");
-  ASSERT_TRUE(back.ok()) << back.status();
-  plan::GoalSpec goal = (*problems_)[0].goal;
-  EXPECT_TRUE(plan::ValidateTrajectory(world, *back, &goal).ok());
+  // Re-check the trajectory from the wire format with the independent checker (client/check: its
+  // own map reader and integrator), not the core validator the server already ran, and its end
+  // against the requested goal.
+  check::Grid grid;
+  std::string error;
+  ASSERT_TRUE(lcplan::testing::ShippedCheckGrid(server_->map(), &grid, &error)) << error;
+  const bool second = server_->World().robot.state_dim() == 5;
+  EXPECT_EQ(lcplan::testing::IndependentCheckFailure(
+                grid, lcplan::testing::ShippedCheckRobot(second), t, request.goal()),
+            "");
   const auto& trace = response.statistics().cost_trace();
   for (int i = 1; i < trace.size(); ++i) EXPECT_LT(trace[i].cost_s(), trace[i - 1].cost_s());
 }
@@ -710,17 +715,21 @@ double CancelMidPlan(v1::Planner::Stub* stub, const v1::PlanRequest& request,
 }
 
 // The client sees CANCELLED after TryCancel whatever the server does; the server's counters show
-// that the plan stopped as cancelled (outcome and handled code) and freed its slot.
+// that the plan stopped as cancelled (outcome and handled code) and freed its slot. Every planner:
+// the goal tolerance is 1 mm, so none ends on its own before the cancel (rrt and rrt_lc would stop
+// at their first solution).
 TEST_F(ServerTest, CancellationFreesTheWorkerWithin20Ms) {
   prometheus::Gauge& inflight = server_->server().metrics().inflight_plans();
-  for (const char* planner : {"dirt_ma", "dirt_lc", "dirt_rand", "sst"}) {
+  for (const char* planner : {"dirt_ma", "dirt_lc", "dirt_rand", "sst", "rrt", "rrt_lc"}) {
+    v1::PlanRequest request = Request(planner, 10000);
+    request.mutable_goal()->set_tolerance_m(1e-3);
     const double limit_ms = ThresholdMs(20);
     const double freed_ms = MeasureWithRetryMs(
         [&] {
           const double cancelled_before = Outcomes(*server_, "cancelled");
           const double handled_before = HandledPlans(*server_, "Canceled");
           grpc::Status status;
-          const double ms = CancelMidPlan(stub_.get(), Request(planner, 10000), inflight, &status);
+          const double ms = CancelMidPlan(stub_.get(), request, inflight, &status);
           EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << planner;
           WaitFor([&] { return HandledPlans(*server_, "Canceled") > handled_before; }, 2000);
           EXPECT_EQ(Outcomes(*server_, "cancelled"), cancelled_before + 1) << planner;
@@ -736,33 +745,47 @@ TEST_F(ServerTest, CancellationFreesTheWorkerWithin20Ms) {
 
 // ---- Admission: a slot is free once its answer is out. ----
 
-// With --max-inflight 2, one client planning in a loop and a second one sending plan after plan
+// Plans that waited for a slot, whatever the wait's end (lcplan_admission_waits_total).
+double AdmissionWaits(const LoopbackServer& s) { return Metric(s, "lcplan_admission_waits_total"); }
+
+// With --max-inflight 2 and no admission wait (so a slot still held after the answer is refused
+// at once, not waited for), one client planning in a loop and a second one sending plan after plan
 // (each cut short by its deadline) never find both slots taken after an answer: the second
 // client's previous plan has released its slot before its answer reached the client.
-TEST_F(ServerTest, AnsweredPlanHasFreedItsSlot) {
+TEST(ServerLifecycleTest, AnsweredPlanHasFreedItsSlot) {
+  ServerOptions options;
+  options.max_inflight = 2;
+  options.admission_wait_ms = 0;
+  auto s = StartServer(options);
+  ASSERT_NE(s, nullptr);
+  const auto problems = s->Problems(1, 3, 8.0);
+  ASSERT_EQ(problems.size(), 1u);
+  auto stub = s->NewStub();
   std::atomic<bool> stop{false};
   std::atomic<int> loop_calls{0};
   std::thread looper([&] {
-    auto stub = server_->NewStub();
-    const v1::PlanRequest r = Request("dirt_ma", 100);
+    auto loop_stub = s->NewStub();
+    const v1::PlanRequest r = s->Request(problems[0], "dirt_ma", 100, 11);
     for (int i = 0; i < 1000 && !stop.load(); ++i) {
       grpc::ClientContext ctx;
       SetDeadlineMs(&ctx, 30000);
       v1::PlanResponse response;
-      const grpc::StatusCode code = stub->Plan(&ctx, r, &response).error_code();
+      const grpc::StatusCode code = loop_stub->Plan(&ctx, r, &response).error_code();
       // Refused only while the other client's late (DEADLINE_EXCEEDED) plan is finishing.
       EXPECT_TRUE(code == grpc::StatusCode::OK || code == grpc::StatusCode::RESOURCE_EXHAUSTED);
       ++loop_calls;
     }
   });
-  WaitFor([&] { return server_->server().metrics().inflight_plans().Value() >= 1; }, 5000);
+  WaitFor([&] { return s->server().metrics().inflight_plans().Value() >= 1; }, 5000);
   std::map<grpc::StatusCode, int> codes_after_ok;
   int ok = 0;
   bool previous_ok = false;
-  const v1::PlanRequest r = Request("dirt_ma", 5000);
+  const v1::PlanRequest r = s->Request(problems[0], "dirt_ma", 5000, 11);
   for (int i = 0; i < 24; ++i) {
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 120);
     v1::PlanResponse response;
-    const grpc::Status st = Plan(r, &response, /*deadline_ms=*/120);
+    const grpc::Status st = stub->Plan(&ctx, r, &response);
     // The contract is about answered calls: after an OK answer the next call is admitted. (After
     // a late answer, DEADLINE_EXCEEDED at the client, the server may still be finishing that
     // plan.)
@@ -772,9 +795,12 @@ TEST_F(ServerTest, AnsweredPlanHasFreedItsSlot) {
   }
   stop = true;
   looper.join();
-  EXPECT_EQ(codes_after_ok[grpc::StatusCode::RESOURCE_EXHAUSTED], 0);
+  EXPECT_EQ(codes_after_ok[grpc::StatusCode::RESOURCE_EXHAUSTED], 0)
+      << "of " << ok << " calls after an OK answer";
   EXPECT_GE(ok, 12) << "most answers in time";
   EXPECT_GT(loop_calls.load(), 2);
+  EXPECT_EQ(AdmissionWaits(*s), 0) << "no call waited for a slot";
+  EXPECT_EQ(s->server().metrics().waiting_plans().Value(), 0);
 }
 
 // ---- Streaming. ----
@@ -896,6 +922,59 @@ TEST(ServerLifecycleTest, OverCapacityIsResourceExhaustedAtOnce) {
   EXPECT_TRUE(slow_done.load());
 }
 
+// --deadline-lateness-max-ms end to end: a plan that answers late (a 1 ms budget on the 1024-cell
+// map, whose goal fields take longer than that to set up, so the answer comes at least its
+// elapsed time less 1 ms after its planned end) makes the server keep that lateness back from the
+// next deadline-limited budget, up to the maximum; with the maximum at 0 nothing is kept back.
+TEST(ServerLifecycleTest, RecentLatenessIsKeptBackFromDeadlineLimitedBudgets) {
+  ArtifactChoice artifacts = DefaultArtifacts(LCPLAN_SOURCE_DIR, LCPLAN_BINARY_DIR);
+  artifacts.map = "Berlin_0_1024";
+  // Budgets limited by an 800 ms deadline, after one late plan, on a server keeping back at most
+  // `lateness_max_ms`; also the late plan's elapsed time, ms.
+  const auto deadline_budget_after_a_late_plan = [&](double lateness_max_ms, double* late_ms) {
+    ServerOptions options;
+    options.log_requests = false;
+    options.max_inflight = 1;
+    options.deadline_lateness_max_ms = lateness_max_ms;
+    auto s = LoopbackServer::Start(artifacts, options);
+    EXPECT_TRUE(s.ok()) << s.status();
+    if (!s.ok()) return 0.0;
+    const auto problems = (*s)->Problems(1, 3, 40.0);
+    EXPECT_EQ(problems.size(), 1u);
+    if (problems.size() != 1) return 0.0;
+    auto stub = (*s)->NewStub();
+    v1::PlanResponse late;
+    {
+      grpc::ClientContext ctx;
+      SetDeadlineMs(&ctx, 30000);
+      v1::PlanRequest r = (*s)->Request(problems[0], "dirt_ma", 1, 1);
+      (*r.mutable_planner_params())["map_heuristic"] = "1";  // a cost-to-go over 1M cells too
+      EXPECT_TRUE(stub->Plan(&ctx, r, &late).ok());
+    }
+    *late_ms = late.statistics().elapsed_s() * 1e3;
+    v1::PlanResponse limited;
+    grpc::ClientContext ctx;
+    SetDeadlineMs(&ctx, 800);
+    v1::PlanRequest request = (*s)->Request(problems[0], "dirt_rand", 60000, 1);
+    request.set_max_iterations(1);
+    EXPECT_TRUE(stub->Plan(&ctx, request, &limited).ok());
+    return limited.statistics().effective_budget_ms();
+  };
+  double late_kept = 0, late_off = 0;
+  const double kept = deadline_budget_after_a_late_plan(100, &late_kept);
+  const double off = deadline_budget_after_a_late_plan(0, &late_off);
+  std::printf(
+      "late plans %.1f / %.1f ms; deadline-limited budgets %.1f (lateness kept back) / %.1f "
+      "(off) ms\n",
+      late_kept, late_off, kept, off);
+  // 800 ms less the 10 ms margin, 2 % and the timeout's rounding (2 ms), less transit.
+  EXPECT_GT(off, 800 - 10 - 16 - 2 - ThresholdMs(20));
+  EXPECT_LE(off, 800 - 10 - 16);
+  ASSERT_GT(late_kept, 3.0) << "the late plan was not late enough to see its lateness kept back";
+  EXPECT_LE(kept, off - 0.5 * (late_kept - 1.0)) << "the lateness was not kept back";
+  EXPECT_GE(kept, off - 100 - ThresholdMs(10)) << "more than --deadline-lateness-max-ms kept back";
+}
+
 // ---- Admission: a plan that finds every slot taken waits a little for one. ----
 
 // A Plan call made asynchronously, for a test that has several in flight.
@@ -931,6 +1010,7 @@ class AdmissionTest : public ::testing::Test {
     ServerOptions options;
     options.max_inflight = 1;
     options.admission_wait_ms = admission_wait_ms;
+    options.metrics_listen = "127.0.0.1:0";
     s_ = StartServer(options);
     ASSERT_NE(s_, nullptr);
     stub_ = s_->NewStub();
@@ -1070,6 +1150,59 @@ TEST_F(AdmissionTest, APlanThatWaitedKeepsItsClientsDeadline) {
   const double effective_ms = waiter.response.statistics().effective_budget_ms();
   EXPECT_LT(effective_ms, kDeadlineMs - 500) << "the budget did not shrink by the wait";
   EXPECT_GT(effective_ms, 0.0);
+}
+
+// The value of the series `series` (name and labels exactly as the exposition writes them) on a
+// Prometheus text page, or -1 when the page has no such line.
+double SeriesOnPage(const std::string& page, const std::string& series) {
+  for (std::size_t at = page.find(series + " "); at != std::string::npos;
+       at = page.find(series + " ", at + 1)) {
+    if (at != 0 && page[at - 1] != '\n') continue;
+    return std::strtod(page.c_str() + at + series.size() + 1, nullptr);
+  }
+  return -1;
+}
+
+// The admission metrics as /metrics serves them over HTTP: one plan waiting (the gauge at 1 while
+// it waits), then admitted when the slot frees (the admitted counter and the wait histogram count
+// it, the gauge is back at 0), then one refused when its wait ends.
+TEST_F(AdmissionTest, TheAdmissionMetricsAreServedOnMetrics) {
+  StartWith(300);
+  const int port = s_->server().metrics_port();
+  ASSERT_GT(port, 0);
+  const auto page = [&] { return HttpGet(port, "/metrics"); };
+  EXPECT_EQ(SeriesOnPage(page(), "lcplan_admission_waiting"), 0);
+  {
+    AsyncPlan waiter(stub_.get(), Short(), 60000);
+    WaitFor([&] { return waiting() >= 1; }, ThresholdMs(5000));
+    ASSERT_EQ(waiting(), 1);
+    EXPECT_EQ(SeriesOnPage(page(), "lcplan_admission_waiting"), 1);
+    holder_->ctx.TryCancel();
+    WaitFor([&] { return waiter.done.load(); }, ThresholdMs(30000));
+    ASSERT_TRUE(waiter.done.load());
+    EXPECT_TRUE(waiter.status.ok()) << waiter.status.error_message();
+  }
+  std::string text = page();
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_waits_total{result=\"admitted\"}"), 1) << text;
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_waits_total{result=\"refused\"}"), 0);
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_wait_seconds_count"), 1);
+  EXPECT_GT(SeriesOnPage(text, "lcplan_admission_wait_seconds_sum"), 0);
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_waiting"), 0);
+
+  // The slot taken again for good: a plan that waits its 300 ms out is refused.
+  holder_ = std::make_unique<AsyncPlan>(stub_.get(), s_->Request(problems_[0], "dirt_ma", 30000, 1),
+                                        60000);
+  WaitFor([&] { return inflight() >= 1; }, ThresholdMs(5000));
+  ASSERT_EQ(inflight(), 1);
+  grpc::ClientContext ctx;
+  SetDeadlineMs(&ctx, 60000);
+  v1::PlanResponse response;
+  EXPECT_EQ(stub_->Plan(&ctx, Short(), &response).error_code(),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  text = page();
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_waits_total{result=\"refused\"}"), 1) << text;
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_wait_seconds_count"), 2);
+  EXPECT_EQ(SeriesOnPage(text, "lcplan_admission_waiting"), 0);
 }
 
 TEST(ServerLifecycleTest, ShutdownDrainsThenCancels) {
@@ -1252,11 +1385,12 @@ TEST(ServerLifecycleTest, StreamsTakeASlotAndPredictAndListsAreAnsweredAtCapacit
   streamer.join();
 }
 
-// The slot is free before the reply: a client planning back to back at --max-inflight 1 is never
-// refused, with Plan or PlanStream.
+// The slot is free before the reply: a client planning back to back at --max-inflight 1 with no
+// admission wait is never refused, with Plan or PlanStream.
 TEST(ServerLifecycleTest, BackToBackPlansAtMaxInflightOneAreNeverRefused) {
   ServerOptions options;
   options.max_inflight = 1;
+  options.admission_wait_ms = 0;  // a slot freed late is refused, not waited for
   auto s = StartServer(options);
   ASSERT_NE(s, nullptr);
   auto stub = s->NewStub();
@@ -1281,16 +1415,18 @@ TEST(ServerLifecycleTest, BackToBackPlansAtMaxInflightOneAreNeverRefused) {
                              << status.error_message();
   }
   EXPECT_EQ(s->server().metrics().rejected_count(RejectReason::kCapacity), 0);
+  EXPECT_EQ(AdmissionWaits(*s), 0) << "no call waited for a slot";
 }
 
 // A PlanStream client that never reads. Its channel buffers little (HTTP/2 lookahead 16 kB, no
 // window growth by BDP probing), so the server's writes stall once the stream's window is full,
 // as they would for any client after its buffers fill. The server then holds the message being
 // written and the latest improvement only (each newer one replaces the one waiting), and the
-// plan's slot is free at the budget although the stream is still open. When the client reads at
-// last it gets the improvements sent before the stall, the latest one and the final: fewer than
-// were found.
-TEST(ServerLifecycleTest, UnreadStreamKeepsOnlyTheLatestImprovementAndFreesItsSlotAtTheBudget) {
+// plan's slot is free when the plan ends (its iteration cap) although the stream is still open.
+// When the client reads at last it gets the improvements sent before the stall, the latest one and
+// the final: fewer than were found.
+TEST(ServerLifecycleTest, UnreadStreamKeepsOnlyTheLatestImprovementAndFreesItsSlotAtItsEnd) {
+  constexpr std::uint64_t kStreamIterations = 20000;
   ServerOptions options;
   options.max_inflight = 1;
   auto s = StartServer(options);
@@ -1302,8 +1438,9 @@ TEST(ServerLifecycleTest, UnreadStreamKeepsOnlyTheLatestImprovementAndFreesItsSl
       grpc::CreateCustomChannel(s->address(), grpc::InsecureChannelCredentials(), args));
   const auto problems = s->SolvableProblems(1, 3, 8.0, PlanChoice{"dirt_ma", 5, 3000});
   ASSERT_EQ(problems.size(), 1u);
-  constexpr double kBudgetMs = 3000;
-  v1::PlanRequest request = s->Request(problems[0], "dirt_ma", kBudgetMs, 5);
+  // An iteration cap ends the plan (the same improvements on any machine; the budget never ends
+  // it), long after the client has stopped reading.
+  v1::PlanRequest request = s->Request(problems[0], PlanChoice{"dirt_ma", 5, kStreamIterations});
   request.set_sample_period_s(0.1);
   grpc::ClientContext stream_ctx;
   SetDeadlineMs(&stream_ctx, 120000);
@@ -1315,9 +1452,9 @@ TEST(ServerLifecycleTest, UnreadStreamKeepsOnlyTheLatestImprovementAndFreesItsSl
     FAIL() << "the stream is not planning: " << st.error_code() << " " << st.error_message();
   }
 
-  // Freed at the budget: the next plan at --max-inflight 1 is admitted while nothing is read.
-  WaitFor([&] { return inflight() == 0; }, kBudgetMs + ThresholdMs(2000));
-  EXPECT_EQ(inflight(), 0) << "the unread stream still holds the slot after its budget";
+  // Freed when the plan ends: the next plan at --max-inflight 1 is admitted while nothing is read.
+  WaitFor([&] { return inflight() == 0; }, ThresholdMs(60000));
+  EXPECT_EQ(inflight(), 0) << "the unread stream still holds the slot after its plan ended";
   {
     v1::PlanResponse response;
     grpc::ClientContext ctx;
@@ -1339,7 +1476,8 @@ TEST(ServerLifecycleTest, UnreadStreamKeepsOnlyTheLatestImprovementAndFreesItsSl
   ASSERT_TRUE(finished.ok()) << finished.error_code() << " " << finished.error_message();
   ASSERT_EQ(final_response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << final_response.message();
   const int found = final_response.statistics().cost_trace_size();
-  ASSERT_GE(found, 5) << "too few improvements in the budget to see them replaced";
+  EXPECT_EQ(final_response.statistics().iterations(), kStreamIterations);
+  ASSERT_GE(found, 5) << "too few improvements within the cap to see them replaced";
   // Seen: 2 of 18 (the one in flight at the stall and the latest); 3 allows one more small one
   // before the stall.
   EXPECT_LE(improvements.size(), 3u) << "of " << found << " improvements found";
