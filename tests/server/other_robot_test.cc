@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -18,6 +19,7 @@
 #include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
 #include "server/convert.h"
+#include "tests/support/check_trajectory.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -106,12 +108,20 @@ TEST_F(OtherRobotTest, ListModelsReportsTheRobotFromTheFile) {
   EXPECT_THAT(m.control_max(), ::testing::ElementsAre(1.0, 1.0));
 }
 
+// Each plan is ended by an iteration cap (the same answers on any machine). Every exact solution is
+// checked by the independent checker (client/check) with this robot's parameters, as the robot
+// file states them, on the map's own file; and fails that check with the shipped robot's.
 TEST_F(OtherRobotTest, EveryTrajectoryObeysThisRobotsLimits) {
-  const plan::PlanWorld world = server_->World();
-  ASSERT_EQ(world.robot.track_width_m(), 0.4);
-  plan::PlanWorld shipped_world = world;  // the same map, the shipped first-order robot
-  shipped_world.robot = dynamics::Robot(dynamics::FirstOrderParams{});
-  shipped_world.controller = nullptr;
+  constexpr std::uint64_t kIterations = 20000;
+  check::Grid grid;
+  std::string error;
+  ASSERT_TRUE(lcplan::testing::ShippedCheckGrid(kMap, &grid, &error)) << error;
+  check::RobotModel quick;  // kRobotFile
+  quick.system = check::System::kFirstOrder;
+  quick.track_m = 0.4;
+  quick.wheel_speed_max_mps = 1.0;
+  quick.radius_m = 0.3;
+  const check::RobotModel shipped = lcplan::testing::ShippedCheckRobot(false);
   const std::vector<plan::Problem> problems = server_->Problems(6, 11, 8.0);
   ASSERT_EQ(problems.size(), 6u);
   auto stub = server_->NewStub();
@@ -119,35 +129,37 @@ TEST_F(OtherRobotTest, EveryTrajectoryObeysThisRobotsLimits) {
   double fastest_wheel_mps = 0.0;
   for (const plan::Problem& p : problems) {
     for (const char* planner : {"dirt_ma", "dirt_lc"}) {
-      v1::PlanRequest request = server_->Request(p, planner, 4000, 5);
-      request.set_stop_at_first_solution(true);
+      const v1::PlanRequest request =
+          server_->Request(p, PlanChoice{planner, 5, kIterations, /*stop_at_first_solution=*/true});
       grpc::ClientContext ctx;
-      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
       v1::PlanResponse response;
       const grpc::Status status = stub->Plan(&ctx, request, &response);
       ASSERT_TRUE(status.ok()) << status.error_message();
       if (response.outcome() != v1::OUTCOME_EXACT_SOLUTION) continue;
       ++solved;
-      const absl::StatusOr<plan::Trajectory> wire =
-          TrajectoryFromProto(response.trajectory(), world.robot, "trajectory");
-      ASSERT_TRUE(wire.ok()) << wire.status();
-      const plan::Trajectory& t = *wire;
-      const absl::Status valid = plan::ValidateTrajectory(world, t, &p.goal);
-      EXPECT_TRUE(valid.ok()) << planner << ": " << valid;
-      for (size_t i = 0; i < t.controls.size(); ++i) {
-        EXPECT_LE(std::abs(t.controls[i].left), 1.0);
-        EXPECT_LE(std::abs(t.controls[i].right), 1.0);
-        EXPECT_GE(t.steps[i], 5);
-        EXPECT_LE(t.steps[i], 50);
-        fastest_wheel_mps = std::max(
-            {fastest_wheel_mps, std::abs(t.controls[i].left), std::abs(t.controls[i].right)});
+      const v1::Trajectory& t = response.trajectory();
+      EXPECT_EQ(lcplan::testing::IndependentCheckFailure(grid, quick, t, request.goal()), "")
+          << planner;
+      for (int i = 0; i < t.controls_size(); ++i) {
+        ASSERT_EQ(t.controls(i).values_size(), 2);
+        const double left = t.controls(i).values(0), right = t.controls(i).values(1);
+        EXPECT_LE(std::abs(left), 1.0);
+        EXPECT_LE(std::abs(right), 1.0);
+        EXPECT_GE(t.durations_s(i), 0.5 - 1e-9);
+        EXPECT_LE(t.durations_s(i), 5.0 + 1e-9);
+        fastest_wheel_mps = std::max({fastest_wheel_mps, std::abs(left), std::abs(right)});
       }
-      if (!plan::ValidateTrajectory(shipped_world, t, &p.goal).ok()) ++not_the_shipped_robots;
+      if (!lcplan::testing::IndependentCheckFailure(grid, shipped, t, request.goal()).empty()) {
+        ++not_the_shipped_robots;
+      }
     }
   }
+  std::printf("%d of 12 plans solved within %llu iterations\n", solved,
+              static_cast<unsigned long long>(kIterations));
   EXPECT_GE(solved, 10) << "of 12 plans";
   EXPECT_GT(fastest_wheel_mps, 0.7) << "the robot's extra speed is used";
-  EXPECT_EQ(not_the_shipped_robots, solved) << "no trajectory re-propagates as the shipped robot's";
+  EXPECT_EQ(not_the_shipped_robots, solved) << "no trajectory passes as the shipped robot's";
 }
 
 TEST_F(OtherRobotTest, ModelForAnotherFootprintIsRefusedNamingBothRadii) {

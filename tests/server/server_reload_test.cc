@@ -16,6 +16,7 @@
 #include "grpcpp/client_context.h"
 #include "gtest/gtest.h"
 #include "server/convert.h"
+#include "tests/support/check_trajectory.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -97,9 +98,22 @@ bool Serving(LoopbackServer& s) {
          response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
 }
 
-// Plans `request` and checks the answer is an exact solution valid in `world`.
+// What is wrong with a served trajectory on the shipped map `map_source` (data/maps/<name>.map),
+// checked independently (tests/support/check_trajectory.h); empty when nothing is.
+std::string CheckOnShippedMap(LoopbackServer& s, const std::string& map_source,
+                              const v1::Trajectory& t, const v1::Goal& goal) {
+  check::Grid grid;
+  std::string error;
+  if (!lcplan::testing::ShippedCheckGrid(map_source, &grid, &error)) return error;
+  const bool second = s.World().robot.state_dim() == 5;
+  return lcplan::testing::IndependentCheckFailure(grid, lcplan::testing::ShippedCheckRobot(second),
+                                                  t, goal);
+}
+
+// Plans `request` and checks the answer is an exact solution, independently valid on the shipped
+// map `map_source`.
 void ExpectValidExactPlan(LoopbackServer& s, const v1::PlanRequest& request,
-                          const plan::PlanWorld& world, const plan::GoalSpec& goal) {
+                          const std::string& map_source) {
   auto stub = s.NewStub();
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
@@ -107,11 +121,7 @@ void ExpectValidExactPlan(LoopbackServer& s, const v1::PlanRequest& request,
   const grpc::Status status = stub->Plan(&ctx, request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
   ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
-  const absl::StatusOr<plan::Trajectory> t =
-      TrajectoryFromProto(response.trajectory(), world.robot, "trajectory");
-  ASSERT_TRUE(t.ok()) << t.status();
-  const absl::Status valid = plan::ValidateTrajectory(world, *t, &goal);
-  EXPECT_TRUE(valid.ok()) << valid;
+  EXPECT_EQ(CheckOnShippedMap(s, map_source, response.trajectory(), request.goal()), "");
 }
 
 TEST(ServerReloadTest, AddedBundleIsServedAfterARequestedReload) {
@@ -137,7 +147,7 @@ TEST(ServerReloadTest, AddedBundleIsServedAfterARequestedReload) {
   request.set_max_iterations(100000);
   request.set_map(kAddedMap);
   request.set_stop_at_first_solution(true);
-  ExpectValidExactPlan(*s, request, world, (*problems)[0].goal);
+  ExpectValidExactPlan(*s, request, kAddedMapSource);
 }
 
 TEST(ServerReloadTest, CorruptReplacementIsSkippedAndTheOldModelKeepsServing) {
@@ -162,31 +172,31 @@ TEST(ServerReloadTest, CorruptReplacementIsSkippedAndTheOldModelKeepsServing) {
   EXPECT_EQ(s->server().metrics().reload_failure_count("model"), 1);
   EXPECT_EQ(s->server().metrics().reload_count(), 1);
 
-  const std::vector<plan::Problem> problems = s->Problems(1, 3, 8.0);
+  // A problem the old model solves with this planner, seed and iteration cap (so on any machine).
+  const PlanChoice choice{"dirt_ma", 1, 3000, true};
+  const std::vector<plan::Problem> problems = s->SolvableProblems(1, 3, 8.0, choice);
   ASSERT_EQ(problems.size(), 1u);
-  v1::PlanRequest request = s->Request(problems[0], "dirt_ma", 5000, 1);
-  request.set_stop_at_first_solution(true);
-  ExpectValidExactPlan(*s, request, s->World(), problems[0].goal);
+  ExpectValidExactPlan(*s, s->Request(problems[0], choice), s->map());
 }
 
+// A plan in flight during the reload keeps planning on the map it started with: a stream with no
+// iteration cap and a 60 s budget, which only the test's cancel ends, so it is in flight across
+// the reload on any machine. Its problem is one that this planner and seed solve within an
+// iteration cap, so the stream finds its first solution after that many iterations whatever the
+// clock; that solution, and every one after it, is checked independently on the removed map.
 TEST(ServerReloadTest, RemovedArtifactsDisappearWhilePlansInFlightFinish) {
   auto s = StartServer();
   ASSERT_NE(s, nullptr);
-  const plan::PlanWorld world = s->World();
-  const std::vector<plan::Problem> problems = s->Problems(1, 3, 8.0);
+  const PlanChoice choice{"dirt_ma", 1, 3000, true};
+  const std::vector<plan::Problem> problems = s->SolvableProblems(1, 3, 8.0, choice);
   ASSERT_EQ(problems.size(), 1u);
-  // A plan that uses its whole budget (no stop at the first solution), reloaded under.
-  const v1::PlanRequest request = s->Request(problems[0], "dirt_ma", 3000, 1);
+  v1::PlanRequest request = s->Request(problems[0], choice);
+  request.set_max_iterations(0);
+  request.set_stop_at_first_solution(false);
   auto stub = s->NewStub();
   grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  v1::PlanResponse response;
-  std::atomic<bool> done{false};
-  grpc::Status status;
-  stub->async()->Plan(&ctx, &request, &response, [&](grpc::Status st) {
-    status = st;
-    done = true;
-  });
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto reader = stub->PlanStream(&ctx, request);
   ASSERT_TRUE(WaitFor([&] { return s->server().metrics().inflight_plans().Value() >= 1; }, 10000));
 
   fs::remove(MapFile(*s, s->map()));
@@ -194,23 +204,29 @@ TEST(ServerReloadTest, RemovedArtifactsDisappearWhilePlansInFlightFinish) {
   const RescanResult result = s->server().Reload();
   EXPECT_EQ(result.removed, 1);
   EXPECT_EQ(result.loaded, 1);
-  EXPECT_FALSE(done.load()) << "the plan was meant to be in flight during the reload";
+  EXPECT_EQ(s->server().metrics().inflight_plans().Value(), 1)
+      << "the plan is in flight during the reload";
   EXPECT_THAT(MapNames(*s), ::testing::ElementsAre(kAddedMap));
   EXPECT_TRUE(Serving(*s));
 
-  ASSERT_TRUE(WaitFor([&] { return done.load(); }, 30000));
-  ASSERT_TRUE(status.ok()) << status.error_message();
-  ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
-  const absl::StatusOr<plan::Trajectory> t =
-      TrajectoryFromProto(response.trajectory(), world.robot, "trajectory");
-  ASSERT_TRUE(t.ok()) << t.status();
-  const absl::Status valid = plan::ValidateTrajectory(world, *t, &problems[0].goal);
-  EXPECT_TRUE(valid.ok()) << valid;
-
+  // A new plan on the removed map is refused; the one in flight goes on.
   grpc::ClientContext late_ctx;
   late_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   v1::PlanResponse late;
-  EXPECT_EQ(stub->Plan(&late_ctx, request, &late).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(stub->Plan(&late_ctx, s->Request(problems[0], choice), &late).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+
+  // Its first improvement, found on the old map (the first message of a stream that solves).
+  v1::PlanProgress progress;
+  ASSERT_TRUE(reader->Read(&progress)) << reader->Finish().error_message();
+  ASSERT_TRUE(progress.has_improvement()) << "the stream in flight found no solution on its map";
+  EXPECT_EQ(CheckOnShippedMap(*s, s->map(), progress.improvement().trajectory(), request.goal()),
+            "");
+  EXPECT_EQ(s->server().metrics().inflight_plans().Value(), 1) << "still planning";
+  ctx.TryCancel();
+  for (int reads = 0; reads < 100000 && reader->Read(&progress); ++reads) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
 }
 
 TEST(ServerReloadTest, IntervalReloadPicksUpANewBundle) {
