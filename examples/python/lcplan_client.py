@@ -91,6 +91,8 @@ def main():
     ap.add_argument("--goal", default="21.45,11.15", help="x,y")
     ap.add_argument("--budget-ms", type=float, default=2000)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--max-iterations", type=int, default=0,
+                    help="end the search after this many iterations (0: only the budget ends it)")
     ap.add_argument("--sample-period-s", type=float, default=1.0,
                     help="answer the states every this many seconds (0: off)")
     args = ap.parse_args()
@@ -120,6 +122,7 @@ def main():
                                  start=pb.State(values=start),
                                  goal=pb.Goal(x_m=goal[0], y_m=goal[1], tolerance_m=0.5),
                                  budget_ms=args.budget_ms, seed=args.seed,
+                                 max_iterations=args.max_iterations,
                                  sample_period_s=args.sample_period_s)
         r = stub.Plan(request, timeout=args.budget_ms / 1000.0 + 10)
         print(json.dumps({"plan": {"outcome": pb.Outcome.Name(r.outcome),

@@ -76,8 +76,10 @@ import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1])]
 want = int(sys.argv[2])
 keys = [l["key"] for l in lines]
-assert len(lines) == want, f"{len(lines)} lines, want {want}"
-assert len(set(keys)) == want, f"duplicate keys: {len(set(keys))} unique of {len(keys)}"
+if len(lines) != want:
+    sys.exit(f"{len(lines)} lines, want {want}")
+if len(set(keys)) != want:
+    sys.exit(f"duplicate keys: {len(set(keys))} unique of {len(keys)}")
 for l in lines:
     if l["check"]["verdict"] != "valid":
         sys.exit(f"{l['key']}: trajectory check {l['check']}")
@@ -115,13 +117,13 @@ done
 grep -qE '^\| dirt_ma_b8 \| [0-9]+/4 \|' "$OUT/results.md" || fail "no dirt_ma_b8 row: $(cat "$OUT/results.md")"
 
 # OMPL's own script reads the benchmark logs: every run lands in its database.
-if command -v ompl_benchmark_statistics >/dev/null; then
-  ompl_benchmark_statistics -d "$WORK/bench.db" "$OUT"/ompl_*.log >"$WORK/ompl.out" 2>&1 \
-    || { cat "$WORK/ompl.out" >&2; fail "ompl_benchmark_statistics failed"; }
-  n="$($PY -c "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); print(c.execute('select count(*) from runs').fetchone()[0], c.execute('select count(*) from experiments').fetchone()[0], c.execute('select count(distinct name) from plannerConfigs').fetchone()[0])" "$WORK/bench.db")"
-  [ "$n" = "$RUNS 2 2" ] || fail "ompl_benchmark_statistics database: runs experiments planners = $n, want $RUNS 2 2"
-  echo "ompl_benchmark_statistics: $n (runs, experiments, planners)"
-else
-  echo "note: ompl_benchmark_statistics (ompl-demos) not installed; the OMPL log was not read back"
-fi
+# ompl-demos is a test package of deploy/install-deps.sh: without it this check cannot run, which
+# is a failure, not a note.
+command -v ompl_benchmark_statistics >/dev/null \
+  || fail "ompl_benchmark_statistics (Debian ompl-demos, deploy/install-deps.sh) is not installed"
+ompl_benchmark_statistics -d "$WORK/bench.db" "$OUT"/ompl_*.log >"$WORK/ompl.out" 2>&1 \
+  || { cat "$WORK/ompl.out" >&2; fail "ompl_benchmark_statistics failed"; }
+n="$($PY -c "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); print(c.execute('select count(*) from runs').fetchone()[0], c.execute('select count(*) from experiments').fetchone()[0], c.execute('select count(distinct name) from plannerConfigs').fetchone()[0])" "$WORK/bench.db")"
+[ "$n" = "$RUNS 2 2" ] || fail "ompl_benchmark_statistics database: runs experiments planners = $n, want $RUNS 2 2"
+echo "ompl_benchmark_statistics: $n (runs, experiments, planners)"
 echo "experiment_e2e_test: passed"

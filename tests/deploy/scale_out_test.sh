@@ -3,9 +3,10 @@
 # built-in service config (round_robin, client-side health checking, retries). Mid-load, once
 # the second server has answered plans, it gets SIGTERM: it leaves the rotation (NOT_SERVING),
 # refuses new plans with UNAVAILABLE, lets its running plans finish (--shutdown-grace-ms) and
-# exits 0. Required: every one of the client's calls ends OK (the refused ones were retried on
-# the other two), each server answered plans (its own metrics say so), and the two survivors
-# answered the rest.
+# exits 0. Before that, server 3's slots are held by two plans of the test's own, so that calls are
+# refused for sure, then released. Required: server 3 refused at least one load call, every one of
+# the client's calls ends OK (the refused ones were retried on the other servers), each server
+# answered plans (its own metrics say so), and the two survivors answered the rest.
 # Usage: scale_out_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
 # shellcheck source=lib.sh
@@ -27,6 +28,24 @@ SERVERS="127.0.0.1:${PORTS[0]},127.0.0.1:${PORTS[1]},127.0.0.1:${PORTS[2]}"
 PLAN_OK='grpc_server_handled_total\{[^}]*grpc_code="OK"[^}]*grpc_method="Plan"[^}]*\}'
 COUNT=60
 
+# Refusals are made sure of: before the load, two long plans of this test hold both slots of server
+# 3, so every load call that round_robin sends there is refused (RESOURCE_EXHAUSTED) and must be
+# retried on another server; once server 3 has refused one, the holders are cancelled (their
+# clients killed) and server 3 takes its share.
+HOLDERS=()
+for _ in 1 2; do
+  "$BIN/lcplan" plan --server "127.0.0.1:${PORTS[2]}" --map Berlin_1_512 --model second_order \
+    --planner dirt_rand --start 28.35,48.65,-1.75,0,0 --goal 21.45,11.15 --budget-ms 60000 \
+    --seed 2 >/dev/null 2>&1 &
+  HOLDERS+=("$!")
+done
+for _ in $(seq 1 600); do
+  [ "$(metric "${MPORTS[2]}" lcplan_inflight_plans)" -ge 2 ] 2>/dev/null && break
+  sleep 0.05
+done
+[ "$(metric "${MPORTS[2]}" lcplan_inflight_plans)" -eq 2 ] || fail "the holders do not hold server 3"
+REJECTED3='lcplan_rejected_total\{reason="capacity"\}'
+
 # 4 calls in flight on 3 two-slot servers: round_robin spreads them; a call that finds its
 # server's slots taken gets RESOURCE_EXHAUSTED and is retried after a backoff, and the two
 # survivors (4 slots) still hold the whole load once server 2 is gone.
@@ -34,6 +53,18 @@ COUNT=60
   --map Berlin_1_512 --model second_order --planner dirt_rand --start 28.35,48.65,-1.75,0,0 \
   --goal 21.45,11.15 --budget-ms 150 --seed 1 >"$WORK/load.json" 2>"$WORK/load.err" &
 LOAD=$!
+
+# Server 3 refuses a load call, then its holders let go.
+for _ in $(seq 1 600); do
+  [ "$(metric "${MPORTS[2]}" "$REJECTED3")" -ge 1 ] 2>/dev/null && break
+  kill -0 "$LOAD" 2>/dev/null || break
+  sleep 0.02
+done
+REFUSED3="$(metric "${MPORTS[2]}" "$REJECTED3")"
+for pid in "${HOLDERS[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+for pid in "${HOLDERS[@]}"; do wait "$pid" 2>/dev/null || true; done
+[ "$REFUSED3" -ge 1 ] || { cat "$WORK/load.err" >&2; fail "server 3, its slots held, refused no load call"; }
+echo "server 3 (slots held) refused $REFUSED3 load calls; holders cancelled"
 
 # Mid-load: once server 2 has answered 3 plans.
 for _ in $(seq 1 600); do
@@ -69,8 +100,10 @@ N3="$(ok_lines s3)"
 echo "plans answered (logs): $N1 + $N2 + $N3"
 [ "$N1" -eq "$A" ] && [ "$N3" -eq "$C" ] || fail "logs ($N1, $N3) and metrics ($A, $C) disagree"
 [ $((N1 + N2 + N3)) -eq "$COUNT" ] || fail "the servers answered $((N1 + N2 + N3)) plans OK, the client sent $COUNT"
-grep -qE '\] Plan .*code=UNAVAILABLE|\] Plan .*code=RESOURCE_EXHAUSTED' "$WORK"/s*.log \
-  || echo "note: no call was refused (no retry was needed this run)"
+# The refused calls (server 3's while held, and any other) were retried: each client call ended OK
+# above, and the servers' logs show the refusals.
+grep -qE '\] Plan .*code=RESOURCE_EXHAUSTED' "$WORK/s3.log" \
+  || fail "server 3's log shows no refused plan, though its metrics counted $REFUSED3"
 stop_server "${PIDS[0]}"
 stop_server "${PIDS[2]}"
 echo "scale_out_test: passed"

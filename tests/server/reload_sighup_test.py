@@ -27,6 +27,12 @@ ADDED_SOURCE = "Boston_0_256"
 ADDED = "added_city"
 
 
+def check(ok, what):
+    """Fails the test with `what` unless `ok`: an explicit check that python3 -O keeps."""
+    if not ok:
+        raise AssertionError(what)
+
+
 class Server:
     """lcplan-server as a child process; its log lines are collected by a thread."""
 
@@ -109,7 +115,8 @@ def main():
                 return sorted(m.name for m in stub.ListMaps(pb.ListMapsRequest(), timeout=10).maps)
 
             def plan_somewhere(map_name):
-                """An exact solution between free points 3 m apart (bounded search)."""
+                """An exact solution between free points 3 m apart (each search ended by an
+                iteration cap, so the same on any machine)."""
                 info = [m for m in stub.ListMaps(pb.ListMapsRequest(), timeout=10).maps
                         if m.name == map_name][0]
                 for k in range(60):
@@ -119,13 +126,14 @@ def main():
                         map=map_name, model=args.model, planner="dirt_ma",
                         start=pb.State(values=[sx, sy, 0.0] + [0.0] * (dim - 3)),
                         goal=pb.Goal(x_m=sx + 3.0, y_m=sy, tolerance_m=0.5),
-                        budget_ms=500, seed=3, stop_at_first_solution=True)
+                        budget_ms=60000, max_iterations=3000, seed=3,
+                        stop_at_first_solution=True)
                     resp = stub.Plan(req, timeout=30)
                     if resp.outcome == pb.OUTCOME_EXACT_SOLUTION:
                         return resp
                 raise AssertionError("no exact solution on %s in 60 tries" % map_name)
 
-            assert names() == [args.map], names()
+            check(names() == [args.map], names())
             try:
                 stub.Plan(pb.PlanRequest(map=ADDED, model=args.model, planner="dirt_ma",
                                          start=pb.State(values=[1.0, 1.0, 0.0] + [0.0] * (dim - 3)),
@@ -133,37 +141,37 @@ def main():
                                          budget_ms=100), timeout=10)
                 raise AssertionError("a map that is not there yet was planned on")
             except grpc.RpcError as e:
-                assert e.code() == grpc.StatusCode.NOT_FOUND, e
+                check(e.code() == grpc.StatusCode.NOT_FOUND, e)
 
             # 1. A new bundle, then SIGHUP.
             shutil.copyfile(os.path.join(args.maps, ADDED_SOURCE + ".lcmap"),
                             os.path.join(bdir, ADDED + ".lcmap"))
             log = server.sighup_and_wait()
-            assert "1 loaded" in log, log
-            assert names() == sorted([args.map, ADDED]), names()
+            check("1 loaded" in log, log)
+            check(names() == sorted([args.map, ADDED]), names())
             resp = plan_somewhere(ADDED)
-            assert len(resp.trajectory.states) >= 2
+            check(len(resp.trajectory.states) >= 2, resp.trajectory)
 
             # 2. The model replaced by a corrupt file (atomically, as a deploy would), SIGHUP.
             with open(model_file + ".tmp", "wb") as f:
                 f.write(b"LCPLAN but truncated")
             os.replace(model_file + ".tmp", model_file)
             log = server.sighup_and_wait()
-            assert "skipped" in log and (args.model + ".lcm") in log, log
-            assert [m.name for m in stub.ListModels(pb.ListModelsRequest(), timeout=10).models] \
-                == [args.model]
+            check("skipped" in log and (args.model + ".lcm") in log, log)
+            listed = [m.name for m in stub.ListModels(pb.ListModelsRequest(), timeout=10).models]
+            check(listed == [args.model], listed)
             state = [5.0, 5.0, 0.0] + [0.0] * (dim - 3)
             q = pb.PredictQuery(state=pb.State(values=state),
                                 waypoint=pb.State(values=[6.0, 5.0, 0.0] + [0.0] * (dim - 3)))
-            assert len(stub.Predict(pb.PredictRequest(model=args.model, queries=[q]),
-                                    timeout=10).predictions) == 1
+            predicted = stub.Predict(pb.PredictRequest(model=args.model, queries=[q]), timeout=10)
+            check(len(predicted.predictions) == 1, predicted)
             plan_somewhere(args.map)
-            assert server.proc.poll() is None, "the server exited"
+            check(server.proc.poll() is None, "the server exited")
             print("SIGHUP: added map planned on; corrupt model skipped, old one serving")
         finally:
             server.proc.send_signal(signal.SIGTERM)
             rc = server.proc.wait(timeout=30)
-        assert rc == 0, "server exit code %d after SIGTERM" % rc
+        check(rc == 0, "server exit code %d after SIGTERM" % rc)
 
 
 if __name__ == "__main__":
