@@ -22,4 +22,9 @@ add_test(NAME ctest_timeouts_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/ctest_timeouts_test.py
                  ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(ctest_timeouts_test PROPERTIES TIMEOUT 120)
+# Every fuzz target replays its committed corpus (tests/fuzz/corpus/<target>).
+add_test(NAME fuzz_corpus_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/fuzz_corpus_test.py
+                 ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(fuzz_corpus_test PROPERTIES TIMEOUT 120)
 add_subdirectory(fuzz)
