@@ -105,6 +105,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--person", type=values, default=values("36,51.2,-1.0,0"),
                     help="the moving obstacle: x,y (m) at t = 0 and its velocity vx,vy (m/s)")
+    ap.add_argument("--max-iterations", type=int, default=0,
+                    help="end the search after this many iterations (0: only the budget ends it)")
     ap.add_argument("--sample-period-s", type=float, default=1.0,
                     help="answer the states every this many seconds (0: off)")
     args = ap.parse_args()
@@ -137,6 +139,7 @@ def main():
                                  start=pb.State(values=start),
                                  goal=pb.Goal(x_m=goal[0], y_m=goal[1], tolerance_m=0.5),
                                  budget_ms=args.budget_ms, seed=args.seed,
+                                 max_iterations=args.max_iterations,
                                  sample_period_s=args.sample_period_s,
                                  obstacles=[person], safety_margin_m=0.1)
         r = stub.Plan(request, timeout=args.budget_ms / 1000.0 + 10)
