@@ -85,7 +85,8 @@ absl::StatusOr<std::unique_ptr<plan::Expander>> MakeExpansion(const std::string&
   const plan::ParamValues defaults = MedialDefaults();
   return plan::MakeMedialExpander(world, goal, defaults.Double("medial_weight"),
                                   defaults.Bool("medial_forward_speed"),
-                                  defaults.Bool("medial_reachable"));
+                                  defaults.Bool("medial_reachable"),
+                                  defaults.Bool("medial_avoid_obstacles"));
 }
 
 // The waypoint and edge a learned expansion aims at, exactly as the expanders build them.

@@ -1,12 +1,12 @@
 # lcplan-server tests. All loopback (127.0.0.1), all bounded in time and count.
 lcplan_test(server_base_test SOURCES server_base_test.cc DEPS lcplan_server_base TIMEOUT 60)
 lcplan_test(server_e2e_test SOURCES server_e2e_test.cc
-            DEPS lcplan_loopback_server lcplan_health_grpc lcplan_trajectory_check TIMEOUT 120
+            DEPS lcplan_loopback_server lcplan_health_grpc lcplan_trajectory_check lcplan_client TIMEOUT 120
             SERIAL)
 lcplan_test(server_reload_test SOURCES server_reload_test.cc
-            DEPS lcplan_loopback_server lcplan_health_grpc lcplan_trajectory_check TIMEOUT 120)
+            DEPS lcplan_loopback_server lcplan_health_grpc lcplan_trajectory_check lcplan_client TIMEOUT 120)
 lcplan_test(server_other_robot_test SOURCES other_robot_test.cc
-            DEPS lcplan_loopback_server lcplan_train lcplan_trajectory_check TIMEOUT 300)
+            DEPS lcplan_loopback_server lcplan_train lcplan_trajectory_check lcplan_client TIMEOUT 300)
 lcplan_test(server_concurrency_test SOURCES server_concurrency_test.cc
             DEPS lcplan_loopback_server lcplan_health_grpc TIMEOUT 300)
 lcplan_test(server_samples_test SOURCES server_samples_test.cc DEPS lcplan_loopback_server
@@ -35,8 +35,8 @@ set_tests_properties(server_reload_sighup_test PROPERTIES TIMEOUT 120)
 # Your map: a ROS map_server building map generated here, bundled by lcplan-prep, planned on with
 # both shipped models through a real server, every trajectory independently checked.
 lcplan_test(server_ros_map_e2e_test SOURCES ros_map_e2e_test.cc
-            DEPS lcplan_loopback_server lcplan_building_map lcplan_trajectory_check TIMEOUT 400)
-lcplan_test(server_obstacles_test SOURCES server_obstacles_test.cc DEPS lcplan_loopback_server
+            DEPS lcplan_loopback_server lcplan_building_map lcplan_trajectory_check lcplan_client TIMEOUT 400)
+lcplan_test(server_obstacles_test SOURCES server_obstacles_test.cc DEPS lcplan_loopback_server lcplan_client
             TIMEOUT 120)
 
 # Hardening (issue 33): log injection, the metrics socket, plan memory, Predict admission,

@@ -139,7 +139,7 @@ TEST_F(OtherRobotTest, EveryTrajectoryObeysThisRobotsLimits) {
       if (response.outcome() != v1::OUTCOME_EXACT_SOLUTION) continue;
       ++solved;
       const v1::Trajectory& t = response.trajectory();
-      EXPECT_EQ(lcplan::testing::IndependentCheckFailure(grid, quick, t, request.goal()), "")
+      EXPECT_EQ(lcplan::testing::IndependentCheckFailure(grid, quick, t, request), "")
           << planner;
       for (int i = 0; i < t.controls_size(); ++i) {
         ASSERT_EQ(t.controls(i).values_size(), 2);
@@ -150,7 +150,7 @@ TEST_F(OtherRobotTest, EveryTrajectoryObeysThisRobotsLimits) {
         EXPECT_LE(t.durations_s(i), 5.0 + 1e-9);
         fastest_wheel_mps = std::max({fastest_wheel_mps, std::abs(left), std::abs(right)});
       }
-      if (!lcplan::testing::IndependentCheckFailure(grid, shipped, t, request.goal()).empty()) {
+      if (!lcplan::testing::IndependentCheckFailure(grid, shipped, t, request).empty()) {
         ++not_the_shipped_robots;
       }
     }

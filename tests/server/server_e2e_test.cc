@@ -252,7 +252,7 @@ TEST_F(ServerTest, PlanReturnsAValidExactTrajectory) {
   ASSERT_TRUE(lcplan::testing::ShippedCheckGrid(server_->map(), &grid, &error)) << error;
   const bool second = server_->World().robot.state_dim() == 5;
   EXPECT_EQ(lcplan::testing::IndependentCheckFailure(
-                grid, lcplan::testing::ShippedCheckRobot(second), t, request.goal()),
+                grid, lcplan::testing::ShippedCheckRobot(second), t, request),
             "");
   const auto& trace = response.statistics().cost_trace();
   for (int i = 1; i < trace.size(); ++i) EXPECT_LT(trace[i].cost_s(), trace[i - 1].cost_s());

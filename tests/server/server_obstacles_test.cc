@@ -15,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "lcplan/scene/scene.h"
 #include "server/convert.h"
+#include "tests/support/check_trajectory.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -209,6 +210,14 @@ TEST_F(ObstaclesTest, APlanAmongPeopleIsClearOfThemAtEveryInstantInPlanAndStream
   ASSERT_TRUE(Plan(r, &response).ok());
   ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
   EXPECT_GE(SmallestClearanceM(world, response.trajectory()), world.scene->robot().radius_m - 2e-3);
+  // And by the independent checker (client/check: its own integrator and geometry), with the
+  // request's start, goal and every person at every millisecond.
+  check::Grid grid;
+  std::string error;
+  ASSERT_TRUE(lcplan::testing::ShippedCheckGrid(server_->map(), &grid, &error)) << error;
+  const check::RobotModel robot =
+      lcplan::testing::ShippedCheckRobot(server_->World().robot.state_dim() == 5);
+  EXPECT_EQ(lcplan::testing::IndependentCheckFailure(grid, robot, response.trajectory(), r), "");
   EXPECT_EQ(server_->MetricValue("lcplan_plan_request_obstacles"), before + 1);
 
   grpc::ClientContext ctx;
@@ -220,8 +229,9 @@ TEST_F(ObstaclesTest, APlanAmongPeopleIsClearOfThemAtEveryInstantInPlanAndStream
   while (reader->Read(&progress)) {
     if (progress.has_improvement()) {
       ++improvements;
-      EXPECT_GE(SmallestClearanceM(world, progress.improvement().trajectory()),
-                world.scene->robot().radius_m - 2e-3);
+      EXPECT_EQ(lcplan::testing::IndependentCheckFailure(grid, robot,
+                                                         progress.improvement().trajectory(), r),
+                "");
     } else {
       final_response = progress.final();
     }

@@ -101,13 +101,13 @@ bool Serving(LoopbackServer& s) {
 // What is wrong with a served trajectory on the shipped map `map_source` (data/maps/<name>.map),
 // checked independently (tests/support/check_trajectory.h); empty when nothing is.
 std::string CheckOnShippedMap(LoopbackServer& s, const std::string& map_source,
-                              const v1::Trajectory& t, const v1::Goal& goal) {
+                              const v1::Trajectory& t, const v1::PlanRequest& request) {
   check::Grid grid;
   std::string error;
   if (!lcplan::testing::ShippedCheckGrid(map_source, &grid, &error)) return error;
   const bool second = s.World().robot.state_dim() == 5;
   return lcplan::testing::IndependentCheckFailure(grid, lcplan::testing::ShippedCheckRobot(second),
-                                                  t, goal);
+                                                  t, request);
 }
 
 // Plans `request` and checks the answer is an exact solution, independently valid on the shipped
@@ -121,7 +121,7 @@ void ExpectValidExactPlan(LoopbackServer& s, const v1::PlanRequest& request,
   const grpc::Status status = stub->Plan(&ctx, request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
   ASSERT_EQ(response.outcome(), v1::OUTCOME_EXACT_SOLUTION) << response.message();
-  EXPECT_EQ(CheckOnShippedMap(s, map_source, response.trajectory(), request.goal()), "");
+  EXPECT_EQ(CheckOnShippedMap(s, map_source, response.trajectory(), request), "");
 }
 
 TEST(ServerReloadTest, AddedBundleIsServedAfterARequestedReload) {
@@ -220,7 +220,7 @@ TEST(ServerReloadTest, RemovedArtifactsDisappearWhilePlansInFlightFinish) {
   v1::PlanProgress progress;
   ASSERT_TRUE(reader->Read(&progress)) << reader->Finish().error_message();
   ASSERT_TRUE(progress.has_improvement()) << "the stream in flight found no solution on its map";
-  EXPECT_EQ(CheckOnShippedMap(*s, s->map(), progress.improvement().trajectory(), request.goal()),
+  EXPECT_EQ(CheckOnShippedMap(*s, s->map(), progress.improvement().trajectory(), request),
             "");
   EXPECT_EQ(s->server().metrics().inflight_plans().Value(), 1) << "still planning";
   ctx.TryCancel();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "client/check/trajectory_check.h"
+#include "client/plan_check.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/v1/planner.pb.h"
 
@@ -30,19 +31,6 @@ inline check::Trajectory ToCheckTrajectory(const plan::Trajectory& t, bool secon
   for (const dynamics::Control& u : t.controls) out.controls.push_back({u.left, u.right});
   for (int steps : t.steps) out.durations_s.push_back(steps * t.step_s);
   out.step_s = t.step_s;
-  return out;
-}
-
-// A trajectory as the server sent it, value for value.
-inline check::Trajectory WireToCheckTrajectory(const v1::Trajectory& t) {
-  check::Trajectory out;
-  for (const v1::State& s : t.states())
-    out.states.emplace_back(s.values().begin(), s.values().end());
-  for (const v1::Control& u : t.controls()) {
-    out.controls.emplace_back(u.values().begin(), u.values().end());
-  }
-  out.durations_s.assign(t.durations_s().begin(), t.durations_s().end());
-  out.step_s = t.step_s() > 0 ? t.step_s() : 0.1;
   return out;
 }
 
@@ -68,36 +56,19 @@ inline check::RobotModel ShippedCheckRobot(bool second_order) {
   return robot;
 }
 
-// What is wrong with a served trajectory, checked independently: the checker's verdict on `grid`
-// for `robot`, and whether its last state meets `goal` as requested (position strictly within
-// tolerance_m, or 0.5 m when unset; the heading and the wheel speeds when the goal sets them).
-// Empty when both hold.
+// What the independent checker (client/check) finds wrong with wire trajectory `t` answering
+// `request`, empty when nothing (check::CheckPlan, the request as `lcplan plan --check` converts
+// it): the re-propagation and the map, the request's obstacles and patch in space and time, the
+// first state against request.start and, when `exact`, the last against request.goal. Link
+// lcplan_client and lcplan_trajectory_check.
 inline std::string IndependentCheckFailure(const check::Grid& grid, const check::RobotModel& robot,
-                                           const v1::Trajectory& t, const v1::Goal& goal) {
-  const check::CheckResult c = check::CheckTrajectory(grid, robot, WireToCheckTrajectory(t));
+                                           const v1::Trajectory& t, const v1::PlanRequest& request,
+                                           bool exact = true) {
+  if (t.states_size() == 0) return "no states";
+  const check::CheckResult c = check::CheckPlan(grid, robot, client::CheckRequestOf(request, exact),
+                                                client::CheckTrajectoryOf(t));
   if (c.verdict != check::Verdict::kValid) {
     return std::string(check::VerdictName(c.verdict)) + ": " + c.detail;
-  }
-  if (t.states_size() == 0) return "no states";
-  const v1::State& end = t.states(t.states_size() - 1);
-  if (end.values_size() < 3) return "the last state has fewer than 3 values";
-  const double tolerance = goal.tolerance_m() > 0 ? goal.tolerance_m() : 0.5;
-  const double off = std::hypot(end.values(0) - goal.x_m(), end.values(1) - goal.y_m());
-  if (!(off < tolerance)) {
-    return "ends " + std::to_string(off) + " m from the goal (tolerance " +
-           std::to_string(tolerance) + " m)";
-  }
-  if (goal.has_theta_rad()) {
-    const double tol = goal.heading_tolerance_rad() > 0 ? goal.heading_tolerance_rad() : M_PI / 6;
-    const double dtheta = std::abs(std::remainder(end.values(2) - goal.theta_rad(), 2 * M_PI));
-    if (dtheta > tol + 1e-9) return "ends " + std::to_string(dtheta) + " rad off the goal heading";
-  }
-  if (goal.has_wheel_speed_tolerance_mps() && end.values_size() == 5) {
-    for (int i : {3, 4}) {
-      if (std::abs(end.values(i)) > goal.wheel_speed_tolerance_mps() + 1e-9) {
-        return "ends with wheel speed " + std::to_string(end.values(i)) + " m/s";
-      }
-    }
   }
   return "";
 }
