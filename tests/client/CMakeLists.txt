@@ -12,6 +12,6 @@ if(TARGET lcplan-server)
 endif()
 # The request's world on the client side: obstacle files, the occupancy patch, the conversion for
 # --check; and the independent checker's space-time checks against a brute force.
-lcplan_test(scene_test SOURCES scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
+lcplan_test(client_scene_test SOURCES scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
 lcplan_test(obstacle_check_test SOURCES obstacle_check_test.cc DEPS lcplan_trajectory_check LABELS client
             TIMEOUT 120)
