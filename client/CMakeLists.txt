@@ -30,6 +30,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_library(lcplan_client STATIC channel.cc commands.cc draw.cc draw_scene.cc json.cc load.cc plan_check.cc
                                  requests.cc scene.cc stats.cc)
+
+# `lcplan drive` and `lcplan drive-scenarios`: the closed loop through the server, its simulated
+# robot (its own integrator, no core/dynamics), the animation (SVG text) and the generator.
+add_library(lcplan_drive STATIC drive/animation.cc drive/command.cc drive/drive.cc
+                                drive/generate.cc drive/robot.cc drive/scenario.cc)
+target_link_libraries(lcplan_drive PUBLIC lcplan_client lcplan_trajectory_check)
+lcplan_target_defaults(lcplan_drive)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
                                            lcplan_image lcplan_mapfile lcplan_stats
@@ -55,4 +62,4 @@ target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_c
                                                lcplan_stats yaml-cpp nlohmann_json::nlohmann_json)
 lcplan_target_defaults(lcplan_experiment)
 
-lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_experiment CLI11::CLI11)
+lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_drive lcplan_experiment CLI11::CLI11)

@@ -3,6 +3,7 @@
 
 #include "CLI/CLI.hpp"
 #include "client/commands.h"
+#include "client/drive/command.h"
 #include "client/experiment/report.h"
 #include "client/experiment/run.h"
 
@@ -147,6 +148,58 @@ int main(int argc, char** argv) {
     load.plan.model = load.predict.model;
     code = lcplan::client::RunLoad(common, load);
   });
+
+  lcplan::client::drive::DriveFlags drive;
+  CLI::App* dr = app.add_subcommand(
+      "drive", "closed loop: drive a scenario, replanning every period; report as JSON");
+  AddCommon(dr, &common);
+  dr->add_option("scenario", drive.scenario, "scenario YAML (bench/scenarios/)")->required();
+  dr->add_flag("--realtime", drive.realtime,
+               "pace the loop to the wall clock (default: as fast as the server answers)");
+  dr->add_option("--svg", drive.svg, "write the run as an animated SVG (SMIL) here");
+  dr->add_option("--svg-still-at-s", drive.svg_still_at_s,
+                 "with --svg: a still frame at this time instead of the animation");
+  dr->add_option("--prediction", drive.prediction,
+                 "perfect | constant_velocity: what the robot assumes of obstacles' motion "
+                 "(default: the scenario's)");
+  dr->add_option("--switch-margin", drive.switch_margin,
+                 "PlanRequest.switch_margin of every replan, in [0, 1) (default: the scenario's)");
+  dr->add_option("--noise", drive.noise,
+                 "actuation noise: std-dev as a fraction of the control bound (default: the "
+                 "scenario's actuation_noise)");
+  dr->add_option("--noise-seed", drive.noise_seed, "seed of the actuation noise")
+      ->capture_default_str();
+  dr->add_option("--map-dir", drive.map_dir,
+                 "where <map>.map is (when the scenario has no map_file)")
+      ->capture_default_str();
+  dr->callback([&] { code = lcplan::client::drive::RunDrive(common, drive); });
+
+  lcplan::client::drive::GenerateFlags gen;
+  CLI::App* dg = app.add_subcommand(
+      "drive-scenarios", "generate seeded drive scenarios: people crossing an obstacle-free route");
+  AddCommon(dg, &common);
+  dg->add_option("--map", gen.map, "map name (lcplan maps)")->required();
+  dg->add_option("--model", gen.model, "model name (lcplan models)")->capture_default_str();
+  dg->add_option("--count", gen.count, "scenarios to write")->capture_default_str();
+  dg->add_option("--seed", gen.seed, "generator seed")->capture_default_str();
+  dg->add_option("--out", gen.out_dir, "output directory")->required();
+  dg->add_option("--map-dir", gen.map_dir, "where <map>.map is")->capture_default_str();
+  dg->add_option("--people-min", gen.people_min, "fewest people a scenario")->capture_default_str();
+  dg->add_option("--people-max", gen.people_max, "most people a scenario")->capture_default_str();
+  dg->add_option("--turn-share", gen.turn_share,
+                 "share of people who turn onto the route towards the robot")
+      ->capture_default_str();
+  dg->add_option("--min-distance-m", gen.min_distance_m, "shortest start-goal distance, m")
+      ->capture_default_str();
+  dg->add_option("--max-distance-m", gen.max_distance_m, "longest start-goal distance, m")
+      ->capture_default_str();
+  dg->add_option("--route-budget-ms", gen.route_budget_ms, "the obstacle-free plan's budget, ms")
+      ->capture_default_str();
+  dg->add_option("--replan-period-s", gen.replan_period_s, "the scenarios' replan period, s")
+      ->capture_default_str();
+  dg->add_option("--budget-ms", gen.budget_ms, "the scenarios' replan budget, ms")
+      ->capture_default_str();
+  dg->callback([&] { code = lcplan::client::drive::RunDriveScenarios(common, gen); });
 
   CLI::App* exp = app.add_subcommand("experiment", "run the paper's comparison; report on it");
   exp->require_subcommand(1);
