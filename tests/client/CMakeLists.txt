@@ -15,3 +15,8 @@ endif()
 lcplan_test(client_scene_test SOURCES scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
 lcplan_test(obstacle_check_test SOURCES obstacle_check_test.cc DEPS lcplan_trajectory_check LABELS client
             TIMEOUT 120)
+# `lcplan drive`: its pieces without a server, and the closed loop against a loopback server.
+lcplan_test(drive_test SOURCES drive_test.cc DEPS lcplan_drive TIMEOUT 60)
+lcplan_test(drive_e2e_test SOURCES drive_e2e_test.cc DEPS lcplan_loopback_server lcplan_client
+            TIMEOUT 240)
+add_dependencies(drive_e2e_test lcplan)
