@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
   dg->add_option("--people-min", gen.people_min, "fewest people a scenario")->capture_default_str();
   dg->add_option("--people-max", gen.people_max, "most people a scenario")->capture_default_str();
   dg->add_option("--turn-share", gen.turn_share,
-                 "share of people who turn onto the route towards the robot")
+                 "share of people who walk along the street first and turn to cross the route")
       ->capture_default_str();
   dg->add_option("--min-distance-m", gen.min_distance_m, "shortest start-goal distance, m")
       ->capture_default_str();

@@ -38,7 +38,7 @@ struct GenerateFlags {
   std::string map_dir = "data/maps";
   int people_min = 4;
   int people_max = 10;
-  double turn_share = 0.3;       // people who turn at the route (constant velocity gets them wrong)
+  double turn_share = 0.3;       // people who walk beside the route first, then turn to cross it
   double min_distance_m = 15.0;  // start-goal straight-line distance range
   double max_distance_m = 35.0;
   double route_budget_ms = 2000.0;  // the obstacle-free plan's budget
@@ -50,8 +50,9 @@ struct GenerateFlags {
 // from free cells with clearance, an obstacle-free Plan through the server gives the route (and
 // reference_duration_s; pairs without an exact plan are drawn again), and people (radius 0.3 m,
 // 1 to 1.5 m/s) walk across the route, each reaching it when the route's robot would be there,
-// a share of them turning onto it towards the robot. People start and end in free space. Prints
-// one line per file (JSON with --json: {"file", "reference_duration_s", "people"}).
+// a share of them walking along the street first and turning to cross it. People start and end in
+// free space. Prints one line per file (JSON with --json: {"file", "reference_duration_s",
+// "people"}).
 int RunDriveScenarios(const CommonFlags& common, const GenerateFlags& flags);
 
 }  // namespace lcplan::client::drive

@@ -66,44 +66,54 @@ void AddPoint(v1::TimedPath* path, double t, double x, double y) {
   p->set_y_m(y);
 }
 
-// A person reaching route point `at` (the route's robot is there at t_s) across it, or turning
-// onto it towards the robot. False when the street leaves no room.
+// A person who reaches route point `at` when the route's robot is there (t_s), walking across
+// it; a turner first walks along the street beside the route and turns there to cross (a
+// constant-velocity prediction made before the turn misses the crossing). False when the street
+// leaves no room or the person would stand near the start or on the goal.
 bool Person(Context* c, const RobotState& at, double t_s, int index, const Scenario& sc,
             WorldObstacle* out) {
   const double speed = Uniform(c, 1.0, 1.5);
   const double side = Uniform(c, 0, 1) < 0.5 ? -1.0 : 1.0;
   const double nx = -std::sin(at.theta_rad) * side, ny = std::cos(at.theta_rad) * side;
   const double before = FreeExtentM(*c, at.x_m, at.y_m, -nx, -ny);
+  const double after = FreeExtentM(*c, at.x_m, at.y_m, nx, ny);
   if (before < kMinWalkM) return false;
+  const double cx = at.x_m - before * nx, cy = at.y_m - before * ny;  // the kerb it crosses from
   const bool turns = Uniform(c, 0, 1) < c->flags.turn_share;
-  // After the route point: on across, or back along the route (towards the robot).
-  const double ax = turns ? -std::cos(at.theta_rad) : nx, ay = turns ? -std::sin(at.theta_rad) : ny;
-  const double after = FreeExtentM(*c, at.x_m, at.y_m, ax, ay);
+  const double along = Uniform(c, 0, 1) < 0.5 ? -1.0 : 1.0;
+  const double dx = std::cos(at.theta_rad) * along, dy = std::sin(at.theta_rad) * along;
+  const double beside = turns ? FreeExtentM(*c, cx, cy, -dx, -dy) : 0.0;
+  if (turns && beside < kMinWalkM) return false;
   v1::Obstacle& o = out->obstacle;
   o.set_id((turns ? "turner" : "walker") + std::to_string(index));
-  const double x0 = at.x_m - before * nx, y0 = at.y_m - before * ny;
+  const double x0 = cx - beside * dx, y0 = cy - beside * dy;
   o.mutable_disc()->set_x_m(x0);
   o.mutable_disc()->set_y_m(y0);
   o.mutable_disc()->set_radius_m(kPersonRadiusM);
   v1::TimedPath* path = o.mutable_path();
-  AddPoint(path, t_s - before / speed, x0, y0);
+  if (turns) AddPoint(path, t_s - (before + beside) / speed, x0, y0);
+  AddPoint(path, t_s - before / speed, cx, cy);
   AddPoint(path, t_s, at.x_m, at.y_m);
-  if (after > 0) AddPoint(path, t_s + after / speed, at.x_m + after * ax, at.y_m + after * ay);
+  if (after > 0) AddPoint(path, t_s + after / speed, at.x_m + after * nx, at.y_m + after * ny);
   const v1::TimedPoint& last = path->points(path->points_size() - 1);
   if (std::hypot(last.x_m() - sc.goal_x_m, last.y_m() - sc.goal_y_m) <
       sc.goal_tolerance_m + kPersonRadiusM + c->robot.model.radius_m) {
     return false;  // would stand on the goal for ever
   }
-  const double first_t = path->points(0).t_s();
-  const double sx = sc.start[0], sy = sc.start[1];
-  // Where the person is at t = 0 (held at the first point before it).
+  // Where the person is at t = 0 (held at the first point before it): away from the start.
   double px = x0, py = y0;
-  if (first_t < 0) {
-    const double f = std::min(1.0, -first_t / (t_s - first_t));
-    px = x0 + f * (at.x_m - x0);
-    py = y0 + f * (at.y_m - y0);
+  for (int i = 0; i + 1 < path->points_size(); ++i) {
+    const v1::TimedPoint &a = path->points(i), &b = path->points(i + 1);
+    if (a.t_s() <= 0 && b.t_s() > 0) {
+      const double f = -a.t_s() / (b.t_s() - a.t_s());
+      px = a.x_m() + f * (b.x_m() - a.x_m());
+      py = a.y_m() + f * (b.y_m() - a.y_m());
+    } else if (b.t_s() <= 0) {
+      px = b.x_m();
+      py = b.y_m();
+    }
   }
-  return std::hypot(px - sx, py - sy) >= kKeepAwayFromStartM;
+  return std::hypot(px - sc.start[0], py - sc.start[1]) >= kKeepAwayFromStartM;
 }
 
 bool Route(v1::Planner::Stub* stub, Context* c, const Scenario& sc, uint64_t seed,
