@@ -119,6 +119,35 @@ void Count(const v1::PlanRequest& req, const v1::PlanResponse& resp, double dead
   if (!rec->warm_start.empty()) ++report->warm_start_outcomes[rec->warm_start];
 }
 
+// Whether the current plan's remainder, driven from the robot's state, touches an obstacle as
+// the robot now sees it (request clock: 0 = t_s), sampled every 10 ms: a failed replan keeps the
+// plan only when it does not.
+bool RemainderCollides(const Loop& loop, double t_s) {
+  constexpr int kEvery = 10;  // fine steps between samples
+  std::vector<check::Obstacle> seen;
+  for (const v1::Obstacle& o :
+       SeenObstacles(loop.scenario, t_s, loop.scenario.replan_period_s, loop.prediction)) {
+    seen.push_back(CheckObstacleOf(o));
+  }
+  if (seen.empty()) return false;
+  const double clearance_m = loop.robot.model.radius_m + loop.scenario.safety_margin_m;
+  RobotState s = loop.state;
+  double u[2];
+  int fine = 0;
+  bool hit = false;
+  double since_s = 0.0;
+  for (double off = OffsetS(loop, t_s); !hit && ControlAt(loop.plan, off, u);
+       off += loop.robot.step_s, since_s += loop.robot.step_s) {
+    s = Advance(loop.robot, s, u, loop.robot.step_s, [&](double dt, const RobotState& p) {
+      if (hit || ++fine % kEvery != 0) return;
+      for (const check::Obstacle& o : seen) {
+        if (check::ObstacleDistanceM(o, since_s + dt, p.x_m, p.y_m) < clearance_m) hit = true;
+      }
+    });
+  }
+  return hit;
+}
+
 ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
   ReplanRecord rec;
   rec.time_s = t_s;
@@ -154,6 +183,11 @@ ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
   } else {
     ++report->replans_failed;
     ++report->failures[rec.result];
+    if (HasControlLeft(*loop, t_s) && RemainderCollides(*loop, t_s)) {
+      loop->has_plan = false;  // it would run into what the robot sees: brake instead
+      ++report->plans_dropped;
+      rec.result += ", plan dropped";
+    }
   }
   if (loop->has_plan) rec.plan = Rollout(loop->robot, loop->plan, OffsetS(*loop, t_s), loop->state);
   return rec;
@@ -290,6 +324,7 @@ Json DriveReportJson(const Scenario& scenario, const DriveOptions& options, cons
   j["replans"] = r.replans;
   j["replans_adopted"] = r.replans_adopted;
   j["replans_failed"] = r.replans_failed;
+  j["plans_dropped"] = r.plans_dropped;
   j["replans_within_deadline"] = r.replans_within_deadline;
   j["plan_switches"] = r.plan_switches;
   j["stopped_steps"] = r.stopped_steps;
