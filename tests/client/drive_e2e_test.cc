@@ -82,7 +82,7 @@ TEST_P(DriveE2eTest, ArrivesWithoutCollisionAndWritesAnAnimation) {
   EXPECT_EQ(Run("xmllint --noout " + svg.string()), 0);
   const std::string text = ReadAll(svg);
   const std::regex robot(
-      R"(<g id="robot"><animateTransform attributeName="transform" type="translate"[^>]*values="([^"]*)")");
+      R"re(<g id="robot"><animateTransform attributeName="transform" type="translate"[^>]*values="([^"]*)")re");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(text, m, robot));
   std::set<std::string> positions;
