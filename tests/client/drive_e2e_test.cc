@@ -27,7 +27,7 @@ std::string ReadAll(const std::filesystem::path& path) {
   return s.str();
 }
 
-int Run(const std::string& cmd) {
+int RunShell(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -67,7 +67,7 @@ TEST_P(DriveE2eTest, ArrivesWithoutCollisionAndWritesAnAnimation) {
       "%s/bin/lcplan drive %s --server %s --json --svg %s --map-dir %s/data/maps >%s 2>&1",
       LCPLAN_BINARY_DIR, scenario.string(), (*s)->address(), svg.string(), LCPLAN_SOURCE_DIR,
       out.string());
-  ASSERT_EQ(Run(cmd), 0) << ReadAll(out);
+  ASSERT_EQ(RunShell(cmd), 0) << ReadAll(out);
   const nlohmann::json j = nlohmann::json::parse(ReadAll(out));
   EXPECT_TRUE(j["arrived"].get<bool>()) << j.dump();
   EXPECT_EQ(j["collisions"].get<int>(), 0) << j.dump();
@@ -79,7 +79,7 @@ TEST_P(DriveE2eTest, ArrivesWithoutCollisionAndWritesAnAnimation) {
   // The animation: well-formed XML (xmllint), the robot and the walker animated, with values
   // that change over time, and a clock.
   ASSERT_TRUE(std::filesystem::exists(svg));
-  EXPECT_EQ(Run("xmllint --noout " + svg.string()), 0);
+  EXPECT_EQ(RunShell("xmllint --noout " + svg.string()), 0);
   const std::string text = ReadAll(svg);
   const std::regex robot(
       R"re(<g id="robot"><animateTransform attributeName="transform" type="translate"[^>]*values="([^"]*)")re");
