@@ -12,7 +12,7 @@ namespace lcplan::client::drive {
 namespace {
 
 constexpr double kMapWidthPx = 820.0;
-constexpr double kHeaderPx = 64.0;
+constexpr double kHeaderPx = 76.0;
 constexpr double kFrameS = 0.1;  // animation values every this many seconds
 constexpr const char* kPlanColor = "#2860dc";
 constexpr const char* kSwitchColor = "#e07000";
@@ -88,16 +88,22 @@ void Windowed(const Frame& f, double from_s, double to_s, const std::string& ope
   *out << open << (f.Animated() ? Window(f, from_s, to_s) : "") << body << close << "\n";
 }
 
-void MapPath(const check::Grid& g, std::ostringstream* out) {
+// The blocked cells in view (a cell more on each side), as one path of row runs.
+template <typename V>
+void MapPath(const check::Grid& g, const V& v, std::ostringstream* out) {
+  const int c0 = std::max(0, static_cast<int>((v.x0 - g.origin_x_m) / g.resolution_m) - 1);
+  const int c1 = std::min(g.width, static_cast<int>((v.x1 - g.origin_x_m) / g.resolution_m) + 2);
+  const int r0 = std::max(0, static_cast<int>((v.y0 - g.origin_y_m) / g.resolution_m) - 1);
+  const int r1 = std::min(g.height, static_cast<int>((v.y1 - g.origin_y_m) / g.resolution_m) + 2);
   *out << "<path fill=\"#3c3c3c\" d=\"";
-  for (int r = 0; r < g.height; ++r) {
-    for (int c = 0; c < g.width;) {
+  for (int r = r0; r < r1; ++r) {
+    for (int c = c0; c < c1;) {
       if (!g.blocked[static_cast<size_t>(r) * g.width + c]) {
         ++c;
         continue;
       }
       int e = c;
-      while (e < g.width && g.blocked[static_cast<size_t>(r) * g.width + e]) ++e;
+      while (e < c1 && g.blocked[static_cast<size_t>(r) * g.width + e]) ++e;
       const double x = g.origin_x_m + c * g.resolution_m, y = g.origin_y_m + r * g.resolution_m;
       *out << "M" << F(x) << " " << F(y) << "h" << F((e - c) * g.resolution_m) << "v"
            << F(g.resolution_m) << "h" << F(-(e - c) * g.resolution_m) << "z";
@@ -226,7 +232,7 @@ void RobotTrack(const DriveLog& log, const Frame& f, double radius_m, std::ostri
 }
 
 void Clock(const DriveLog& log, const Frame& f, std::ostringstream* out) {
-  const std::string open = "<text x=\"12\" y=\"52\" font-size=\"15\" font-family=\"DejaVu Sans\">";
+  const std::string open = "<text x=\"12\" y=\"66\" font-size=\"14\" font-family=\"DejaVu Sans\">";
   for (int k = 0; k <= f.Frames(); ++k) {
     const double t = k * kFrameS;
     const double to = k == f.Frames() ? 1e18 : t + kFrameS;
@@ -244,22 +250,59 @@ void Clock(const DriveLog& log, const Frame& f, std::ostringstream* out) {
   }
 }
 
-void Header(const Scenario& sc, const DriveReport& report, std::ostringstream* out) {
+void Header(const Scenario& sc, const DriveReport& report, double width_px,
+            std::ostringstream* out) {
   std::string result =
       report.arrived ? "arrived in " + F(report.time_to_goal_s, 1) + " s" : "did not arrive";
   result += ", collisions " + std::to_string(report.collisions) + ", plan switches " +
-            std::to_string(report.plan_switches) + " of " + std::to_string(report.replans) +
+            std::to_string(report.plan_switches) + " in " + std::to_string(report.replans) +
             " replans";
-  *out << "<text x=\"12\" y=\"22\" font-size=\"15\" font-weight=\"bold\" "
+  *out << "<rect width=\"" << F(width_px, 0) << "\" height=\"" << F(kHeaderPx, 0)
+       << "\" fill=\"white\"/>\n<text x=\"12\" y=\"22\" font-size=\"15\" font-weight=\"bold\" "
           "font-family=\"DejaVu Sans\">"
        << Escape(sc.name + ": " + sc.model + " on " + sc.map + ", prediction " +
-                 PredictionName(sc.prediction) + "; " + result)
-       << "</text>\n<text x=\"" << kMapWidthPx - 12
-       << "\" y=\"52\" font-size=\"13\" text-anchor=\"end\" font-family=\"DejaVu Sans\">"
+                 PredictionName(sc.prediction))
+       << "</text>\n<text x=\"12\" y=\"44\" font-size=\"14\" font-family=\"DejaVu Sans\">"
+       << Escape(result) << "</text>\n<text x=\"" << F(width_px - 12, 0)
+       << "\" y=\"44\" font-size=\"13\" text-anchor=\"end\" font-family=\"DejaVu Sans\">"
        << "<tspan fill=\"" << kPlanColor << "\">&#9473; plan</tspan> <tspan fill=\"" << kSwitchColor
        << "\">&#9473; new route</tspan> <tspan fill=\"" << kRobotColor
        << "\">&#9679; robot</tspan> <tspan fill=\"" << kObstacleColor
        << "\">&#9679; obstacle</tspan> <tspan fill=\"#1ea03c\">&#9675; goal</tspan></text>\n";
+}
+
+// The part of the world the run uses: start, goal, the driven path, every plan and every
+// obstacle's track, with a margin, at least kMinViewM across, within the map.
+struct View {
+  double x0, y0, x1, y1;
+  void Add(double x, double y) {
+    x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  }
+};
+
+View ViewOf(const check::Grid& g, const Scenario& sc, const DriveLog& log) {
+  constexpr double kMarginM = 3.0, kMinViewM = 16.0;
+  View v{sc.goal_x_m, sc.goal_y_m, sc.goal_x_m, sc.goal_y_m};
+  if (sc.start.size() >= 2) v.Add(sc.start[0], sc.start[1]);
+  for (const RobotState& s : log.states) v.Add(s.x_m, s.y_m);
+  for (const ReplanRecord& r : log.replans) {
+    for (const RobotState& s : r.plan) v.Add(s.x_m, s.y_m);
+  }
+  for (const WorldObstacle& w : sc.obstacles) {
+    double rx, ry;
+    Reference(w.obstacle, &rx, &ry);
+    for (double t = 0; t <= log.end_s + kFrameS; t += 1.0) {
+      const Offset o = ObstacleOffsetAt(w.obstacle, t);
+      v.Add(rx + o.dx_m, ry + o.dy_m);
+    }
+  }
+  const double cx = 0.5 * (v.x0 + v.x1), cy = 0.5 * (v.y0 + v.y1);
+  const double half_w = std::max(kMinViewM, v.x1 - v.x0 + 2 * kMarginM) / 2;
+  const double half_h = std::max(kMinViewM, v.y1 - v.y0 + 2 * kMarginM) / 2;
+  const double mx0 = g.origin_x_m, my0 = g.origin_y_m;
+  const double mx1 = mx0 + g.width * g.resolution_m, my1 = my0 + g.height * g.resolution_m;
+  return {std::max(mx0, cx - half_w), std::max(my0, cy - half_h), std::min(mx1, cx + half_w),
+          std::min(my1, cy + half_h)};
 }
 
 }  // namespace
@@ -267,27 +310,30 @@ void Header(const Scenario& sc, const DriveReport& report, std::ostringstream* o
 std::string DriveSvg(const check::Grid& grid, const Scenario& sc, const DriveLog& log,
                      const DriveReport& report, double radius_m, std::optional<double> still_at_s) {
   const Frame f{log.end_s, still_at_s};
-  const double w_m = grid.width * grid.resolution_m, h_m = grid.height * grid.resolution_m;
-  const double ppm = kMapWidthPx / w_m;
+  const View v = ViewOf(grid, sc, log);
+  const double w_m = v.x1 - v.x0, h_m = v.y1 - v.y0;
+  const double ppm = std::min(kMapWidthPx / w_m, kMapWidthPx / h_m);
+  const double width_px = std::max(kMapWidthPx * 0.75, w_m * ppm);
+  const double height_px = kHeaderPx + h_m * ppm;
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
          "width=\""
-      << F(kMapWidthPx, 0) << "\" height=\"" << F(kHeaderPx + h_m * ppm, 0) << "\" viewBox=\"0 0 "
-      << F(kMapWidthPx, 0) << " " << F(kHeaderPx + h_m * ppm, 0) << "\">\n"
+      << F(width_px, 0) << "\" height=\"" << F(height_px, 0) << "\" viewBox=\"0 0 "
+      << F(width_px, 0) << " " << F(height_px, 0) << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  Header(sc, report, &out);
-  Clock(log, f, &out);
-  out << "<g transform=\"translate(0," << F(kHeaderPx + h_m * ppm) << ") scale(" << F(ppm, 4) << ","
-      << F(-ppm, 4) << ") translate(" << F(-grid.origin_x_m) << "," << F(-grid.origin_y_m)
-      << ")\">\n";
-  MapPath(grid, &out);
+  out << "<g transform=\"translate(0," << F(height_px) << ") scale(" << F(ppm, 4) << ","
+      << F(-ppm, 4) << ") translate(" << F(-v.x0) << "," << F(-v.y0) << ")\">\n";
+  MapPath(grid, v, &out);
   out << "<circle cx=\"" << F(sc.goal_x_m) << "\" cy=\"" << F(sc.goal_y_m) << "\" r=\""
       << F(sc.goal_tolerance_m) << "\" fill=\"#1ea03c\" fill-opacity=\"0.25\" stroke=\"#1ea03c\" "
       << "stroke-width=\"0.08\"/>\n";
   Plans(log, f, &out);
   Obstacles(sc, f, &out);
   if (!log.states.empty()) RobotTrack(log, f, radius_m, &out);
-  out << "</g>\n</svg>\n";
+  out << "</g>\n";
+  Header(sc, report, width_px, &out);  // over the map's overflow at the top
+  Clock(log, f, &out);
+  out << "</svg>\n";
   return out.str();
 }
 
