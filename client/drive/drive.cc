@@ -26,7 +26,8 @@ struct Loop {
   RobotState state;
   v1::Trajectory plan;
   bool has_plan = false;
-  double plan_t0_s = 0.0;  // run time at which the current plan's t = 0 was
+  bool plan_exact = false;  // the current plan reaches the goal
+  double plan_t0_s = 0.0;   // run time at which the current plan's t = 0 was
 };
 
 double DeadlineMs(const Scenario& s) {
@@ -148,6 +149,19 @@ bool RemainderCollides(const Loop& loop, double t_s) {
   return hit;
 }
 
+// A server that ignores warm starts (no WarmStartReport although the request had one) gives no
+// stable answers, so the client keeps its plan itself, as switch_margin asks of the server: when
+// the plan's remainder is exact, touches nothing the robot sees now, and the new plan is not
+// cheaper by more than the margin.
+bool ClientKeeps(const Loop& loop, double t_s, const v1::PlanRequest& req,
+                 const v1::PlanResponse& resp) {
+  if (!req.has_warm_start() || resp.warm_start().outcome() != v1::WARM_START_NONE) return false;
+  if (!loop.plan_exact || !HasControlLeft(loop, t_s)) return false;
+  const double remainder_s = DurationS(loop.plan) - OffsetS(loop, t_s);
+  if (resp.statistics().cost_s() < remainder_s * (1.0 - loop.switch_margin)) return false;
+  return !RemainderCollides(loop, t_s);
+}
+
 ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
   ReplanRecord rec;
   rec.time_s = t_s;
@@ -172,6 +186,15 @@ ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
         resp.outcome() == v1::OUTCOME_APPROXIMATE_SOLUTION && !HasControlLeft(*loop, t_s) &&
         resp.trajectory().controls_size() > 0;
     rec.adopted = exact || approximate_instead_of_nothing;
+    if (exact && ClientKeeps(*loop, t_s, req, resp)) {
+      rec.adopted = false;
+      rec.result = "kept_by_client";
+      ++report->kept_by_client;
+      if (loop->has_plan) {
+        rec.plan = Rollout(loop->robot, loop->plan, OffsetS(*loop, t_s), loop->state);
+      }
+      return rec;
+    }
   }
   if (rec.adopted) {
     rec.switched = IsSwitch(*loop, t_s, resp);
@@ -179,6 +202,7 @@ ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
     ++report->replans_adopted;
     loop->plan = resp.trajectory();
     loop->has_plan = true;
+    loop->plan_exact = resp.outcome() == v1::OUTCOME_EXACT_SOLUTION;
     loop->plan_t0_s = t_s;
   } else {
     ++report->replans_failed;
@@ -253,6 +277,7 @@ bool Drive(v1::Planner::Stub* stub, const Scenario& scenario, const v1::ModelInf
             StateOf(scenario.start),
             v1::Trajectory(),
             false,
+            false,
             0.0};
   const double noise = options.noise.value_or(scenario.actuation_noise);
   std::mt19937_64 rng(options.noise_seed);
@@ -325,6 +350,7 @@ Json DriveReportJson(const Scenario& scenario, const DriveOptions& options, cons
   j["replans_adopted"] = r.replans_adopted;
   j["replans_failed"] = r.replans_failed;
   j["plans_dropped"] = r.plans_dropped;
+  j["kept_by_client"] = r.kept_by_client;
   j["replans_within_deadline"] = r.replans_within_deadline;
   j["plan_switches"] = r.plan_switches;
   j["stopped_steps"] = r.stopped_steps;
