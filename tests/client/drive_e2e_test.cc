@@ -32,8 +32,9 @@ int RunShell(const std::string& cmd) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-// A 7 m drive east along a Berlin street; a person crosses the robot's line at x = 33 m, a kiosk
-// stands beside it. Positions checked against the map's free cells.
+// A 7 m drive east along a Berlin street; a kiosk stands on the straight line (a robot that does
+// not see it runs into it) and a person crosses the line at x = 33 m. Positions checked against the
+// map's free cells.
 std::string ScenarioText(const std::string& model) {
   const std::string start =
       model == "second_order" ? "[29.0, 44.5, 0.0, 0.0, 0.0]" : "[29.0, 44.5, 0.0]";
@@ -44,7 +45,7 @@ std::string ScenarioText(const std::string& model) {
          "  - id: walker\n    disc: {x_m: 33.0, y_m: 46.5, radius_m: 0.3}\n"
          "    path: {points: [{t_s: 3.0, x_m: 33.0, y_m: 46.5}, {t_s: 7.0, x_m: 33.0, y_m: "
          "42.9}]}\n"
-         "  - id: kiosk\n    disc: {x_m: 31.0, y_m: 45.6, radius_m: 0.4}\n";
+         "  - id: kiosk\n    disc: {x_m: 31.5, y_m: 44.6, radius_m: 0.4}\n";
 }
 
 class DriveE2eTest : public ::testing::TestWithParam<std::string> {};
