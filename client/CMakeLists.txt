@@ -40,7 +40,7 @@ lcplan_target_defaults(lcplan_drive)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
                                            lcplan_image lcplan_mapfile lcplan_stats
-                                           lcplan_trajectory_check yaml-cpp
+                                           lcplan_trajectory_check yaml-cpp lcplan_jsonl
                                            nlohmann_json::nlohmann_json Threads::Threads)
 lcplan_target_defaults(lcplan_client)
 
@@ -58,8 +58,14 @@ target_include_directories(lcplan_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(
   lcplan_experiment PRIVATE
   LCPLAN_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/bench/experiments/plot_experiment.py")
-target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check
+target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_check lcplan_ompl_log
                                                lcplan_stats yaml-cpp nlohmann_json::nlohmann_json)
 lcplan_target_defaults(lcplan_experiment)
 
 lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_drive lcplan_experiment CLI11::CLI11)
+# The report's plot script goes next to the client, where an installed or containerised lcplan
+# finds it (report.h FindPlotScript).
+add_custom_command(TARGET lcplan POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E copy_if_different
+                           ${PROJECT_SOURCE_DIR}/bench/experiments/plot_experiment.py
+                           $<TARGET_FILE_DIR:lcplan>/plot_experiment.py)

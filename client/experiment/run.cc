@@ -25,6 +25,7 @@
 #include "client/plan_check.h"
 #include "client/requests.h"
 #include "google/protobuf/util/json_util.h"
+#include "lcplan/jsonl/json_line.h"
 #include "lcplan/v1/planner.grpc.pb.h"
 
 namespace lcplan::client::experiment {
@@ -142,6 +143,7 @@ v1::PlanRequest MakeRequest(const ExperimentConfig& config, const RunSpec& run, 
   r.set_model(run.robot);
   r.set_planner(run.planner);
   r.set_blossom(run.blossom);
+  for (const auto& [name, value] : run.params) (*r.mutable_planner_params())[name] = value;
   for (double v : p.start) r.mutable_start()->add_values(v);
   if (second_order) {
     r.mutable_start()->add_values(0.0);
@@ -191,6 +193,7 @@ Json ResultLine(const ExperimentConfig& config, const RunSpec& run, const v1::Pl
   j["problem"] = run.problem;
   j["planner"] = run.planner;
   j["blossom"] = run.blossom;
+  j["params"] = run.params;  // the planner parameters the run was asked for (defaults otherwise)
   j["seed"] = run.seed;
   j["budget_ms"] = config.budget_ms;
   j["lower_bound_s"] = p.lower_bound_s;
@@ -389,7 +392,7 @@ int RunExperiment(const RunFlags& flags) {
                     {"inflight", inflight},
                     {"elapsed_s", elapsed_s},
                     {"error", shared.error}};
-    std::cout << summary.dump() << "\n";
+    std::cout << jsonl::JsonLine(jsonl::Json(summary)) << "\n";
   } else {
     std::cout << progress.done() << " runs made, " << all.size() - pending.size()
               << " already done, " << results.size() << "/" << all.size() << " in " << flags.out_dir

@@ -60,6 +60,9 @@ struct DirtParams {
   // The share once an exact solution exists (refining it); negative: random_fraction throughout.
   double refine_random_fraction = -1.0;
   bool stop_at_first_solution = false;
+  // Nodes the tree may hold, 0 = no cap: at the cap solve() stops and returns its best solution
+  // (hit_node_cap() then says so). The memory bound of a plan (PlanQuery::max_tree_nodes).
+  std::uint64_t max_tree_nodes = 0;
 };
 
 class Dirt : public ompl::base::Planner {
@@ -82,6 +85,12 @@ class Dirt : public ompl::base::Planner {
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
   void SetImprovementCallback(ImprovementFn fn) { on_improvement_ = std::move(fn); }
+  // Edges to grow from the root, in order, before the first iteration (a warm start's valid
+  // prefix): each is propagated, checked with the edge validator (the chain stops at the first
+  // that fails) and added as a node; a node that reaches the goal becomes the incumbent (reported
+  // through the improvement callback at iteration 0), so branch and bound starts from its cost.
+  // Used by the next solve() that starts a tree.
+  void SetWarmStart(std::vector<Edge> edges) { warm_start_ = std::move(edges); }
   void SetEdgeValidator(EdgeValidFn fn) { edge_valid_ = std::move(fn); }
 
   const DirtParams& dirt_params() const { return params_; }
@@ -100,6 +109,8 @@ class Dirt : public ompl::base::Planner {
   bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
   std::uint64_t iterations() const { return iterations_; }
   std::size_t tree_size() const;
+  // True when the last solve() stopped because the tree held dirt_params().max_tree_nodes nodes.
+  bool hit_node_cap() const { return hit_node_cap_; }
   // Cost of the best exact solution, seconds; +inf when none.
   double best_cost_s() const;
 
@@ -128,7 +139,9 @@ class Dirt : public ompl::base::Planner {
   DirtParams params_;
   ImprovementFn on_improvement_;
   EdgeValidFn edge_valid_;
+  std::vector<Edge> warm_start_;
   std::uint64_t iterations_ = 0;
+  bool hit_node_cap_ = false;
 };
 
 }  // namespace lcplan::plan

@@ -19,6 +19,7 @@
 #include "core/plan/dirt.h"
 #include "core/plan/goal.h"
 #include "core/plan/planners.h"
+#include "core/plan/warm_start.h"
 #include "core/plan/world_checker.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/dynamics/ompl_space.h"
@@ -158,6 +159,11 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
         "dirt_ma); ",
         query.planner, " plans without time"));
   }
+  if (query.warm_start.has_value() && !entry->info.timed) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "warm_start: needs a DIRT planner (dirt_rand, dirt_lc, dirt_ma); ", query.planner,
+        " cannot be seeded"));
+  }
   if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
       return absl::FailedPreconditionError(
@@ -233,6 +239,11 @@ struct Run {
   Clock::time_point deadline;
   std::uint64_t max_iterations = 0;
   std::uint64_t iterations = 0;  // ptc evaluations that let planning go on
+  std::uint64_t max_tree_nodes = 0;
+  // OMPL's planners' tree size (sst, rrt, rrt_lc: 1 + goal tests, see Plan); empty for DIRT,
+  // which checks its cap where it adds nodes.
+  std::function<std::uint64_t()> tree_nodes;
+  bool hit_node_cap = false;
   bool cancelled = false;
   bool stop_at_first = false;
   std::optional<double> first_solution_s;
@@ -348,11 +359,42 @@ void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
       });
 }
 
+// The edges of a warm start's valid prefix, for Dirt::SetWarmStart.
+std::vector<Edge> WarmEdges(const Trajectory& prefix) {
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < prefix.controls.size(); ++i) {
+    edges.push_back({prefix.controls[i], prefix.steps[i]});
+  }
+  return edges;
+}
+
+// The switch-margin decision (ChooseAnswer) on the planner's answer in *result; a kept warm start
+// is checked like every answer (it passed the planners' stricter edge rule, so it always does).
+void KeepWarmStart(const PlanWorld& world, const PlanQuery& query, const WarmPrefix& warm,
+                   PlanResult* result, std::string* message) {
+  PlanResult chosen = *result;
+  ChooseAnswer(warm, query.goal, query.warm_start->switch_margin, &chosen);
+  if (chosen.warm_start.outcome == WarmOutcome::kKept) {
+    if (absl::Status s = ValidateTrajectory(world, chosen.trajectory, &query.goal); !s.ok()) {
+      result->warm_start = chosen.warm_start;
+      result->warm_start.outcome = WarmOutcome::kReplacedInvalid;
+      result->warm_start.reason = absl::StrCat("invalid: ", s.message());
+      return;
+    }
+    *message = absl::StrCat(*message, "; warm start ", chosen.warm_start.reason);
+  }
+  *result = std::move(chosen);
+}
+
 // Stops at the cap, the deadline, a cancel, or the first solution when asked to; counts the
 // iterations that go on.
 ob::PlannerTerminationCondition Termination(Run* run, const CancelledFn& cancelled) {
   return ob::PlannerTerminationCondition([run, &cancelled] {
     if (run->max_iterations != 0 && run->iterations >= run->max_iterations) return true;
+    if (run->max_tree_nodes != 0 && run->tree_nodes && run->tree_nodes() >= run->max_tree_nodes) {
+      run->hit_node_cap = true;
+      return true;
+    }
     if (Clock::now() >= run->deadline) return true;
     if (cancelled && cancelled()) {
       run->cancelled = true;
@@ -400,6 +442,7 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
                                  std::chrono::duration<double, std::milli>(query.budget_ms));
   run.max_iterations = query.max_iterations;
   run.stop_at_first = query.stop_at_first_solution;
+  run.max_tree_nodes = query.max_tree_nodes;
 
   PlanResult result;
   result.trajectory.step_s = robot.step_s();
@@ -441,12 +484,21 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
         checker.radius_m(), query.start.x, query.start.y));
   }
   auto goal = std::make_shared<SpecGoal>(si, robot, query.goal, cost_to_go);
-  if (dirt == nullptr) goal->SetObserver([&run] { run.MarkFirstSolution(); });
+  if (dirt == nullptr) {
+    goal->SetObserver([&run] { run.MarkFirstSolution(); });
+    // Each node OMPL's RRT and SST add is goal-tested once, before the next ptc evaluation.
+    run.tree_nodes = [g = goal.get()] { return 1 + g->tests(); };
+  }
   const ob::ProblemDefinitionPtr pdef = MakeProblem(si, robot, query.start, goal);
   Improvements improvements;
   improvements.trace = &result.stats.cost_trace;
   if (dirt != nullptr) {
     AttachDirt(dirt, world, checker, query.goal, &run, on_improvement, &improvements);
+  }
+  std::optional<WarmPrefix> warm;
+  if (dirt != nullptr && query.warm_start.has_value()) {
+    warm = ValidWarmPrefix(world, checker, query.start, query.goal, *query.warm_start);
+    dirt->SetWarmStart(WarmEdges(warm->trajectory));
   }
   (*planner)->setProblemDefinition(pdef);
   (*planner)->setup();
@@ -463,6 +515,10 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   // nodes, see plan.h), so 1 + tests counts their tree without the cost of getPlannerData.
   result.stats.tree_size = dirt != nullptr ? dirt->tree_size() : 1 + goal->tests();
   message = absl::StrCat("planner status: ", status.asString());
+  if (run.hit_node_cap || (dirt != nullptr && dirt->hit_node_cap())) {
+    absl::StrAppend(&message, "; stopped early: the tree reached its cap of ", query.max_tree_nodes,
+                    " nodes (max_tree_nodes, the plan's memory bound)");
+  }
   Outcome outcome = TakeSolution(world, *pdef, query.goal, improvements.checked, &result, &message);
   if (!result.trajectory.empty()) {
     const dynamics::State& end = result.trajectory.states.back();
@@ -477,7 +533,9 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
     }
   }
   if (run.cancelled) outcome = Outcome::kCancelled;
-  return finish(outcome, std::move(message));
+  result.outcome = outcome;
+  if (warm.has_value()) KeepWarmStart(world, query, *warm, &result, &message);
+  return finish(result.outcome, std::move(message));
 }
 
 absl::Status ValidateTrajectory(const PlanWorld& world, const Trajectory& t, const GoalSpec* goal) {

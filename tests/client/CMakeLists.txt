@@ -12,9 +12,13 @@ if(TARGET lcplan-server)
 endif()
 # The request's world on the client side: obstacle files, the occupancy patch, the conversion for
 # --check; and the independent checker's space-time checks against a brute force.
-lcplan_test(client_scene_test SOURCES scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
+lcplan_test(client_scene_test SOURCES client_scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
 lcplan_test(obstacle_check_test SOURCES obstacle_check_test.cc DEPS lcplan_trajectory_check LABELS client
             TIMEOUT 120)
+# Hardening (issue 33): robot names in report paths, ROS `image:` files, the plot script's place.
+lcplan_test(client_files_hardening_test SOURCES files_hardening_test.cc
+            DEPS lcplan_experiment lcplan_mapfile TIMEOUT 60)
+add_dependencies(client_files_hardening_test lcplan)
 # `lcplan drive`: its pieces without a server, and the closed loop against a loopback server.
 lcplan_test(drive_test SOURCES drive_test.cc DEPS lcplan_drive TIMEOUT 60)
 lcplan_test(drive_e2e_test SOURCES drive_e2e_test.cc DEPS lcplan_loopback_server lcplan_client
