@@ -19,3 +19,8 @@ lcplan_test(obstacle_check_test SOURCES obstacle_check_test.cc DEPS lcplan_traje
 lcplan_test(client_files_hardening_test SOURCES files_hardening_test.cc
             DEPS lcplan_experiment lcplan_mapfile TIMEOUT 60)
 add_dependencies(client_files_hardening_test lcplan)
+# `lcplan drive`: its pieces without a server, and the closed loop against a loopback server.
+lcplan_test(drive_test SOURCES drive_test.cc DEPS lcplan_drive TIMEOUT 60)
+lcplan_test(drive_e2e_test SOURCES drive_e2e_test.cc DEPS lcplan_loopback_server lcplan_client
+            TIMEOUT 240)
+add_dependencies(drive_e2e_test lcplan)
