@@ -43,6 +43,8 @@ TEST_PACKAGES=(openssl prometheus)
 # `lcplan experiment report`'s figures (/usr/bin/python3 with matplotlib) and the check that
 # ompl_benchmark_statistics reads the experiment's OMPL benchmark log.
 TEST_PACKAGES+=(python3-matplotlib ompl-demos)
+# xmllint: the drive test checks that `lcplan drive --svg` writes well-formed XML.
+TEST_PACKAGES+=(libxml2-utils)
 node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"
 if ! command -v npm >/dev/null || [ "$node_major" -lt 18 ]; then TEST_PACKAGES+=(nodejs npm); fi
 if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
