@@ -6,6 +6,7 @@
 #include <random>
 
 #include "lcplan/learn/controller.h"
+#include "lcplan/learn/features.h"
 #include "lcplan/train/datagen.h"
 
 namespace lcplan::train {
@@ -138,6 +139,10 @@ v1::ControllerModel ModelFor(Mlp& mlp, const dynamics::Robot& robot) {
   for (int k = 0; k < 20; ++k) mlp.Forward(RandomMatrix(mlp.inputs(), 32, 100 + k) * 0.8, true);
   v1::ControllerModel m;
   *m.mutable_robot() = learn::RobotToProto(robot);
+  // The loader checks the feature layout's names (lcplan/learn/features.h).
+  for (std::string_view name : learn::FeatureNames(robot.system())) {
+    m.add_input_names(std::string(name));
+  }
   const int in = mlp.inputs();
   for (int k = 0; k < in; ++k) {
     m.add_input_min(-1.0);
