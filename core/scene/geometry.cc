@@ -37,7 +37,8 @@ double SegmentDistance(Point p, Point a, Point b) {
   const double len2 = dx * dx + dy * dy;
   double s = 0.0;
   if (len2 > 0.0) s = std::clamp(((p.x_m - a.x_m) * dx + (p.y_m - a.y_m) * dy) / len2, 0.0, 1.0);
-  return std::hypot(p.x_m - (a.x_m + s * dx), p.y_m - (a.y_m + s * dy));
+  const double ex = p.x_m - (a.x_m + s * dx), ey = p.y_m - (a.y_m + s * dy);
+  return std::sqrt(ex * ex + ey * ey);
 }
 
 bool InsidePolygon(std::span<const Point> polygon, Point p) {

@@ -74,8 +74,11 @@ struct Scene::Body {
   double Distance(double x_m, double y_m, double t_s) const {
     const Point d = Offset(t_s);
     const Point p{x_m - d.x_m, y_m - d.y_m};
-    if (shape == ShapeKind::kDisc)
-      return std::hypot(p.x_m - centre.x_m, p.y_m - centre.y_m) - radius_m;
+    if (shape == ShapeKind::kDisc) {
+      // sqrt, not hypot: this runs for every candidate of every planner step.
+      const double dx = p.x_m - centre.x_m, dy = p.y_m - centre.y_m;
+      return std::sqrt(dx * dx + dy * dy) - radius_m;
+    }
     return PolygonDistance(vertices, p);
   }
 
@@ -167,8 +170,8 @@ struct Scene::Patch {
       for (int c = c0; c <= c0 + 1; ++c) {
         if (c < 0 || r < 0 || c >= w || r >= h) continue;
         const double cx = x0_m + (c + 0.5) * res_m, cy = y0_m + (r + 0.5) * res_m;
-        best = std::max(
-            best, dist_m[static_cast<std::size_t>(r) * w + c] - std::hypot(x_m - cx, y_m - cy));
+        best = std::max(best, dist_m[static_cast<std::size_t>(r) * w + c] -
+                                  std::sqrt((x_m - cx) * (x_m - cx) + (y_m - cy) * (y_m - cy)));
       }
     }
     return std::min(best - res_m * std::sqrt(0.5), cap_m);
