@@ -389,14 +389,14 @@ void WarmStartToProto(const plan::WarmStartReport& report, const dynamics::Robot
 
 absl::Status WarmStartFromRequest(const v1::PlanRequest& request, const plan::PlanWorld& world,
                                   plan::PlanQuery* query) {
-  if (!std::isfinite(request.switch_margin()) || request.switch_margin() < 0.0 ||
-      request.switch_margin() >= 1.0) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("switch_margin: %g is outside [0, 1)", request.switch_margin()));
-  }
-  if (!request.has_warm_start()) {
+  if (!request.has_warm_start()) {  // with one, plan::WarmStartFrom checks both
     if (request.warm_start_offset_s() != 0.0) {
       return absl::InvalidArgumentError("warm_start_offset_s: set without a warm_start");
+    }
+    if (!std::isfinite(request.switch_margin()) || request.switch_margin() < 0.0 ||
+        request.switch_margin() >= 1.0) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("switch_margin: %g is outside [0, 1)", request.switch_margin()));
     }
     return absl::OkStatus();
   }

@@ -14,3 +14,4 @@ lcplan_executable(lcplan-bench-obstacles
   SOURCES obstacles_bench.cc
   DEPS lcplan_plan lcplan_bundle lcplan_learn lcplan_scene lcplan_stats lcplan_jsonl CLI11::CLI11
        absl::strings)
+target_include_directories(lcplan-bench-obstacles PRIVATE ${PROJECT_SOURCE_DIR})

@@ -36,6 +36,7 @@
 #include "lcplan/plan/scenarios.h"
 #include "lcplan/scene/scene.h"
 #include "lcplan/stats/quantile.h"
+#include "tests/support/scene_clearance.h"
 
 namespace lcplan::plan {
 namespace {
@@ -234,28 +235,6 @@ int SpeedPart(const Args& a) {
   return 0;
 }
 
-// The smallest clearance of the robot's centre along `t` against the scene, interpolated between
-// step states at 1/50 of a step (brute force: every obstacle, no index).
-double SmallestSceneClearanceM(const PlanWorld& world, const Trajectory& t) {
-  double best = INFINITY;
-  long before = 0;
-  for (std::size_t i = 0; i < t.controls.size(); ++i) {
-    std::vector<dynamics::State> s;
-    world.robot.Propagate(t.states[i], t.controls[i], t.steps[i], &s);
-    for (std::size_t k = 0; k + 1 < s.size(); ++k) {
-      for (int f = 0; f <= 50; ++f) {
-        const double u = f / 50.0;
-        best =
-            std::min(best, world.scene->ClearanceM(s[k].x + u * (s[k + 1].x - s[k].x),
-                                                   s[k].y + u * (s[k + 1].y - s[k].y),
-                                                   (before + static_cast<long>(k) + u) * t.step_s));
-      }
-    }
-    before += t.steps[i];
-  }
-  return best;
-}
-
 struct Tally {
   int problems = 0, solvable = 0, ma_solved = 0, rejected = 0;
   std::vector<double> log_ratio;  // dirt_ma / dirt_rand, both solved
@@ -284,7 +263,7 @@ void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& 
   tally->solvable += any ? 1 : 0;
   for (const auto& [planner, r] : result) {
     const bool exact = r.outcome == Outcome::kExactSolution;
-    const double clearance = exact ? SmallestSceneClearanceM(w, r.trajectory) : INFINITY;
+    const double clearance = exact ? testing::SmallestSceneClearanceM(w, r.trajectory) : INFINITY;
     const bool rejected = exact && clearance < w.scene->robot().radius_m - 2e-3;
     tally->rejected += rejected ? 1 : 0;
     if (planner == "dirt_ma" && exact) ++tally->ma_solved;

@@ -156,8 +156,7 @@ bool VectorFields::LineOfSight(double ax_m, double ay_m, double bx_m, double by_
   return c == ec && row == er;
 }
 
-absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
-    double goal_x_m, double goal_y_m) const {
+absl::Status VectorFields::CheckGoal(double goal_x_m, double goal_y_m) const {
   int c = 0, r = 0;
   if (!map_->WorldToCell(goal_x_m, goal_y_m, &c, &r)) {
     return absl::InvalidArgumentError(
@@ -168,6 +167,12 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
         absl::StrCat("goal (", goal_x_m, ", ", goal_y_m, ") has clearance ",
                      field_->clearance_m(c, r), " m, below the robot radius ", radius_m(), " m"));
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
+    double goal_x_m, double goal_y_m) const {
+  if (absl::Status s = CheckGoal(goal_x_m, goal_y_m); !s.ok()) return s;
   const std::pair<double, double> key{goal_x_m, goal_y_m};
   {
     std::lock_guard lock(cache_mu_);
@@ -191,8 +196,7 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
 absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
     double goal_x_m, double goal_y_m, PointBlockedFn blocked) const {
   if (!blocked) return ForGoal(goal_x_m, goal_y_m);
-  absl::StatusOr<std::shared_ptr<const AttractiveField>> plain = ForGoal(goal_x_m, goal_y_m);
-  if (!plain.ok()) return plain.status();
+  if (absl::Status s = CheckGoal(goal_x_m, goal_y_m); !s.ok()) return s;
   return Compute(goal_x_m, goal_y_m, std::move(blocked));
 }
 

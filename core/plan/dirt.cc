@@ -454,10 +454,9 @@ class Search {
     Node* n = m_.root;
     bool improved = false;
     for (const Edge& e : edges) {
-      Candidate c{e, robot_.Propagate(n->x, e.control, e.steps), 0.0};
-      c.h = m_.goal->HeuristicS(c.end);
-      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
+      robot_.Propagate(n->x, e.control, e.steps, &m_.traj);
       if (!edge_valid_(m_.traj, n->total_steps)) break;
+      const Candidate c{e, m_.traj.back(), m_.goal->HeuristicS(m_.traj.back())};
       const long total_steps = n->total_steps + c.edge.steps;
       double r = DistanceE(c.end, n->x);
       m_.nbrs.clear();

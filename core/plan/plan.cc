@@ -257,13 +257,6 @@ struct Run {
   }
 };
 
-// "request obstacle 3 ('car')" or "the occupancy patch", for messages.
-std::string ContactText(const scene::Contact& c) {
-  if (c.obstacle < 0) return "the occupancy patch";
-  return c.id.empty() ? absl::StrCat("request obstacle ", c.obstacle)
-                      : absl::StrCat("request obstacle ", c.obstacle, " ('", c.id, "')");
-}
-
 // The outcome the request's scene decides before planning, if any: a start that touches an
 // obstacle at t = 0, a goal that a static obstacle or the patch covers.
 std::optional<Outcome> SceneEndpointOutcome(const scene::Scene& scene, const PlanQuery& query,
@@ -272,12 +265,12 @@ std::optional<Outcome> SceneEndpointOutcome(const scene::Scene& scene, const Pla
   const double r = scene.robot().radius_m;
   if (!(scene.ClearanceM(query.start.x, query.start.y, 0.0, &contact) >= r)) {
     *message = absl::StrFormat("start is %.3f m from %s at t = 0 (radius %.3f m)",
-                               contact.clearance_m, ContactText(contact), r);
+                               contact.clearance_m, scene::ContactName(contact), r);
     return Outcome::kStartInvalid;
   }
   if (!(scene.StaticClearanceM(query.goal.x_m, query.goal.y_m, &contact) >= r)) {
     *message = absl::StrFormat("goal is %.3f m from %s (radius %.3f m)", contact.clearance_m,
-                               ContactText(contact), r);
+                               scene::ContactName(contact), r);
     return Outcome::kGoalInvalid;
   }
   return std::nullopt;

@@ -62,11 +62,7 @@ std::string WhyStepFails(const WorldChecker& checker, const dynamics::Robot& rob
   if (checker.scene() == nullptr) return absl::StrFormat("is invalid at %.1f s", t_s);
   scene::Contact c;
   checker.scene()->ClearanceM(b.x, b.y, t_s, &c);
-  const std::string what =
-      c.obstacle < 0 ? std::string("the occupancy patch")
-                     : absl::StrFormat("request obstacle %d%s", c.obstacle,
-                                       c.id.empty() ? "" : absl::StrFormat(" ('%s')", c.id));
-  return absl::StrFormat("comes too close to %s at %.1f s", what, t_s);
+  return absl::StrFormat("comes too close to %s at %.1f s", scene::ContactName(c), t_s);
 }
 
 }  // namespace

@@ -288,6 +288,13 @@ Scene::Body MakeBody(int index, const ObstacleSpec& o, const Box& map, double re
 
 }  // namespace
 
+std::string ContactName(const Contact& contact) {
+  if (contact.obstacle < 0) return "the occupancy patch";
+  return contact.id.empty()
+             ? absl::StrCat("request obstacle ", contact.obstacle)
+             : absl::StrCat("request obstacle ", contact.obstacle, " ('", contact.id, "')");
+}
+
 Scene::Scene(RobotDisc robot, double safety_margin_m)
     : robot_(robot), safety_margin_m_(safety_margin_m) {}
 Scene::~Scene() = default;

@@ -15,12 +15,14 @@
 #include "absl/strings/str_join.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/scene/scene.h"
+#include "tests/support/scene_clearance.h"
 #include "tests/support/test_worlds.h"
 
 namespace lcplan::plan {
 namespace {
 
 using testing::MapOf;
+using testing::SmallestSceneClearanceM;
 using testing::WorldFor;
 
 scene::ObstacleSpec Disc(double x, double y, double r) {
@@ -57,28 +59,6 @@ PlanResult PlanIt(const PlanWorld& world, const PlanQuery& q) {
   return Plan(world, *valid, nullptr, nullptr);
 }
 
-// The smallest clearance (scene::Scene::ClearanceM, every obstacle, no index) of the robot's centre
-// along `t`, interpolated linearly between consecutive step states at 1/50 of a step. The chord
-// of a step leaves the robot's arc by at most (0.07 m)^2 * 2.3 rad/m / 8 < 2 mm.
-double SmallestClearanceM(const PlanWorld& world, const Trajectory& t) {
-  double best = INFINITY;
-  long steps_before = 0;
-  for (std::size_t i = 0; i < t.controls.size(); ++i) {
-    std::vector<dynamics::State> s;
-    world.robot.Propagate(t.states[i], t.controls[i], t.steps[i], &s);
-    for (std::size_t k = 0; k + 1 < s.size(); ++k) {
-      for (int f = 0; f <= 50; ++f) {
-        const double a = f / 50.0;
-        const double x = s[k].x + a * (s[k + 1].x - s[k].x), y = s[k].y + a * (s[k + 1].y - s[k].y);
-        const double time_s = (steps_before + static_cast<long>(k) + a) * t.step_s;
-        best = std::min(best, world.scene->ClearanceM(x, y, time_s));
-      }
-    }
-    steps_before += t.steps[i];
-  }
-  return best;
-}
-
 class Obstacles : public ::testing::TestWithParam<const char*> {};
 
 // A corridor 40 m long and 3 m wide (free y in [1, 4]); a group of people (a 0.6 m disc) walks
@@ -107,7 +87,7 @@ TEST_P(Obstacles, PassesPeopleWalkingTowardsItInACorridor) {
                                  with.stats.cost_s, " s vs ", without.stats.cost_s, " s"));
     if (with.outcome != Outcome::kExactSolution) continue;
     ++solved;
-    EXPECT_GE(SmallestClearanceM(world, with.trajectory), world.scene->robot().radius_m - 2e-3)
+    EXPECT_GE(SmallestSceneClearanceM(world, with.trajectory), world.scene->robot().radius_m - 2e-3)
         << notes.back();
     if (without.outcome == Outcome::kExactSolution && with.stats.cost_s > without.stats.cost_s) {
       ++slower;
@@ -150,7 +130,7 @@ TEST_P(Obstacles, GoesAroundAStreetThatARequestObstacleCloses) {
         continue;
       }
       ++solved;
-      EXPECT_GE(SmallestClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
+      EXPECT_GE(SmallestSceneClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
       const auto lowest = std::min_element(
           r.trajectory.states.begin(), r.trajectory.states.end(),
           [](const dynamics::State& a, const dynamics::State& b) { return a.y < b.y; });
@@ -182,11 +162,6 @@ TEST_P(Obstacles, AnEmptySceneLeavesAnswersUnchangedBitForBit) {
   PlanWorld with_empty = world;
   ASSERT_TRUE(SetScene(&with_empty, scene::SceneSpec{}, {}).ok());
   EXPECT_EQ(with_empty.scene, nullptr);
-  // A scene whose only obstacle is far from everything the plan touches: the same tree.
-  PlanWorld with_far = world;
-  scene::SceneSpec far;
-  far.obstacles = {Disc(29.5, 0.5, 0.1)};
-  ASSERT_TRUE(SetScene(&with_far, far, {}).ok());
   const PlanQuery q = Query("dirt_ma", 3, 10, 27, 10, 3, 4000);
   const PlanResult a = PlanIt(world, q), b = PlanIt(with_empty, q);
   ASSERT_EQ(a.outcome, Outcome::kExactSolution);
@@ -239,7 +214,7 @@ TEST_P(Obstacles, OmplPlannersSeeStaticObstacles) {
     const PlanResult r = PlanIt(world, q);
     if (r.outcome != Outcome::kExactSolution) continue;
     ++solved;
-    EXPECT_GE(SmallestClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
+    EXPECT_GE(SmallestSceneClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
   }
   EXPECT_GE(solved, 1);
 }

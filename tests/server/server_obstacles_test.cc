@@ -17,6 +17,7 @@
 #include "server/convert.h"
 #include "tests/support/check_trajectory.h"
 #include "tests/support/loopback_server.h"
+#include "tests/support/scene_clearance.h"
 
 namespace lcplan::server {
 namespace {
@@ -159,28 +160,11 @@ plan::PlanWorld RequestWorld(const LoopbackServer& server, const v1::PlanRequest
   return world;
 }
 
-// The smallest clearance from the scene of the wire trajectory, interpolated between its step
-// states at 1/50 of a step.
+// The brute-force scene clearance (tests/support/scene_clearance.h) of a wire trajectory.
 double SmallestClearanceM(const plan::PlanWorld& world, const v1::Trajectory& wire) {
   absl::StatusOr<plan::Trajectory> t = TrajectoryFromProto(wire, world.robot, "trajectory");
   EXPECT_TRUE(t.ok()) << t.status();
-  double best = INFINITY;
-  long before = 0;
-  for (std::size_t i = 0; i < t->controls.size(); ++i) {
-    std::vector<dynamics::State> s;
-    world.robot.Propagate(t->states[i], t->controls[i], t->steps[i], &s);
-    for (std::size_t k = 0; k + 1 < s.size(); ++k) {
-      for (int f = 0; f <= 50; ++f) {
-        const double u = f / 50.0;
-        best = std::min(best,
-                        world.scene->ClearanceM(s[k].x + u * (s[k + 1].x - s[k].x),
-                                                s[k].y + u * (s[k + 1].y - s[k].y),
-                                                (before + static_cast<long>(k) + u) * t->step_s));
-      }
-    }
-    before += t->steps[i];
-  }
-  return best;
+  return t.ok() ? lcplan::testing::SmallestSceneClearanceM(world, *t) : -INFINITY;
 }
 
 // People crossing the straight line from start to goal, each there when a robot at half its top

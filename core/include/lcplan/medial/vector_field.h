@@ -181,6 +181,8 @@ class VectorFields {
 
  private:
   friend class AttractiveField;
+  // ForGoal's errors: the goal outside the map or its cell's clearance below radius_m.
+  absl::Status CheckGoal(double goal_x_m, double goal_y_m) const;
   std::shared_ptr<const AttractiveField> Compute(double gx, double gy,
                                                  PointBlockedFn blocked) const;
   // Calls fn(node id, squared distance m^2) for the nodes within radius_m (defined in the .cc).

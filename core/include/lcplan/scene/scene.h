@@ -126,6 +126,10 @@ struct Contact {
   double clearance_m = 0.0;  // distance from the robot's centre to it, less the margin
 };
 
+// "request obstacle 3 ('car')", "request obstacle 3" without an id, or "the occupancy patch":
+// how messages name a contact.
+std::string ContactName(const Contact& contact);
+
 class Scene {
  public:
   // Checks `spec` and builds its index. INVALID_ARGUMENT naming the first offending field as the
