@@ -215,6 +215,9 @@ scene::OccupancySpec OccupancyFromProto(const v1::OccupancyGrid& g) {
 absl::StatusOr<scene::SceneSpec> SceneSpecFromRequest(const v1::PlanRequest& request) {
   scene::SceneSpec spec;
   spec.safety_margin_m = request.safety_margin_m();
+  if (request.start().values_size() >= 2) {
+    spec.start = scene::Point{request.start().values(0), request.start().values(1)};
+  }
   for (int i = 0; i < request.obstacles_size(); ++i) {
     absl::StatusOr<scene::ObstacleSpec> o = ObstacleFromProto(request.obstacles(i), i);
     if (!o.ok()) return o.status();

@@ -75,8 +75,9 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
                                                  const RequestDefaults& defaults = {});
 
 // The request's obstacles, safety_margin_m and occupancy as a scene spec (empty when it has
-// none of them). INVALID_ARGUMENT naming the field for what only the wire format can get wrong
-// (an obstacle without a shape); every other check is Scene::Create's (plan::SetScene).
+// none of them), with the start's position (SceneSpec::start: a start inside an obstacle's
+// margin lowers that margin). INVALID_ARGUMENT naming the field for what only the wire format can
+// get wrong (an obstacle without a shape); every other check is Scene::Create's (plan::SetScene).
 absl::StatusOr<scene::SceneSpec> SceneSpecFromRequest(const v1::PlanRequest& request);
 
 // The request's sample_period_s checked against the robot and `limits`: 0 is off; otherwise it

@@ -49,7 +49,7 @@ for m in $maps; do ln -s "$(realpath "$build_dir/maps/$m.lcmap")" "$work/maps/";
 port=$((30000 + (RANDOM % 3000) * 10))
 server="127.0.0.1:$port"
 "$bin/lcplan-server" --listen "$server" --metrics-listen "" --models "$work/models" \
-  --maps "$work/maps" --max-inflight 1 --no-request-log > "$work/server.log" 2>&1 &
+  --maps "$work/maps" --allow-artifact-links-outside --max-inflight 1 --no-request-log > "$work/server.log" 2>&1 &
 server_pid=$!
 "$bin/lcplan" health --server "$server" --wait-ms 60000 > /dev/null
 cd "$root"

@@ -20,6 +20,7 @@ using Clock = std::chrono::steady_clock;
 struct Loop {
   const Scenario& scenario;
   const Robot& robot;
+  const check::Grid& grid;
   Prediction prediction;
   double switch_margin;
   v1::Planner::Stub* stub;
@@ -120,46 +121,59 @@ void Count(const v1::PlanRequest& req, const v1::PlanResponse& resp, double dead
   if (!rec->warm_start.empty()) ++report->warm_start_outcomes[rec->warm_start];
 }
 
-// Whether the current plan's remainder, driven from the robot's state, touches an obstacle as
-// the robot now sees it (request clock: 0 = t_s), sampled every 10 ms: a failed replan keeps the
-// plan only when it does not.
-bool RemainderCollides(const Loop& loop, double t_s) {
-  constexpr int kEvery = 10;  // fine steps between samples
+// Whether driving `plan` from offset_s on, from the robot's state, and then braking to rest
+// could touch an obstacle as the robot now sees it (request clock: 0 = t_s) or the map, sampled
+// every 10 ms. The braking tail matters: a plan that ends moving (an approximate solution, or a
+// remainder) is safe only if the robot can still stop after it. Obstacles are kept at the
+// footprint plus half the safety margin (the planner keeps the whole margin; the half absorbs
+// the client's own integration), the map at the footprint.
+bool PlanThenBrakeCollides(const Loop& loop, double t_s, const v1::Trajectory& plan,
+                           double offset_s) {
+  constexpr int kEvery = 10;           // fine steps between samples
+  constexpr double kMaxBrakeS = 20.0;  // a robot that has not stopped by then never will
+  constexpr double kStoppedMps = 1e-3;
+  constexpr double kMapCapExtraM = 1.0;  // clearance cap beyond the footprint
   std::vector<check::Obstacle> seen;
   for (const v1::Obstacle& o :
        SeenObstacles(loop.scenario, t_s, loop.scenario.replan_period_s, loop.prediction)) {
     seen.push_back(CheckObstacleOf(o));
   }
-  if (seen.empty()) return false;
-  const double clearance_m = loop.robot.model.radius_m + loop.scenario.safety_margin_m;
-  RobotState s = loop.state;
-  double u[2];
-  int fine = 0;
+  const double radius_m = loop.robot.model.radius_m;
+  const double obstacle_clearance_m = radius_m + 0.5 * loop.scenario.safety_margin_m;
   bool hit = false;
   double since_s = 0.0;
-  for (double off = OffsetS(loop, t_s); !hit && ControlAt(loop.plan, off, u);
-       off += loop.robot.step_s, since_s += loop.robot.step_s) {
-    s = Advance(loop.robot, s, u, loop.robot.step_s, [&](double dt, const RobotState& p) {
-      if (hit || ++fine % kEvery != 0) return;
-      for (const check::Obstacle& o : seen) {
-        if (check::ObstacleDistanceM(o, since_s + dt, p.x_m, p.y_m) < clearance_m) hit = true;
+  int fine = 0;
+  const auto sample = [&](double dt, const RobotState& p) {
+    if (hit || ++fine % kEvery != 0) return;
+    if (check::ExactClearanceM(loop.grid, p.x_m, p.y_m, radius_m + kMapCapExtraM) < radius_m) {
+      hit = true;
+      return;
+    }
+    for (const check::Obstacle& o : seen) {
+      if (check::ObstacleDistanceM(o, since_s + dt, p.x_m, p.y_m) < obstacle_clearance_m) {
+        hit = true;
+        return;
       }
-    });
+    }
+  };
+  RobotState s = loop.state;
+  double u[2];
+  for (double off = offset_s; !hit && ControlAt(plan, off, u);
+       off += loop.robot.step_s, since_s += loop.robot.step_s) {
+    s = Advance(loop.robot, s, u, loop.robot.step_s, sample);
+  }
+  for (double braked_s = 0.0; !hit && braked_s < kMaxBrakeS;
+       braked_s += loop.robot.step_s, since_s += loop.robot.step_s) {
+    if (std::abs(s.v_left_mps) < kStoppedMps && std::abs(s.v_right_mps) < kStoppedMps) break;
+    BrakeControl(loop.robot, s, u);
+    s = Advance(loop.robot, s, u, loop.robot.step_s, sample);
   }
   return hit;
 }
 
-// A server that ignores warm starts (no WarmStartReport although the request had one) gives no
-// stable answers, so the client keeps its plan itself, as switch_margin asks of the server: when
-// the plan's remainder is exact, touches nothing the robot sees now, and the new plan is not
-// cheaper by more than the margin.
-bool ClientKeeps(const Loop& loop, double t_s, const v1::PlanRequest& req,
-                 const v1::PlanResponse& resp) {
-  if (!req.has_warm_start() || resp.warm_start().outcome() != v1::WARM_START_NONE) return false;
-  if (!loop.plan_exact || !HasControlLeft(loop, t_s)) return false;
-  const double remainder_s = DurationS(loop.plan) - OffsetS(loop, t_s);
-  if (resp.statistics().cost_s() < remainder_s * (1.0 - loop.switch_margin)) return false;
-  return !RemainderCollides(loop, t_s);
+// The current plan's remainder at t_s, then braking (above).
+bool RemainderCollides(const Loop& loop, double t_s) {
+  return PlanThenBrakeCollides(loop, t_s, loop.plan, OffsetS(loop, t_s));
 }
 
 ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
@@ -184,17 +198,9 @@ ReplanRecord Replan(Loop* loop, double t_s, int index, DriveReport* report) {
     const bool exact = resp.outcome() == v1::OUTCOME_EXACT_SOLUTION;
     const bool approximate_instead_of_nothing =
         resp.outcome() == v1::OUTCOME_APPROXIMATE_SOLUTION && !HasControlLeft(*loop, t_s) &&
-        resp.trajectory().controls_size() > 0;
-    rec.adopted = exact || approximate_instead_of_nothing;
-    if (exact && ClientKeeps(*loop, t_s, req, resp)) {
-      rec.adopted = false;
-      rec.result = "kept_by_client";
-      ++report->kept_by_client;
-      if (loop->has_plan) {
-        rec.plan = Rollout(loop->robot, loop->plan, OffsetS(*loop, t_s), loop->state);
-      }
-      return rec;
-    }
+        resp.trajectory().controls_size() > 0;  // adopted only if the robot can stop after it
+    rec.adopted = exact || (approximate_instead_of_nothing &&
+                            !PlanThenBrakeCollides(*loop, t_s, resp.trajectory(), 0.0));
   }
   if (rec.adopted) {
     rec.switched = IsSwitch(*loop, t_s, resp);
@@ -271,6 +277,7 @@ bool Drive(v1::Planner::Stub* stub, const Scenario& scenario, const v1::ModelInf
   const Robot robot = RobotOf(model, radius_m);
   Loop loop{scenario,
             robot,
+            grid,
             options.prediction.value_or(scenario.prediction),
             options.switch_margin.value_or(scenario.switch_margin),
             stub,
@@ -350,7 +357,6 @@ Json DriveReportJson(const Scenario& scenario, const DriveOptions& options, cons
   j["replans_adopted"] = r.replans_adopted;
   j["replans_failed"] = r.replans_failed;
   j["plans_dropped"] = r.plans_dropped;
-  j["kept_by_client"] = r.kept_by_client;
   j["replans_within_deadline"] = r.replans_within_deadline;
   j["plan_switches"] = r.plan_switches;
   j["stopped_steps"] = r.stopped_steps;

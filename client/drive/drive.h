@@ -5,12 +5,12 @@
 // (offset: the time driven along it), the scenario's budget and deadline. Simulated time stands
 // still while a replan is in flight (the answer applies at the time it was asked for); --realtime
 // paces the loop to the wall clock. A replan that fails (an RPC error, or no exact solution)
-// leaves the current plan in place, unless its remainder would touch an obstacle as the robot now
-// sees it (then it is dropped); with no plan left the robot brakes (zero control, second order:
-// decelerates) and asks again at the next period. From a server that ignores warm starts (its
-// answer has no WarmStartReport) the client keeps its plan itself when the remainder still
-// reaches the goal, touches nothing it sees, and the new answer is not cheaper by more than
-// switch_margin (kept_by_client), so that the loop does not flip between fresh plans.
+// leaves the current plan in place, unless its remainder, or braking to rest after it, would
+// touch the map or an obstacle as the robot now sees it (then it is dropped); with no plan left
+// the robot brakes (zero control, second order: decelerates) and asks again at the next period.
+// With no plan left, an approximate answer is driven only if the robot can brake to rest after
+// it without touching anything it sees. Stable answers are the server's (switch_margin, warm
+// start); the client adds no rule of its own.
 //
 // The driven path is checked against the TRUE world continuously (every fine step, 1 ms) with
 // client/check's geometry (ObstacleDistanceM, ExactClearanceM): a collision is an episode in which
@@ -67,7 +67,6 @@ struct DriveReport {
   int replans = 0;
   int replans_adopted = 0;
   int replans_failed = 0;  // kept the previous plan (or had none)
-  int kept_by_client = 0;  // exact answers not adopted: see drive.cc ClientKeeps
   int plans_dropped = 0;   // failed replans whose kept plan would touch a seen obstacle: braked
   int replans_within_deadline = 0;  // answered OK within the RPC deadline
   int plan_switches = 0;
@@ -111,7 +110,7 @@ bool Drive(v1::Planner::Stub* stub, const Scenario& scenario, const v1::ModelInf
 // The report as one JSON object: scenario, map, model, prediction, switch_margin, arrived,
 // time_to_goal_s (null unless arrived), reference_duration_s and time_ratio (null when unknown),
 // simulated_s, collisions, obstacle_collisions, map_collisions, smallest_separation_m, replans,
-// replans_adopted, replans_failed, plans_dropped, kept_by_client, replans_within_deadline,
+// replans_adopted, replans_failed, plans_dropped, replans_within_deadline,
 // plan_switches, stopped_steps, replan_latency_ms {p50, p99, max}, iterations {total, p50},
 // first_solution_at_iteration_0, warm_start_outcomes {name: count}, failures {result: count},
 // path_length_m.

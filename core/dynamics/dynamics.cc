@@ -180,6 +180,19 @@ State Robot::StepSecondOrder(const State& s, const Control& u, Trig* trig) const
   return next;
 }
 
+double StepTravelBoundM(System system, double max_speed_mps, double step_s, const State& a,
+                        const State& b) {
+  const double cap_m = max_speed_mps * step_s;
+  if (system == System::kFirstOrder) return cap_m;
+  const double left = std::max(std::abs(a.v_left), std::abs(b.v_left));
+  const double right = std::max(std::abs(a.v_right), std::abs(b.v_right));
+  return std::min(cap_m, 0.5 * step_s * (left + right));
+}
+
+double Robot::StepTravelBoundM(const State& a, const State& b) const {
+  return dynamics::StepTravelBoundM(system_, max_speed_mps(), step_s(), a, b);
+}
+
 // sqrt of the sum of squares, not std::hypot: these run in the planners' inner loops, where
 // hypot's overflow-safe path took a fifth of DIRT's time; metres and m/s never come near
 // overflow, and the two differ by at most an ulp.

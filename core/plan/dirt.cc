@@ -556,11 +556,14 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
     OMPL_ERROR("%s: the goal must be a lcplan::plan::SpecGoal", getName().c_str());
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
-  if (!edge_valid_) edge_valid_ = DefaultEdgeValidator();
+  const bool start_as_given = static_cast<bool>(edge_valid_);
+  const EdgeValidFn edge_valid = start_as_given ? edge_valid_ : DefaultEdgeValidator();
   Tree tree(&m);
   const oc::SpaceInformationPtr siC_ptr = std::static_pointer_cast<oc::SpaceInformation>(si_);
   if (m.root == nullptr) {
-    const ob::State* start = pis_.nextStart();
+    const ob::State* start = !start_as_given                   ? pis_.nextStart()
+                             : pdef_->getStartStateCount() > 0 ? pdef_->getStartState(0)
+                                                               : nullptr;
     if (start == nullptr) {
       OMPL_ERROR("%s: no valid start state", getName().c_str());
       return ob::PlannerStatus::INVALID_START;
@@ -568,7 +571,7 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
     StartTree(robot_, si_->getStateSpace(), dynamics::FromOmpl(robot_, start), params_.blossom, &m,
               &tree);
   }
-  Search search(&m, &tree, robot_, params_, expander_.get(), edge_valid_);
+  Search search(&m, &tree, robot_, params_, expander_.get(), edge_valid);
   hit_node_cap_ = false;
   if (!warm_start_.empty() && m.root->children.empty() && search.SeedChain(warm_start_) &&
       on_improvement_) {

@@ -72,7 +72,10 @@ class Dirt : public ompl::base::Planner {
       std::function<void(const ompl::control::PathControl& path, double cost_s, std::uint64_t it)>;
   // Validity of an edge given its step states (the first is the edge's start, already valid)
   // and the number of steps from the root to that start (its time: start_steps * step_s). The
-  // default checks every later state with the SpaceInformation's validity checker.
+  // default checks every later state with the SpaceInformation's validity checker, and then the
+  // start must pass that checker too. With a validator set, the problem's first start state is
+  // taken as given (the caller checked it; the validator sees the edges from it, start_steps 0),
+  // so a start closer to an obstacle than the per-state rule asks can still be left.
   using EdgeValidFn =
       std::function<bool(const std::vector<dynamics::State>& states, long start_steps)>;
 

@@ -184,7 +184,7 @@ absl::Status SetScene(PlanWorld* world, const scene::SceneSpec& spec,
   const WorldChecker checker(*world);
   const dynamics::Extent& e = checker.extent();
   const scene::RobotDisc robot{checker.radius_m(), world->robot.max_speed_mps(),
-                               world->robot.step_s()};
+                               world->robot.step_s(), world->robot.system()};
   absl::StatusOr<std::shared_ptr<const scene::Scene>> made = scene::Scene::Create(
       spec, scene::Box{e.x_min_m, e.x_max_m, e.y_min_m, e.y_max_m}, robot, limits);
   if (!made.ok()) return made.status();
@@ -423,6 +423,19 @@ Outcome TakeSolution(const PlanWorld& world, const ob::ProblemDefinition& pdef,
   return exact ? Outcome::kExactSolution : Outcome::kApproximateSolution;
 }
 
+// "; safety margin lowered to 0.055 m for request obstacle 2 ('car') (the start is that close)"
+// for each obstacle whose margin the start lowered (SceneSpec::start); empty when none.
+std::string LoweredMarginsNote(const scene::Scene* scene) {
+  std::string note;
+  if (scene == nullptr) return note;
+  for (const scene::Contact& c : scene->lowered_margins()) {
+    absl::StrAppend(&note, absl::StrFormat("; safety margin lowered to %.3f m for %s (the start "
+                                           "is that close)",
+                                           c.clearance_m, scene::ContactName(c)));
+  }
+  return note;
+}
+
 }  // namespace
 
 PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const CancelledFn& cancelled,
@@ -442,9 +455,10 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   result.stats.straight_line_bound_s = StraightLineBoundS(robot, query.goal, query.start);
   result.stats.goal_distance_m =
       std::hypot(query.start.x - query.goal.x_m, query.start.y - query.goal.y_m);
+  const std::string margin_note = LoweredMarginsNote(world.scene.get());
   auto finish = [&](Outcome outcome, std::string message) {
     result.outcome = outcome;
-    result.message = std::move(message);
+    result.message = margin_note.empty() ? std::move(message) : absl::StrCat(message, margin_note);
     result.stats.elapsed_s = run.Elapsed();
     return result;
   };
@@ -513,6 +527,15 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
                     " nodes (max_tree_nodes, the plan's memory bound)");
   }
   Outcome outcome = TakeSolution(world, *pdef, query.goal, improvements.checked, &result, &message);
+  if (status == ob::PlannerStatus::INVALID_START) {
+    // OMPL's planners ask every state, the start too, to keep the step margin (DIRT does not).
+    outcome = Outcome::kStartInvalid;
+    absl::StrAppend(&message,
+                    absl::StrFormat("; the start is closer to the map or a static "
+                                    "request obstacle than radius + step margin %.3f m, "
+                                    "which planner %s asks of every state (dirt does not)",
+                                    checker.radius_m() + StepMarginM(robot), query.planner));
+  }
   if (!result.trajectory.empty()) {
     const dynamics::State& end = result.trajectory.states.back();
     result.stats.goal_distance_m = std::hypot(end.x - query.goal.x_m, end.y - query.goal.y_m);

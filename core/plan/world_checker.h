@@ -47,7 +47,11 @@ class WorldChecker {
 
   // The planners' edge rule (DIRT's edge validator, the warm start's prefix): every step state
   // after the first free of the map with StepMarginM(robot) and within the robot's bounds, and
-  // the steps free of the scene (SceneStepsFree) from start_steps on.
+  // the steps free of the scene (SceneStepsFree) from start_steps on. An edge whose first state
+  // does not keep the step margin (the request's start, which only has to be free, so that a
+  // robot that braked next to a wall can leave; or a node reached while leaving) has its steps
+  // checked exactly (PathFree, the trajectory validator's rule) until a state keeps the margin
+  // again; for every other edge the rule is the per-state one, so answers are the same.
   bool EdgeFree(const dynamics::Robot& robot, std::span<const dynamics::State> states,
                 long start_steps) const;
   // True iff (a) and (b) are in the same connected component of the free space for the disc

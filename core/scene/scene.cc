@@ -55,6 +55,7 @@ struct Scene::Body {
   Box box;                        // the shape's bounding box at offset 0
   std::vector<TimedPoint> track;  // offsets (t, dx, dy), t increasing; empty: static
   double speed_mps = 0.0;         // top speed over the track
+  double margin_m = 0.0;          // safety margin kept from it (SceneSpec::start may lower it)
 
   bool moving() const { return !track.empty(); }
 
@@ -295,8 +296,7 @@ std::string ContactName(const Contact& contact) {
              : absl::StrCat("request obstacle ", contact.obstacle, " ('", contact.id, "')");
 }
 
-Scene::Scene(RobotDisc robot, double safety_margin_m)
-    : robot_(robot), safety_margin_m_(safety_margin_m) {}
+Scene::Scene(RobotDisc robot) : robot_(robot) {}
 Scene::~Scene() = default;
 
 std::size_t Scene::obstacle_count() const { return bodies_.size(); }
@@ -379,14 +379,26 @@ absl::StatusOr<std::shared_ptr<const Scene>> Scene::Create(const SceneSpec& spec
                                                            const RobotDisc& robot,
                                                            const SceneLimits& limits) {
   if (absl::Status s = CheckSpec(spec, map, limits); !s.ok()) return s;
-  std::shared_ptr<Scene> scene(new Scene(robot, spec.safety_margin_m));
+  std::shared_ptr<Scene> scene(new Scene(robot));
   const double inflate_m =
       robot.radius_m + spec.safety_margin_m + robot.max_speed_mps * robot.step_s + 1e-6;
   for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
     scene->bodies_.push_back(
         MakeBody(static_cast<int>(i), spec.obstacles[i], map, inflate_m + 1.0));
-    scene->has_moving_ = scene->has_moving_ || scene->bodies_.back().moving();
-    scene->has_static_ = scene->has_static_ || !scene->bodies_.back().moving();
+    Body& body = scene->bodies_.back();
+    body.margin_m = spec.safety_margin_m;
+    if (spec.start.has_value()) {
+      // Room for the first step in any direction: half a step of the robot, one of the obstacle.
+      const double slack_m =
+          0.5 * robot.max_speed_mps * robot.step_s + body.speed_mps * robot.step_s;
+      const double kept_m = body.Distance(spec.start->x_m, spec.start->y_m, 0.0) - robot.radius_m;
+      if (kept_m - slack_m < spec.safety_margin_m) {
+        body.margin_m = std::max(0.0, kept_m - slack_m);
+        scene->lowered_margins_.push_back({body.spec_index, body.id, body.margin_m});
+      }
+    }
+    scene->has_moving_ = scene->has_moving_ || body.moving();
+    scene->has_static_ = scene->has_static_ || !body.moving();
   }
   scene->index_ = BuildIndex(scene->bodies_, map, inflate_m, robot.step_s);
   if (spec.occupancy.has_value()) scene->patch_ = BuildPatch(*spec.occupancy, robot.radius_m);
@@ -394,7 +406,7 @@ absl::StatusOr<std::shared_ptr<const Scene>> Scene::Create(const SceneSpec& spec
 }
 
 bool Scene::PathFree(std::span<const dynamics::State> states, long start_steps) const {
-  const double r = robot_.radius_m, dt = robot_.step_s, v_r = robot_.max_speed_mps;
+  const double r = robot_.radius_m, dt = robot_.step_s;
   if (states.size() == 1) {
     return ClearanceM(states[0].x, states[0].y, static_cast<double>(start_steps) * dt) >= r;
   }
@@ -404,19 +416,21 @@ bool Scene::PathFree(std::span<const dynamics::State> states, long start_steps) 
     const dynamics::State &a = states[k], &b = states[k + 1];
     const double ta = static_cast<double>(start_steps + static_cast<long>(k)) * dt;
     const double tb = static_cast<double>(start_steps + static_cast<long>(k) + 1) * dt;
+    const double travel_m =
+        dynamics::StepTravelBoundM(robot_.system, robot_.max_speed_mps, dt, a, b);
     const std::size_t cell = index_->Cell(a.x, a.y);
     const std::array<const Index::Table*, 2> tables = {&index_->statics, index_->MovingAt(ta)};
     for (const Index::Table* table : tables) {
       if (table == nullptr) continue;
       for (std::uint32_t j = table->offsets[cell]; j < table->offsets[cell + 1]; ++j) {
         const Body& body = bodies_[table->items[j]];
-        const double da = body.Distance(a.x, a.y, ta) - safety_margin_m_;
-        const double db = body.Distance(b.x, b.y, tb) - safety_margin_m_;
-        if (!(0.5 * (da + db - (v_r + body.speed_mps) * dt) >= r)) return false;
+        const double da = body.Distance(a.x, a.y, ta) - body.margin_m;
+        const double db = body.Distance(b.x, b.y, tb) - body.margin_m;
+        if (!(0.5 * (da + db - travel_m - body.speed_mps * dt) >= r)) return false;
       }
     }
     if (patch_ != nullptr &&
-        !(0.5 * (patch_->Clearance(a.x, a.y) + patch_->Clearance(b.x, b.y) - v_r * dt) >= r)) {
+        !(0.5 * (patch_->Clearance(a.x, a.y) + patch_->Clearance(b.x, b.y) - travel_m) >= r)) {
       return false;
     }
   }
@@ -428,7 +442,8 @@ bool Scene::StaticallyFree(double x_m, double y_m, double margin_m) const {
   const Index::Table& t = index_->statics;
   const std::size_t cell = index_->Cell(x_m, y_m);
   for (std::uint32_t j = t.offsets[cell]; j < t.offsets[cell + 1]; ++j) {
-    if (!(bodies_[t.items[j]].Distance(x_m, y_m, 0.0) - safety_margin_m_ >= need_m)) return false;
+    const Body& b = bodies_[t.items[j]];
+    if (!(b.Distance(x_m, y_m, 0.0) - b.margin_m >= need_m)) return false;
   }
   return patch_ == nullptr || patch_->Clearance(x_m, y_m) >= need_m;
 }
@@ -446,7 +461,7 @@ void Keep(double clearance_m, int obstacle, const std::string& id, double* best,
 double Scene::ClearanceM(double x_m, double y_m, double t_s, Contact* contact) const {
   double best = kInf;
   for (const Body& b : bodies_) {
-    Keep(b.Distance(x_m, y_m, t_s) - safety_margin_m_, b.spec_index, b.id, &best, contact);
+    Keep(b.Distance(x_m, y_m, t_s) - b.margin_m, b.spec_index, b.id, &best, contact);
   }
   if (patch_ != nullptr) Keep(patch_->Clearance(x_m, y_m), -1, "", &best, contact);
   return best;
@@ -456,7 +471,7 @@ double Scene::StaticClearanceM(double x_m, double y_m, Contact* contact) const {
   double best = kInf;
   for (const Body& b : bodies_) {
     if (!b.moving()) {
-      Keep(b.Distance(x_m, y_m, 0.0) - safety_margin_m_, b.spec_index, b.id, &best, contact);
+      Keep(b.Distance(x_m, y_m, 0.0) - b.margin_m, b.spec_index, b.id, &best, contact);
     }
   }
   if (patch_ != nullptr) Keep(patch_->Clearance(x_m, y_m), -1, "", &best, contact);

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/plan/world_checker.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/scene/scene.h"
 #include "tests/support/scene_clearance.h"
@@ -217,6 +219,49 @@ TEST_P(Obstacles, OmplPlannersSeeStaticObstacles) {
     EXPECT_GE(SmallestSceneClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
   }
   EXPECT_GE(solved, 1);
+}
+
+// A robot that braked inside an obstacle's safety margin, or closer to a wall than the step
+// margin, is where it is: DIRT plans away from there (the margin the start keeps is the margin
+// for this plan, and the first step is checked with the step rule instead of the margin), and
+// the answer passes the same checks as every other. OMPL's planners, which ask every state for
+// the step margin, say START_INVALID and why, not NO_SOLUTION.
+TEST_P(Obstacles, AStartInsideAMarginCanStillLeave) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(30, 16, {{8, 5, 22, 13}}), &world));
+  const double r = world.bundle->radius_m();
+  scene::SceneSpec spec;
+  spec.safety_margin_m = 0.2;
+  spec.obstacles = {Disc(3.0, 10.0, 0.3)};
+  spec.start = scene::Point{3.0 + 0.3 + r + 0.1, 10.0};  // keeps 0.1 m of the 0.2 m margin
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  PlanResult res = PlanIt(world, Query("dirt_rand", spec.start->x_m, 10.0, 6.0, 14.0, 1, 20000));
+  EXPECT_EQ(res.outcome, Outcome::kExactSolution) << res.message;
+  // What the start keeps less room for a first step (half a step at top speed).
+  const std::string lowered = absl::StrFormat(
+      "safety margin lowered to %.3f m for request obstacle 0", 0.1 - StepMarginM(world.robot));
+  EXPECT_NE(res.message.find(lowered), std::string::npos) << res.message;
+  EXPECT_GE(SmallestSceneClearanceM(world, res.trajectory), r - 1e-9);
+
+  // A wall: the obstacle-free world's west border (its clearance is exact there), r + 5 mm from
+  // it, less than r + the step margin; at rest, facing away from it.
+  world.scene = nullptr;
+  world.bundle = nullptr;
+  world.radius_m = r;
+  world.free_width_m = 30.0;
+  world.free_height_m = 16.0;
+  const WorldChecker checker(world);
+  const double x = r + 0.005;
+  ASSERT_LT(checker.ClearanceM(x, 9.0), r + StepMarginM(world.robot));
+  PlanQuery q = Query("dirt_rand", x, 9.0, 6.0, 14.0, 1, 20000);
+  res = PlanIt(world, q);
+  EXPECT_EQ(res.outcome, Outcome::kExactSolution) << res.message;
+  EXPECT_TRUE(ValidateTrajectory(world, res.trajectory, nullptr).ok());
+  q.planner = "sst";
+  q.max_iterations = 2000;
+  res = PlanIt(world, q);
+  EXPECT_EQ(res.outcome, Outcome::kStartInvalid) << res.message;
+  EXPECT_NE(res.message.find("step margin"), std::string::npos) << res.message;
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Obstacles, ::testing::Values("first_order", "second_order"));

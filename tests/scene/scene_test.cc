@@ -162,6 +162,30 @@ TEST(Scene, TimedPathIsHeldBeforeItsFirstAndAfterItsLastPoint) {
   EXPECT_TRUE(scene->StaticallyFree(10, 10, 0.0));  // it moves on
 }
 
+// SceneSpec::start inside an obstacle's margin lowers that obstacle's margin (only its) to what
+// the start keeps less room for a first step; a start outside every margin lowers nothing.
+TEST(Scene, AStartInsideAMarginLowersThatMarginOnly) {
+  SceneSpec spec;
+  spec.obstacles = {Disc(10.0, 10.0, 0.5), Disc(20.0, 10.0, 0.5)};
+  spec.obstacles[0].id = "car";
+  spec.safety_margin_m = 0.2;
+  spec.start = Point{10.0 + 0.5 + kRobot.radius_m + 0.05, 10.0};
+  auto scene = Make(spec);
+  ASSERT_NE(scene, nullptr);
+  ASSERT_EQ(scene->lowered_margins().size(), 1u);
+  EXPECT_EQ(scene->lowered_margins()[0].obstacle, 0);
+  EXPECT_EQ(scene->lowered_margins()[0].id, "car");
+  // What the start keeps (0.05 m) less half a step of the robot (the disc stands still).
+  const double slack_m = 0.5 * kRobot.max_speed_mps * kRobot.step_s;
+  EXPECT_NEAR(scene->lowered_margins()[0].clearance_m, 0.05 - slack_m, 1e-9);
+  EXPECT_NEAR(scene->ClearanceM(spec.start->x_m, spec.start->y_m, 0.0), kRobot.radius_m + slack_m,
+              1e-9);
+  // The other obstacle keeps the whole margin.
+  EXPECT_NEAR(scene->ClearanceM(21.0, 10.0, 0.0), 0.5 - 0.2, 1e-9);
+  spec.start = Point{15.0, 10.0};
+  EXPECT_TRUE(Make(spec)->lowered_margins().empty());
+}
+
 TEST(Scene, ContactNamesTheObstacle) {
   SceneSpec spec;
   spec.obstacles = {Disc(5, 5, 1.0), Square(20, 20, 1.0)};
@@ -269,6 +293,59 @@ TEST(ScenePathFree, AgreesWithBruteForceAtAFineTimeStep) {
   EXPECT_GT(passed, 50);
   EXPECT_GT(rejected, 20);
   EXPECT_LT(conservative, rejected / 2);
+}
+
+// A second-order robot's steps are bounded by its wheel speeds (dynamics::StepTravelBoundM), not
+// by its top speed: the same brute force, on propagated states (random wheel speeds and
+// accelerations), with the fine positions from the same dynamics at 1/100 of the step. And a robot
+// at rest 1 cm outside a static obstacle's margin may leave it, where a first-order robot, whose
+// states carry no speed, may not.
+TEST(ScenePathFree, SecondOrderStepsAreBoundedByTheirWheelSpeeds) {
+  dynamics::SecondOrderParams coarse_params;
+  dynamics::SecondOrderParams fine_params;
+  fine_params.timing.step_s = coarse_params.timing.step_s / 100.0;
+  const dynamics::Robot coarse(coarse_params), fine(fine_params);
+  const RobotDisc disc{0.3, coarse.max_speed_mps(), coarse.step_s(),
+                       dynamics::System::kSecondOrder};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(10, 30), uy(6, 24), uth(-M_PI, M_PI), uv(-0.7, 0.7),
+      ua(-0.2, 0.2);
+  int passed = 0, rejected = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto scene = Scene::Create(RandomScene(rng), kMap, disc);
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    const dynamics::State start{ux(rng), uy(rng), uth(rng), uv(rng), uv(rng)};
+    const dynamics::Control u{ua(rng), ua(rng)};
+    const int steps = 1 + static_cast<int>(rng() % 30);
+    const long start_steps = static_cast<long>(rng() % 40);
+    std::vector<dynamics::State> states, fine_states;
+    coarse.Propagate(start, u, steps, &states);
+    fine.Propagate(start, u, steps * 100, &fine_states);
+    double min_clearance = INFINITY;
+    for (std::size_t f = 0; f < fine_states.size(); ++f) {
+      const double t_s = start_steps * disc.step_s + static_cast<double>(f) * fine.step_s();
+      min_clearance =
+          std::min(min_clearance, (*scene)->ClearanceM(fine_states[f].x, fine_states[f].y, t_s));
+    }
+    if ((*scene)->PathFree(states, start_steps)) {
+      ++passed;
+      EXPECT_GE(min_clearance, disc.radius_m - 1e-6) << "trial " << trial;
+    } else {
+      ++rejected;
+    }
+  }
+  EXPECT_GT(passed, 50);
+  EXPECT_GT(rejected, 20);
+
+  SceneSpec spec = One(Disc(20.0, 15.0, 0.5));
+  spec.safety_margin_m = 0.1;
+  const dynamics::State at_rest{20.0 + 0.5 + 0.1 + disc.radius_m + 0.01, 15.0, 0.0, 0.0, 0.0};
+  std::vector<dynamics::State> away;
+  coarse.Propagate(at_rest, {0.2, 0.2}, 1, &away);
+  auto second = Scene::Create(spec, kMap, disc);
+  ASSERT_TRUE(second.ok());
+  EXPECT_TRUE((*second)->PathFree(away, 0));
+  EXPECT_FALSE(Make(spec)->PathFree(away, 0));  // kRobot: first order
 }
 
 TEST(ScenePathFree, RejectsAPersonWalkingThroughTheRobot) {

@@ -101,6 +101,8 @@ class Robot {
 
   // Clamps a control to the bounds.
   Control ClampControl(const Control& control) const;
+  // StepTravelBoundM (below) for this robot.
+  double StepTravelBoundM(const State& a, const State& b) const;
   // True if every entry is finite and within its bounds (wheel speeds too for second order).
   bool IsValidState(const State& s) const;
 
@@ -118,6 +120,15 @@ class Robot {
   double wheel_accel_max_mps2_;
   TimingParams timing_;
 };
+
+// A bound on the length of the path the body's centre travels in one step of step_s from state
+// a to state b (consecutive step states of a propagation), metres. Second order: each wheel's
+// speed is monotone within a step (constant acceleration, then clamped), and the centre's speed is
+// at most the mean of the wheels' absolute speeds, so the bound is
+// step_s * (max(|a.v_left|, |b.v_left|) + max(|a.v_right|, |b.v_right|)) / 2. First order (the
+// state does not carry the speed): max_speed_mps * step_s. Never above max_speed_mps * step_s.
+double StepTravelBoundM(System system, double max_speed_mps, double step_s, const State& a,
+                        const State& b);
 
 // The paper's distances. d_E: Euclidean over (x, y), metres. d_R: |theta_a - theta_b| wrapped to
 // [0, pi], radians. d_V: Euclidean over (v_l, v_r), m/s.

@@ -7,20 +7,24 @@
 //   - A moving obstacle translates rigidly: velocity: by (vx, vy) * t for t >= 0 (held as given
 //     before 0); path: by (x(t) - x_0, y(t) - y_0), linear between points, HELD at the first
 //     point before it and at the last after it.
-//   - safety_margin_m is added around every obstacle, not around the patch; the patch is merged
+//   - safety_margin_m is added around every obstacle, not around the patch (lowered for an
+//     obstacle the start is already inside the margin of: SceneSpec::start); the patch is merged
 //     with the map (blocked where either blocks, unknown blocked, cells full squares).
 //
-// The check, for a disc robot of radius r whose centre moves at most v_r (Robot::max_speed_mps):
-// d_i(p, t) is the distance from p to obstacle i's shape at time t less the safety margin (0
-// inside the shape), and the patch's d(p) the distance to its nearest blocked square. d_i is
-// 1-Lipschitz in p and v_i-Lipschitz in t (v_i: the obstacle's top speed), so along a step of
-// dt = step_s from state a (time t) to state b (t + dt), for every instant between
-//     d_i(p(tau), tau) >= (d_i(a, t) + d_i(b, t + dt) - (v_r + v_i) * dt) / 2,
+// The check, for a disc robot of radius r: d_i(p, t) is the distance from p to obstacle i's shape
+// at time t less the safety margin (0 inside the shape), and the patch's d(p) the distance to its
+// nearest blocked square. d_i is 1-Lipschitz in p and v_i-Lipschitz in t (v_i: the obstacle's top
+// speed), so along a step of dt = step_s from state a (time t) to state b (t + dt) on which the
+// centre travels at most L (dynamics::StepTravelBoundM: the wheel speeds' bound for a second-order
+// robot, max_speed_mps * dt for a first-order one), for every instant between
+//     d_i(p(tau), tau) >= (d_i(a, t) + d_i(b, t + dt) - L - v_i * dt) / 2,
 // and a step is free iff that bound is >= r for every obstacle and the patch. That also makes
-// both ends free. It is conservative by at most (v_r + v_i) * dt / 2 (0.11 m for a person at
-// 1.5 m/s next to the 0.7 m/s robot at 0.1 s), and exact in the promise: a trajectory whose
-// steps pass is collision-free against every obstacle at every instant. The planner and the
-// trajectory validator call the same function, so they agree bit for bit.
+// both ends free. It is conservative by at most (L + v_i * dt) / 2 (0.11 m for a person at
+// 1.5 m/s next to the robot at its top speed of 0.7 m/s at 0.1 s; a robot at rest next to a
+// static obstacle loses almost nothing, so it can leave a spot it braked to), and exact in the
+// promise: a trajectory whose steps pass is collision-free against every obstacle at every
+// instant. The planner and the trajectory validator call the same function, so they agree bit
+// for bit.
 //
 // Many obstacles stay cheap: a uniform grid of cells over the map, one table per time slab, lists
 // for each (slab, cell) the obstacles that can come within r + margin + one step of that cell
@@ -88,6 +92,12 @@ struct SceneSpec {
   std::vector<ObstacleSpec> obstacles;
   double safety_margin_m = 0.0;
   std::optional<OccupancySpec> occupancy;
+  // The plan's start position (t = 0), when known. An obstacle from which the start keeps less
+  // than safety_margin_m + s (s = max_speed_mps * step_s / 2 + the obstacle's top speed * step_s,
+  // room for a first step in any direction) keeps, for this plan, only what the start keeps less
+  // s, at least 0 (Scene::lowered_margins): a robot inside the margin (it braked there, or the
+  // obstacle appeared next to it) can still move away instead of being refused.
+  std::optional<Point> start;
   bool empty() const { return obstacles.empty() && !occupancy.has_value(); }
 };
 
@@ -117,6 +127,9 @@ struct RobotDisc {
   double radius_m = 0.3;       // footprint radius, > 0
   double max_speed_mps = 0.7;  // top speed of the disc's centre, > 0
   double step_s = 0.1;         // propagation step, > 0
+  // Second order: the states carry wheel speeds, which bound each step's travel
+  // (dynamics::StepTravelBoundM); first order: every step may travel max_speed_mps * step_s.
+  dynamics::System system = dynamics::System::kFirstOrder;
 };
 
 // Why a state is not free, for messages.
@@ -163,6 +176,9 @@ class Scene {
   double ClearanceM(double x_m, double y_m, double t_s, Contact* contact = nullptr) const;
   // As ClearanceM over the static obstacles and the patch only (what stays for ever).
   double StaticClearanceM(double x_m, double y_m, Contact* contact = nullptr) const;
+  // The obstacles whose margin SceneSpec::start lowered, each with the margin it keeps
+  // (Contact::clearance_m, metres, >= 0), in obstacle order.
+  const std::vector<Contact>& lowered_margins() const { return lowered_margins_; }
   // True iff the robot's centre at (x, y) keeps radius_m + margin_m from every static obstacle
   // and the patch, through the index (for per-state checks). REQUIRES: 0 <= margin_m <=
   // max_speed_mps * step_s.
@@ -173,13 +189,13 @@ class Scene {
   struct Patch;
 
  private:
-  Scene(RobotDisc robot, double safety_margin_m);
+  explicit Scene(RobotDisc robot);
 
   RobotDisc robot_;
-  double safety_margin_m_;
   bool has_moving_ = false;
   bool has_static_ = false;
   std::vector<Body> bodies_;
+  std::vector<Contact> lowered_margins_;
   std::unique_ptr<Index> index_;
   std::unique_ptr<Patch> patch_;
 };
