@@ -126,7 +126,9 @@ void Count(const v1::PlanRequest& req, const v1::PlanResponse& resp, double dead
 // every 10 ms. The braking tail matters: a plan that ends moving (an approximate solution, or a
 // remainder) is safe only if the robot can still stop after it. Obstacles are kept at the
 // footprint plus half the safety margin (the planner keeps the whole margin; the half absorbs
-// the client's own integration), the map at the footprint.
+// the client's own integration), the map at the footprint, and while braking at the footprint
+// plus one map cell: the server's map clearance is a lower bound that may be that much short of
+// the exact one, and a robot at rest where it says "in collision" gets START_INVALID for ever.
 bool PlanThenBrakeCollides(const Loop& loop, double t_s, const v1::Trajectory& plan,
                            double offset_s) {
   constexpr int kEvery = 10;           // fine steps between samples
@@ -141,11 +143,13 @@ bool PlanThenBrakeCollides(const Loop& loop, double t_s, const v1::Trajectory& p
   const double radius_m = loop.robot.model.radius_m;
   const double obstacle_clearance_m = radius_m + 0.5 * loop.scenario.safety_margin_m;
   bool hit = false;
+  bool braking = false;
   double since_s = 0.0;
   int fine = 0;
   const auto sample = [&](double dt, const RobotState& p) {
     if (hit || ++fine % kEvery != 0) return;
-    if (check::ExactClearanceM(loop.grid, p.x_m, p.y_m, radius_m + kMapCapExtraM) < radius_m) {
+    const double map_need_m = radius_m + (braking ? loop.grid.resolution_m : 0.0);
+    if (check::ExactClearanceM(loop.grid, p.x_m, p.y_m, radius_m + kMapCapExtraM) < map_need_m) {
       hit = true;
       return;
     }
@@ -162,6 +166,7 @@ bool PlanThenBrakeCollides(const Loop& loop, double t_s, const v1::Trajectory& p
        off += loop.robot.step_s, since_s += loop.robot.step_s) {
     s = Advance(loop.robot, s, u, loop.robot.step_s, sample);
   }
+  braking = true;
   for (double braked_s = 0.0; !hit && braked_s < kMaxBrakeS;
        braked_s += loop.robot.step_s, since_s += loop.robot.step_s) {
     if (std::abs(s.v_left_mps) < kStoppedMps && std::abs(s.v_right_mps) < kStoppedMps) break;
