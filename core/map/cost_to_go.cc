@@ -12,9 +12,13 @@ constexpr double kHalfDiagonalCells = 0.7071067811865476;
 
 }  // namespace
 
+double CostToGo::ClosedSlackM(const DistanceField& field) {
+  return kHalfDiagonalCells * field.resolution_m();
+}
+
 CostToGo CostToGo::Compute(const DistanceField& field, double goal_x_m, double goal_y_m,
-                           double tolerance_m, double radius_m, double start_x_m,
-                           double start_y_m) {
+                           double tolerance_m, double radius_m, double start_x_m, double start_y_m,
+                           const PointBlockedFn& closed) {
   CostToGo c;
   c.frame_ = field.frame();
   const int w = field.width(), h = field.height();
@@ -26,6 +30,11 @@ CostToGo CostToGo::Compute(const DistanceField& field, double goal_x_m, double g
   for (size_t i = 0; i < cells; ++i) {
     const float cl = field.clearance_m(i);
     open[i] = cl > 0.0f && cl >= min_clearance ? 1 : 0;
+    if (open[i] != 0 && closed &&
+        closed(c.frame_.CellCenterX(static_cast<int>(i % w)),
+               c.frame_.CellCenterY(static_cast<int>(i / w)))) {
+      open[i] = 0;
+    }
   }
   c.distance_units_.assign(cells, kUnreachedUnits);
   // Dial's algorithm: a ring of buckets by distance, one more than the longest move.

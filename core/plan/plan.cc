@@ -423,6 +423,17 @@ Outcome TakeSolution(const PlanWorld& world, const ob::ProblemDefinition& pdef,
   return exact ? Outcome::kExactSolution : Outcome::kApproximateSolution;
 }
 
+// What the request's static obstacles and patch close for the map heuristic (CostToGo's
+// `closed`: a cell centre closer to them than the radius less the allowed slack), so that the
+// heuristic leads around a street they close instead of into it; empty without such a scene.
+map::CostToGo::PointBlockedFn StaticSceneClosed(const PlanWorld& world) {
+  if (world.scene == nullptr || !world.scene->has_static() || world.bundle == nullptr) return {};
+  const double slack_m = map::CostToGo::ClosedSlackM(world.bundle->distance_field());
+  return [scene = world.scene, slack_m](double x_m, double y_m) {
+    return !scene->StaticallyFree(x_m, y_m, -slack_m);
+  };
+}
+
 // "; safety margin lowered to 0.055 m for request obstacle 2 ('car') (the start is that close)"
 // for each obstacle whose margin the start lowered (SceneSpec::start); empty when none.
 std::string LoweredMarginsNote(const scene::Scene* scene) {
@@ -488,7 +499,7 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   if (dirt != nullptr && world.bundle != nullptr && valid.params().Bool(kMapHeuristicParam)) {
     cost_to_go = std::make_shared<const map::CostToGo>(map::CostToGo::Compute(
         world.bundle->distance_field(), query.goal.x_m, query.goal.y_m, query.goal.tolerance_m,
-        checker.radius_m(), query.start.x, query.start.y));
+        checker.radius_m(), query.start.x, query.start.y, StaticSceneClosed(world)));
   }
   auto goal = std::make_shared<SpecGoal>(si, robot, query.goal, cost_to_go);
   if (dirt == nullptr) {

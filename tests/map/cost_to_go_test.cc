@@ -80,6 +80,29 @@ TEST(CostToGoTest, CountsTheWayAroundAWallAndStaysBelowIt) {
   EXPECT_EQ(c.LowerBoundM(-1.0, 2.0), 0.0);
 }
 
+// `closed` (a request's static obstacle) closes the gap over the wall's top end: the goal side
+// is then out of reach; a closed disc beside the way changes nothing; a predicate that closes
+// only cells no valid centre can touch leaves the bound a bound.
+TEST(CostToGoTest, ClosedPointsCountLikeTheMap) {
+  const DistanceField f = DistanceField::Compute(Wall());
+  const double sx = 10.0, sy = 2.0, gx = 20.0, gy = 2.0;
+  const double slack_m = CostToGo::ClosedSlackM(f);
+  // A disc of radius 1 m at (15.2, 9.0) closes the 2 m gap between the wall's top and the border.
+  const auto gap = [&](double x, double y) {
+    return std::hypot(x - 15.2, y - 9.0) - 1.0 < kRadius - slack_m;
+  };
+  const CostToGo closed = CostToGo::Compute(f, gx, gy, kTol, kRadius, sx, sy, gap);
+  EXPECT_EQ(closed.LowerBoundM(sx, sy), std::numeric_limits<double>::infinity());
+  EXPECT_LT(closed.LowerBoundM(gx - 1.0, gy), 1.0);
+  const CostToGo open = CostToGo::Compute(f, gx, gy, kTol, kRadius, sx, sy);
+  const auto aside = [&](double x, double y) {
+    return std::hypot(x - 5.0, y - 8.0) - 0.5 < kRadius - slack_m;
+  };
+  const CostToGo beside = CostToGo::Compute(f, gx, gy, kTol, kRadius, sx, sy, aside);
+  EXPECT_EQ(beside.LowerBoundM(sx, sy), open.LowerBoundM(sx, sy));
+  EXPECT_EQ(beside.LowerBoundM(5.0, 8.0), std::numeric_limits<double>::infinity());
+}
+
 TEST(CostToGoTest, StraightClearSegmentsIntoTheGoalAreNeverShorterThanTheBound) {
   // Every direction (the octile stretch is largest at 22.5 degrees) and every sub-cell offset.
   const DistanceField f = DistanceField::Compute(Wall());

@@ -24,6 +24,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "lcplan/map/distance_field.h"
@@ -44,11 +45,20 @@ class CostToGo {
   static constexpr double kHorizonExtraM = 10.0;
   static constexpr size_t kMaxSettledCells = size_t{1} << 22;
 
+  // True for a point that is blocked besides the field's map (a request's static obstacles).
+  using PointBlockedFn = std::function<bool(double x_m, double y_m)>;
+
   CostToGo() = default;
   // The field for a disc of radius_m that must end within tolerance_m of the goal, searched out to
   // the horizon of (start_x_m, start_y_m) (see the file comment). O(cells) time; 5 bytes per cell.
+  // `closed`, when set, is asked for the centre of every open cell and closes those it is true
+  // for; to keep the bound a bound it must be true only where the disc's clearance from what it
+  // adds is below radius_m - sqrt(2)/2 * resolution (no valid centre can touch such a cell).
   static CostToGo Compute(const DistanceField& field, double goal_x_m, double goal_y_m,
-                          double tolerance_m, double radius_m, double start_x_m, double start_y_m);
+                          double tolerance_m, double radius_m, double start_x_m, double start_y_m,
+                          const PointBlockedFn& closed = {});
+  // The slack `closed` is allowed: sqrt(2)/2 of a cell of `field`, metres.
+  static double ClosedSlackM(const DistanceField& field);
 
   // See the file comment. Metres.
   double LowerBoundM(double x_m, double y_m) const;

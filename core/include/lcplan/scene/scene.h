@@ -180,7 +180,8 @@ class Scene {
   // (Contact::clearance_m, metres, >= 0), in obstacle order.
   const std::vector<Contact>& lowered_margins() const { return lowered_margins_; }
   // True iff the robot's centre at (x, y) keeps radius_m + margin_m from every static obstacle
-  // and the patch, through the index (for per-state checks). REQUIRES: 0 <= margin_m <=
+  // and the patch, through the index (for per-state checks; a negative margin asks less than the
+  // radius). REQUIRES: -radius_m <= margin_m <=
   // max_speed_mps * step_s.
   bool StaticallyFree(double x_m, double y_m, double margin_m) const;
 
