@@ -19,13 +19,14 @@
 #include "lcplan/learn/controller.h"
 #include "lcplan/map/cost_to_go.h"
 #include "lcplan/plan/plan.h"
+#include "lcplan/scene/scene.h"
 
 namespace lcplan::plan {
 namespace {
 
 // 30 m x 16 m, 0.1 m cells. A cup of 0.4 m thick walls opening towards the start (left): inner
 // box x in [12, 20] m, y in [3, 13] m; the goal lies just right of the cup's bottom wall.
-std::shared_ptr<const bundle::Bundle> CupBundle() {
+std::shared_ptr<const bundle::Bundle> CupBundle(bool with_bottom = true) {
   const int w = 300, h = 160;
   std::vector<uint8_t> cells(static_cast<size_t>(w) * h, 0);
   const auto block = [&](double x0, double y0, double x1, double y1) {
@@ -35,9 +36,9 @@ std::shared_ptr<const bundle::Bundle> CupBundle() {
       }
     }
   };
-  block(12.0, 2.6, 20.4, 3.0);    // bottom arm
-  block(12.0, 13.0, 20.4, 13.4);  // top arm
-  block(20.0, 2.6, 20.4, 13.4);   // the cup's bottom, between the arms
+  block(12.0, 2.6, 20.4, 3.0);                    // bottom arm
+  block(12.0, 13.0, 20.4, 13.4);                  // top arm
+  if (with_bottom) block(20.0, 2.6, 20.4, 13.4);  // the cup's bottom, between the arms
   auto grid = map::GridMap::Create("cup", w, h, 0.1, std::move(cells));
   EXPECT_TRUE(grid.ok()) << grid.status();
   auto bundle = bundle::Bundle::Build(*std::move(grid), bundle::BundleOptions{});
@@ -46,12 +47,12 @@ std::shared_ptr<const bundle::Bundle> CupBundle() {
 }
 
 // The cup with the shipped model `model` (first_order, second_order) and its robot.
-void CupWorld(const char* model, PlanWorld* world) {
+void CupWorld(const char* model, PlanWorld* world, bool with_bottom = true) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   auto controller =
       learn::Controller::Load(std::string(LCPLAN_SOURCE_DIR) + "/models/" + model + ".lcm");
   ASSERT_TRUE(controller.ok()) << controller.status();
-  world->bundle = CupBundle();
+  world->bundle = CupBundle(with_bottom);
   world->controller = *controller;
   world->robot = (*controller)->robot();
 }
@@ -169,6 +170,39 @@ TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
   std::printf(
       "dirt_rand in the cup within %llu iterations, straight line / map heuristic: solved %d / %d "
       "of %d\n",
+      static_cast<unsigned long long>(kIterations), solved[0], solved[1], kSeeds);
+  EXPECT_GE(solved[1], solved[0] + kMargin)
+      << "of " << kSeeds << " seeds, with the map heuristic vs without";
+}
+
+// The same cup with its bottom a request obstacle instead of the map's: the map heuristic sees
+// the request's static obstacles (CostToGo's closed cells), so it leads random controls around
+// the cup as it does when the map has the bottom; without that it would lead straight in.
+TEST_P(DeadEnd, TheMapHeuristicSeesACupBottomThatTheRequestAdds) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(CupWorld(GetParam(), &world, /*with_bottom=*/false));
+  scene::SceneSpec spec;
+  scene::ObstacleSpec bottom;
+  bottom.shape = scene::ShapeKind::kPolygon;
+  bottom.vertices = {{20.0, 2.6}, {20.4, 2.6}, {20.4, 13.4}, {20.0, 13.4}};
+  spec.obstacles = {bottom};
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  constexpr int kSeeds = 40;
+  constexpr int kMargin = 4;
+  const std::uint64_t kIterations = std::string(GetParam()) == "second_order" ? 300 : 1000;
+  int solved[2] = {0, 0};
+  for (int with_map = 0; with_map <= 1; ++with_map) {
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      PlanQuery q = CupQuery("dirt_rand", seed, kIterations);
+      q.params["map_heuristic"] = with_map ? "1" : "0";
+      absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+      ASSERT_TRUE(valid.ok()) << valid.status();
+      solved[with_map] += Plan(world, *valid, nullptr, nullptr).outcome == Outcome::kExactSolution;
+    }
+  }
+  std::printf(
+      "dirt_rand in the request's cup within %llu iterations, straight line / map heuristic: "
+      "solved %d / %d of %d\n",
       static_cast<unsigned long long>(kIterations), solved[0], solved[1], kSeeds);
   EXPECT_GE(solved[1], solved[0] + kMargin)
       << "of " << kSeeds << " seeds, with the map heuristic vs without";
