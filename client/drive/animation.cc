@@ -12,8 +12,8 @@ namespace lcplan::client::drive {
 namespace {
 
 constexpr double kMapWidthPx = 820.0;
-constexpr double kHeaderPx = 76.0;
-constexpr double kFrameS = 0.1;  // animation values every this many seconds
+constexpr double kHeaderPx = 98.0;  // title, result, the clock's line, the legend
+constexpr double kFrameS = 0.1;     // animation values every this many seconds
 constexpr const char* kPlanColor = "#2860dc";
 constexpr const char* kSwitchColor = "#e07000";
 constexpr const char* kObstacleColor = "#d42a2a";
@@ -263,8 +263,8 @@ void Header(const Scenario& sc, const DriveReport& report, double width_px,
        << Escape(sc.name + ": " + sc.model + " on " + sc.map + ", prediction " +
                  PredictionName(sc.prediction))
        << "</text>\n<text x=\"12\" y=\"44\" font-size=\"14\" font-family=\"DejaVu Sans\">"
-       << Escape(result) << "</text>\n<text x=\"" << F(width_px - 12, 0)
-       << "\" y=\"44\" font-size=\"13\" text-anchor=\"end\" font-family=\"DejaVu Sans\">"
+       << Escape(result)
+       << "</text>\n<text x=\"12\" y=\"88\" font-size=\"13\" font-family=\"DejaVu Sans\">"
        << "<tspan fill=\"" << kPlanColor << "\">&#9473; plan</tspan> <tspan fill=\"" << kSwitchColor
        << "\">&#9473; new route</tspan> <tspan fill=\"" << kRobotColor
        << "\">&#9679; robot</tspan> <tspan fill=\"" << kObstacleColor
