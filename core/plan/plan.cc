@@ -427,11 +427,8 @@ Outcome TakeSolution(const PlanWorld& world, const ob::ProblemDefinition& pdef,
 // `closed`: a cell centre closer to them than the radius less the allowed slack), so that the
 // heuristic leads around a street they close instead of into it; empty without such a scene.
 map::CostToGo::PointBlockedFn StaticSceneClosed(const PlanWorld& world) {
-  if (world.scene == nullptr || !world.scene->has_static() || world.bundle == nullptr) return {};
-  const double slack_m = map::CostToGo::ClosedSlackM(world.bundle->distance_field());
-  return [scene = world.scene, slack_m](double x_m, double y_m) {
-    return !scene->StaticallyFree(x_m, y_m, -slack_m);
-  };
+  if (world.bundle == nullptr) return {};
+  return StaticSceneBlockedFn(world, -map::CostToGo::ClosedSlackM(world.bundle->distance_field()));
 }
 
 // "; safety margin lowered to 0.055 m for request obstacle 2 ('car') (the start is that close)"

@@ -15,6 +15,19 @@ double StepMarginM(const dynamics::Robot& robot) {
   return 0.5 * robot.max_speed_mps() * robot.step_s();
 }
 
+std::function<bool(double, double)> StaticSceneBlockedFn(const PlanWorld& world, double margin_m) {
+  if (world.bundle == nullptr || world.scene == nullptr || !world.scene->has_static()) return {};
+  const map::GridFrame frame = world.bundle->map().frame();
+  auto mask = std::make_shared<const std::vector<std::uint8_t>>(
+      world.scene->StaticMask(frame.min_x_m(), frame.min_y_m(), frame.resolution_m(), frame.width(),
+                              frame.height(), margin_m));
+  return [frame, mask](double x_m, double y_m) {
+    int c = 0, r = 0;
+    return frame.WorldToCell(x_m, y_m, &c, &r) &&
+           (*mask)[static_cast<std::size_t>(r) * frame.width() + c] != 0;
+  };
+}
+
 WorldChecker::WorldChecker(const PlanWorld& world) : bundle_(world.bundle), scene_(world.scene) {
   if (bundle_ != nullptr) {
     radius_m_ = bundle_->radius_m();

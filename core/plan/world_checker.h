@@ -8,6 +8,7 @@
 #ifndef LCPLAN_CORE_PLAN_WORLD_CHECKER_H_
 #define LCPLAN_CORE_PLAN_WORLD_CHECKER_H_
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -67,6 +68,13 @@ class WorldChecker {
   dynamics::Extent extent_;
   double radius_m_;
 };
+
+// A point test for the request's static obstacles and patch on the bundle's grid: true at a point
+// whose cell's centre keeps less than radius + margin_m from them (Scene::StaticMask, rasterised
+// once here and shared by the copies of the returned function; thread-safe). Points outside the
+// grid: false (the map decides there). Empty without a bundle or a scene with static parts.
+std::function<bool(double x_m, double y_m)> StaticSceneBlockedFn(const PlanWorld& world,
+                                                                 double margin_m);
 
 // The margin that makes step-endpoint checks safe: a step moves the robot at most
 // robot.max_speed_mps() * step_s, so if both ends of a step have clearance radius + half of that,

@@ -448,6 +448,34 @@ bool Scene::StaticallyFree(double x_m, double y_m, double margin_m) const {
   return patch_ == nullptr || patch_->Clearance(x_m, y_m) >= need_m;
 }
 
+std::vector<std::uint8_t> Scene::StaticMask(double x0_m, double y0_m, double resolution_m,
+                                            int width, int height, double margin_m) const {
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(width) * height, 0);
+  const auto rasterise = [&](const Box& b, double grow_m) {
+    const Box g = Inflated(b, grow_m + resolution_m);
+    const int c0 = std::max(0, static_cast<int>(std::floor((g.x_min_m - x0_m) / resolution_m)));
+    const int c1 =
+        std::min(width - 1, static_cast<int>(std::ceil((g.x_max_m - x0_m) / resolution_m)));
+    const int r0 = std::max(0, static_cast<int>(std::floor((g.y_min_m - y0_m) / resolution_m)));
+    const int r1 =
+        std::min(height - 1, static_cast<int>(std::ceil((g.y_max_m - y0_m) / resolution_m)));
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        std::uint8_t& m = mask[static_cast<std::size_t>(r) * width + c];
+        if (m == 0 && !StaticallyFree(x0_m + (c + 0.5) * resolution_m,
+                                      y0_m + (r + 0.5) * resolution_m, margin_m)) {
+          m = 1;
+        }
+      }
+    }
+  };
+  for (const Body& b : bodies_) {
+    if (!b.moving()) rasterise(b.box, robot_.radius_m + b.margin_m + std::max(0.0, margin_m));
+  }
+  if (patch_ != nullptr) rasterise(patch_->near, 0.0);
+  return mask;
+}
+
 namespace {
 
 void Keep(double clearance_m, int obstacle, const std::string& id, double* best, Contact* contact) {

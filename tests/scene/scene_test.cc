@@ -253,6 +253,38 @@ SceneSpec RandomScene(std::mt19937_64& rng) {
   return spec;
 }
 
+// StaticMask is StaticallyFree at every cell centre (it evaluates only near the static obstacles
+// and the patch; everything else must come out free), for margins below and above 0.
+TEST(Scene, StaticMaskIsStaticallyFreeAtEveryCellCentre) {
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    SceneSpec spec = RandomScene(rng);
+    if (trial % 2 == 0) {
+      spec.occupancy = Patch(14.0, 9.0, 60, 40, 0.05);
+      for (int i = 0; i < 60 * 40; i += 7) spec.occupancy->data[static_cast<std::size_t>(i)] = 100;
+    }
+    auto scene = Make(spec);
+    ASSERT_NE(scene, nullptr);
+    for (const double margin_m : {-0.07, 0.0, 0.035}) {
+      const int w = 400, h = 300;
+      const std::vector<std::uint8_t> mask = scene->StaticMask(0.0, 0.0, 0.1, w, h, margin_m);
+      ASSERT_EQ(mask.size(), static_cast<std::size_t>(w) * h);
+      int blocked = 0;
+      for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+          const bool free = scene->StaticallyFree((c + 0.5) * 0.1, (r + 0.5) * 0.1, margin_m);
+          ASSERT_EQ(mask[static_cast<std::size_t>(r) * w + c] != 0, !free)
+              << "trial " << trial << " cell " << c << "," << r;
+          blocked += free ? 0 : 1;
+        }
+      }
+      if (scene->has_static()) {
+        EXPECT_GT(blocked, 0) << "trial " << trial;
+      }
+    }
+  }
+}
+
 TEST(ScenePathFree, AgreesWithBruteForceAtAFineTimeStep) {
   std::mt19937_64 rng(7);
   int passed = 0, rejected = 0, conservative = 0;

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "core/plan/world_checker.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/medial/vector_field.h"
@@ -90,12 +91,9 @@ absl::StatusOr<std::unique_ptr<Expander>> MakeMedialExpander(const PlanWorld& wo
   // A request's static obstacles close what they cover: the medial axis's cost-to-go is computed
   // around them (and sight lines stop at them), so the exploit edge does not lead into a street
   // they close. Without a scene (or one that moves only) it is the bundle's cached field.
+  // (Rasterised once per plan on the bundle's grid: the sight lines ask for cell centres.)
   medial::PointBlockedFn blocked;
-  if (avoid_obstacles && world.scene != nullptr && world.scene->has_static()) {
-    blocked = [scene = world.scene](double x_m, double y_m) {
-      return !scene->StaticallyFree(x_m, y_m, 0.0);
-    };
-  }
+  if (avoid_obstacles) blocked = StaticSceneBlockedFn(world, 0.0);
   absl::StatusOr<std::shared_ptr<const medial::AttractiveField>> field =
       world.bundle->fields().ForGoal(goal.x_m, goal.y_m, std::move(blocked));
   if (!field.ok()) return field.status();

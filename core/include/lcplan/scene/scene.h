@@ -176,6 +176,13 @@ class Scene {
   double ClearanceM(double x_m, double y_m, double t_s, Contact* contact = nullptr) const;
   // As ClearanceM over the static obstacles and the patch only (what stays for ever).
   double StaticClearanceM(double x_m, double y_m, Contact* contact = nullptr) const;
+  // StaticallyFree(centre, margin_m) negated, rasterised: for the grid of width x height cells of
+  // resolution_m from (x0_m, y0_m), cell (c, r) at index r * width + c is 1 iff the robot's centre
+  // at the cell's centre does not keep radius_m + margin_m from a static obstacle or the patch.
+  // Only the cells near them are evaluated (their boxes grown by what they can reach), so it is
+  // cheap for a few obstacles on a large map. Same REQUIRES as StaticallyFree.
+  std::vector<std::uint8_t> StaticMask(double x0_m, double y0_m, double resolution_m, int width,
+                                       int height, double margin_m) const;
   // The obstacles whose margin SceneSpec::start lowered, each with the margin it keeps
   // (Contact::clearance_m, metres, >= 0), in obstacle order.
   const std::vector<Contact>& lowered_margins() const { return lowered_margins_; }
