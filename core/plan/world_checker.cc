@@ -87,14 +87,13 @@ bool WorldChecker::EdgeFree(const dynamics::Robot& robot, std::span<const dynami
   // Leaving: the edge starts closer to the map than the margin (the start, or a node reached
   // while leaving it); its steps are checked exactly until a state keeps the margin again.
   bool leaving = !states.empty() && !DiscFree(states[0].x, states[0].y, margin_m);
-  std::vector<dynamics::State> step(2);
+  std::vector<dynamics::State> step;  // allocated only while leaving (the hot path stays free)
   for (std::size_t i = 1; i < states.size(); ++i) {
     if (!leaving) {
       if (!StateFree(robot, states[i], margin_m)) return false;
       continue;
     }
-    step[0] = states[i - 1];
-    step[1] = states[i];
+    step.assign({states[i - 1], states[i]});
     if (!robot.IsValidState(states[i]) || !PathFree(step)) return false;
     leaving = !DiscFree(states[i].x, states[i].y, margin_m);
   }
