@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -126,6 +128,28 @@ TEST_P(DeadEnd, DirtMaGetsAroundTheCup) {
   }
 }
 
+// dirt_rand from CupQuery for seeds 1..seeds, capped at `iterations`, without (index 0) and with
+// (index 1) the map heuristic: the exact solutions each way, each first shown to `check`.
+std::array<int, 2> SolvedWithoutAndWithMapHeuristic(
+    const PlanWorld& world, int seeds, std::uint64_t iterations,
+    const std::function<void(const PlanQuery&, const PlanResult&)>& check) {
+  std::array<int, 2> solved = {0, 0};
+  for (int with_map = 0; with_map <= 1; ++with_map) {
+    for (int seed = 1; seed <= seeds; ++seed) {
+      PlanQuery q = CupQuery("dirt_rand", seed, iterations);
+      q.params["map_heuristic"] = with_map ? "1" : "0";
+      absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+      EXPECT_TRUE(valid.ok()) << valid.status();
+      if (!valid.ok()) return solved;
+      const PlanResult r = Plan(world, *valid, nullptr, nullptr);
+      if (r.outcome != Outcome::kExactSolution) continue;
+      ++solved[with_map];
+      if (check) check(q, r);
+    }
+  }
+  return solved;
+}
+
 // Random-control DIRT pulled into the cup by the straight-line heuristic: with the map's cost-to-go
 // bound (map_heuristic=1) the heuristic itself leads around the cup, so at a cap where few seeds
 // get out without it, the same seeds get out with it by a margin of 4 of 40 (measured, seeds
@@ -139,34 +163,25 @@ TEST_P(DeadEnd, TheMapHeuristicLeadsRandomControlsAroundTheCup) {
   constexpr int kSeeds = 40;
   constexpr int kMargin = 4;
   const std::uint64_t kIterations = std::string(GetParam()) == "second_order" ? 300 : 1000;
-  int solved[2] = {0, 0};
-  for (int with_map = 0; with_map <= 1; ++with_map) {
-    for (int seed = 1; seed <= kSeeds; ++seed) {
-      PlanQuery q = CupQuery("dirt_rand", seed, kIterations);
-      q.params["map_heuristic"] = with_map ? "1" : "0";
-      absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
-      ASSERT_TRUE(valid.ok()) << valid.status();
-      const PlanResult r = Plan(world, *valid, nullptr, nullptr);
-      if (r.outcome != Outcome::kExactSolution) continue;
-      ++solved[with_map];
-      const map::CostToGo field = map::CostToGo::Compute(
-          world.bundle->distance_field(), q.goal.x_m, q.goal.y_m, q.goal.tolerance_m,
-          world.bundle->options().radius_m, q.start.x, q.start.y);
-      std::vector<dynamics::State> states = {r.trajectory.states.front()};
-      for (std::size_t i = 0; i + 1 < r.trajectory.states.size(); ++i) {
-        std::vector<dynamics::State> edge;
-        world.robot.Propagate(r.trajectory.states[i], r.trajectory.controls[i],
-                              r.trajectory.steps[i], &edge);
-        states.insert(states.end(), edge.begin() + 1, edge.end());
-      }
-      double rest_m = 0.0;
-      for (std::size_t k = states.size() - 1; k-- > 0;) {
-        rest_m += std::hypot(states[k + 1].x - states[k].x, states[k + 1].y - states[k].y);
-        ASSERT_LE(field.LowerBoundM(states[k].x, states[k].y), rest_m + 1e-9)
-            << "seed " << seed << ", step " << k;
-      }
-    }
-  }
+  const std::array<int, 2> solved = SolvedWithoutAndWithMapHeuristic(
+      world, kSeeds, kIterations, [&world](const PlanQuery& q, const PlanResult& r) {
+        const map::CostToGo field = map::CostToGo::Compute(
+            world.bundle->distance_field(), q.goal.x_m, q.goal.y_m, q.goal.tolerance_m,
+            world.bundle->options().radius_m, q.start.x, q.start.y);
+        std::vector<dynamics::State> states = {r.trajectory.states.front()};
+        for (std::size_t i = 0; i + 1 < r.trajectory.states.size(); ++i) {
+          std::vector<dynamics::State> edge;
+          world.robot.Propagate(r.trajectory.states[i], r.trajectory.controls[i],
+                                r.trajectory.steps[i], &edge);
+          states.insert(states.end(), edge.begin() + 1, edge.end());
+        }
+        double rest_m = 0.0;
+        for (std::size_t k = states.size() - 1; k-- > 0;) {
+          rest_m += std::hypot(states[k + 1].x - states[k].x, states[k + 1].y - states[k].y);
+          ASSERT_LE(field.LowerBoundM(states[k].x, states[k].y), rest_m + 1e-9)
+              << "seed " << q.seed << ", step " << k;
+        }
+      });
   std::printf(
       "dirt_rand in the cup within %llu iterations, straight line / map heuristic: solved %d / %d "
       "of %d\n",
@@ -190,16 +205,8 @@ TEST_P(DeadEnd, TheMapHeuristicSeesACupBottomThatTheRequestAdds) {
   constexpr int kSeeds = 40;
   constexpr int kMargin = 4;
   const std::uint64_t kIterations = std::string(GetParam()) == "second_order" ? 300 : 1000;
-  int solved[2] = {0, 0};
-  for (int with_map = 0; with_map <= 1; ++with_map) {
-    for (int seed = 1; seed <= kSeeds; ++seed) {
-      PlanQuery q = CupQuery("dirt_rand", seed, kIterations);
-      q.params["map_heuristic"] = with_map ? "1" : "0";
-      absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
-      ASSERT_TRUE(valid.ok()) << valid.status();
-      solved[with_map] += Plan(world, *valid, nullptr, nullptr).outcome == Outcome::kExactSolution;
-    }
-  }
+  const std::array<int, 2> solved =
+      SolvedWithoutAndWithMapHeuristic(world, kSeeds, kIterations, nullptr);
   std::printf(
       "dirt_rand in the request's cup within %llu iterations, straight line / map heuristic: "
       "solved %d / %d of %d\n",

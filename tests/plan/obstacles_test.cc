@@ -24,6 +24,7 @@ namespace lcplan::plan {
 namespace {
 
 using testing::MapOf;
+using testing::PlanOnce;
 using testing::SmallestSceneClearanceM;
 using testing::WorldFor;
 
@@ -54,13 +55,6 @@ PlanQuery Query(const char* planner, double sx, double sy, double gx, double gy,
   return q;
 }
 
-PlanResult PlanIt(const PlanWorld& world, const PlanQuery& q) {
-  absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
-  EXPECT_TRUE(valid.ok()) << valid.status();
-  if (!valid.ok()) return {};
-  return Plan(world, *valid, nullptr, nullptr);
-}
-
 class Obstacles : public ::testing::TestWithParam<const char*> {};
 
 // A corridor 40 m long and 3 m wide (free y in [1, 4]); a group of people (a 0.6 m disc) walks
@@ -83,8 +77,8 @@ TEST_P(Obstacles, PassesPeopleWalkingTowardsItInACorridor) {
   std::vector<std::string> notes;
   for (int seed = 1; seed <= 4; ++seed) {
     const PlanQuery q = Query("dirt_ma", 3, 2.5, 37, 2.5, seed, 30000);
-    const PlanResult with = PlanIt(world, q);
-    const PlanResult without = PlanIt(empty, q);
+    const PlanResult with = PlanOnce(world, q);
+    const PlanResult without = PlanOnce(empty, q);
     notes.push_back(absl::StrCat("seed ", seed, ": ", OutcomeName(with.outcome), " ",
                                  with.stats.cost_s, " s vs ", without.stats.cost_s, " s"));
     if (with.outcome != Outcome::kExactSolution) continue;
@@ -122,7 +116,7 @@ TEST_P(Obstacles, GoesAroundAStreetThatARequestObstacleCloses) {
     q.stop_at_first_solution = true;
     for (int cut = 1; cut >= 0; --cut) {
       q.params["medial_avoid_obstacles"] = cut ? "1" : "0";
-      const PlanResult r = PlanIt(world, q);
+      const PlanResult r = PlanOnce(world, q);
       first[1 - cut].push_back(r.outcome == Outcome::kExactSolution
                                    ? static_cast<double>(*r.stats.first_solution_iteration)
                                    : static_cast<double>(kCap));
@@ -140,7 +134,7 @@ TEST_P(Obstacles, GoesAroundAStreetThatARequestObstacleCloses) {
     }
     // Without the road works the first solution takes the upper street (the medial axis's way).
     q.params.clear();
-    const PlanResult o = PlanIt(open, q);
+    const PlanResult o = PlanOnce(open, q);
     if (o.outcome == Outcome::kExactSolution) {
       const auto highest = std::max_element(
           o.trajectory.states.begin(), o.trajectory.states.end(),
@@ -165,7 +159,7 @@ TEST_P(Obstacles, AnEmptySceneLeavesAnswersUnchangedBitForBit) {
   ASSERT_TRUE(SetScene(&with_empty, scene::SceneSpec{}, {}).ok());
   EXPECT_EQ(with_empty.scene, nullptr);
   const PlanQuery q = Query("dirt_ma", 3, 10, 27, 10, 3, 4000);
-  const PlanResult a = PlanIt(world, q), b = PlanIt(with_empty, q);
+  const PlanResult a = PlanOnce(world, q), b = PlanOnce(with_empty, q);
   ASSERT_EQ(a.outcome, Outcome::kExactSolution);
   EXPECT_EQ(a.stats.cost_s, b.stats.cost_s);
   EXPECT_EQ(a.stats.tree_size, b.stats.tree_size);
@@ -183,10 +177,10 @@ TEST_P(Obstacles, StartAndGoalInvalidAndPlannersWithoutTime) {
   spec.obstacles = {Disc(3.5, 10, 0.3), Box(26, 9, 28, 11)};
   spec.obstacles[1].id = "van";
   ASSERT_TRUE(SetScene(&world, spec, {}).ok());
-  PlanResult r = PlanIt(world, Query("dirt_rand", 3, 10, 27, 2, 1, 100));
+  PlanResult r = PlanOnce(world, Query("dirt_rand", 3, 10, 27, 2, 1, 100));
   EXPECT_EQ(r.outcome, Outcome::kStartInvalid) << r.message;
   EXPECT_NE(r.message.find("request obstacle 0"), std::string::npos) << r.message;
-  r = PlanIt(world, Query("dirt_rand", 3, 3, 27, 10, 1, 100));
+  r = PlanOnce(world, Query("dirt_rand", 3, 3, 27, 10, 1, 100));
   EXPECT_EQ(r.outcome, Outcome::kGoalInvalid) << r.message;
   EXPECT_NE(r.message.find("request obstacle 1 ('van')"), std::string::npos) << r.message;
   // A moving obstacle over the goal is no reason to refuse it: it moves on.
@@ -194,7 +188,7 @@ TEST_P(Obstacles, StartAndGoalInvalidAndPlannersWithoutTime) {
   spec.obstacles[0].motion = scene::MotionKind::kVelocity;
   spec.obstacles[0].vy_mps = 1.0;
   ASSERT_TRUE(SetScene(&world, spec, {}).ok());
-  r = PlanIt(world, Query("dirt_rand", 3, 3, 27, 10, 1, 100));
+  r = PlanOnce(world, Query("dirt_rand", 3, 3, 27, 10, 1, 100));
   EXPECT_NE(r.outcome, Outcome::kGoalInvalid) << r.message;
   // OMPL's planners plan without time: moving obstacles are refused, naming the field.
   absl::StatusOr<ValidQuery> sst = ValidQuery::Create(world, Query("sst", 3, 3, 27, 10, 1, 100));
@@ -213,7 +207,7 @@ TEST_P(Obstacles, OmplPlannersSeeStaticObstacles) {
   int solved = 0;
   for (int seed = 1; seed <= 3; ++seed) {
     PlanQuery q = Query("rrt", 3, 10, 27, 10, seed, 20000);
-    const PlanResult r = PlanIt(world, q);
+    const PlanResult r = PlanOnce(world, q);
     if (r.outcome != Outcome::kExactSolution) continue;
     ++solved;
     EXPECT_GE(SmallestSceneClearanceM(world, r.trajectory), world.scene->robot().radius_m - 2e-3);
@@ -235,7 +229,7 @@ TEST_P(Obstacles, AStartInsideAMarginCanStillLeave) {
   spec.obstacles = {Disc(3.0, 10.0, 0.3)};
   spec.start = scene::Point{3.0 + 0.3 + r + 0.1, 10.0};  // keeps 0.1 m of the 0.2 m margin
   ASSERT_TRUE(SetScene(&world, spec, {}).ok());
-  PlanResult res = PlanIt(world, Query("dirt_rand", spec.start->x_m, 10.0, 6.0, 14.0, 1, 20000));
+  PlanResult res = PlanOnce(world, Query("dirt_rand", spec.start->x_m, 10.0, 6.0, 14.0, 1, 20000));
   EXPECT_EQ(res.outcome, Outcome::kExactSolution) << res.message;
   // What the start keeps less room for a first step (half a step at top speed).
   const std::string lowered = absl::StrFormat(
@@ -254,12 +248,12 @@ TEST_P(Obstacles, AStartInsideAMarginCanStillLeave) {
   const double x = r + 0.005;
   ASSERT_LT(checker.ClearanceM(x, 9.0), r + StepMarginM(world.robot));
   PlanQuery q = Query("dirt_rand", x, 9.0, 6.0, 14.0, 1, 20000);
-  res = PlanIt(world, q);
+  res = PlanOnce(world, q);
   EXPECT_EQ(res.outcome, Outcome::kExactSolution) << res.message;
   EXPECT_TRUE(ValidateTrajectory(world, res.trajectory, nullptr).ok());
   q.planner = "sst";
   q.max_iterations = 2000;
-  res = PlanIt(world, q);
+  res = PlanOnce(world, q);
   EXPECT_EQ(res.outcome, Outcome::kStartInvalid) << res.message;
   EXPECT_NE(res.message.find("step margin"), std::string::npos) << res.message;
 }

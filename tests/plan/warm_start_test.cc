@@ -18,6 +18,7 @@ namespace lcplan::plan {
 namespace {
 
 using testing::MapOf;
+using testing::PlanOnce;
 using testing::WorldFor;
 
 PlanQuery Query(std::uint64_t seed, std::uint64_t iterations) {
@@ -30,13 +31,6 @@ PlanQuery Query(std::uint64_t seed, std::uint64_t iterations) {
   q.max_iterations = iterations;
   q.seed = seed;
   return q;
-}
-
-PlanResult PlanIt(const PlanWorld& world, const PlanQuery& q) {
-  absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
-  EXPECT_TRUE(valid.ok()) << valid.status();
-  if (!valid.ok()) return {};
-  return Plan(world, *valid, nullptr, nullptr);
 }
 
 // The state of `t` after `steps` steps from its start.
@@ -53,7 +47,7 @@ class WarmStartTest : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
     ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(30, 16, {{8, 5, 22, 13}}), &world_));
-    first_ = PlanIt(world_, Query(1, 3000));
+    first_ = PlanOnce(world_, Query(1, 3000));
     ASSERT_EQ(first_.outcome, Outcome::kExactSolution);
   }
   // The replan 2 s along the first plan, from exactly where the plan says the robot is.
@@ -70,7 +64,7 @@ class WarmStartTest : public ::testing::TestWithParam<const char*> {
 };
 
 TEST_P(WarmStartTest, AValidWarmStartIsKeptUnderALargeMarginFromIterationZero) {
-  const PlanResult r = PlanIt(world_, Replan(0.9));
+  const PlanResult r = PlanOnce(world_, Replan(0.9));
   ASSERT_EQ(r.outcome, Outcome::kExactSolution) << r.message;
   EXPECT_EQ(r.warm_start.outcome, WarmOutcome::kKept) << r.warm_start.reason;
   ASSERT_TRUE(r.stats.first_solution_iteration.has_value());
@@ -89,8 +83,8 @@ TEST_P(WarmStartTest, AValidWarmStartIsKeptUnderALargeMarginFromIterationZero) {
 }
 
 TEST_P(WarmStartTest, WithoutAMarginTheAnswerIsNeverDearerAndTheSameQueryGivesTheSame) {
-  const PlanResult a = PlanIt(world_, Replan(0.0, 3, 6000));
-  const PlanResult b = PlanIt(world_, Replan(0.0, 3, 6000));
+  const PlanResult a = PlanOnce(world_, Replan(0.0, 3, 6000));
+  const PlanResult b = PlanOnce(world_, Replan(0.0, 3, 6000));
   ASSERT_EQ(a.outcome, Outcome::kExactSolution);
   EXPECT_LE(a.stats.cost_s, first_.stats.cost_s - 2.0 + 1e-9);
   EXPECT_NE(a.warm_start.outcome, WarmOutcome::kReplacedInvalid);
@@ -114,7 +108,7 @@ TEST_P(WarmStartTest, AnObstacleOnTheWarmStartGetsItReplacedByAValidTrajectory) 
   PlanWorld world = world_;
   ASSERT_TRUE(SetScene(&world, spec, {}).ok());
   PlanQuery q = Replan(0.9, 2, 8000);
-  const PlanResult r = PlanIt(world, q);
+  const PlanResult r = PlanOnce(world, q);
   EXPECT_EQ(r.warm_start.outcome, WarmOutcome::kReplacedInvalid);
   EXPECT_NE(r.warm_start.reason.find("road_works"), std::string::npos) << r.warm_start.reason;
   EXPECT_GT(r.warm_start.valid_steps, 0);
@@ -127,7 +121,7 @@ TEST_P(WarmStartTest, AMeasuredStateAFewCentimetresOffStillReplans) {
   PlanQuery q = Replan(0.05);
   q.start.x += 0.02;
   q.start.y -= 0.01;
-  const PlanResult r = PlanIt(world_, q);
+  const PlanResult r = PlanOnce(world_, q);
   ASSERT_EQ(r.outcome, Outcome::kExactSolution) << r.message;
   EXPECT_NE(r.warm_start.outcome, WarmOutcome::kNone);
   EXPECT_EQ(r.trajectory.states.front().x, q.start.x);

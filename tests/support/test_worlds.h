@@ -49,6 +49,14 @@ inline void WorldFor(const std::string& model, std::shared_ptr<const bundle::Bun
   world->robot = (*controller)->robot();
 }
 
+// Plan(world, q) once, expecting q to be valid for world (a failure and an empty result if not).
+inline plan::PlanResult PlanOnce(const plan::PlanWorld& world, const plan::PlanQuery& q) {
+  absl::StatusOr<plan::ValidQuery> valid = plan::ValidQuery::Create(world, q);
+  EXPECT_TRUE(valid.ok()) << valid.status();
+  if (!valid.ok()) return {};
+  return plan::Plan(world, *valid, nullptr, nullptr);
+}
+
 }  // namespace lcplan::testing
 
 #endif  // LCPLAN_TESTS_SUPPORT_TEST_WORLDS_H_
