@@ -127,6 +127,11 @@ void AddFlags(CLI::App& app, lcplan::server::ServerOptions& o) {
   app.add_option("--tls-key", o.tls_key_file, "TLS: PEM private key file of --tls-cert");
   app.add_option("--tls-client-ca", o.tls_client_ca_file,
                  "mutual TLS: PEM CA file; clients must present a certificate it signed");
+  app.add_option("--tls-refresh-s", o.tls_refresh_s,
+                 "TLS: re-read the certificate, key and client CA files this often, so rotated "
+                 "certificates serve new connections without a restart")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 86400));
   app.add_option("--reflection", o.reflection,
                  "serve gRPC reflection on --listen (true/false; off where the port faces "
                  "clients you do not run)")

@@ -109,6 +109,10 @@ struct ServerOptions {
   std::string tls_cert_file;
   std::string tls_key_file;
   std::string tls_client_ca_file;
+  // How often the TLS files are re-read (gRPC's FileWatcherCertificateProvider), seconds: a
+  // rotated certificate (a Kubernetes Secret updated in place) serves new connections within this
+  // long, without a restart; connections already open keep theirs.
+  int tls_refresh_s = 60;
   // Serve gRPC server reflection (grpc.reflection.v1alpha) on the gRPC port, so grpcurl and other
   // generic clients can discover the API. On by default, in the image too: the API is public
   // (planner.proto) and the port is meant to stay inside the cluster (deploy/k8s's

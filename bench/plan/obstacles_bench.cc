@@ -86,10 +86,19 @@ absl::StatusOr<PlanWorld> LoadWorld(const Args& a, const std::string& map,
   return w;
 }
 
+// `planner` is a planner name, or a variant "NAME@key=value+key=value" (its parameters set; the
+// label names it in the output, so variants and their baseline run in one run).
 PlanQuery QueryOf(const Problem& p, const std::string& planner, int seed, double budget_ms,
                   std::uint64_t iterations) {
   PlanQuery q;
-  q.planner = planner;
+  const std::vector<std::string> parts = absl::StrSplit(planner, '@');
+  q.planner = parts.front();
+  if (parts.size() > 1) {
+    for (absl::string_view kv : absl::StrSplit(parts[1], '+', absl::SkipEmpty())) {
+      const std::vector<std::string> key_value = absl::StrSplit(kv, absl::MaxSplits('=', 1));
+      q.params[key_value.front()] = key_value.size() > 1 ? key_value[1] : "";
+    }
+  }
   q.start = p.start;
   q.goal = p.goal;
   q.budget_ms = budget_ms;
@@ -238,7 +247,17 @@ int SpeedPart(const Args& a) {
 struct Tally {
   int problems = 0, solvable = 0, ma_solved = 0, rejected = 0;
   std::vector<double> log_ratio;  // dirt_ma / dirt_rand, both solved
+  // The same for each dirt_ma variant ("dirt_ma@..." in --planners).
+  std::map<std::string, std::vector<double>> variant_log_ratio;
 };
+
+// exp(mean(log ratios)), 0 when there are none.
+double GeometricMean(const std::vector<double>& log_ratio) {
+  if (log_ratio.empty()) return 0.0;
+  double sum = 0.0;
+  for (double v : log_ratio) sum += v;
+  return std::exp(sum / static_cast<double>(log_ratio.size()));
+}
 
 void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& free_plan,
                     SceneKind kind, const std::vector<std::string>& planners, const Args& a,
@@ -284,11 +303,13 @@ void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& 
            {"solvable", any},
            {"reference_run", reference}});
   }
-  if (result.count("dirt_ma") && result.count("dirt_rand") &&
-      result["dirt_ma"].outcome == Outcome::kExactSolution &&
-      result["dirt_rand"].outcome == Outcome::kExactSolution) {
-    tally->log_ratio.push_back(
-        std::log(result["dirt_ma"].stats.cost_s / result["dirt_rand"].stats.cost_s));
+  const auto rand = result.find("dirt_rand");
+  if (rand == result.end() || rand->second.outcome != Outcome::kExactSolution) return;
+  for (const auto& [planner, r] : result) {
+    if (planner.rfind("dirt_ma", 0) != 0 || r.outcome != Outcome::kExactSolution) continue;
+    const double log_ratio = std::log(r.stats.cost_s / rand->second.stats.cost_s);
+    if (planner == "dirt_ma") tally->log_ratio.push_back(log_ratio);
+    if (planner != "dirt_ma") tally->variant_log_ratio[planner].push_back(log_ratio);
   }
 }
 
@@ -318,8 +339,11 @@ int QualityPart(const Args& a) {
         }
       }
       for (const auto& [kind, t] : tallies) {
-        double mean = 0.0;
-        for (double v : t.log_ratio) mean += v / std::max<std::size_t>(1, t.log_ratio.size());
+        jsonl::Json variants = jsonl::Json::object();
+        for (const auto& [planner, ratios] : t.variant_log_ratio) {
+          variants[planner] = {{"paired_cost_over_rand", GeometricMean(ratios)},
+                               {"paired_problems", ratios.size()}};
+        }
         Print({{"summary", "quality"},
                {"map", map},
                {"robot", robot},
@@ -329,8 +353,9 @@ int QualityPart(const Args& a) {
                {"solvable", t.solvable},
                {"dirt_ma_solved", t.ma_solved},
                {"dirt_ma_share_of_solvable", t.solvable ? double(t.ma_solved) / t.solvable : 0.0},
-               {"paired_cost_ma_over_rand", t.log_ratio.empty() ? 0.0 : std::exp(mean)},
+               {"paired_cost_ma_over_rand", GeometricMean(t.log_ratio)},
                {"paired_problems", t.log_ratio.size()},
+               {"dirt_ma_variants", variants},
                {"check_rejected", t.rejected}});
       }
     }
@@ -347,7 +372,8 @@ int Main(int argc, char** argv) {
   app.add_option("--models", a.models_dir, "directory of ROBOT.lcm models");
   app.add_option("--robots", a.robots, "quality: first_order,second_order");
   app.add_option("--planners", a.planners,
-                 "quality: planners (dirt_ma and dirt_rand for the pairs)");
+                 "quality: planners (dirt_ma and dirt_rand for the pairs); a variant is "
+                 "NAME@key=value+key=value (paired against dirt_rand too)");
   app.add_option("--kinds", a.kinds, "quality: blocking,crossing,both");
   app.add_option("--problems", a.problems, "problems per map");
   app.add_option("--seeds", a.seeds, "speed: seeds per problem");

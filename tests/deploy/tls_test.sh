@@ -6,7 +6,9 @@
 #     a client with --tls-ca of the right CA gets SERVING and a Predict answer;
 #   - a mutual-TLS server refuses a TLS client with no certificate and one whose certificate the
 #     rogue CA signed, and serves the client whose certificate its CA signed;
-#   - the metrics port stays plaintext HTTP; a half-given TLS flag pair is refused, naming it.
+#   - the metrics port stays plaintext HTTP; a half-given TLS flag pair is refused, naming it;
+#   - certificates rotate without a restart: a server whose files are replaced by a certificate of
+#     another CA serves new connections with it within --tls-refresh-s.
 # Usage: tls_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
 # shellcheck source=lib.sh
@@ -30,6 +32,8 @@ make_cert server ca "subjectAltName=IP:127.0.0.1,DNS:localhost
 extendedKeyUsage=serverAuth"
 make_cert client ca "extendedKeyUsage=clientAuth"
 make_cert rogue-client rogue "extendedKeyUsage=clientAuth"
+make_cert rotated rogue "subjectAltName=IP:127.0.0.1,DNS:localhost
+extendedKeyUsage=serverAuth"
 
 MODELS="$(artifact_dir models "$ROOT/models/second_order.lcm")"
 MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_0_256.lcmap")"
@@ -77,6 +81,28 @@ metrics="$(curl -fsS "http://127.0.0.1:$MPORT/metrics")" \
 grep -q '^lcplan_inflight_plans' <<<"$metrics" || fail "the TLS server's /metrics lacks lcplan_inflight_plans"
 echo "ok: TLS server serves a TLS client (health, Predict), metrics over plain HTTP"
 stop_server "$TLS_PID"
+
+# Rotation: the server's files are replaced (as a Kubernetes Secret update does) by a
+# certificate the rogue CA signed; new connections get it within --tls-refresh-s, no restart.
+cp server.pem live.pem
+cp server.key live.key
+start_server rotate --models "$MODELS" --maps "$MAPS" --tls-cert live.pem --tls-key live.key \
+  --tls-refresh-s 1
+ROTATE_PID=$PID
+ADDR="127.0.0.1:$PORT"
+health "$ADDR" --tls-ca ca.pem || { cat "$WORK/health.out" >&2; fail "rotation: the first certificate is not served"; }
+cp rotated.key live.key.new && cp rotated.pem live.pem.new
+mv live.key.new live.key && mv live.pem.new live.pem
+rotated=0
+for _ in $(seq 1 30); do  # up to 15 s
+  if health "$ADDR" --tls-ca rogue.pem; then rotated=1; break; fi
+  sleep 0.5
+done
+[ "$rotated" = 1 ] || { cat "$WORK/health.out" >&2; fail "rotation: the new certificate is not served within 15 s"; }
+expect_refused "rotation: a client trusting only the old CA" "$ADDR" --tls-ca ca.pem
+kill -0 "$ROTATE_PID" || fail "rotation: the server is gone"
+echo "ok: replaced certificate files serve new connections without a restart"
+stop_server "$ROTATE_PID"
 
 # Mutual TLS.
 start_server mtls --models "$MODELS" --maps "$MAPS" --tls-cert server.pem --tls-key server.key \
