@@ -5,9 +5,12 @@
 // graceful drain (LcplanServer::Shutdown); nothing ever runs in a signal handler.
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <thread>
 
@@ -173,12 +176,38 @@ class OmplToSpdlog : public ompl::msg::OutputHandler {
   }
 };
 
+// The server's process id in a file for as long as it runs (`kill -HUP "$(cat FILE)"` names this
+// server when several run); written after start-up succeeded, removed at exit (RAII).
+class PidFile {
+ public:
+  // False (with *error) when `path` cannot be written.
+  bool Write(const std::string& path, std::string* error) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr || std::fprintf(f, "%ld\n", static_cast<long>(getpid())) < 0 ||
+        std::fclose(f) != 0) {
+      *error = "--pid-file " + path + ": cannot write: " + std::strerror(errno);
+      return false;
+    }
+    path_ = path;
+    return true;
+  }
+  ~PidFile() {
+    if (!path_.empty()) std::remove(path_.c_str());
+  }
+
+ private:
+  std::string path_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"lcplan-server: kinodynamic planning over gRPC (lcplan.v1.Planner)"};
   lcplan::server::ServerOptions options;
   AddFlags(app, options);
+  std::string pid_file;
+  app.add_option("--pid-file", pid_file,
+                 "write the server's process id to this file once it serves (removed at exit)");
   AddEnvironmentNames(app);
   CLI11_PARSE(app, argc, argv);
   // Logs go to stderr; stdout stays free for results.
@@ -196,6 +225,12 @@ int main(int argc, char** argv) {
   auto server = lcplan::server::LcplanServer::Start(options);
   if (!server.ok()) {
     std::fprintf(stderr, "lcplan-server: %s\n", std::string(server.status().ToString()).c_str());
+    return 1;
+  }
+  PidFile pid;
+  if (std::string error; !pid_file.empty() && !pid.Write(pid_file, &error)) {
+    std::fprintf(stderr, "lcplan-server: %s\n", error.c_str());
+    (*server)->Shutdown();
     return 1;
   }
   int signal_number = 0;

@@ -60,9 +60,9 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const Serve
   if (o.tls_cert_file.empty() || o.tls_key_file.empty()) {
     return absl::InvalidArgumentError("--tls-cert and --tls-key go together");
   }
-  for (const auto& [flag, path] : {std::pair{"--tls-cert", o.tls_cert_file},
-                                   std::pair{"--tls-key", o.tls_key_file},
-                                   std::pair{"--tls-client-ca", o.tls_client_ca_file}}) {
+  for (const auto& [flag, path] :
+       {std::pair{"--tls-cert", o.tls_cert_file}, std::pair{"--tls-key", o.tls_key_file},
+        std::pair{"--tls-client-ca", o.tls_client_ca_file}}) {
     if (path.empty()) continue;
     if (absl::StatusOr<std::string> pem = ReadPem(flag, path); !pem.ok()) return pem.status();
   }

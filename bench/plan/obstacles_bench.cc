@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -52,11 +53,16 @@ struct Args {
   std::string planners = "dirt_ma,dirt_rand,dirt_lc";
   std::string kinds = "blocking,crossing,both";
   int problems = 5;
+  int only_problem = -1;  // quality: run this problem index alone (-1: all)
+  std::string dump_dir;   // quality: write each scene as an `lcplan plan --obstacles` file here
   int seeds = 2;
   std::uint64_t iterations = 20000;  // speed: the cap of every run
   double budget_ms = 2000.0;         // quality
   double reference_ms = 10000.0;     // quality: for problems nobody solved in budget_ms
-  double free_plan_ms = 2000.0;      // quality: the obstacle-free plan the scenes are made from
+  // quality: the obstacle-free plan the scenes are made from, capped by iterations (so the scenes,
+  // and with them the problems, are the same on every machine and run) and a budget, ms
+  std::uint64_t free_plan_iterations = 100000;
+  double free_plan_ms = 60000.0;
   int moving = 100;
   int statics = 50;
   int patch_cells = 200;
@@ -259,6 +265,43 @@ double GeometricMean(const std::vector<double>& log_ratio) {
   return std::exp(sum / static_cast<double>(log_ratio.size()));
 }
 
+// The scene as a client obstacles file (planner.proto's field names, JSON), with the problem's
+// start and goal in its "comment" field, so `lcplan plan --obstacles FILE --png` shows it.
+void DumpScene(const std::string& dir, const std::string& map, const std::string& robot,
+               SceneKind kind, const Problem& p, const scene::SceneSpec& spec) {
+  jsonl::Json obstacles = jsonl::Json::array();
+  for (const scene::ObstacleSpec& o : spec.obstacles) {
+    jsonl::Json j;
+    if (o.shape == scene::ShapeKind::kDisc) {
+      j["disc"] = {{"x_m", o.centre.x_m}, {"y_m", o.centre.y_m}, {"radius_m", o.radius_m}};
+    } else {
+      jsonl::Json vertices = jsonl::Json::array();
+      for (const scene::Point& v : o.vertices) vertices.push_back({{"x_m", v.x_m}, {"y_m", v.y_m}});
+      j["polygon"] = {{"vertices", vertices}};
+    }
+    if (o.motion == scene::MotionKind::kVelocity) {
+      j["velocity"] = {{"vx_mps", o.vx_mps}, {"vy_mps", o.vy_mps}};
+    } else if (o.motion == scene::MotionKind::kPath) {
+      jsonl::Json points = jsonl::Json::array();
+      for (const scene::TimedPoint& t : o.path) {
+        points.push_back({{"t_s", t.t_s}, {"x_m", t.x_m}, {"y_m", t.y_m}});
+      }
+      j["path"] = {{"points", points}};
+    }
+    obstacles.push_back(j);
+  }
+  const std::string path =
+      absl::StrCat(dir, "/", map, "_", robot, "_", SceneKindName(kind), "_", p.index, ".json");
+  std::ofstream out(path);
+  out << jsonl::Json{{"safety_margin_m", spec.safety_margin_m}, {"obstacles", obstacles}}.dump(1)
+      << "\n";
+  if (!out) std::fprintf(stderr, "--dump-dir: cannot write %s\n", path.c_str());
+  std::fprintf(stderr,
+               "%s: lcplan plan --map %s --model %s --start %.3f,%.3f,%.4f,0,0 --goal %.3f,%.3f\n",
+               path.c_str(), map.c_str(), robot.c_str(), p.start.x, p.start.y, p.start.theta,
+               p.goal.x_m, p.goal.y_m);
+}
+
 void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& free_plan,
                     SceneKind kind, const std::vector<std::string>& planners, const Args& a,
                     const std::string& map, const std::string& robot, Tally* tally) {
@@ -266,6 +309,7 @@ void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& 
       MakeScene(world, p, free_plan, kind, 1000 + static_cast<std::uint64_t>(p.index));
   PlanWorld w = world;
   if (!spec.ok() || !SetScene(&w, *spec, {}).ok()) return;
+  if (!a.dump_dir.empty()) DumpScene(a.dump_dir, map, robot, kind, p, *spec);
   ++tally->problems;
   std::map<std::string, PlanResult> result;
   bool any = false;
@@ -329,7 +373,9 @@ int QualityPart(const Args& a) {
       if (!problems.ok()) return 1;
       std::map<std::string, Tally> tallies;
       for (const Problem& p : *problems) {
-        const PlanResult free = RunQuery(*world, QueryOf(p, "dirt_ma", 1, a.free_plan_ms, 0));
+        if (a.only_problem >= 0 && p.index != a.only_problem) continue;
+        const PlanResult free =
+            RunQuery(*world, QueryOf(p, "dirt_ma", 1, a.free_plan_ms, a.free_plan_iterations));
         if (free.outcome != Outcome::kExactSolution) continue;
         for (const std::string& name : kinds) {
           absl::StatusOr<SceneKind> kind = SceneKindFromName(name);
@@ -376,12 +422,22 @@ int Main(int argc, char** argv) {
                  "NAME@key=value+key=value (paired against dirt_rand too)");
   app.add_option("--kinds", a.kinds, "quality: blocking,crossing,both");
   app.add_option("--problems", a.problems, "problems per map");
+  app.add_option("--only-problem", a.only_problem,
+                 "quality: run only the problem of this index (of the --problems generated)");
+  app.add_option("--dump-dir", a.dump_dir,
+                 "quality: write each scene here as an `lcplan plan --obstacles` JSON file (the "
+                 "command that plans it goes to stderr)");
   app.add_option("--seeds", a.seeds, "speed: seeds per problem");
   app.add_option("--iterations", a.iterations, "speed: iteration cap of every run");
   app.add_option("--budget-ms", a.budget_ms, "quality: budget of every planner, ms");
   app.add_option("--reference-ms", a.reference_ms,
                  "quality: budget of the runs that decide whether nobody could solve it, ms");
-  app.add_option("--free-plan-ms", a.free_plan_ms, "quality: the obstacle-free plan's budget, ms");
+  app.add_option("--free-plan-iterations", a.free_plan_iterations,
+                 "quality: the obstacle-free plan's iteration cap (deterministic scenes)")
+      ->capture_default_str();
+  app.add_option("--free-plan-ms", a.free_plan_ms,
+                 "quality: the obstacle-free plan's budget, ms (a guard; the cap ends it)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   return a.part == "speed" ? SpeedPart(a) : QualityPart(a);

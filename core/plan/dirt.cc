@@ -42,6 +42,7 @@ struct Node {
   bool blossom_done = false;
   bool active = false;  // in the neighbour grid (selectable)
   bool on_best_path = false;
+  int failed_grows = 0;            // consecutive Grow() calls whose every tried edge was invalid
   std::vector<Candidate> pending;  // back() has the lowest h
   std::vector<Node*> children;
   std::size_t slot = 0;  // index in the node storage
@@ -223,6 +224,8 @@ Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
                        &Dirt::GetRefineRandomFraction, "0.:0.05:1.");
   declareParam<bool>("stop_at_first_solution", this, &Dirt::SetStopAtFirstSolution,
                      &Dirt::GetStopAtFirstSolution, "0,1");
+  declareParam<int>("retire_after_failures", this, &Dirt::SetRetireAfterFailures,
+                    &Dirt::GetRetireAfterFailures, "0:64");
   addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
   addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(best_cost_s()); });
   addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(tree_size()); });
@@ -421,6 +424,19 @@ class Search {
   // pruning and the validity check as an active child (shrinking its neighbours' regions).
   // nullptr when none does; the tried edges are used up either way.
   Node* Grow(Node* n) {
+    bool invalid = false;
+    Node* v = GrowPending(n, &invalid);
+    if (v != nullptr || !invalid) return v;
+    if (params_.world_moves && params_.retire_after_failures > 0 &&
+        ++n->failed_grows >= params_.retire_after_failures && n != m_.root && !n->on_best_path) {
+      tree_.Deactivate(n);  // kept in the tree: it may still be the closest to the goal
+    }
+    return nullptr;
+  }
+
+ private:
+  // Grow's loop; *invalid is set when an edge reached the validity check and failed it.
+  Node* GrowPending(Node* n, bool* invalid) {
     while (!n->pending.empty()) {
       const Candidate c = n->pending.back();
       n->pending.pop_back();
@@ -436,7 +452,11 @@ class Search {
       }
       if (params_.use_pruning && Dominated(c.end, f, r)) continue;
       robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
-      if (!edge_valid_(m_.traj, n->total_steps)) continue;
+      if (!edge_valid_(m_.traj, n->total_steps)) {
+        *invalid = true;
+        continue;
+      }
+      n->failed_grows = 0;
       Node* v = AddChild(n, c, total_steps, g, r);
       if (v->h < n->h || c.edge.exploit) {
         m_.child_ext = true;
@@ -448,6 +468,7 @@ class Search {
     return nullptr;
   }
 
+ public:
   // Grows the warm start's edges from the root (Dirt::SetWarmStart), recording each child; true
   // when one of them became the best exact solution.
   bool SeedChain(const std::vector<Edge>& edges) {

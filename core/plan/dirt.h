@@ -19,6 +19,10 @@
 //     robot it counts the time to speed up, so a slow node does not dominate a fast one at the
 //     same place on distance alone); f = g + h.
 //   - a new best solution prunes (branch and bound) every leaf with f > best, except the best path.
+//   - with retire_after_failures and world_moves (the registry's factory sets it when the world
+//     has moving obstacles), a node whose expansions failed the validity check that many times in
+//     a row is retired (deactivated, kept in the tree): a node that someone will walk into is
+//     doomed for ever, and its region would keep being selected and keep later arrivals out.
 // The problem's goal must be a SpecGoal. Solutions go to the ProblemDefinition as PathControl
 // (approximate: the node closest to the goal).
 //
@@ -27,7 +31,8 @@
 // probabilistic completeness), random_fraction [0:1] 0 (each edge of a batch is a uniform random
 // edge with this probability, else the expander's: the same number of propagations, a mixture of
 // the two), refine_random_fraction [0:1] (that share once an exact solution exists; negative, the
-// default: random_fraction throughout), stop_at_first_solution [0,1] 0.
+// default: random_fraction throughout), stop_at_first_solution [0,1] 0, retire_after_failures
+// [0:64] 0 (with world_moves; the registry's default is 4).
 // Progress properties: "iterations INTEGER", "best cost REAL", "tree size INTEGER".
 //
 // Thread-safety: one solve() at a time per instance; instances are independent. Deterministic:
@@ -63,6 +68,14 @@ struct DirtParams {
   // Nodes the tree may hold, 0 = no cap: at the cap solve() stops and returns its best solution
   // (hit_node_cap() then says so). The memory bound of a plan (PlanQuery::max_tree_nodes).
   std::uint64_t max_tree_nodes = 0;
+  // With world_moves, a node whose expansions failed the validity check this many times in a row
+  // (every edge tried in each) is retired: no longer selected, and its region no longer dominates
+  // others there. Among moving obstacles a node they will run into is doomed for ever, and its
+  // region keeps later arrivals there out; 0 = never.
+  int retire_after_failures = 0;
+  // The edge validator depends on the edge's time (moving obstacles): retire_after_failures
+  // applies. Off in a static world, where a node's failures say nothing of its future ones.
+  bool world_moves = false;
 };
 
 class Dirt : public ompl::base::Planner {
@@ -110,6 +123,8 @@ class Dirt : public ompl::base::Planner {
   double GetRefineRandomFraction() const { return params_.refine_random_fraction; }
   void SetStopAtFirstSolution(bool on) { params_.stop_at_first_solution = on; }
   bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
+  void SetRetireAfterFailures(int failures) { params_.retire_after_failures = failures; }
+  int GetRetireAfterFailures() const { return params_.retire_after_failures; }
   std::uint64_t iterations() const { return iterations_; }
   std::size_t tree_size() const;
   // True when the last solve() stopped because the tree held dirt_params().max_tree_nodes nodes.

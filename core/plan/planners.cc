@@ -16,6 +16,7 @@
 #include "core/plan/expanders/learned_control_sampler.h"
 #include "core/plan/expanders/learned_expanders.h"
 #include "lcplan/medial/vector_field.h"
+#include "lcplan/scene/scene.h"
 
 namespace lcplan::plan {
 namespace ob = ompl::base;
@@ -110,6 +111,8 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
     p.refine_random_fraction = params.Double("refine_random_fraction");  // 0 for dirt_rand
     p.stop_at_first_solution = query.stop_at_first_solution;
     p.max_tree_nodes = query.max_tree_nodes;
+    p.retire_after_failures = static_cast<int>(params.Double("retire_after_failures"));
+    p.world_moves = world.scene != nullptr && world.scene->has_moving();
     auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
     dirt->setName(name);
     return dirt;
@@ -148,6 +151,12 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0
             "per-goal search over the map's cells before planning, about 13 ms on a 1024 x 1024 "
             "map); 0: the straight line (the paper's)"),
   };
+  // 4: among people crossing (the obstacles bench, second order, 13 problems a map at 2 s), dirt_ma
+  // solved 13/13 on Berlin_1_512 and Boston_1_512 instead of 11/13 and 8/13 (2: the same, 8: a
+  // little dearer); it costs a static world nothing, where it is off.
+  p.push_back(Param("retire_after_failures", Type::kInt, 4, "0:1:64",
+                    "with moving request obstacles: retire a node after this many expansions in a "
+                    "row whose every edge was invalid (one they will run into; 0: never)"));
   if (learned) {
     p.push_back(Param("add_random_control", Type::kBool, 0, "0,1",
                       "add one uniform random edge to every expansion batch (probabilistic "

@@ -258,6 +258,47 @@ TEST_P(Obstacles, AStartInsideAMarginCanStillLeave) {
   EXPECT_NE(res.message.find("step margin"), std::string::npos) << res.message;
 }
 
+// A corridor 3 m wide (free y in [5, 8]) with one side street (x 10..13, up to the map's edge); a
+// group (a 1.2 m disc, wider than the corridor leaves to pass) walks west down the corridor at
+// 1 m/s towards the robot, at rest at (8, 6.5). Fleeing west ends at the map's edge: the robot must
+// step into the side street before the group gets there, wait for it to pass, and come out east.
+// Every node the group will run into is doomed, and DIRT keeps picking the nodes of the corridor
+// it has; with moving obstacles it retires a node after retire_after_failures failed expansions
+// in a row, which frees the tree to find the way out. Over seeds at an iteration cap, dirt_ma
+// solves it at least as often as without retiring, and for almost every seed.
+TEST_P(Obstacles, StepsAsideIntoASideStreetForAGroupWalkingAtIt) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(
+      GetParam(), MapOf(30, 14, {{0, 0, 30, 5}, {0, 8, 10, 14}, {13, 8, 30, 14}}), &world));
+  scene::SceneSpec spec;
+  scene::ObstacleSpec group = Disc(26.0, 6.5, 1.2);
+  group.id = "group";
+  group.motion = scene::MotionKind::kVelocity;
+  group.vx_mps = -1.0;
+  spec.obstacles = {group};
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  int solved = 0, solved_never_retiring = 0;
+  std::vector<std::string> notes;
+  for (int seed = 1; seed <= 8; ++seed) {
+    PlanQuery q = Query("dirt_ma", 8.0, 6.5, 28.5, 6.5, seed, 20000);
+    const PlanResult retiring = PlanOnce(world, q);
+    q.params["retire_after_failures"] = "0";
+    const PlanResult never = PlanOnce(world, q);
+    notes.push_back(absl::StrCat("seed ", seed, ": ", OutcomeName(retiring.outcome), " (",
+                                 retiring.stats.iterations, " it), never retiring ",
+                                 OutcomeName(never.outcome)));
+    solved_never_retiring += never.outcome == Outcome::kExactSolution ? 1 : 0;
+    if (retiring.outcome != Outcome::kExactSolution) continue;
+    ++solved;
+    EXPECT_GE(SmallestSceneClearanceM(world, retiring.trajectory),
+              world.scene->robot().radius_m - 2e-3)
+        << notes.back();
+  }
+  std::fprintf(stderr, "%s\n", absl::StrJoin(notes, "\n").c_str());
+  EXPECT_GE(solved, 7) << absl::StrJoin(notes, "\n");
+  EXPECT_GE(solved, solved_never_retiring) << absl::StrJoin(notes, "\n");
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, Obstacles, ::testing::Values("first_order", "second_order"));
 
 }  // namespace

@@ -6,7 +6,9 @@ Starts lcplan-server (127.0.0.1, port 0 read back from its log) with one model a
    on the new map (an exact solution);
 2. replaces the model with a corrupt file, sends SIGHUP: the reload logs the file as skipped,
    ListModels still lists the model, Predict and Plan still answer with it;
-the process keeps running throughout, and SIGTERM still exits 0. Every wait is bounded.
+the process keeps running throughout, and SIGTERM still exits 0. Every SIGHUP goes to the process
+id the server wrote to --pid-file (which must be its own), and the file is gone after it exits.
+Every wait is bounded.
 (Health during reloads: server_reload_test.)
 """
 import argparse
@@ -36,10 +38,11 @@ def check(ok, what):
 class Server:
     """lcplan-server as a child process; its log lines are collected by a thread."""
 
-    def __init__(self, binary, mdir, bdir):
+    def __init__(self, binary, mdir, bdir, pid_file):
+        self.pid_file = pid_file
         self.proc = subprocess.Popen(
             [binary, "--listen", "127.0.0.1:0", "--models", mdir, "--maps", bdir,
-             "--max-inflight", "2", "--no-request-log"],
+             "--max-inflight", "2", "--no-request-log", "--pid-file", pid_file],
             stderr=subprocess.PIPE, text=True)
         self.lines = []
         self.lock = threading.Lock()
@@ -75,7 +78,10 @@ class Server:
 
     def sighup_and_wait(self):
         mark = self.count()
-        self.proc.send_signal(signal.SIGHUP)
+        with open(self.pid_file) as f:
+            pid = int(f.read().strip())
+        check(pid == self.proc.pid, "--pid-file holds %d, the server is %d" % (pid, self.proc.pid))
+        os.kill(pid, signal.SIGHUP)
         self.wait_line(r"reload: \d+ models, \d+ maps", mark, 60)
         with self.lock:
             return "".join(self.lines[mark:])
@@ -104,7 +110,8 @@ def main():
         shutil.copyfile(os.path.join(args.models, args.model + ".lcm"), model_file)
         shutil.copyfile(os.path.join(args.maps, args.map + ".lcmap"),
                         os.path.join(bdir, args.map + ".lcmap"))
-        server = Server(args.server, mdir, bdir)
+        pid_file = os.path.join(tmp, "server.pid")
+        server = Server(args.server, mdir, bdir, pid_file)
         try:
             channel = grpc.insecure_channel("127.0.0.1:%d" % server.port)
             stub = pb_grpc.PlannerStub(channel)
@@ -172,6 +179,7 @@ def main():
             server.proc.send_signal(signal.SIGTERM)
             rc = server.proc.wait(timeout=30)
         check(rc == 0, "server exit code %d after SIGTERM" % rc)
+        check(not os.path.exists(pid_file), "--pid-file is left behind after the exit")
 
 
 if __name__ == "__main__":
