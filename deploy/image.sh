@@ -8,6 +8,8 @@
 #
 # Environment:
 #   IMAGE           the image name (default lcplan-server:0.1.0)
+#   BUILD_BASE      the build stage's base image (default debian:bookworm; pin: ...@sha256:...)
+#   RUNTIME_BASE    the runtime stage's base image (default debian:bookworm-slim)
 #   IMAGE_TOOL      docker, buildah or podman (default: the first that works, in that order;
 #                   docker counts only when its daemon answers)
 #   STORAGE_DRIVER  podman/buildah storage driver (default vfs, which works without overlayfs)
@@ -31,8 +33,10 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 IMAGE="${IMAGE:-lcplan-server:0.1.0}"
 STORAGE_DRIVER="${STORAGE_DRIVER:-vfs}"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
-BUILD_BASE=debian:bookworm
-RUNTIME_BASE=debian:bookworm-slim
+# The Dockerfile's base images (its ARGs); pin them by digest with NAME:TAG@sha256:DIGEST, which
+# a registry resolves (nothing is made locally for a pinned base).
+BUILD_BASE="${BUILD_BASE:-debian:bookworm}"
+RUNTIME_BASE="${RUNTIME_BASE:-debian:bookworm-slim}"
 
 fail() {
   echo "image.sh: $*" >&2
@@ -129,12 +133,19 @@ cmd_base() {
 }
 
 cmd_build() {
-  if [ "$TOOL" != docker ]; then cmd_base; fi
-  echo "image.sh: building $IMAGE with $TOOL" >&2
+  local args=(--build-arg "BUILD_BASE=$BUILD_BASE" --build-arg "RUNTIME_BASE=$RUNTIME_BASE")
+  # Local bases (made by `base` when missing) unless pinned by digest, which only a registry has.
+  local pull=never
+  case "$BUILD_BASE$RUNTIME_BASE" in *@sha256:*) pull=missing ;; *) [ "$TOOL" = docker ] || cmd_base ;; esac
+  echo "image.sh: building $IMAGE with $TOOL from $BUILD_BASE and $RUNTIME_BASE" >&2
   case "$TOOL" in
-    docker) docker build -t "$IMAGE" "$ROOT" ;;
-    podman) tool build --pull=never --isolation chroot -t "$IMAGE" "$ROOT" ;;
-    buildah) tool bud --pull-never --isolation chroot --layers=false -t "$IMAGE" "$ROOT" ;;
+    docker) docker build "${args[@]}" -t "$IMAGE" "$ROOT" ;;
+    podman) tool build --pull="$pull" --isolation chroot "${args[@]}" -t "$IMAGE" "$ROOT" ;;
+    buildah)  # buildah 1.28 (Debian 12): --pull-never, else it pulls what is missing
+      local never=()
+      [ "$pull" = never ] && never=(--pull-never)
+      tool bud "${never[@]}" --isolation chroot --layers=false "${args[@]}" -t "$IMAGE" "$ROOT"
+      ;;
   esac
   cmd_size
 }
