@@ -11,5 +11,5 @@ resources:
   - networkpolicy.yaml
 images:
   - name: lcplan-server
-    newName: registry.example.com/lcplan/lcplan-server
+    newName: registry.example.com/robotics/lcplan-server
     newTag: 0.1.0

@@ -2,7 +2,8 @@
 # Offline checks of every deployment file, and proof that they bite: a broken copy of each file
 # must fail its check with an error naming what is broken.
 #   deploy_check_test.sh SOURCE_DIR manifests   deploy/check/check.mjs on deploy/k8s/*.yaml,
-#                                               deploy/compose.yaml, deploy/service-config.json
+#                                               deploy/compose.yaml, deploy/service-config.json;
+#                                               README.md names the kustomization's image
 #   deploy_check_test.sh SOURCE_DIR prometheus  promtool check config deploy/prometheus.yml
 #   deploy_check_test.sh SOURCE_DIR broken      each broken copy below is refused
 set -euo pipefail
@@ -44,9 +45,29 @@ broken() {
   echo "ok: broken $file refused: $(grep -F -- "$want" "$WORK/out" | head -n 1 | sed "s#$WORK/##")"
 }
 
+# readme_image KUSTOMIZATION README: the image the kustomization points at (newName:newTag) is
+# the one README's `kustomize edit set image` and `docker tag`/`docker push` lines name, so that
+# following the README changes nothing; prints what differs otherwise and fails.
+readme_image() {
+  local name tag want line bad=0
+  name="$(sed -n 's/^ *newName: *//p' "$1")"
+  tag="$(sed -n 's/^ *newTag: *//p' "$1")"
+  want="$name:$tag"
+  [ -n "$name" ] && [ -n "$tag" ] || { echo "$1: no newName/newTag" >&2; return 1; }
+  grep -qF "kustomize edit set image lcplan-server=$want" "$2" \
+    || { echo "README: kustomize edit set image names not the kustomization's $want" >&2; bad=1; }
+  while IFS= read -r line; do
+    grep -qF "$want" <<<"$line" || { echo "README: '$line' names not the kustomization's $want" >&2; bad=1; }
+  done < <(grep -E '^docker (tag|push) ' "$2")
+  return "$bad"
+}
+
 case "$MODE" in
   manifests)
     "${CHECK[@]}" "$ROOT"/deploy/k8s/*.yaml "$ROOT/deploy/compose.yaml" "$ROOT/deploy/service-config.json"
+    readme_image "$ROOT/deploy/k8s/kustomization.yaml" "$ROOT/README.md" \
+      || fail "README.md and deploy/k8s/kustomization.yaml name different images"
+    echo "ok: README.md names the kustomization's image"
     ;;
   prometheus)
     promtool check config "$ROOT/deploy/prometheus.yml"
@@ -73,7 +94,7 @@ case "$MODE" in
     broken k8s/prometheus-adapter.yaml 's/metricsQuery:/metricQuery:/' \
       "required property 'metricsQuery'"
     broken k8s/kustomization.yaml 's/- hpa.yaml/- hpa.yml/' 'hpa.yml does not exist'
-    broken k8s/kustomization.yaml 's#newName: registry.example.com/lcplan/lcplan-server#newName: lcplan-server#' \
+    broken k8s/kustomization.yaml 's#newName: registry.example.com/robotics/lcplan-server#newName: lcplan-server#' \
       'is not registry-qualified'
     broken k8s/kustomization.yaml 's/^  - name: lcplan-server/  - name: lcplan-srv/' \
       'lcplan-srv is no container image of the resources'
@@ -83,6 +104,14 @@ case "$MODE" in
     broken service-config.json 's/"maxBackoff"/"maxBackof"/' '"additionalProperty":"maxBackof"'
     broken prometheus.yml 's/scrape_interval: 5s/scrape_intervall: 5s/' 'scrape_intervall not found'
     broken prometheus.yml 's/- job_name: lcplan/- job_name: ""/' 'job_name is empty'
+    # The README check bites: a kustomization pointing elsewhere than the README is refused.
+    sed 's#newName: registry.example.com/robotics/#newName: registry.example.com/lcplan/#' \
+      "$ROOT/deploy/k8s/kustomization.yaml" >"$WORK/kustomization.yaml"
+    if readme_image "$WORK/kustomization.yaml" "$ROOT/README.md" 2>"$WORK/out"; then
+      fail "a kustomization image other than the README's passed"
+    fi
+    grep -qF 'names not the kustomization' "$WORK/out" || { cat "$WORK/out" >&2; fail "no error naming the image"; }
+    echo "ok: broken kustomization image refused: $(head -n 1 "$WORK/out")"
     echo "deploy_check_test broken: every broken copy refused"
     ;;
   *)
