@@ -9,6 +9,10 @@ foreach(mode manifests prometheus broken)
   set_tests_properties(deploy_check_${mode}_test PROPERTIES TIMEOUT 120 LABELS deploy)
 endforeach()
 
+# `make bench`'s runner: per-program and total wall time, and the note on the build type.
+add_test(NAME bench_run_test COMMAND bash ${DEPLOY_TESTS}/bench_run_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_run_test PROPERTIES TIMEOUT 30 LABELS deploy)
+
 if(TARGET lcplan-server AND TARGET lcplan)
   set(BIN_DIR $<TARGET_FILE_DIR:lcplan-server>)
   add_test(NAME deploy_tls_test
