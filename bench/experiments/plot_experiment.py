@@ -84,6 +84,13 @@ def read_map(path):
     return [[0 if c in ".GS" else 1 for c in row] for row in rows], height
 
 
+# The paths figure's layout: at most this many panels a row, each this wide (inches) at this
+# resolution, so that a panel is about 550 px wide whatever the number of planners.
+PATH_COLUMNS = 3
+PATH_PANEL_IN = 5.0
+PATH_DPI = 110
+
+
 def paths_figure(p, robot, out, resolution_m=0.1):
     paths = p["paths"]
     if not paths or not os.path.exists(p["map_file"]):
@@ -91,9 +98,11 @@ def paths_figure(p, robot, out, resolution_m=0.1):
     grid, height = read_map(p["map_file"])
     width = len(grid[0])
     n = len(paths)
-    cols = min(n, 6)
+    cols = min(n, PATH_COLUMNS)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.4 * rows), squeeze=False)
+    panel_h = PATH_PANEL_IN * height / width + 0.9  # the map, its title and axis labels
+    fig, axes = plt.subplots(rows, cols, figsize=(PATH_PANEL_IN * cols, panel_h * rows + 0.5),
+                             squeeze=False)
     extent = (0, width * resolution_m, 0, height * resolution_m)
     for ax in axes.flat:
         ax.axis("off")
@@ -104,18 +113,19 @@ def paths_figure(p, robot, out, resolution_m=0.1):
         ys = [q[1] for q in path["path_xy"]]
         color, _ = style(path["group"])
         if xs:
-            ax.plot(xs, ys, color=color, linewidth=1.2)
-        ax.plot(path["start"][0], path["start"][1], "o", color="black", markersize=4)
+            ax.plot(xs, ys, color=color, linewidth=2.0)
+        ax.plot(path["start"][0], path["start"][1], "o", color="black", markersize=6)
         ax.add_patch(plt.Circle(path["goal"], path["tolerance_m"], color="tab:orange"))
         cost = "no solution" if not path["solved"] else f"cost {path['cost_s']:.1f} s"
-        ax.set_title(f"{path['group']}: {cost}", fontsize=9)
-        ax.set_xlabel("x (m)", fontsize=8)
-        ax.set_ylabel("y (m)", fontsize=8)
-        ax.tick_params(labelsize=7)
-    fig.suptitle(f"{robot} on {p['map']}, problem 0, first seed")
+        ax.set_title(f"{path['group']}: {cost}", fontsize=12)
+        ax.set_xlabel("x (m)", fontsize=10)
+        ax.set_ylabel("y (m)", fontsize=10)
+        ax.tick_params(labelsize=9)
+    fig.suptitle(f"{robot} on {p['map']}, problem 0, first seed (start: black dot, goal: orange)",
+                 fontsize=13)
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(f"{out}.{ext}", dpi=70)
+        fig.savefig(f"{out}.{ext}", dpi=PATH_DPI)
     plt.close(fig)
     return True
 

@@ -10,6 +10,11 @@ if(TARGET lcplan-server)
                    $<TARGET_FILE_DIR:lcplan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/maps)
   set_tests_properties(experiment_e2e_test PROPERTIES TIMEOUT 180)
 endif()
+# The report's plot script: both figures written, the paths figure readable (issue 34).
+add_test(NAME plot_experiment_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_experiment_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_experiment_test PROPERTIES TIMEOUT 60 LABELS client)
 # The request's world on the client side: obstacle files, the occupancy patch, the conversion for
 # --check; and the independent checker's space-time checks against a brute force.
 lcplan_test(client_scene_test SOURCES client_scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)
