@@ -72,11 +72,12 @@ TEST_F(ToolsJsonTest, TrainCommandsRoundTripAwkwardNames) {
   EXPECT_EQ(lines[0].at("curve_png"), model.string() + ".curve.png");
   EXPECT_EQ(lines[0].at("epochs"), 2);
 
+  // The directory as people type it, with a trailing slash: the pictures' paths have no "//".
   const fs::path pictures = dir_.path() / (kAwkward + " pictures");
   fs::create_directory(pictures);
   r = RunTool(dir_.path(), "lcplan-train",
               {"eval", "--model", model.string(), "--data", data.string(), "--targets", "20",
-               "--png-dir", pictures.string(), "--json"});
+               "--png-dir", pictures.string() + "/", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.out;
   lines = JsonLines(r.out);
   ASSERT_EQ(lines.size(), 1u) << r.out;
@@ -85,7 +86,8 @@ TEST_F(ToolsJsonTest, TrainCommandsRoundTripAwkwardNames) {
   ASSERT_FALSE(lines[0].at("pictures").empty());
   for (const Json& p : lines[0].at("pictures")) {
     const std::string path = p.get<std::string>();
-    EXPECT_EQ(path.rfind(pictures.string(), 0), 0u) << path;
+    EXPECT_EQ(path.rfind(pictures.string() + "/", 0), 0u) << path;
+    EXPECT_EQ(path.find("//"), std::string::npos) << path;
     EXPECT_TRUE(fs::exists(path)) << path;
   }
 }

@@ -135,7 +135,10 @@ int RunEval(EvalArgs& a) {
   if (!a.png_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.png_dir, ec);
-    const std::string stem = a.png_dir + "/" + std::filesystem::path(a.model).stem().string();
+    // Joined as paths: "eval/" or "eval//" give eval/NAME, never eval//NAME.
+    const std::string stem = (std::filesystem::path(a.png_dir).lexically_normal() /
+                              std::filesystem::path(a.model).stem())
+                                 .string();
     std::vector<absl::Status> status;
     pictures.push_back(stem + ".pred_vs_actual.png");
     status.push_back(DrawPairs(pictures.back(), **c, r->pairs));
