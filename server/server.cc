@@ -4,9 +4,11 @@
 #include <exception>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <thread>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -178,11 +180,12 @@ absl::Status LcplanServer::Init() {
       },
       catalog_options);
   health->SetServingStatus(kServiceName, loaded->serving());
-  spdlog::info("{}: {} models, {} maps loaded in {:.2f} s; metrics on port {}",
+  spdlog::info("{}: {} models, {} maps loaded in {:.2f} s; {}",
                loaded->serving() ? "SERVING" : "NOT_SERVING (no model or no map; reload to serve)",
                loaded->models().size(), loaded->maps().size(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count(),
-               metrics_port_);
+               exposer_ != nullptr ? absl::StrCat("metrics on port ", metrics_port_)
+                                   : std::string("metrics off (no --metrics-listen)"));
   return absl::OkStatus();
 }
 

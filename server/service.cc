@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <mutex>
 #include <random>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/strip.h"
 #include "absl/time/time.h"
 #include "server/convert.h"
 #include "server/names.h"
@@ -51,6 +54,14 @@ std::string_view Clipped(std::string_view name) {
   return name.substr(0, RequestLimits{}.max_name_bytes);
 }
 
+// The outcome as people read it, the spelling of the client's output and of the outcome metric's
+// label ("exact_solution"); the wire keeps the enum's name.
+std::string OutcomeLogName(v1::Outcome outcome) {
+  absl::string_view name = v1::Outcome_Name(outcome);
+  absl::ConsumePrefix(&name, "OUTCOME_");
+  return absl::AsciiStrToLower(name);
+}
+
 // The per-request log fields of a plan call.
 std::string DescribePlan(const v1::PlanRequest& request, const PlanJob& job,
                          const v1::PlanResponse* response) {
@@ -65,7 +76,7 @@ std::string DescribePlan(const v1::PlanRequest& request, const PlanJob& job,
   if (response != nullptr && response->outcome() != v1::OUTCOME_UNSPECIFIED) {
     const v1::PlanStatistics& st = response->statistics();
     absl::StrAppendFormat(&out, " outcome=%s cost_s=%.2f iterations=%d tree=%d seed=%d",
-                          v1::Outcome_Name(response->outcome()), st.cost_s(), st.iterations(),
+                          OutcomeLogName(response->outcome()), st.cost_s(), st.iterations(),
                           st.tree_size(), response->seed());
   }
   return out;

@@ -20,6 +20,11 @@ if(TARGET lcplan-server AND TARGET lcplan)
                    ${PROJECT_BINARY_DIR}/maps)
   set_tests_properties(deploy_tls_test PROPERTIES TIMEOUT 180 LABELS deploy)
 
+  add_test(NAME deploy_server_log_test
+           COMMAND bash ${DEPLOY_TESTS}/server_log_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(deploy_server_log_test PROPERTIES TIMEOUT 60 LABELS deploy)
+
   add_test(NAME deploy_python_example_test
            COMMAND bash ${DEPLOY_TESTS}/python_example_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/maps)
