@@ -76,6 +76,34 @@ def values(text):
     return [float(v) for v in text.split(",")]
 
 
+# A comma-separated list of numbers whose first one is negative ("-2,2.5,0").
+NEGATIVE_LIST = re.compile(r"-[0-9.][0-9.eE+-]*(,[-+]?[0-9.][0-9.eE+-]*)*")
+
+
+def join_negative_values(argv):
+    """`--start -2,2.5,0` as `--start=-2,2.5,0`: argparse takes an argument that starts with '-'
+    for an option, unless it is one negative number, so a list starting with a negative number
+    would be refused ("expected one argument")."""
+    out = []
+    i = 0
+    while i < len(argv):
+        if (argv[i].startswith("--") and "=" not in argv[i] and i + 1 < len(argv)
+                and NEGATIVE_LIST.fullmatch(argv[i + 1])):
+            out.append(argv[i] + "=" + argv[i + 1])
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
+def outcome_name(pb, outcome):
+    """exact_solution for OUTCOME_EXACT_SOLUTION: the spelling of the C++ client and the server's
+    log (the wire keeps the enum)."""
+    name = pb.Outcome.Name(outcome)
+    return (name[len("OUTCOME_"):] if name.startswith("OUTCOME_") else name).lower()
+
+
 def person_gap_m(person, samples):
     """Smallest distance between the person's disc and the robot's centre at the sample times
     (the person at time t is at its given place moved by velocity * t), metres; None without
@@ -87,7 +115,7 @@ def person_gap_m(person, samples):
     return min(gaps) if gaps else None
 
 
-def main():
+def parse_args(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--target", default="127.0.0.1:50051",
                     help="gRPC target: host:port, dns:///name:port, ipv4:a:p,b:p")
@@ -99,7 +127,8 @@ def main():
     ap.add_argument("--map", default="Berlin_1_512")
     ap.add_argument("--model", default="second_order")
     ap.add_argument("--planner", default="dirt_ma")
-    ap.add_argument("--start", default="28.35,48.65,-1.75,0,0", help="x,y,theta[,v_l,v_r]")
+    ap.add_argument("--start", default="28.35,48.65,-1.75,0,0",
+                    help="x,y,theta[,v_l,v_r] (a leading negative number is fine: -2,2.5,0)")
     ap.add_argument("--goal", default="21.45,11.15", help="x,y")
     ap.add_argument("--budget-ms", type=float, default=2000)
     ap.add_argument("--seed", type=int, default=1)
@@ -109,7 +138,11 @@ def main():
                     help="end the search after this many iterations (0: only the budget ends it)")
     ap.add_argument("--sample-period-s", type=float, default=1.0,
                     help="answer the states every this many seconds (0: off)")
-    args = ap.parse_args()
+    return ap.parse_args(join_negative_values(argv))
+
+
+def main():
+    args = parse_args(sys.argv[1:])
 
     with tempfile.TemporaryDirectory() as tmp:
         generate_stubs(args.proto_dir, tmp)
@@ -143,7 +176,7 @@ def main():
                                  sample_period_s=args.sample_period_s,
                                  obstacles=[person], safety_margin_m=0.1)
         r = stub.Plan(request, timeout=args.budget_ms / 1000.0 + 10)
-        print(json.dumps({"plan": {"outcome": pb.Outcome.Name(r.outcome),
+        print(json.dumps({"plan": {"outcome": outcome_name(pb, r.outcome),
                                    "cost_s": r.statistics.cost_s,
                                    "states": len(r.trajectory.states),
                                    "iterations": r.statistics.iterations,

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # examples/python/lcplan_client.py against a real lcplan-server on 127.0.0.1: it must list the
 # map and model, answer a Predict and plan the Berlin problem to an exact solution with its
-# samples every second, using
-# deploy/service-config.json; a broken service config must stop it and the C++ client (which
-# must name the file).
+# samples every second, using deploy/service-config.json, printing the outcome as the C++ client
+# and the server's log spell it (exact_solution); a --start whose first number is negative must
+# parse; a broken service config must stop it and the C++ client (which must name the file).
 # Usage: python_example_test.sh BIN_DIR SOURCE_DIR BUILD_MAPS_DIR
 set -euo pipefail
 # shellcheck source=lib.sh
@@ -15,6 +15,17 @@ MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_1_512.lcmap")"
 start_server example --models "$MODELS" --maps "$MAPS" --max-inflight 2
 SERVER=$PID
 EXAMPLE="$ROOT/examples/python/lcplan_client.py"
+
+# A start whose first number is negative is a value, not an option (argparse alone refuses it).
+/usr/bin/python3 - "$ROOT/examples/python" <<'PY' || fail "the example refuses --start -2,2.5,0"
+import sys
+sys.path.insert(0, sys.argv[1])
+import lcplan_client
+a = lcplan_client.parse_args(["--start", "-2,2.5,0", "--goal", "-13.5,-1", "--person",
+                              "-1,2,-0.5,0", "--budget-ms", "500"])
+assert (a.start, a.goal, a.person, a.budget_ms) == ("-2,2.5,0", "-13.5,-1", [-1, 2, -0.5, 0], 500), a
+print("python_example_test: --start -2,2.5,0 parsed")
+PY
 
 # An iteration cap ends the search (the same plan on any machine); the budget never does.
 /usr/bin/python3 "$EXAMPLE" --target "127.0.0.1:$PORT" --budget-ms 60000 --max-iterations 20000 \
@@ -37,7 +48,8 @@ check(lines[1] == {"models": ["second_order"]}, lines[1])
 p = lines[2]["predict"]
 check(len(p["control"]) == 2 and 0.5 - 1e-9 <= p["duration_s"] <= 5.0 + 1e-9, p)
 plan = lines[3]["plan"]
-check(plan["outcome"] == "OUTCOME_EXACT_SOLUTION", plan)
+# The outcome as the C++ client and the server's log spell it.
+check(plan["outcome"] == "exact_solution", plan)
 check(plan["iterations"] == 20000, plan)
 check(plan["cost_s"] > 0 and plan["states"] >= 2, plan)
 # The one moving obstacle (a person, radius 0.3 m, safety margin 0.1 m) was sent, and at every
