@@ -1,6 +1,7 @@
 #include "client/requests.h"
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -100,6 +101,23 @@ std::string OutcomeShortName(v1::Outcome outcome) {
   if (name.rfind("OUTCOME_", 0) == 0) name = name.substr(8);
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return name;
+}
+
+std::string FormatSeconds(double seconds) {
+  if (!std::isfinite(seconds)) return "-";
+  char out[64];
+  const double a = std::abs(seconds);
+  // The thresholds sit where 3 significant digits round up to the next unit (no "1e+03").
+  if (a >= 99.95) {
+    std::snprintf(out, sizeof(out), "%.0f s", seconds);
+  } else if (a >= 0.9995) {
+    std::snprintf(out, sizeof(out), "%.3g s", seconds);
+  } else if (a >= 0.9995e-3) {
+    std::snprintf(out, sizeof(out), "%.3g ms", seconds * 1e3);
+  } else {
+    std::snprintf(out, sizeof(out), "%.3f ms", seconds * 1e3);
+  }
+  return out;
 }
 
 std::string SamplesTable(const v1::Trajectory& trajectory, const std::vector<std::string>& names,

@@ -53,8 +53,14 @@ std::string SamplesTable(const v1::Trajectory& trajectory, const std::vector<std
                          SamplesFormat format);
 // A short human-readable summary of a plan.
 std::string PlanSummary(const v1::PlanResponse& response);
-// "exact_solution" for OUTCOME_EXACT_SOLUTION, ...
+// "exact_solution" for OUTCOME_EXACT_SOLUTION, ...: the spelling people read (the server's log,
+// text output, JSON); the wire keeps the enum.
 std::string OutcomeShortName(v1::Outcome outcome);
+
+// A duration for people, rounded to what matters: "123 s" from 100 s, 3 significant digits in
+// seconds from 1 s ("1.13 s"), in milliseconds below ("45.2 ms", "0.898 ms"); "-" when not
+// finite.
+std::string FormatSeconds(double seconds);
 
 }  // namespace lcplan::client
 

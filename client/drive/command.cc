@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -63,17 +64,24 @@ std::string MapFileOf(const std::string& map_file, const std::string& map_dir,
   return map_file.empty() ? map_dir + "/" + map + ".map" : map_file;
 }
 
+// A number of the report, or "-" when it is null (e.g. no obstacles: no separation).
+double Number(const Json& v) { return v.is_number() ? v.get<double>() : std::nan(""); }
+
 void PrintText(const Json& j) {
+  char separation[32] = "-";
+  if (j["smallest_separation_m"].is_number()) {
+    std::snprintf(separation, sizeof(separation), "%.2f m", Number(j["smallest_separation_m"]));
+  }
   std::cout << j["scenario"].get<std::string>() << ": "
             << (j["arrived"].get<bool>() ? "arrived" : "did NOT arrive");
-  if (j["arrived"].get<bool>()) std::cout << " in " << j["time_to_goal_s"].get<double>() << " s";
-  std::cout << "\ncollisions " << j["collisions"] << ", smallest separation "
-            << j["smallest_separation_m"] << " m\nreplans " << j["replans"] << " (failed "
-            << j["replans_failed"] << ", within deadline " << j["replans_within_deadline"]
-            << "), plan switches " << j["plan_switches"] << "\nreplan latency ms p50 "
-            << j["replan_latency_ms"]["p50"] << " p99 " << j["replan_latency_ms"]["p99"]
-            << "\nwarm start " << j["warm_start_outcomes"].dump() << ", failures "
-            << j["failures"].dump() << "\n";
+  if (j["arrived"].get<bool>()) std::cout << " in " << FormatSeconds(Number(j["time_to_goal_s"]));
+  std::cout << "\ncollisions " << j["collisions"] << ", smallest separation " << separation
+            << "\nreplans " << j["replans"] << " (failed " << j["replans_failed"]
+            << ", within deadline " << j["replans_within_deadline"] << "), plan switches "
+            << j["plan_switches"] << "\nreplan latency p50 "
+            << FormatSeconds(Number(j["replan_latency_ms"]["p50"]) / 1e3) << " p99 "
+            << FormatSeconds(Number(j["replan_latency_ms"]["p99"]) / 1e3) << "\nwarm start "
+            << j["warm_start_outcomes"].dump() << ", failures " << j["failures"].dump() << "\n";
 }
 
 }  // namespace

@@ -397,7 +397,7 @@ int RunExperiment(const RunFlags& flags) {
     std::cout << progress.done() << " runs made, " << all.size() - pending.size()
               << " already done, " << results.size() << "/" << all.size() << " in " << flags.out_dir
               << "/" << kRunsFile << ", " << shared.retries << " retries, " << shared.check_failures
-              << " trajectory check failures, " << elapsed_s << " s\n";
+              << " trajectory check failures, " << FormatSeconds(elapsed_s) << "\n";
   }
   if (!shared.error.empty()) {
     std::cerr << "error: " << shared.error << "\n";

@@ -239,6 +239,17 @@ TEST(ChannelTest, TargetsFromServerLists) {
   EXPECT_EQ(ChannelTarget("", &error), "");
 }
 
+TEST(RequestsTest, DurationsAreRoundedToWhatMatters) {
+  EXPECT_EQ(FormatSeconds(1.13254), "1.13 s");
+  EXPECT_EQ(FormatSeconds(0.0008981), "0.898 ms");
+  EXPECT_EQ(FormatSeconds(0.0452), "45.2 ms");
+  EXPECT_EQ(FormatSeconds(12.345), "12.3 s");
+  EXPECT_EQ(FormatSeconds(123.4), "123 s");
+  EXPECT_EQ(FormatSeconds(0.99996), "1 s");
+  EXPECT_EQ(FormatSeconds(0.0009996), "1 ms");
+  EXPECT_EQ(FormatSeconds(std::nan("")), "-");
+}
+
 TEST(RequestsTest, ParseNumbers) {
   std::vector<double> v;
   std::string error;
