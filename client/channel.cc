@@ -1,5 +1,7 @@
 #include "client/channel.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -134,6 +136,27 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
   args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
   return grpc::CreateCustomChannel(target, credentials, args);
+}
+
+std::string ConnectionHint(const grpc::Status& status, const ChannelOptions& options) {
+  if (status.error_code() != grpc::StatusCode::UNAVAILABLE) return "";
+  std::string message = status.error_message();
+  std::transform(message.begin(), message.end(), message.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const auto has = [&message](const char* part) { return message.find(part) != std::string::npos; };
+  // What a peer that speaks the other protocol (or refuses the certificate) looks like.
+  if (!has("handshake") && !has("ssl") && !has("socket closed") && !has("connection reset")) {
+    return "";
+  }
+  if (options.tls_ca.empty()) {
+    return "hint: the server may speak TLS: pass --tls-ca FILE (the PEM CA that signed its "
+           "certificate)";
+  }
+  return "hint: the TLS set-up failed: the server may speak plaintext (drop --tls-ca), its "
+         "certificate may be signed by another CA than --tls-ca " +
+         options.tls_ca +
+         (options.tls_cert.empty() ? ", or it may want a client certificate (--tls-cert, --tls-key)"
+                                   : ", or it may not accept --tls-cert " + options.tls_cert);
 }
 
 }  // namespace lcplan::client

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "grpcpp/channel.h"
+#include "grpcpp/support/status.h"
 
 namespace lcplan::client {
 
@@ -37,6 +38,13 @@ std::string ChannelTarget(const std::string& servers, std::string* error);
 // bad list, an unreadable file or an invalid service config (each named).
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
                                            const ChannelOptions& options, std::string* error);
+
+// A hint for the line after a failed call's status when the failure looks like a TLS mismatch:
+// UNAVAILABLE with "Socket closed", a reset connection or an SSL handshake error, either on a
+// plaintext channel (the server may speak TLS: pass --tls-ca) or on a TLS one (the server may
+// speak plaintext, its certificate may be signed by another CA, or it may want, or refuse, the
+// client certificate). Empty otherwise (e.g. "Connection refused": nobody listens).
+std::string ConnectionHint(const grpc::Status& status, const ChannelOptions& options);
 
 }  // namespace lcplan::client
 

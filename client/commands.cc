@@ -29,8 +29,12 @@ int Usage(const std::string& message) {
   return 2;
 }
 
-int RpcFailed(const grpc::Status& status) {
+// The status line, and on the next line a hint when the failure looks like a TLS mismatch
+// (channel.h ConnectionHint).
+int RpcFailed(const grpc::Status& status, const ChannelOptions& channel) {
   std::cerr << StatusLine(status) << "\n";
+  const std::string hint = ConnectionHint(status, channel);
+  if (!hint.empty()) std::cerr << hint << "\n";
   return 1;
 }
 
@@ -108,7 +112,9 @@ int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
     return 0;
   }
   grpc::Status status;
-  if (!FindModelInfo(stub, common, request->model(), model, &status)) return RpcFailed(status);
+  if (!FindModelInfo(stub, common, request->model(), model, &status)) {
+    return RpcFailed(status, common.channel);
+  }
   if (!flags.png.empty() && request->sample_period_s() == 0.0) {
     request->set_sample_period_s(model->step_s());
   }
@@ -144,7 +150,9 @@ int CheckOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
   if (!flags.check) return 0;
   v1::MapInfo info;
   grpc::Status status;
-  if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
+  if (!FindMapInfo(stub, common, request.map(), &info, &status)) {
+    return RpcFailed(status, common.channel);
+  }
   check::Grid grid;
   std::string error;
   if (!LoadCheckGrid(MapFileOf(flags, request.map()), info, &grid, &error)) {
@@ -182,7 +190,9 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
   if (flags.png.empty()) return 0;
   v1::MapInfo info;
   grpc::Status status;
-  if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
+  if (!FindMapInfo(stub, common, request.map(), &info, &status)) {
+    return RpcFailed(status, common.channel);
+  }
   const std::string file = MapFileOf(flags, request.map());
   std::string error;
   if (!DrawPlanPng(file, info, model, request, response, flags.png, &error)) {
@@ -216,7 +226,7 @@ int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
     const bool serving =
         status.ok() && response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
     if (serving || std::chrono::steady_clock::now() >= give_up) {
-      if (!status.ok()) return RpcFailed(status);
+      if (!status.ok()) return RpcFailed(status, direct);
       const std::string name =
           grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
       if (common.json) {
@@ -237,7 +247,7 @@ int RunMaps(const CommonFlags& common) {
   v1::ListMapsResponse response;
   const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListMaps, common,
                                    kDefaultDeadlineMs, v1::ListMapsRequest(), &response);
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(MapsJson(response));
     return 0;
@@ -268,7 +278,7 @@ int RunModels(const CommonFlags& common) {
   v1::ListModelsResponse response;
   const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListModels, common,
                                    kDefaultDeadlineMs, v1::ListModelsRequest(), &response);
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(ModelsJson(response));
     return 0;
@@ -303,7 +313,7 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
                                    flags.plan.budget_ms + kPlanDeadlineSlackMs, request, &response);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(PlanJson(response, latency_ms));
   } else {
@@ -364,10 +374,11 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
     }
   }
   const grpc::Status status = reader->Finish();
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (!have_final) {
     return RpcFailed(
-        grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"));
+        grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"),
+        common.channel);
   }
   if (int code = WriteOutputs(stub.get(), common, flags, request, final_response, model);
       code != 0) {
@@ -398,7 +409,7 @@ int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
   v1::PredictResponse response;
   const grpc::Status status =
       Call(stub.get(), &v1::Planner::Stub::Predict, common, kDefaultDeadlineMs, request, &response);
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(PredictJson(response));
     return 0;

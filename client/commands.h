@@ -1,7 +1,8 @@
 // The client's subcommands, callable from main.cc and from tests. Each returns the process exit
-// code: 0 success, 1 an RPC failed (one stderr line "CODE: message") or health is not SERVING,
-// 2 bad usage (a bad --obstacles or --occupancy file included, found before any request is sent),
-// 3 plan|stream --check: the independent checker rejected the answer.
+// code: 0 success, 1 an RPC failed (one stderr line "CODE: message", and a "hint: " line when it
+// looks like a TLS mismatch) or health is not SERVING, 2 bad usage (a bad --obstacles or
+// --occupancy file included, found before any request is sent), 3 plan|stream --check: the
+// independent checker rejected the answer.
 #ifndef LCPLAN_CLIENT_COMMANDS_H_
 #define LCPLAN_CLIENT_COMMANDS_H_
 

@@ -239,6 +239,30 @@ TEST(ChannelTest, TargetsFromServerLists) {
   EXPECT_EQ(ChannelTarget("", &error), "");
 }
 
+// The hint after a refusal that looks like a TLS mismatch, and none for other failures.
+TEST(ChannelTest, ConnectionHintOnlyForWhatLooksLikeATlsMismatch) {
+  const grpc::Status closed(grpc::StatusCode::UNAVAILABLE,
+                            "failed to connect to all addresses; last error: UNAVAILABLE: "
+                            "ipv4:127.0.0.1:5: Socket closed");
+  const grpc::Status handshake(grpc::StatusCode::UNAVAILABLE,
+                               "last error: UNKNOWN: ipv4:127.0.0.1:5: Ssl handshake failed: "
+                               "SSL_ERROR_SSL: error:0A00010B:SSL routines::wrong version number");
+  const grpc::Status refused(grpc::StatusCode::UNAVAILABLE,
+                             "last error: UNKNOWN: ipv4:127.0.0.1:1: Failed to connect to remote "
+                             "host: Connection refused");
+  ChannelOptions plaintext, tls;
+  tls.tls_ca = "ca.pem";
+  EXPECT_EQ(ConnectionHint(closed, plaintext),
+            "hint: the server may speak TLS: pass --tls-ca FILE (the PEM CA that signed its "
+            "certificate)");
+  EXPECT_NE(ConnectionHint(handshake, tls).find("the server may speak plaintext (drop --tls-ca)"),
+            std::string::npos);
+  EXPECT_NE(ConnectionHint(closed, tls).find("another CA than --tls-ca ca.pem"), std::string::npos);
+  EXPECT_EQ(ConnectionHint(refused, plaintext), "");
+  EXPECT_EQ(ConnectionHint(grpc::Status(grpc::StatusCode::INTERNAL, "Socket closed"), plaintext),
+            "");
+}
+
 TEST(RequestsTest, DurationsAreRoundedToWhatMatters) {
   EXPECT_EQ(FormatSeconds(1.13254), "1.13 s");
   EXPECT_EQ(FormatSeconds(0.0008981), "0.898 ms");

@@ -2,7 +2,9 @@
 # TLS and mutual TLS on the gRPC port, with certificates made here by openssl (a CA, a server
 # certificate for 127.0.0.1/localhost, a client certificate, and a second "rogue" CA with its own
 # client certificate):
-#   - a TLS server refuses a plaintext client, and a client that trusts another CA refuses it;
+#   - a TLS server refuses a plaintext client, and a client that trusts another CA refuses it,
+#     each client hinting at the likely cause (the server speaks TLS: pass --tls-ca; the TLS
+#     set-up failed: plaintext server, another CA or a client certificate);
 #     a client with --tls-ca of the right CA gets SERVING and a Predict answer;
 #   - a mutual-TLS server refuses a TLS client with no certificate and one whose certificate the
 #     rogue CA signed, and serves the client whose certificate its CA signed;
@@ -42,14 +44,21 @@ health() {  # ADDR CLIENT-FLAGS...: exit code of `lcplan health`
   shift
   "$BIN/lcplan" health --server "$addr" --deadline-ms 10000 "$@" >"$WORK/health.out" 2>&1
 }
-expect_refused() {  # WHAT ADDR FLAGS...
-  local what=$1
-  shift
+expect_refused() {  # WHAT HINT ADDR FLAGS...: the "hint: " line must contain HINT
+  local what=$1 hint=$2
+  shift 2
   if health "$@"; then fail "$what: the call succeeded"; fi
   grep -q 'UNAVAILABLE' "$WORK/health.out" \
     || { cat "$WORK/health.out" >&2; fail "$what: refused, but not with UNAVAILABLE (output above)"; }
-  echo "ok: $what refused ($(head -c 160 "$WORK/health.out"))"
+  grep -qF -- "$hint" "$WORK/health.out" \
+    || { cat "$WORK/health.out" >&2; fail "$what: no hint containing '$hint' (output above)"; }
+  echo "ok: $what refused ($(grep -m 1 '^UNAVAILABLE' "$WORK/health.out" | head -c 160)), $(grep -F 'hint:' "$WORK/health.out" | head -c 60)..."
 }
+# The client's hint after a refusal: a plaintext client is told the server may speak TLS; a TLS
+# client whose set-up fails is told what may be wrong.
+PLAIN_HINT='hint: the server may speak TLS: pass --tls-ca FILE'
+TLS_HINT='hint: the TLS set-up failed: the server may speak plaintext (drop --tls-ca)'
+
 
 # Half-given flags are refused at start-up, naming them.
 if "$BIN/lcplan-server" --listen 127.0.0.1:0 --models "$MODELS" --maps "$MAPS" \
@@ -69,8 +78,8 @@ start_server tls --models "$MODELS" --maps "$MAPS" --tls-cert server.pem --tls-k
 TLS_PID=$PID
 ADDR="127.0.0.1:$PORT"
 grep -q "listening on port $PORT (TLS" "$LOG" || fail "the TLS server does not say it is TLS"
-expect_refused "plaintext client of a TLS server" "$ADDR"
-expect_refused "client trusting another CA" "$ADDR" --tls-ca rogue.pem
+expect_refused "plaintext client of a TLS server" "$PLAIN_HINT" "$ADDR"
+expect_refused "client trusting another CA" "$TLS_HINT" "$ADDR" --tls-ca rogue.pem
 health "$ADDR" --tls-ca ca.pem || { cat "$WORK/health.out" >&2; fail "TLS client with the right CA refused"; }
 # (Outputs are captured first: `producer | grep -q` fails under pipefail when grep exits early.)
 out="$("$BIN/lcplan" predict --server "$ADDR" --tls-ca ca.pem --json --model second_order \
@@ -99,7 +108,8 @@ for _ in $(seq 1 30); do  # up to 15 s
   sleep 0.5
 done
 [ "$rotated" = 1 ] || { cat "$WORK/health.out" >&2; fail "rotation: the new certificate is not served within 15 s"; }
-expect_refused "rotation: a client trusting only the old CA" "$ADDR" --tls-ca ca.pem
+expect_refused "rotation: a client trusting only the old CA" "$TLS_HINT" "$ADDR" \
+  --tls-ca ca.pem
 kill -0 "$ROTATE_PID" || fail "rotation: the server is gone"
 echo "ok: replaced certificate files serve new connections without a restart"
 stop_server "$ROTATE_PID"
@@ -110,14 +120,24 @@ start_server mtls --models "$MODELS" --maps "$MAPS" --tls-cert server.pem --tls-
 MTLS_PID=$PID
 ADDR="127.0.0.1:$PORT"
 grep -q "listening on port $PORT (mutual TLS" "$LOG" || fail "the mTLS server does not say it is mutual TLS"
-expect_refused "plaintext client of an mTLS server" "$ADDR"
-expect_refused "TLS client without a certificate" "$ADDR" --tls-ca ca.pem
-expect_refused "client certificate of another CA" "$ADDR" --tls-ca ca.pem \
+expect_refused "plaintext client of an mTLS server" "$PLAIN_HINT" "$ADDR"
+expect_refused "TLS client without a certificate" "$TLS_HINT" "$ADDR" --tls-ca ca.pem
+expect_refused "client certificate of another CA" "$TLS_HINT" "$ADDR" --tls-ca ca.pem \
   --tls-cert rogue-client.pem --tls-key rogue-client.key
 health "$ADDR" --tls-ca ca.pem --tls-cert client.pem --tls-key client.key \
   || { cat "$WORK/health.out" >&2; fail "mTLS client with the right certificate refused"; }
 echo "ok: mTLS server serves only a client whose certificate its CA signed"
 stop_server "$MTLS_PID"
+
+# A TLS client of a plaintext server: the set-up hint; a plaintext client of a server that is not
+# there: no hint (nothing suggests TLS).
+start_server plain --models "$MODELS" --maps "$MAPS"
+PLAIN_PID=$PID
+expect_refused "TLS client of a plaintext server" "$TLS_HINT" "127.0.0.1:$PORT" --tls-ca ca.pem
+stop_server "$PLAIN_PID"
+if health "127.0.0.1:$PORT"; then fail "a stopped server answered"; fi
+if grep -q 'hint:' "$WORK/health.out"; then cat "$WORK/health.out" >&2; fail "a hint for a closed port"; fi
+echo "ok: no hint for a closed port ($(head -c 120 "$WORK/health.out"))"
 
 # The client refuses half-given flags before dialling.
 if "$BIN/lcplan" health --server "$ADDR" --tls-cert client.pem >"$WORK/c.out" 2>&1; then
