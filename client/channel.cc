@@ -11,6 +11,7 @@
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/validate_service_config.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan::client {
 namespace {
@@ -136,6 +137,26 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
   args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
   return grpc::CreateCustomChannel(target, credentials, args);
+}
+
+int ServiceConfigMaxAttempts(const ChannelOptions& options) {
+  if (options.service_config == "none") return 1;
+  std::string text = kDefaultServiceConfig, error;
+  if (!options.service_config.empty() &&
+      !ReadFile("--service-config", options.service_config, &text, &error)) {
+    return 1;
+  }
+  const nlohmann::json config = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  int most = 1;
+  if (!config.is_object() || !config.contains("methodConfig")) return most;
+  for (const nlohmann::json& method : config["methodConfig"]) {
+    if (!method.is_object() || !method.contains("retryPolicy")) continue;
+    const nlohmann::json& policy = method["retryPolicy"];
+    if (!policy.is_object() || !policy.contains("maxAttempts")) continue;
+    const nlohmann::json& attempts = policy["maxAttempts"];
+    if (attempts.is_number_integer()) most = std::max(most, std::min(attempts.get<int>(), 5));
+  }
+  return most;
 }
 
 std::string ConnectionHint(const grpc::Status& status, const ChannelOptions& options) {

@@ -39,6 +39,11 @@ std::string ChannelTarget(const std::string& servers, std::string* error);
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
                                            const ChannelOptions& options, std::string* error);
 
+// The most attempts the channel's service config makes of one call by itself (the largest
+// methodConfig retryPolicy.maxAttempts; gRPC caps it at 5): 1 with "none", a config without a
+// retryPolicy, or one that cannot be read (MakeChannel reports that).
+int ServiceConfigMaxAttempts(const ChannelOptions& options);
+
 // A hint for the line after a failed call's status when the failure looks like a TLS mismatch:
 // UNAVAILABLE with "Socket closed", a reset connection or an SSL handshake error, either on a
 // plaintext channel (the server may speak TLS: pass --tls-ca) or on a TLS one (the server may

@@ -470,13 +470,24 @@ int RunLoad(const CommonFlags& common, const LoadFlags& flags) {
   }
   const std::string bad = CheckLoadOptions(o);
   if (!bad.empty()) return Usage(bad);
-  const LoadReport report = client::RunLoad(stub.get(), o);
+  LoadReport report = client::RunLoad(stub.get(), o);
+  report.channel_max_attempts = ServiceConfigMaxAttempts(common.channel);
   if (common.json) {
     PrintLine(LoadReportJson(report));
   } else {
     std::cout << LoadReportText(report) << std::flush;
   }
-  return 0;
+  if (report.failed == 0) return 0;
+  std::cerr << "load: " << report.failed << " calls failed (not OK, or not sent; see the errors)"
+            << (flags.allow_failures ? "; --allow-failures: exit 0" : "; exit 1") << "\n";
+  for (const CallRecord& r : report.records) {
+    const std::string hint = ConnectionHint(grpc::Status(r.code, r.error), common.channel);
+    if (!hint.empty()) {
+      std::cerr << hint << "\n";
+      break;
+    }
+  }
+  return flags.allow_failures ? 0 : 1;
 }
 
 }  // namespace lcplan::client

@@ -1,8 +1,8 @@
 // The client's subcommands, callable from main.cc and from tests. Each returns the process exit
 // code: 0 success, 1 an RPC failed (one stderr line "CODE: message", and a "hint: " line when it
-// looks like a TLS mismatch) or health is not SERVING, 2 bad usage (a bad --obstacles or
-// --occupancy file included, found before any request is sent), 3 plan|stream --check: the
-// independent checker rejected the answer.
+// looks like a TLS mismatch) or health is not SERVING or, for load, any call failed (unless
+// --allow-failures), 2 bad usage (a bad --obstacles or --occupancy file included, found before any
+// request is sent), 3 plan|stream --check: the independent checker rejected the answer.
 #ifndef LCPLAN_CLIENT_COMMANDS_H_
 #define LCPLAN_CLIENT_COMMANDS_H_
 
@@ -52,8 +52,9 @@ struct LoadFlags {
   double rate_rps = 0.0;
   double duration_s = 0.0;
   uint64_t count = 0;
-  int batch = 1;         // predict: queries per request
-  int max_attempts = 1;  // > 1: refusals retried with backoff (client/load.h)
+  int batch = 1;                // predict: queries per request
+  int max_attempts = 1;         // > 1: refusals retried with backoff (client/load.h)
+  bool allow_failures = false;  // exit 0 even when calls failed (else 1)
   PredictFlags predict;
   PlanFlags plan;
 };

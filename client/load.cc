@@ -251,7 +251,10 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     for (const CallRecord& r : rep.records) {
       latency.push_back(r.latency_ms);
       ++rep.codes[StatusCodeName(r.code)];
-      if (r.code != grpc::StatusCode::OK) ++rep.errors[r.error];
+      if (r.code != grpc::StatusCode::OK) {
+        ++rep.errors[r.error];
+        ++rep.failed;
+      }
       if (r.code == grpc::StatusCode::OK && options_.rpc == LoadRpc::kPlan) {
         iterations.push_back(static_cast<double>(r.iterations));
         if (r.outcome == v1::OUTCOME_EXACT_SOLUTION) {
@@ -263,6 +266,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     if (skipped_ > 0) {
       rep.errors["client: not sent, " + std::to_string(kMaxOutstanding) + " calls outstanding"] =
           skipped_;
+      rep.failed += skipped_;
     }
     rep.latency_ms = Summarize(latency);
     rep.plans = options_.rpc == LoadRpc::kPlan;
@@ -342,6 +346,8 @@ std::string LoadReportJson(const LoadReport& r) {
   out["errors"] = Json::object();
   for (const auto& [message, n] : r.errors) out["errors"][message] = n;
   out["retries"] = r.retries;
+  out["failed"] = r.failed;
+  out["channel_max_attempts"] = r.channel_max_attempts;
   if (r.plans) {
     out["solved_share"] = r.solved_share;
     out["cost_s"] = DistributionJson(r.cost_s);
@@ -366,9 +372,15 @@ std::string LoadReportText(const LoadReport& r) {
                   static_cast<unsigned long long>(n));
     out += buf;
   }
-  if (r.retries > 0) {
-    std::snprintf(buf, sizeof(buf), "\nRetries: %llu\n",
-                  static_cast<unsigned long long>(r.retries));
+  std::snprintf(buf, sizeof(buf),
+                "\nRetries: %llu (calls sent again by lcplan load, --max-attempts)\n",
+                static_cast<unsigned long long>(r.retries));
+  out += buf;
+  if (r.channel_max_attempts > 1) {
+    std::snprintf(buf, sizeof(buf),
+                  "  not counted: the service config's own retries (up to %d attempts of each, "
+                  "inside gRPC; the servers count their refusals in lcplan_rejected_total)\n",
+                  r.channel_max_attempts);
     out += buf;
   }
   if (!r.errors.empty()) {

@@ -12,6 +12,9 @@
 // and only while its deadline, set when it was first sent, leaves time. A refusal is then
 // recorded only when the servers stay refusing for about that long, e.g. not for the seconds a
 // replica is down and the others run at capacity. Latency is measured over all attempts.
+// LoadReport::retries counts these resends only: the service config's retryPolicy retries inside
+// each of them, within gRPC, and the client never sees those (the servers' refusals are counted
+// by their lcplan_rejected_total).
 //
 // Thread-safety: RunLoad blocks; callbacks run on gRPC threads, guarded internally.
 #ifndef LCPLAN_CLIENT_LOAD_H_
@@ -72,7 +75,11 @@ struct LoadReport {
   Summary latency_ms;
   std::map<std::string, uint64_t> codes;   // by status code name
   std::map<std::string, uint64_t> errors;  // "CODE: message" -> count
-  uint64_t retries = 0;                    // attempts beyond each call's first
+  uint64_t retries = 0;                    // --max-attempts resends beyond each call's first
+  uint64_t failed = 0;                     // calls not OK, and calls not sent
+  // The channel's own attempts per call at most (ServiceConfigMaxAttempts; 1: none), set by the
+  // caller for the report's note on which retries it counts.
+  int channel_max_attempts = 1;
   // Plans: share of OK calls with an exact solution, and distributions over those.
   bool plans = false;
   double solved_share = 0.0;

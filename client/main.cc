@@ -128,8 +128,11 @@ int main(int argc, char** argv) {
   l->add_option("--batch", load.batch, "predict: queries per request")->capture_default_str();
   l->add_option("--max-attempts", load.max_attempts,
                 "attempts per call: UNAVAILABLE and RESOURCE_EXHAUSTED are retried with backoff "
-                "within the call's deadline")
+                "within the call's deadline (the report's retries; the service config's own "
+                "retries happen inside each attempt and are not counted)")
       ->capture_default_str();
+  l->add_flag("--allow-failures", load.allow_failures,
+              "exit 0 even when calls failed (default: exit 1 when any call is not OK)");
   l->add_option("--model", load.predict.model, "predict/plan: model name");
   l->add_option("--state", load.predict.states, "predict: state");
   l->add_option("--waypoint", load.predict.waypoints, "predict: waypoint");

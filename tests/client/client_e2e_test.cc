@@ -335,6 +335,30 @@ TEST_F(ClientTest, LoadRetriesRefusalsWithBackoffWithinTheDeadline) {
   EXPECT_GE(j.at("retries").get<int>(), 4) << "four of the first six calls find no free slot";
 }
 
+// A load whose calls fail exits 1 (saying so on stderr) unless --allow-failures; the report says
+// which retries it counts: its own (--max-attempts), not the service config's.
+TEST_F(ClientTest, LoadExitsNonZeroWhenCallsFailAndSaysWhichRetriesItCounts) {
+  const std::string dead =
+      "load --server 127.0.0.1:1 --deadline-ms 300 --rpc list_models --count 3 ";
+  CliResult r = RunCli(dead + "--json");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("load: 3 calls failed"));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("failed").get<int>(), 3);
+  EXPECT_EQ(j.at("channel_max_attempts").get<int>(), 5);
+  r = RunCli(dead + "--json --allow-failures");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--allow-failures: exit 0"));
+
+  r = RunCli("load " + Server() + " --rpc list_models --count 5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Retries: 0 (calls sent again by lcplan load, --max-attempts)"));
+  EXPECT_THAT(r.out, HasSubstr("not counted: the service config's own retries (up to 5 attempts"));
+  r = RunCli("load --service-config none " + Server() + " --rpc list_models --count 5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, Not(HasSubstr("not counted")));
+}
+
 TEST_F(ClientTest, LoadPlanOpenLoopReportsPlanDistributions) {
   const CliResult r =
       RunCli("load --json " + Server() + " --rpc plan --rate 5 --count 4 " + PlanArgs(100));

@@ -203,10 +203,12 @@ TEST(JsonTest, LoadReportRoundTripsAwkwardErrorMessages) {
   EXPECT_EQ(j.at("errors").at("INTERNAL: " + kAwkward), 2);
   EXPECT_EQ(j.at("cost_s").at("count"), 3);
   EXPECT_EQ(j.at("cost_s").at("p50"), 2);
-  const std::vector<std::string> keys = {"count",  "elapsed_s", "rps",    "min_ms",  "mean_ms",
-                                         "p50_ms", "p90_ms",    "p95_ms", "p99_ms",  "p999_ms",
-                                         "max_ms", "codes",     "errors", "retries", "solved_share",
-                                         "cost_s", "iterations"};
+  const std::vector<std::string> keys = {
+      "count",        "elapsed_s", "rps",       "min_ms",
+      "mean_ms",      "p50_ms",    "p90_ms",    "p95_ms",
+      "p99_ms",       "p999_ms",   "max_ms",    "codes",
+      "errors",       "retries",   "failed",    "channel_max_attempts",
+      "solved_share", "cost_s",    "iterations"};
   EXPECT_EQ(Keys(j), keys);
 }
 
@@ -261,6 +263,15 @@ TEST(ChannelTest, ConnectionHintOnlyForWhatLooksLikeATlsMismatch) {
   EXPECT_EQ(ConnectionHint(refused, plaintext), "");
   EXPECT_EQ(ConnectionHint(grpc::Status(grpc::StatusCode::INTERNAL, "Socket closed"), plaintext),
             "");
+}
+
+TEST(ChannelTest, ServiceConfigMaxAttemptsIsTheChannelsOwnRetries) {
+  ChannelOptions o;
+  EXPECT_EQ(ServiceConfigMaxAttempts(o), 5) << "deploy/service-config.json, built in";
+  o.service_config = "none";
+  EXPECT_EQ(ServiceConfigMaxAttempts(o), 1);
+  o.service_config = "/no/such/file.json";
+  EXPECT_EQ(ServiceConfigMaxAttempts(o), 1);
 }
 
 TEST(RequestsTest, DurationsAreRoundedToWhatMatters) {
