@@ -194,8 +194,13 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
     return RpcFailed(status, common.channel);
   }
   const std::string file = MapFileOf(flags, request.map());
+  absl::StatusOr<DrawnMap> map = LoadDrawnMap(file, info);
   std::string error;
-  if (!DrawPlanPng(file, info, model, request, response, flags.png, &error)) {
+  if (!map.ok()) {
+    std::cerr << "png: " << map.status().message() << "\n";
+    return 1;
+  }
+  if (!WritePlanPicture(*map, info, model, request, response, flags.png, &error)) {
     std::cerr << "png: " << error << "\n";
     return 1;
   }

@@ -3,8 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string_view>
+#include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/draw_scene.h"
 #include "client/requests.h"
 #include "lcplan/image/image.h"
@@ -16,29 +22,63 @@ namespace {
 
 namespace colors = image::colors;
 
-constexpr image::Rgb kBuilding{60, 60, 60};
-constexpr image::Rgb kPath{40, 90, 220};
 constexpr image::Rgb kFootprint{0, 150, 190};
 constexpr image::Rgb kSwitch{20, 20, 20};
 constexpr image::Rgb kInk{20, 20, 20};
+constexpr double kHeaderPx = 30.0;  // the caption's line above the map
 constexpr double kFooterPx = 72.0;
 constexpr double kSceneLegendPx = 28.0;  // the extra legend line for obstacles and the patch
 constexpr int kSnapshots = 6;            // about this many snapshot times with moving obstacles
 constexpr double kFontPx = 14.0;
 
-// The map to draw: a MovingAI .map at the bundle's resolution, a plain image at the bundle's
-// resolution and origin, a ROS map as its YAML says.
-absl::StatusOr<map::GridMap> LoadDrawnMap(const std::string& map_file, const v1::MapInfo& info) {
-  absl::StatusOr<mapfile::MapFormat> format = mapfile::FormatOfPath(map_file);
-  if (!format.ok()) return format.status();
-  mapfile::LoadOptions options;
-  if (*format != mapfile::MapFormat::kRosYaml) options.resolution_m = info.resolution_m();
-  if (*format == mapfile::MapFormat::kPng || *format == mapfile::MapFormat::kPgm) {
-    options.origin = map::MapOrigin{info.origin_x_m(), info.origin_y_m()};
+// The bytes of `path` ("" when it cannot be read).
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The cells of a trinary-mode image that its rule calls neither free nor occupied: blocked
+// under `rule`, free under a rule that only refuses what `rule` calls occupied (p >
+// occupied_thresh). BlockedCells decides both, so this agrees with the planner's map by
+// construction. Row 0 at the bottom.
+absl::StatusOr<std::vector<uint8_t>> UnknownCells(const mapfile::RasterImage& image,
+                                                  const mapfile::OccupancyRule& rule) {
+  absl::StatusOr<std::vector<uint8_t>> blocked = mapfile::BlockedCells(image, rule);
+  if (!blocked.ok()) return blocked.status();
+  if (rule.occupied_thresh >= 1.0) return blocked;  // nothing is occupied: every blocked cell
+  mapfile::OccupancyRule occupied_only = rule;
+  occupied_only.free_thresh = std::nextafter(rule.occupied_thresh, 2.0);  // p <= occupied_thresh
+  occupied_only.occupied_thresh = 1.0;
+  absl::StatusOr<std::vector<uint8_t>> occupied = mapfile::BlockedCells(image, occupied_only);
+  if (!occupied.ok()) return occupied.status();
+  for (size_t i = 0; i < blocked->size(); ++i) (*blocked)[i] = (*blocked)[i] && !(*occupied)[i];
+  return blocked;
+}
+
+// The unknown cells of a loaded ROS map or plain image (in trinary mode), from the bytes it was
+// read from; none for MovingAI maps and other modes.
+absl::StatusOr<std::vector<uint8_t>> UnknownCellsOf(const mapfile::LoadedMap& loaded) {
+  mapfile::OccupancyRule rule;  // a plain image: map_server's defaults
+  std::string_view image_bytes = loaded.bytes;
+  std::string image_source = loaded.files.empty() ? "" : loaded.files.back();
+  if (loaded.format == mapfile::MapFormat::kMovingAi) return std::vector<uint8_t>{};
+  if (loaded.format == mapfile::MapFormat::kRosYaml) {
+    // bytes: the YAML's, then its image's.
+    const std::string yaml = ReadBytes(loaded.files.front());
+    if (loaded.files.size() != 2 || loaded.bytes.compare(0, yaml.size(), yaml) != 0) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(loaded.files.front(), ": changed while it was read"));
+    }
+    absl::StatusOr<mapfile::RosMapYaml> parsed =
+        mapfile::ParseRosMapYaml(yaml, loaded.files.front());
+    if (!parsed.ok()) return parsed.status();
+    rule = parsed->rule;
+    image_bytes.remove_prefix(yaml.size());
   }
-  absl::StatusOr<mapfile::LoadedMap> loaded = mapfile::LoadMapFile(map_file, options);
-  if (!loaded.ok()) return loaded.status();
-  return std::move(loaded->map);
+  if (rule.mode != mapfile::OccupancyMode::kTrinary) return std::vector<uint8_t>{};
+  absl::StatusOr<mapfile::RasterImage> image = mapfile::DecodeImage(image_bytes, image_source);
+  if (!image.ok()) return image.status();
+  return UnknownCells(*image, rule);
 }
 
 // The samples when the answer has them (the true path), else the control-switch states, each
@@ -62,18 +102,21 @@ std::vector<PathPoint> PathOf(const v1::Trajectory& t) {
   return path;
 }
 
-void DrawGrid(const map::GridMap& grid, double scale, image::Canvas* canvas) {
+void DrawGrid(const DrawnMap& map, double scale, double top_px, image::Canvas* canvas) {
+  const map::GridMap& grid = map.grid;
   image::Pixels cells{
       grid.width(), grid.height(),
       std::vector<image::Rgb>(static_cast<size_t>(grid.width()) * grid.height(), colors::kWhite)};
+  const bool with_unknown = map.unknown.size() == grid.cell_count();
   for (int row = 0; row < grid.height(); ++row) {
     for (int col = 0; col < grid.width(); ++col) {
-      if (grid.IsBlocked(col, row)) {
-        cells.rgb[static_cast<size_t>(grid.height() - 1 - row) * grid.width() + col] = kBuilding;
-      }
+      if (!grid.IsBlocked(col, row)) continue;
+      const bool unknown = with_unknown && map.unknown[grid.Index(col, row)] != 0;
+      cells.rgb[static_cast<size_t>(grid.height() - 1 - row) * grid.width() + col] =
+          unknown ? kUnknownCellColor : kBlockedCellColor;
     }
   }
-  canvas->Raster(0, 0, cells, scale);
+  canvas->Raster(0, top_px, cells, scale);
 }
 
 // The footprint disc every `spacing_m` of travel along the path, and at its end.
@@ -96,7 +139,7 @@ void DrawPath(const std::vector<PathPoint>& path, const Projection& p, bool by_s
   if (!by_speed) {
     std::vector<image::Point> points;
     for (const PathPoint& q : path) points.push_back({p.X(q.x_m), p.Y(q.y_m)});
-    canvas->Polyline(points, kPath, width_px);
+    canvas->Polyline(points, kPathColor, width_px);
     return;
   }
   for (size_t i = 1; i < path.size(); ++i) {
@@ -153,16 +196,69 @@ void DrawColourBar(double x, double y, double max_speed_mps, image::Canvas* canv
   canvas->Text(x + w, y + h + 2, label, kInk, small);
 }
 
-// Legend entries in a row from (x, y): a sample of each mark, then its label.
-void DrawLegend(double x, double y, bool sampled, bool by_speed, image::Canvas* canvas) {
+// The caption on the header line above the map (nothing of it covers the map).
+void DrawCaption(const v1::MapInfo& info, const v1::PlanRequest& request,
+                 const v1::PlanResponse& response, image::Canvas* canvas) {
+  char caption[256];
+  std::snprintf(caption, sizeof(caption), "%s %s %s: %s, cost %.1f s, %llu iterations",
+                info.name().c_str(), request.model().c_str(), request.planner().c_str(),
+                OutcomeShortName(response.outcome()).c_str(), response.statistics().cost_s(),
+                static_cast<unsigned long long>(response.statistics().iterations()));
+  const image::TextStyle style{.size_px = 18.0};
+  const image::TextSize size = canvas->MeasureText(caption, style);
+  canvas->Text(6, std::max(0.0, (kHeaderPx - size.height_px) / 2), caption, colors::kBlack, style);
+}
+
+}  // namespace
+
+absl::StatusOr<DrawnMap> LoadDrawnMap(const std::string& map_file, const v1::MapInfo& info) {
+  absl::StatusOr<mapfile::MapFormat> format = mapfile::FormatOfPath(map_file);
+  if (!format.ok()) return format.status();
+  mapfile::LoadOptions options;
+  if (*format != mapfile::MapFormat::kRosYaml) options.resolution_m = info.resolution_m();
+  if (*format == mapfile::MapFormat::kPng || *format == mapfile::MapFormat::kPgm) {
+    options.origin = map::MapOrigin{info.origin_x_m(), info.origin_y_m()};
+  }
+  absl::StatusOr<mapfile::LoadedMap> loaded = mapfile::LoadMapFile(map_file, options);
+  if (!loaded.ok()) return loaded.status();
+  const map::GridMap& grid = loaded->map;
+  if (info.width_cells() > 0 && (static_cast<uint32_t>(grid.width()) != info.width_cells() ||
+                                 static_cast<uint32_t>(grid.height()) != info.height_cells())) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(map_file, ": ", grid.width(), "x", grid.height(),
+                     " cells, but the server's map \"", info.name(), "\" is ", info.width_cells(),
+                     "x", info.height_cells(), ": not the file its bundle was made from"));
+  }
+  absl::StatusOr<std::vector<uint8_t>> unknown = UnknownCellsOf(*loaded);
+  if (!unknown.ok()) return unknown.status();
+  DrawnMap out{std::move(loaded->map), *std::move(unknown), 0};
+  out.unknown_cells = static_cast<size_t>(std::count(out.unknown.begin(), out.unknown.end(), 1));
+  if (out.unknown_cells == 0) out.unknown.clear();
+  return out;
+}
+
+void DrawLegend(double x, double y, const LegendOptions& options, image::Canvas* canvas) {
   const image::TextStyle style{.size_px = kFontPx};
   const auto label = [&](const char* text) {
     canvas->Text(x, y - 8, text, kInk, style);
     x += canvas->MeasureText(text, style).width_px + 22;
   };
-  canvas->Line(x, y, x + 26, y, by_speed ? image::Viridis(0.6) : kPath, 3.0);
-  x += 32;
-  label(sampled ? "path (samples)" : "path (straight between switches)");
+  if (options.by_speed) {
+    constexpr int kSteps = 12;  // the ramp from slow (dark blue) to fast (yellow)
+    for (int i = 0; i < kSteps; ++i) {
+      canvas->FillRect(x + kLegendPathSamplePx * i / kSteps, y - 1.5,
+                       kLegendPathSamplePx / kSteps + 0.5, 3.0, image::Viridis((i + 0.5) / kSteps));
+    }
+  } else {
+    canvas->Line(x, y, x + kLegendPathSamplePx, y, kPathColor, 3.0);
+  }
+  x += kLegendPathSamplePx + 6;
+  if (options.by_speed) {
+    label(options.sampled ? "path by speed (samples)"
+                          : "path by speed (straight between switches)");
+  } else {
+    label(options.sampled ? "path (samples)" : "path (straight between switches)");
+  }
   canvas->Circle(x + 8, y, 8, kFootprint, 1.2);
   x += 22;
   label("footprint");
@@ -175,37 +271,31 @@ void DrawLegend(double x, double y, bool sampled, bool by_speed, image::Canvas* 
   canvas->Circle(x + 7, y, 7, colors::kRed, 2.0);
   x += 20;
   label("goal");
-}
-
-void DrawCaption(const v1::MapInfo& info, const v1::PlanRequest& request,
-                 const v1::PlanResponse& response, image::Canvas* canvas) {
-  char caption[256];
-  std::snprintf(caption, sizeof(caption), "%s %s %s: %s, cost %.1f s, %llu iterations",
-                info.name().c_str(), request.model().c_str(), request.planner().c_str(),
-                OutcomeShortName(response.outcome()).c_str(), response.statistics().cost_s(),
-                static_cast<unsigned long long>(response.statistics().iterations()));
-  const image::TextStyle style{.size_px = canvas->width() >= 800 ? 18.0 : 12.0};
-  const image::TextSize size = canvas->MeasureText(caption, style);
-  canvas->FillRect(0, 0, size.width_px + 10, size.height_px + 6, colors::kWhite, 0.85);
-  canvas->Text(5, 3, caption, colors::kBlack, style);
-}
-
-}  // namespace
-
-bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1::ModelInfo& model,
-                 const v1::PlanRequest& request, const v1::PlanResponse& response,
-                 const std::string& out_path, std::string* error) {
-  absl::StatusOr<map::GridMap> grid = LoadDrawnMap(map_file, info);
-  if (!grid.ok()) {
-    *error = std::string(grid.status().message());
-    return false;
+  if (options.unknown_cells) {  // otherwise dark grey is plainly the buildings
+    canvas->FillRect(x, y - 7, 14, 14, kBlockedCellColor);
+    x += 20;
+    label("occupied");
+    canvas->FillRect(x, y - 7, 14, 14, kUnknownCellColor);
+    x += 20;
+    label("unknown (planned as blocked)");
   }
-  const int scale = std::max(1, 1024 / std::max(grid->width(), grid->height()));
-  const int map_w = grid->width() * scale, map_h = grid->height() * scale;
+}
+
+PlanPicture DrawPlan(const DrawnMap& map, const v1::MapInfo& info, const v1::ModelInfo& model,
+                     const v1::PlanRequest& request, const v1::PlanResponse& response) {
+  const map::GridMap& grid = map.grid;
+  const int scale = std::max(1, 1024 / std::max(grid.width(), grid.height()));
+  const int map_w = grid.width() * scale, map_h = grid.height() * scale;
   const double footer_px = kFooterPx + (HasScene(request) ? kSceneLegendPx : 0.0);
-  image::Canvas canvas(std::max(map_w, 900), map_h + static_cast<int>(footer_px), colors::kWhite);
-  DrawGrid(*grid, scale, &canvas);
-  const Projection p{scale / grid->resolution_m(), static_cast<double>(map_h), grid->origin()};
+  PlanPicture picture{
+      image::Canvas(std::max(map_w, 900),
+                    static_cast<int>(kHeaderPx) + map_h + static_cast<int>(footer_px),
+                    colors::kWhite),
+      Projection{scale / grid.resolution_m(), static_cast<double>(map_h), grid.origin(),
+                 kHeaderPx}};
+  image::Canvas& canvas = picture.canvas;
+  const Projection& p = picture.projection;
+  DrawGrid(map, scale, kHeaderPx, &canvas);
   const double radius_m = info.radius_m() > 0 ? info.radius_m() : 0.3;
   if (request.has_occupancy()) DrawPatch(request.occupancy(), p, &canvas);
   DrawStaticObstacles(request, p, &canvas);
@@ -248,13 +338,24 @@ bool DrawPlanPng(const std::string& map_file, const v1::MapInfo& info, const v1:
            std::max(32.0, 5 * pose_px), colors::kRed, &canvas);
 
   DrawCaption(info, request, response, &canvas);
-  const double footer_y = map_h + 18;
+  const double footer_y = kHeaderPx + map_h + 18;
   // Footer: the scale bar and the colour bar, the legend under them.
-  const double bar_end = DrawScaleBar(12, footer_y, p, grid->width_m(), &canvas);
+  const double bar_end = DrawScaleBar(12, footer_y, p, grid.width_m(), &canvas);
   if (by_speed) DrawColourBar(bar_end + 40, footer_y - 4, model.wheel_speed_max_mps(), &canvas);
-  DrawLegend(12, footer_y + 40, t.samples_size() > 0, by_speed, &canvas);
+  DrawLegend(12, footer_y + 40,
+             {.sampled = t.samples_size() > 0,
+              .by_speed = by_speed,
+              .unknown_cells = map.unknown_cells > 0},
+             &canvas);
   DrawSceneLegend(12, footer_y + 40 + kSceneLegendPx, request, times, &canvas);
-  absl::Status written = canvas.Write(out_path);
+  return picture;
+}
+
+bool WritePlanPicture(const DrawnMap& map, const v1::MapInfo& info, const v1::ModelInfo& model,
+                      const v1::PlanRequest& request, const v1::PlanResponse& response,
+                      const std::string& out_path, std::string* error) {
+  const PlanPicture picture = DrawPlan(map, info, model, request, response);
+  absl::Status written = picture.canvas.Write(out_path);
   if (!written.ok()) {
     *error = std::string(written.message());
     return false;

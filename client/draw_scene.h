@@ -15,13 +15,14 @@
 namespace lcplan::client {
 
 // World metres -> pixel coordinates (y flipped: the image's row 0 is the map's top), from the
-// map's origin (its bottom-left corner).
+// map's origin (its bottom-left corner). The map area starts top_px below the picture's top.
 struct Projection {
   double px_per_m;
   double height_px;  // of the map area
   map::MapOrigin origin;
+  double top_px = 0.0;  // the map area's top edge in the picture
   double X(double x_m) const { return (x_m - origin.x_m) * px_per_m; }
-  double Y(double y_m) const { return height_px - (y_m - origin.y_m) * px_per_m; }
+  double Y(double y_m) const { return top_px + height_px - (y_m - origin.y_m) * px_per_m; }
 };
 
 // One point of the drawn path: time on the request's clock, position, heading and body speed.

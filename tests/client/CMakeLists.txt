@@ -1,5 +1,7 @@
 # lcplan (client) tests: unit tests of its pieces, and the binary against loopback servers.
 lcplan_test(client_unit_test SOURCES client_unit_test.cc DEPS lcplan_client TIMEOUT 60)
+# The --png picture rendered and read back: caption, legend, unknown cells, map size check.
+lcplan_test(client_draw_test SOURCES draw_test.cc DEPS lcplan_client TIMEOUT 60)
 lcplan_test(client_e2e_test SOURCES client_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_client TIMEOUT 120)
 add_dependencies(client_e2e_test lcplan)
