@@ -4,9 +4,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "client/channel.h"
@@ -100,35 +102,108 @@ bool FindModelInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std
   return false;
 }
 
-// What the answer's outputs need before the plan call: the model's info when samples, --csv or
-// --png are asked for, and for --png without --sample-period-s samples every model step (the
-// true path). Returns an exit code (0: go on).
-int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
-                   const PlanCommandFlags& flags, v1::PlanRequest* request, v1::ModelInfo* model) {
-  if (!flags.csv.empty() && !(flags.plan.sample_period_s > 0)) {
-    return Usage("--csv writes the answer's samples: give --sample-period-s too");
-  }
-  if (flags.png.empty() && flags.csv.empty() && !flags.check && !(flags.plan.sample_period_s > 0)) {
-    return 0;
-  }
-  grpc::Status status;
-  if (!FindModelInfo(stub, common, request->model(), model, &status)) {
-    return RpcFailed(status, common.channel);
-  }
-  if (!flags.png.empty() && request->sample_period_s() == 0.0) {
-    request->set_sample_period_s(model->step_s());
-  }
-  return 0;
-}
-
 // The model's state names with units, the samples' columns.
 std::vector<std::string> StateNames(const v1::ModelInfo& model) {
   return {model.state_names().begin(), model.state_names().end()};
 }
 
-// The map file to draw and check: --map-file, else <map-dir>/<map>.map.
-std::string MapFileOf(const PlanCommandFlags& flags, const std::string& map) {
-  return flags.map_file.empty() ? flags.map_dir + "/" + map + ".map" : flags.map_file;
+// The map file extensions tried in --map-dir, in order (the formats mapfile reads).
+constexpr const char* kMapFileExtensions[] = {".map", ".yaml", ".yml", ".png", ".pgm"};
+
+bool Readable(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  return std::ifstream(path, std::ios::binary).is_open();
+}
+
+// The map file --png and --check read: --map-file, else the first of <map-dir>/<map>.map, .yaml,
+// .yml, .png, .pgm that can be read. Empty with *error naming what was tried and what to pass.
+std::string FindMapFile(const PlanCommandFlags& flags, const std::string& map, std::string* error) {
+  const std::string what = flags.png.empty() ? "--check" : "--png";
+  if (!flags.map_file.empty()) {
+    if (Readable(flags.map_file)) return flags.map_file;
+    *error = what + " reads the map from --map-file " + flags.map_file +
+             ", which is not a readable file";
+    return "";
+  }
+  std::string tried;
+  for (const char* ext : kMapFileExtensions) {
+    const std::string path = (std::filesystem::path(flags.map_dir) / (map + ext)).string();
+    if (Readable(path)) return path;
+    tried += (tried.empty() ? "" : ", ") + path;
+  }
+  *error = what + " needs the map file of \"" + map + "\" and none was found (tried " + tried +
+           "); pass --map-file FILE (the .map, ROS map .yaml or image its bundle was made from) "
+           "or --map-dir DIR (the directory that holds it)";
+  return "";
+}
+
+// What --png, --csv and --check read besides the answer, gathered before the plan is sent.
+struct Outputs {
+  v1::ModelInfo model;
+  v1::MapInfo map;
+  std::string map_file;              // --png, --check
+  std::optional<DrawnMap> drawn;     // --png
+  std::optional<check::Grid> check;  // --check
+};
+
+// The local half of the outputs' checks, before any call: --csv needs samples; the map file for
+// --png and --check can be read; --png's directory exists. Returns an exit code (0: go on).
+int CheckOutputFlags(const PlanCommandFlags& flags, const std::string& map, Outputs* outputs) {
+  if (!flags.csv.empty() && !(flags.plan.sample_period_s > 0)) {
+    return Usage("--csv writes the answer's samples: give --sample-period-s too");
+  }
+  if (flags.png.empty() && !flags.check) return 0;
+  std::string error;
+  outputs->map_file = FindMapFile(flags, map, &error);
+  if (outputs->map_file.empty()) return Usage(error);
+  if (!flags.png.empty()) {
+    std::filesystem::path dir = std::filesystem::path(flags.png).parent_path();
+    if (dir.empty()) dir = ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec) || access(dir.c_str(), W_OK) != 0) {
+      return Usage("--png " + flags.png + ": cannot write into " + dir.string() +
+                   " (no such directory, or not writable)");
+    }
+  }
+  return 0;
+}
+
+// What the answer's outputs need from the server before the plan call: the model's info when
+// samples, --csv, --png or --check are asked for; for --png and --check the map's info and the
+// map file read and matched to it; and for --png without --sample-period-s samples every model
+// step (the true path). Returns an exit code (0: go on).
+int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
+                   const PlanCommandFlags& flags, v1::PlanRequest* request, Outputs* outputs) {
+  if (flags.png.empty() && flags.csv.empty() && !flags.check && !(flags.plan.sample_period_s > 0)) {
+    return 0;
+  }
+  grpc::Status status;
+  if (!FindModelInfo(stub, common, request->model(), &outputs->model, &status)) {
+    return RpcFailed(status, common.channel);
+  }
+  if (!flags.png.empty() && request->sample_period_s() == 0.0) {
+    request->set_sample_period_s(outputs->model.step_s());
+  }
+  if (flags.png.empty() && !flags.check) return 0;
+  if (!FindMapInfo(stub, common, request->map(), &outputs->map, &status)) {
+    return RpcFailed(status, common.channel);
+  }
+  const std::string pass = "; pass --map-file FILE (the map its bundle was made from)";
+  if (!flags.png.empty()) {
+    absl::StatusOr<DrawnMap> drawn = LoadDrawnMap(outputs->map_file, outputs->map);
+    if (!drawn.ok()) return Usage("--png: " + std::string(drawn.status().message()) + pass);
+    outputs->drawn = *std::move(drawn);
+  }
+  if (flags.check) {
+    check::Grid grid;
+    std::string error;
+    if (!LoadCheckGrid(outputs->map_file, outputs->map, &grid, &error)) {
+      return Usage("--check: " + error + pass);
+    }
+    outputs->check = std::move(grid);
+  }
+  return 0;
 }
 
 // The request from the flags and the files they name, all checked before anything is sent.
@@ -144,22 +219,12 @@ int BuildRequest(const PlanCommandFlags& flags, v1::PlanRequest* request) {
 
 // --check after the answer arrived: the independent checker's verdict on stdout (--json: a
 // CheckJson line) or stderr. Returns an exit code (3: rejected).
-int CheckOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+int CheckOutputs(const CommonFlags& common, const PlanCommandFlags& flags,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
-                 const v1::ModelInfo& model) {
+                 const Outputs& outputs) {
   if (!flags.check) return 0;
-  v1::MapInfo info;
-  grpc::Status status;
-  if (!FindMapInfo(stub, common, request.map(), &info, &status)) {
-    return RpcFailed(status, common.channel);
-  }
-  check::Grid grid;
-  std::string error;
-  if (!LoadCheckGrid(MapFileOf(flags, request.map()), info, &grid, &error)) {
-    std::cerr << "check: " << error << "\n";
-    return 1;
-  }
-  const check::CheckResult r = CheckAnswer(grid, info, model, request, response);
+  const check::CheckResult r =
+      CheckAnswer(*outputs.check, outputs.map, outputs.model, request, response);
   if (common.json) {
     PrintLine(CheckJson(r));
   } else {
@@ -174,12 +239,12 @@ int CheckOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
 }
 
 // --csv and --png after the answer arrived. Returns an exit code.
-int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+int WriteOutputs(const CommonFlags& common, const PlanCommandFlags& flags,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
-                 const v1::ModelInfo& model) {
+                 const Outputs& outputs) {
   if (!flags.csv.empty()) {
     std::ofstream out(flags.csv, std::ios::binary);
-    out << SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kCsv);
+    out << SamplesTable(response.trajectory(), StateNames(outputs.model), SamplesFormat::kCsv);
     out.close();
     if (!out) {
       std::cerr << "csv: " << flags.csv << ": cannot write\n";
@@ -188,20 +253,14 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
     if (!common.json) std::cerr << "wrote " << flags.csv << "\n";
   }
   if (flags.png.empty()) return 0;
-  v1::MapInfo info;
-  grpc::Status status;
-  if (!FindMapInfo(stub, common, request.map(), &info, &status)) {
-    return RpcFailed(status, common.channel);
-  }
-  const std::string file = MapFileOf(flags, request.map());
-  absl::StatusOr<DrawnMap> map = LoadDrawnMap(file, info);
   std::string error;
-  if (!map.ok()) {
-    std::cerr << "png: " << map.status().message() << "\n";
-    return 1;
-  }
-  if (!WritePlanPicture(*map, info, model, request, response, flags.png, &error)) {
-    std::cerr << "png: " << error << "\n";
+  if (!WritePlanPicture(*outputs.drawn, outputs.map, outputs.model, request, response, flags.png,
+                        &error)) {
+    // An older picture left at that path would pass for this answer's.
+    std::error_code ec;
+    const bool removed = std::filesystem::remove(flags.png, ec);
+    std::cerr << "png: " << error << (removed ? " (the older " + flags.png + " is removed)" : "")
+              << "\n";
     return 1;
   }
   if (!common.json) std::cerr << "wrote " << flags.png << "\n";
@@ -305,11 +364,12 @@ int RunModels(const CommonFlags& common) {
 int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
   v1::PlanRequest request;
   if (int code = BuildRequest(flags, &request); code != 0) return code;
+  Outputs outputs;
+  if (int code = CheckOutputFlags(flags, request.map(), &outputs); code != 0) return code;
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  v1::ModelInfo model;
-  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
+  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &outputs); code != 0) {
     return code;
   }
   v1::PlanResponse response;
@@ -323,23 +383,24 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
     PrintLine(PlanJson(response, latency_ms));
   } else {
     PrintLine(PlanSummary(response));
-    if (flags.plan.sample_period_s > 0)
-      PrintLine(SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kText));
+    if (flags.plan.sample_period_s > 0) {
+      PrintLine(
+          SamplesTable(response.trajectory(), StateNames(outputs.model), SamplesFormat::kText));
+    }
   }
-  if (int code = WriteOutputs(stub.get(), common, flags, request, response, model); code != 0) {
-    return code;
-  }
-  return CheckOutputs(stub.get(), common, flags, request, response, model);
+  if (int code = WriteOutputs(common, flags, request, response, outputs); code != 0) return code;
+  return CheckOutputs(common, flags, request, response, outputs);
 }
 
 int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
   v1::PlanRequest request;
   if (int code = BuildRequest(flags, &request); code != 0) return code;
+  Outputs outputs;
+  if (int code = CheckOutputFlags(flags, request.map(), &outputs); code != 0) return code;
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  v1::ModelInfo model;
-  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
+  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &outputs); code != 0) {
     return code;
   }
   grpc::ClientContext ctx;
@@ -372,8 +433,8 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
       } else {
         PrintLine("final: " + PlanSummary(final_response));
         if (flags.plan.sample_period_s > 0) {
-          PrintLine(
-              SamplesTable(final_response.trajectory(), StateNames(model), SamplesFormat::kText));
+          PrintLine(SamplesTable(final_response.trajectory(), StateNames(outputs.model),
+                                 SamplesFormat::kText));
         }
       }
     }
@@ -385,11 +446,10 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
         grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"),
         common.channel);
   }
-  if (int code = WriteOutputs(stub.get(), common, flags, request, final_response, model);
-      code != 0) {
+  if (int code = WriteOutputs(common, flags, request, final_response, outputs); code != 0) {
     return code;
   }
-  return CheckOutputs(stub.get(), common, flags, request, final_response, model);
+  return CheckOutputs(common, flags, request, final_response, outputs);
 }
 
 int RunPredict(const CommonFlags& common, const PredictFlags& flags) {

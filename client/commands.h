@@ -1,8 +1,10 @@
 // The client's subcommands, callable from main.cc and from tests. Each returns the process exit
 // code: 0 success, 1 an RPC failed (one stderr line "CODE: message", and a "hint: " line when it
 // looks like a TLS mismatch) or health is not SERVING or, for load, any call failed (unless
-// --allow-failures), 2 bad usage (a bad --obstacles or --occupancy file included, found before any
-// request is sent), 3 plan|stream --check: the independent checker rejected the answer.
+// --allow-failures), 2 bad usage (a bad --obstacles or --occupancy file included, found before
+// any request is sent; for --png and --check a map file that cannot be found or read or is not
+// the server's map, found before the plan is sent), 3 plan|stream --check: the independent
+// checker rejected the answer.
 #ifndef LCPLAN_CLIENT_COMMANDS_H_
 #define LCPLAN_CLIENT_COMMANDS_H_
 
@@ -32,8 +34,9 @@ struct PlanCommandFlags {
   PlanFlags plan;
   std::string png;  // write a picture here (PNG; SVG when it ends in .svg)
   std::string csv;  // write the answer's samples here (needs plan.sample_period_s > 0)
-  std::string
-      map_file;  // the map file to draw (.map, ROS .yaml, .png/.pgm); default <map_dir>/<map>.map
+  // The map file to draw and check (.map, ROS .yaml, .png/.pgm); default: the first of
+  // <map_dir>/<map>.map, .yaml, .yml, .png, .pgm that exists.
+  std::string map_file;
   std::string map_dir = "data/maps";
   std::string obstacles;  // request obstacles and safety margin, YAML or JSON (client/scene.h)
   std::string occupancy;  // a map_server YAML + PGM/PNG occupancy patch (client/scene.h)

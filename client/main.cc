@@ -56,10 +56,12 @@ void AddDrawFlags(CLI::App* cmd, lcplan::client::PlanCommandFlags* f) {
                   "samples every model step unless --sample-period-s is given");
   cmd->add_option("--csv", f->csv,
                   "write the samples (--sample-period-s) as CSV with a header naming the units");
-  cmd->add_option(
-      "--map-file", f->map_file,
-      "the map file to draw: .map, a ROS map .yaml, .png/.pgm (default: <map-dir>/<map>.map)");
-  cmd->add_option("--map-dir", f->map_dir, "where the .map files are")->capture_default_str();
+  cmd->add_option("--map-file", f->map_file,
+                  "the map file to draw and check: the .map, ROS map .yaml or .png/.pgm the "
+                  "map's bundle was made from (default: <map-dir>/<map>.map, .yaml, .yml, .png "
+                  "or .pgm, the first that exists)");
+  cmd->add_option("--map-dir", f->map_dir, "where the map files are (see --map-file)")
+      ->capture_default_str();
   cmd->add_option("--obstacles", f->obstacles,
                   "request obstacles: a YAML or JSON file with `obstacles: [...]` (discs, "
                   "polygons; static, `velocity` or timed `path`) and optionally "

@@ -166,6 +166,79 @@ TEST_F(ClientTest, PlanPngIsWritten) {
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
 }
 
+// The map file as a ROS map (YAML + PGM) in `dir`, named like the map: what a user with a
+// map_server map has. Free cells 254, blocked 0.
+void WriteRosCopy(const std::string& map, const std::filesystem::path& dir) {
+  std::stringstream in(ReadAll(std::string(LCPLAN_SOURCE_DIR) + "/data/maps/" + map + ".map"));
+  std::string line;
+  int width = 0, height = 0;
+  while (std::getline(in, line) && line != "map") {
+    std::sscanf(line.c_str(), "width %d", &width);
+    std::sscanf(line.c_str(), "height %d", &height);
+  }
+  std::string pixels;
+  while (std::getline(in, line)) {
+    for (char c : line.substr(0, width)) {
+      pixels += static_cast<char>(c == '.' || c == 'G' || c == 'S' ? 254 : 0);
+    }
+  }
+  std::ofstream(dir / (map + ".pgm"), std::ios::binary) << "P5\n"
+                                                        << width << " " << height << "\n255\n"
+                                                        << pixels;
+  std::ofstream(dir / (map + ".yaml")) << "image: " << map << ".pgm\nresolution: 0.1\n"
+                                       << "origin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                                       << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+}
+
+// --png's inputs are checked before the plan is sent: a missing map file is named with what was
+// tried and what to pass before any call (port 1 has no server: a call would fail UNAVAILABLE,
+// exit 1); so is a directory that cannot take the picture; a map file of another size than the
+// server's map is refused before the Plan call, and an older picture stays as it was. A ROS map
+// named like the map in --map-dir is found.
+TEST_F(ClientTest, PngInputsAreCheckedBeforeThePlanIsSent) {
+  server::TempDir dir;
+  const std::string png = (dir.path() / "path.png").string();
+  std::ofstream(png) << "older picture";
+  const std::string dead = "--server 127.0.0.1:1 --deadline-ms 3000 ";
+  const std::string empty = (dir.path() / "empty").string();
+  std::filesystem::create_directory(empty);
+  CliResult r = RunCli("plan " + dead + PlanArgs(300) + " --map-dir " + empty + " --png " + png);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err,
+              HasSubstr("--png needs the map file of \"" + server_->map() +
+                        "\" and none was found (tried " + empty + "/" + server_->map() + ".map, "));
+  EXPECT_THAT(r.err, HasSubstr(".pgm); pass --map-file FILE"));
+  r = RunCli("stream " + dead + PlanArgs(300) + " --map-file " + empty + "/none.yaml --check");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--check reads the map from --map-file " + empty + "/none.yaml"));
+  r = RunCli("plan " + dead + PlanArgs(300) + " --map-dir " LCPLAN_SOURCE_DIR "/data/maps --png " +
+             empty + "/no/such/dir/p.png");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot write into " + empty + "/no/such/dir"));
+
+  // Another map's file: refused after ListMaps, before the plan.
+  const std::string other =
+      server_->map().find("256") != std::string::npos ? "Berlin_1_512.map" : "Berlin_0_256.map";
+  const double plans_before =
+      server_->server().metrics().handled_count(server::Method::kPlan, grpc::StatusCode::OK);
+  r = RunCli("plan " + Server() + " " + PlanArgs(300) +
+             " --map-file " LCPLAN_SOURCE_DIR "/data/maps/" + other + " --png " + png);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("not the file its bundle was made from"));
+  EXPECT_THAT(r.err, HasSubstr("pass --map-file FILE"));
+  EXPECT_EQ(server_->server().metrics().handled_count(server::Method::kPlan, grpc::StatusCode::OK),
+            plans_before)
+      << "the plan was sent";
+  EXPECT_EQ(ReadAll(png), "older picture");
+
+  // <map>.yaml in --map-dir: found, drawn.
+  WriteRosCopy(server_->map(), dir.path());
+  r = RunCli("plan " + Server() + " " + PlanArgs(300) + " --stop-at-first-solution --map-dir " +
+             dir.path().string() + " --png " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadAll(png).substr(1, 3), "PNG");
+}
+
 // The request's world from files (--obstacles, --occupancy): read and checked before anything is
 // sent. Port 1 has no server: a request sent there would fail UNAVAILABLE (exit 1), not exit 2.
 TEST_F(ClientTest, BadObstacleOrPatchFileIsRefusedBeforeAnythingIsSent) {
