@@ -1,5 +1,7 @@
 #include "client/channel.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -9,6 +11,7 @@
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/validate_service_config.h"
+#include "nlohmann/json.hpp"
 
 namespace lcplan::client {
 namespace {
@@ -134,6 +137,47 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
   args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
   return grpc::CreateCustomChannel(target, credentials, args);
+}
+
+int ServiceConfigMaxAttempts(const ChannelOptions& options) {
+  if (options.service_config == "none") return 1;
+  std::string text = kDefaultServiceConfig, error;
+  if (!options.service_config.empty() &&
+      !ReadFile("--service-config", options.service_config, &text, &error)) {
+    return 1;
+  }
+  const nlohmann::json config = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  int most = 1;
+  if (!config.is_object() || !config.contains("methodConfig")) return most;
+  for (const nlohmann::json& method : config["methodConfig"]) {
+    if (!method.is_object() || !method.contains("retryPolicy")) continue;
+    const nlohmann::json& policy = method["retryPolicy"];
+    if (!policy.is_object() || !policy.contains("maxAttempts")) continue;
+    const nlohmann::json& attempts = policy["maxAttempts"];
+    if (attempts.is_number_integer()) most = std::max(most, std::min(attempts.get<int>(), 5));
+  }
+  return most;
+}
+
+std::string ConnectionHint(const grpc::Status& status, const ChannelOptions& options) {
+  if (status.error_code() != grpc::StatusCode::UNAVAILABLE) return "";
+  std::string message = status.error_message();
+  std::transform(message.begin(), message.end(), message.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const auto has = [&message](const char* part) { return message.find(part) != std::string::npos; };
+  // What a peer that speaks the other protocol (or refuses the certificate) looks like.
+  if (!has("handshake") && !has("ssl") && !has("socket closed") && !has("connection reset")) {
+    return "";
+  }
+  if (options.tls_ca.empty()) {
+    return "hint: the server may speak TLS: pass --tls-ca FILE (the PEM CA that signed its "
+           "certificate)";
+  }
+  return "hint: the TLS set-up failed: the server may speak plaintext (drop --tls-ca), its "
+         "certificate may be signed by another CA than --tls-ca " +
+         options.tls_ca +
+         (options.tls_cert.empty() ? ", or it may want a client certificate (--tls-cert, --tls-key)"
+                                   : ", or it may not accept --tls-cert " + options.tls_cert);
 }
 
 }  // namespace lcplan::client

@@ -4,9 +4,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "client/channel.h"
@@ -29,8 +31,12 @@ int Usage(const std::string& message) {
   return 2;
 }
 
-int RpcFailed(const grpc::Status& status) {
+// The status line, and on the next line a hint when the failure looks like a TLS mismatch
+// (channel.h ConnectionHint).
+int RpcFailed(const grpc::Status& status, const ChannelOptions& channel) {
   std::cerr << StatusLine(status) << "\n";
+  const std::string hint = ConnectionHint(status, channel);
+  if (!hint.empty()) std::cerr << hint << "\n";
   return 1;
 }
 
@@ -96,33 +102,108 @@ bool FindModelInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std
   return false;
 }
 
-// What the answer's outputs need before the plan call: the model's info when samples, --csv or
-// --png are asked for, and for --png without --sample-period-s samples every model step (the
-// true path). Returns an exit code (0: go on).
-int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
-                   const PlanCommandFlags& flags, v1::PlanRequest* request, v1::ModelInfo* model) {
-  if (!flags.csv.empty() && !(flags.plan.sample_period_s > 0)) {
-    return Usage("--csv writes the answer's samples: give --sample-period-s too");
-  }
-  if (flags.png.empty() && flags.csv.empty() && !flags.check && !(flags.plan.sample_period_s > 0)) {
-    return 0;
-  }
-  grpc::Status status;
-  if (!FindModelInfo(stub, common, request->model(), model, &status)) return RpcFailed(status);
-  if (!flags.png.empty() && request->sample_period_s() == 0.0) {
-    request->set_sample_period_s(model->step_s());
-  }
-  return 0;
-}
-
 // The model's state names with units, the samples' columns.
 std::vector<std::string> StateNames(const v1::ModelInfo& model) {
   return {model.state_names().begin(), model.state_names().end()};
 }
 
-// The map file to draw and check: --map-file, else <map-dir>/<map>.map.
-std::string MapFileOf(const PlanCommandFlags& flags, const std::string& map) {
-  return flags.map_file.empty() ? flags.map_dir + "/" + map + ".map" : flags.map_file;
+// The map file extensions tried in --map-dir, in order (the formats mapfile reads).
+constexpr const char* kMapFileExtensions[] = {".map", ".yaml", ".yml", ".png", ".pgm"};
+
+bool Readable(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  return std::ifstream(path, std::ios::binary).is_open();
+}
+
+// The map file --png and --check read: --map-file, else the first of <map-dir>/<map>.map, .yaml,
+// .yml, .png, .pgm that can be read. Empty with *error naming what was tried and what to pass.
+std::string FindMapFile(const PlanCommandFlags& flags, const std::string& map, std::string* error) {
+  const std::string what = flags.png.empty() ? "--check" : "--png";
+  if (!flags.map_file.empty()) {
+    if (Readable(flags.map_file)) return flags.map_file;
+    *error = what + " reads the map from --map-file " + flags.map_file +
+             ", which is not a readable file";
+    return "";
+  }
+  std::string tried;
+  for (const char* ext : kMapFileExtensions) {
+    const std::string path = (std::filesystem::path(flags.map_dir) / (map + ext)).string();
+    if (Readable(path)) return path;
+    tried += (tried.empty() ? "" : ", ") + path;
+  }
+  *error = what + " needs the map file of \"" + map + "\" and none was found (tried " + tried +
+           "); pass --map-file FILE (the .map, ROS map .yaml or image its bundle was made from) "
+           "or --map-dir DIR (the directory that holds it)";
+  return "";
+}
+
+// What --png, --csv and --check read besides the answer, gathered before the plan is sent.
+struct Outputs {
+  v1::ModelInfo model;
+  v1::MapInfo map;
+  std::string map_file;              // --png, --check
+  std::optional<DrawnMap> drawn;     // --png
+  std::optional<check::Grid> check;  // --check
+};
+
+// The local half of the outputs' checks, before any call: --csv needs samples; the map file for
+// --png and --check can be read; --png's directory exists. Returns an exit code (0: go on).
+int CheckOutputFlags(const PlanCommandFlags& flags, const std::string& map, Outputs* outputs) {
+  if (!flags.csv.empty() && !(flags.plan.sample_period_s > 0)) {
+    return Usage("--csv writes the answer's samples: give --sample-period-s too");
+  }
+  if (flags.png.empty() && !flags.check) return 0;
+  std::string error;
+  outputs->map_file = FindMapFile(flags, map, &error);
+  if (outputs->map_file.empty()) return Usage(error);
+  if (!flags.png.empty()) {
+    std::filesystem::path dir = std::filesystem::path(flags.png).parent_path();
+    if (dir.empty()) dir = ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec) || access(dir.c_str(), W_OK) != 0) {
+      return Usage("--png " + flags.png + ": cannot write into " + dir.string() +
+                   " (no such directory, or not writable)");
+    }
+  }
+  return 0;
+}
+
+// What the answer's outputs need from the server before the plan call: the model's info when
+// samples, --csv, --png or --check are asked for; for --png and --check the map's info and the
+// map file read and matched to it; and for --png without --sample-period-s samples every model
+// step (the true path). Returns an exit code (0: go on).
+int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
+                   const PlanCommandFlags& flags, v1::PlanRequest* request, Outputs* outputs) {
+  if (flags.png.empty() && flags.csv.empty() && !flags.check && !(flags.plan.sample_period_s > 0)) {
+    return 0;
+  }
+  grpc::Status status;
+  if (!FindModelInfo(stub, common, request->model(), &outputs->model, &status)) {
+    return RpcFailed(status, common.channel);
+  }
+  if (!flags.png.empty() && request->sample_period_s() == 0.0) {
+    request->set_sample_period_s(outputs->model.step_s());
+  }
+  if (flags.png.empty() && !flags.check) return 0;
+  if (!FindMapInfo(stub, common, request->map(), &outputs->map, &status)) {
+    return RpcFailed(status, common.channel);
+  }
+  const std::string pass = "; pass --map-file FILE (the map its bundle was made from)";
+  if (!flags.png.empty()) {
+    absl::StatusOr<DrawnMap> drawn = LoadDrawnMap(outputs->map_file, outputs->map);
+    if (!drawn.ok()) return Usage("--png: " + std::string(drawn.status().message()) + pass);
+    outputs->drawn = *std::move(drawn);
+  }
+  if (flags.check) {
+    check::Grid grid;
+    std::string error;
+    if (!LoadCheckGrid(outputs->map_file, outputs->map, &grid, &error)) {
+      return Usage("--check: " + error + pass);
+    }
+    outputs->check = std::move(grid);
+  }
+  return 0;
 }
 
 // The request from the flags and the files they name, all checked before anything is sent.
@@ -138,20 +219,12 @@ int BuildRequest(const PlanCommandFlags& flags, v1::PlanRequest* request) {
 
 // --check after the answer arrived: the independent checker's verdict on stdout (--json: a
 // CheckJson line) or stderr. Returns an exit code (3: rejected).
-int CheckOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+int CheckOutputs(const CommonFlags& common, const PlanCommandFlags& flags,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
-                 const v1::ModelInfo& model) {
+                 const Outputs& outputs) {
   if (!flags.check) return 0;
-  v1::MapInfo info;
-  grpc::Status status;
-  if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
-  check::Grid grid;
-  std::string error;
-  if (!LoadCheckGrid(MapFileOf(flags, request.map()), info, &grid, &error)) {
-    std::cerr << "check: " << error << "\n";
-    return 1;
-  }
-  const check::CheckResult r = CheckAnswer(grid, info, model, request, response);
+  const check::CheckResult r =
+      CheckAnswer(*outputs.check, outputs.map, outputs.model, request, response);
   if (common.json) {
     PrintLine(CheckJson(r));
   } else {
@@ -166,12 +239,12 @@ int CheckOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
 }
 
 // --csv and --png after the answer arrived. Returns an exit code.
-int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanCommandFlags& flags,
+int WriteOutputs(const CommonFlags& common, const PlanCommandFlags& flags,
                  const v1::PlanRequest& request, const v1::PlanResponse& response,
-                 const v1::ModelInfo& model) {
+                 const Outputs& outputs) {
   if (!flags.csv.empty()) {
     std::ofstream out(flags.csv, std::ios::binary);
-    out << SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kCsv);
+    out << SamplesTable(response.trajectory(), StateNames(outputs.model), SamplesFormat::kCsv);
     out.close();
     if (!out) {
       std::cerr << "csv: " << flags.csv << ": cannot write\n";
@@ -180,13 +253,14 @@ int WriteOutputs(v1::Planner::Stub* stub, const CommonFlags& common, const PlanC
     if (!common.json) std::cerr << "wrote " << flags.csv << "\n";
   }
   if (flags.png.empty()) return 0;
-  v1::MapInfo info;
-  grpc::Status status;
-  if (!FindMapInfo(stub, common, request.map(), &info, &status)) return RpcFailed(status);
-  const std::string file = MapFileOf(flags, request.map());
   std::string error;
-  if (!DrawPlanPng(file, info, model, request, response, flags.png, &error)) {
-    std::cerr << "png: " << error << "\n";
+  if (!WritePlanPicture(*outputs.drawn, outputs.map, outputs.model, request, response, flags.png,
+                        &error)) {
+    // An older picture left at that path would pass for this answer's.
+    std::error_code ec;
+    const bool removed = std::filesystem::remove(flags.png, ec);
+    std::cerr << "png: " << error << (removed ? " (the older " + flags.png + " is removed)" : "")
+              << "\n";
     return 1;
   }
   if (!common.json) std::cerr << "wrote " << flags.png << "\n";
@@ -216,7 +290,7 @@ int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
     const bool serving =
         status.ok() && response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
     if (serving || std::chrono::steady_clock::now() >= give_up) {
-      if (!status.ok()) return RpcFailed(status);
+      if (!status.ok()) return RpcFailed(status, direct);
       const std::string name =
           grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
       if (common.json) {
@@ -237,7 +311,7 @@ int RunMaps(const CommonFlags& common) {
   v1::ListMapsResponse response;
   const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListMaps, common,
                                    kDefaultDeadlineMs, v1::ListMapsRequest(), &response);
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(MapsJson(response));
     return 0;
@@ -268,7 +342,7 @@ int RunModels(const CommonFlags& common) {
   v1::ListModelsResponse response;
   const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListModels, common,
                                    kDefaultDeadlineMs, v1::ListModelsRequest(), &response);
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(ModelsJson(response));
     return 0;
@@ -290,11 +364,12 @@ int RunModels(const CommonFlags& common) {
 int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
   v1::PlanRequest request;
   if (int code = BuildRequest(flags, &request); code != 0) return code;
+  Outputs outputs;
+  if (int code = CheckOutputFlags(flags, request.map(), &outputs); code != 0) return code;
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  v1::ModelInfo model;
-  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
+  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &outputs); code != 0) {
     return code;
   }
   v1::PlanResponse response;
@@ -303,28 +378,29 @@ int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {
                                    flags.plan.budget_ms + kPlanDeadlineSlackMs, request, &response);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(PlanJson(response, latency_ms));
   } else {
     PrintLine(PlanSummary(response));
-    if (flags.plan.sample_period_s > 0)
-      PrintLine(SamplesTable(response.trajectory(), StateNames(model), SamplesFormat::kText));
+    if (flags.plan.sample_period_s > 0) {
+      PrintLine(
+          SamplesTable(response.trajectory(), StateNames(outputs.model), SamplesFormat::kText));
+    }
   }
-  if (int code = WriteOutputs(stub.get(), common, flags, request, response, model); code != 0) {
-    return code;
-  }
-  return CheckOutputs(stub.get(), common, flags, request, response, model);
+  if (int code = WriteOutputs(common, flags, request, response, outputs); code != 0) return code;
+  return CheckOutputs(common, flags, request, response, outputs);
 }
 
 int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
   v1::PlanRequest request;
   if (int code = BuildRequest(flags, &request); code != 0) return code;
+  Outputs outputs;
+  if (int code = CheckOutputFlags(flags, request.map(), &outputs); code != 0) return code;
   std::string error;
   auto stub = Stub(common, &error);
   if (!stub) return Usage(error);
-  v1::ModelInfo model;
-  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &model); code != 0) {
+  if (int code = PrepareOutputs(stub.get(), common, flags, &request, &outputs); code != 0) {
     return code;
   }
   grpc::ClientContext ctx;
@@ -357,23 +433,23 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
       } else {
         PrintLine("final: " + PlanSummary(final_response));
         if (flags.plan.sample_period_s > 0) {
-          PrintLine(
-              SamplesTable(final_response.trajectory(), StateNames(model), SamplesFormat::kText));
+          PrintLine(SamplesTable(final_response.trajectory(), StateNames(outputs.model),
+                                 SamplesFormat::kText));
         }
       }
     }
   }
   const grpc::Status status = reader->Finish();
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (!have_final) {
     return RpcFailed(
-        grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"));
+        grpc::Status(grpc::StatusCode::INTERNAL, "stream ended without a final message"),
+        common.channel);
   }
-  if (int code = WriteOutputs(stub.get(), common, flags, request, final_response, model);
-      code != 0) {
+  if (int code = WriteOutputs(common, flags, request, final_response, outputs); code != 0) {
     return code;
   }
-  return CheckOutputs(stub.get(), common, flags, request, final_response, model);
+  return CheckOutputs(common, flags, request, final_response, outputs);
 }
 
 int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
@@ -398,7 +474,7 @@ int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
   v1::PredictResponse response;
   const grpc::Status status =
       Call(stub.get(), &v1::Planner::Stub::Predict, common, kDefaultDeadlineMs, request, &response);
-  if (!status.ok()) return RpcFailed(status);
+  if (!status.ok()) return RpcFailed(status, common.channel);
   if (common.json) {
     PrintLine(PredictJson(response));
     return 0;
@@ -459,13 +535,24 @@ int RunLoad(const CommonFlags& common, const LoadFlags& flags) {
   }
   const std::string bad = CheckLoadOptions(o);
   if (!bad.empty()) return Usage(bad);
-  const LoadReport report = client::RunLoad(stub.get(), o);
+  LoadReport report = client::RunLoad(stub.get(), o);
+  report.channel_max_attempts = ServiceConfigMaxAttempts(common.channel);
   if (common.json) {
     PrintLine(LoadReportJson(report));
   } else {
     std::cout << LoadReportText(report) << std::flush;
   }
-  return 0;
+  if (report.failed == 0) return 0;
+  std::cerr << "load: " << report.failed << " calls failed (not OK, or not sent; see the errors)"
+            << (flags.allow_failures ? "; --allow-failures: exit 0" : "; exit 1") << "\n";
+  for (const CallRecord& r : report.records) {
+    const std::string hint = ConnectionHint(grpc::Status(r.code, r.error), common.channel);
+    if (!hint.empty()) {
+      std::cerr << hint << "\n";
+      break;
+    }
+  }
+  return flags.allow_failures ? 0 : 1;
 }
 
 }  // namespace lcplan::client

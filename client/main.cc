@@ -56,10 +56,12 @@ void AddDrawFlags(CLI::App* cmd, lcplan::client::PlanCommandFlags* f) {
                   "samples every model step unless --sample-period-s is given");
   cmd->add_option("--csv", f->csv,
                   "write the samples (--sample-period-s) as CSV with a header naming the units");
-  cmd->add_option(
-      "--map-file", f->map_file,
-      "the map file to draw: .map, a ROS map .yaml, .png/.pgm (default: <map-dir>/<map>.map)");
-  cmd->add_option("--map-dir", f->map_dir, "where the .map files are")->capture_default_str();
+  cmd->add_option("--map-file", f->map_file,
+                  "the map file to draw and check: the .map, ROS map .yaml or .png/.pgm the "
+                  "map's bundle was made from (default: <map-dir>/<map>.map, .yaml, .yml, .png "
+                  "or .pgm, the first that exists)");
+  cmd->add_option("--map-dir", f->map_dir, "where the map files are (see --map-file)")
+      ->capture_default_str();
   cmd->add_option("--obstacles", f->obstacles,
                   "request obstacles: a YAML or JSON file with `obstacles: [...]` (discs, "
                   "polygons; static, `velocity` or timed `path`) and optionally "
@@ -128,8 +130,11 @@ int main(int argc, char** argv) {
   l->add_option("--batch", load.batch, "predict: queries per request")->capture_default_str();
   l->add_option("--max-attempts", load.max_attempts,
                 "attempts per call: UNAVAILABLE and RESOURCE_EXHAUSTED are retried with backoff "
-                "within the call's deadline")
+                "within the call's deadline (the report's retries; the service config's own "
+                "retries happen inside each attempt and are not counted)")
       ->capture_default_str();
+  l->add_flag("--allow-failures", load.allow_failures,
+              "exit 0 even when calls failed (default: exit 1 when any call is not OK)");
   l->add_option("--model", load.predict.model, "predict/plan: model name");
   l->add_option("--state", load.predict.states, "predict: state");
   l->add_option("--waypoint", load.predict.waypoints, "predict: waypoint");

@@ -1,5 +1,7 @@
 # lcplan (client) tests: unit tests of its pieces, and the binary against loopback servers.
 lcplan_test(client_unit_test SOURCES client_unit_test.cc DEPS lcplan_client TIMEOUT 60)
+# The --png picture rendered and read back: caption, legend, unknown cells, map size check.
+lcplan_test(client_draw_test SOURCES draw_test.cc DEPS lcplan_client TIMEOUT 60)
 lcplan_test(client_e2e_test SOURCES client_e2e_test.cc
             DEPS lcplan_loopback_server lcplan_client TIMEOUT 120)
 add_dependencies(client_e2e_test lcplan)
@@ -10,6 +12,11 @@ if(TARGET lcplan-server)
                    $<TARGET_FILE_DIR:lcplan> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/maps)
   set_tests_properties(experiment_e2e_test PROPERTIES TIMEOUT 180)
 endif()
+# The report's plot script: both figures written, the paths figure readable (issue 34).
+add_test(NAME plot_experiment_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_experiment_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_experiment_test PROPERTIES TIMEOUT 60 LABELS client)
 # The request's world on the client side: obstacle files, the occupancy patch, the conversion for
 # --check; and the independent checker's space-time checks against a brute force.
 lcplan_test(client_scene_test SOURCES client_scene_test.cc DEPS lcplan_client LABELS client TIMEOUT 60)

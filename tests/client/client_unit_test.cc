@@ -203,10 +203,12 @@ TEST(JsonTest, LoadReportRoundTripsAwkwardErrorMessages) {
   EXPECT_EQ(j.at("errors").at("INTERNAL: " + kAwkward), 2);
   EXPECT_EQ(j.at("cost_s").at("count"), 3);
   EXPECT_EQ(j.at("cost_s").at("p50"), 2);
-  const std::vector<std::string> keys = {"count",  "elapsed_s", "rps",    "min_ms",  "mean_ms",
-                                         "p50_ms", "p90_ms",    "p95_ms", "p99_ms",  "p999_ms",
-                                         "max_ms", "codes",     "errors", "retries", "solved_share",
-                                         "cost_s", "iterations"};
+  const std::vector<std::string> keys = {
+      "count",        "elapsed_s", "rps",       "min_ms",
+      "mean_ms",      "p50_ms",    "p90_ms",    "p95_ms",
+      "p99_ms",       "p999_ms",   "max_ms",    "codes",
+      "errors",       "retries",   "failed",    "channel_max_attempts",
+      "solved_share", "cost_s",    "iterations"};
   EXPECT_EQ(Keys(j), keys);
 }
 
@@ -237,6 +239,50 @@ TEST(ChannelTest, TargetsFromServerLists) {
   EXPECT_NE(error.find("IP addresses"), std::string::npos);
   EXPECT_EQ(ChannelTarget("127.0.0.1:1,[::1]:2", &error), "");
   EXPECT_EQ(ChannelTarget("", &error), "");
+}
+
+// The hint after a refusal that looks like a TLS mismatch, and none for other failures.
+TEST(ChannelTest, ConnectionHintOnlyForWhatLooksLikeATlsMismatch) {
+  const grpc::Status closed(grpc::StatusCode::UNAVAILABLE,
+                            "failed to connect to all addresses; last error: UNAVAILABLE: "
+                            "ipv4:127.0.0.1:5: Socket closed");
+  const grpc::Status handshake(grpc::StatusCode::UNAVAILABLE,
+                               "last error: UNKNOWN: ipv4:127.0.0.1:5: Ssl handshake failed: "
+                               "SSL_ERROR_SSL: error:0A00010B:SSL routines::wrong version number");
+  const grpc::Status refused(grpc::StatusCode::UNAVAILABLE,
+                             "last error: UNKNOWN: ipv4:127.0.0.1:1: Failed to connect to remote "
+                             "host: Connection refused");
+  ChannelOptions plaintext, tls;
+  tls.tls_ca = "ca.pem";
+  EXPECT_EQ(ConnectionHint(closed, plaintext),
+            "hint: the server may speak TLS: pass --tls-ca FILE (the PEM CA that signed its "
+            "certificate)");
+  EXPECT_NE(ConnectionHint(handshake, tls).find("the server may speak plaintext (drop --tls-ca)"),
+            std::string::npos);
+  EXPECT_NE(ConnectionHint(closed, tls).find("another CA than --tls-ca ca.pem"), std::string::npos);
+  EXPECT_EQ(ConnectionHint(refused, plaintext), "");
+  EXPECT_EQ(ConnectionHint(grpc::Status(grpc::StatusCode::INTERNAL, "Socket closed"), plaintext),
+            "");
+}
+
+TEST(ChannelTest, ServiceConfigMaxAttemptsIsTheChannelsOwnRetries) {
+  ChannelOptions o;
+  EXPECT_EQ(ServiceConfigMaxAttempts(o), 5) << "deploy/service-config.json, built in";
+  o.service_config = "none";
+  EXPECT_EQ(ServiceConfigMaxAttempts(o), 1);
+  o.service_config = "/no/such/file.json";
+  EXPECT_EQ(ServiceConfigMaxAttempts(o), 1);
+}
+
+TEST(RequestsTest, DurationsAreRoundedToWhatMatters) {
+  EXPECT_EQ(FormatSeconds(1.13254), "1.13 s");
+  EXPECT_EQ(FormatSeconds(0.0008981), "0.898 ms");
+  EXPECT_EQ(FormatSeconds(0.0452), "45.2 ms");
+  EXPECT_EQ(FormatSeconds(12.345), "12.3 s");
+  EXPECT_EQ(FormatSeconds(123.4), "123 s");
+  EXPECT_EQ(FormatSeconds(0.99996), "1 s");
+  EXPECT_EQ(FormatSeconds(0.0009996), "1 ms");
+  EXPECT_EQ(FormatSeconds(std::nan("")), "-");
 }
 
 TEST(RequestsTest, ParseNumbers) {

@@ -9,12 +9,21 @@ foreach(mode manifests prometheus broken)
   set_tests_properties(deploy_check_${mode}_test PROPERTIES TIMEOUT 120 LABELS deploy)
 endforeach()
 
+# `make bench`'s runner: per-program and total wall time, and the note on the build type.
+add_test(NAME bench_run_test COMMAND bash ${DEPLOY_TESTS}/bench_run_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_run_test PROPERTIES TIMEOUT 30 LABELS deploy)
+
 if(TARGET lcplan-server AND TARGET lcplan)
   set(BIN_DIR $<TARGET_FILE_DIR:lcplan-server>)
   add_test(NAME deploy_tls_test
            COMMAND bash ${DEPLOY_TESTS}/tls_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/maps)
   set_tests_properties(deploy_tls_test PROPERTIES TIMEOUT 180 LABELS deploy)
+
+  add_test(NAME deploy_server_log_test
+           COMMAND bash ${DEPLOY_TESTS}/server_log_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(deploy_server_log_test PROPERTIES TIMEOUT 60 LABELS deploy)
 
   add_test(NAME deploy_python_example_test
            COMMAND bash ${DEPLOY_TESTS}/python_example_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
