@@ -12,6 +12,7 @@
 #include "lcplan/train/eval.h"
 #include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
+#include "progress.h"
 
 namespace lcplan::train {
 
@@ -36,6 +37,8 @@ struct TrainArgs {
   std::string curve_csv;
   std::string curve_png;
   bool json = false;
+  // Plain progress lines (stderr not a terminal) at most this often; 0: every epoch.
+  double progress_interval_s = kPlainProgressIntervalS;
   train::TrainOptions options;
 };
 void AddTrainCommand(CLI::App& app, TrainArgs& args);

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "absl/strings/str_format.h"
@@ -96,6 +97,10 @@ void AddTrainCommand(CLI::App& app, TrainArgs& a) {
   cmd->add_option("--curve-csv", a.curve_csv, "training curve CSV (default: OUTPUT.curve.csv)");
   cmd->add_option("--curve-png", a.curve_png,
                   "training curve picture, PNG or SVG by extension (default: OUTPUT.curve.png)");
+  cmd->add_option("--progress-interval-s", a.progress_interval_s,
+                  "when stderr is not a terminal: a progress line (epoch, losses, elapsed, ETA) "
+                  "at most every this many seconds; 0: every epoch")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", a.json, "print one JSON line of results");
 }
 
@@ -122,12 +127,21 @@ int RunTrain(TrainArgs& a, const std::string& command_line) {
     return 2;
   }
   a.options.command = command_line;
-  ProgressBar bar("train");
+  // Early stopping may end training before max_epochs: the ETA is an upper bound.
+  ProgressBar bar("train", a.progress_interval_s, /*eta_upper_bound=*/true);
+  int best_epoch = 0;
+  double best_loss = std::numeric_limits<double>::infinity();
   a.options.on_epoch = [&](const train::EpochStats& e) {
+    if (e.validation_loss < best_loss) {  // TrainController's rule for the epoch it keeps
+      best_loss = e.validation_loss;
+      best_epoch = e.epoch;
+    }
     bar.Update(static_cast<double>(e.epoch) / a.options.max_epochs,
-               absl::StrFormat("epoch %d train %.4g val %.4g (cd %.4g state %.4g) lr %.2g", e.epoch,
-                               e.train_loss, e.validation_loss, e.validation_control_duration_mse,
-                               e.validation_state_mse, e.learning_rate));
+               absl::StrFormat("epoch %d/%d train %.4g val %.4g (cd %.4g state %.4g) lr %.2g "
+                               "best %d",
+                               e.epoch, a.options.max_epochs, e.train_loss, e.validation_loss,
+                               e.validation_control_duration_mse, e.validation_state_mse,
+                               e.learning_rate, best_epoch));
   };
   absl::StatusOr<train::TrainResult> r = train::TrainController(data, a.options);
   bar.Finish();
