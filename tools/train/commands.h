@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "lcplan/dynamics/dynamics.h"
@@ -50,6 +51,10 @@ struct EvalArgs {
   std::string data;
   std::string png_dir;
   bool json = false;
+  // Targets the reach metrics are checked against (a summary and, when one is missed, a WARNING
+  // on stderr; the exit status stays 0). Unset: no check.
+  std::optional<double> max_median_position_error_m;
+  std::optional<double> min_within_epsilon_share;
   train::EvalOptions options;
 };
 void AddEvalCommand(CLI::App& app, EvalArgs& args);

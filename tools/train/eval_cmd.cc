@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "commands.h"
 #include "lcplan/artifact/artifact.h"
 #include "lcplan/learn/controller.h"
@@ -99,6 +100,61 @@ std::vector<double> ControlHistogram(const v1::ControlDataset& d, int bins, doub
   return counts;
 }
 
+// The reach metrics against the targets of `a` on stderr: one line per metric, the other reach
+// metrics, and a WARNING line naming each target missed. True when every given target is met.
+bool CheckTargets(const EvalArgs& a, const learn::Controller& c, const train::EvalResult& r) {
+  std::vector<std::string> missed;
+  const auto Line = [](const char* what, const std::string& value, const std::string& target,
+                       bool ok, const std::string& note) {
+    std::fprintf(stderr, "  %-22s %-9s  target %-11s %s%s\n", what, value.c_str(), target.c_str(),
+                 ok ? "ok" : "MISSED", note.c_str());
+  };
+  std::fprintf(stderr,
+               "eval %s against its targets (%d random reachable targets, each aimed at with the "
+               "predicted control):\n",
+               a.model.c_str(), a.options.targets);
+  if (a.max_median_position_error_m) {
+    const bool ok = r.median_position_error_m <= *a.max_median_position_error_m;
+    Line("median position error", absl::StrFormat("%.3f m", r.median_position_error_m),
+         absl::StrFormat("<= %.3f m", *a.max_median_position_error_m), ok, "");
+    if (!ok) {
+      missed.push_back(absl::StrFormat("median position error %.3f m > %.3f m",
+                                       r.median_position_error_m, *a.max_median_position_error_m));
+    }
+  }
+  if (a.min_within_epsilon_share) {
+    const bool ok = r.within_epsilon_share >= *a.min_within_epsilon_share;
+    const v1::DatagenInfo& d = c.datagen();
+    std::string eps =
+        absl::StrFormat("eps_E %.3g m, eps_R %.3g rad", d.epsilon_e_m(), d.epsilon_r_rad());
+    if (c.system() == dynamics::System::kSecondOrder) {
+      eps += absl::StrFormat(", eps_V %.3g m/s", d.epsilon_v_mps());
+    }
+    Line("within epsilon", absl::StrFormat("%.1f %%", 100.0 * r.within_epsilon_share),
+         absl::StrFormat(">= %.1f %%", 100.0 * *a.min_within_epsilon_share), ok, "  (" + eps + ")");
+    if (!ok) {
+      missed.push_back(absl::StrFormat("%.1f %% within epsilon < %.1f %%",
+                                       100.0 * r.within_epsilon_share,
+                                       100.0 * *a.min_within_epsilon_share));
+    }
+  }
+  std::string rest =
+      absl::StrFormat("  other: p90 position error %.3f m, median heading error %.3f rad",
+                      r.p90_position_error_m, r.median_heading_error_rad);
+  if (c.system() == dynamics::System::kSecondOrder) {
+    rest += absl::StrFormat(", median wheel-speed error %.3f m/s", r.median_velocity_error_mps);
+  }
+  if (r.has_validation) rest += absl::StrFormat(", validation combined MSE %.2g", r.combined_mse);
+  std::fprintf(stderr, "%s\n", rest.c_str());
+  if (!missed.empty()) {
+    std::fprintf(stderr,
+                 "WARNING: %s falls short of its targets: %s. Its edges will miss the waypoints "
+                 "the planner aims at more often than the shipped model's.\n",
+                 a.model.c_str(), absl::StrJoin(missed, "; ").c_str());
+  }
+  return missed.empty();
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& app, EvalArgs& a) {
@@ -108,6 +164,14 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   cmd->add_option("--targets", a.options.targets, "random reachable targets");
   cmd->add_option("--seed", a.options.seed, "seed of the random targets");
   cmd->add_option("--png-dir", a.png_dir, "write the pictures into this directory");
+  cmd->add_option("--max-median-position-error-m", a.max_median_position_error_m,
+                  "target: print a summary on stderr, and a WARNING if the median position error "
+                  "is above this (m)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--min-within-epsilon-share", a.min_within_epsilon_share,
+                  "target: print a summary on stderr, and a WARNING if the share of targets "
+                  "reached within the datagen epsilon is below this (0..1)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--json", a.json, "print one JSON line of results");
 }
 
@@ -160,6 +224,8 @@ int RunEval(EvalArgs& a) {
       }
     }
   }
+  const bool check = a.max_median_position_error_m || a.min_within_epsilon_share;
+  const bool met = check && CheckTargets(a, **c, *r);
   if (a.json) {
     Json j;
     j["model"] = a.model;
@@ -179,6 +245,15 @@ int RunEval(EvalArgs& a) {
     j["median_velocity_error_mps"] = r->median_velocity_error_mps;
     j["within_epsilon_share"] = r->within_epsilon_share;
     j["pictures"] = pictures;
+    if (check) {
+      Json t;
+      if (a.max_median_position_error_m) {
+        t["max_median_position_error_m"] = *a.max_median_position_error_m;
+      }
+      if (a.min_within_epsilon_share) t["min_within_epsilon_share"] = *a.min_within_epsilon_share;
+      t["met"] = met;
+      j["target_check"] = t;
+    }
     PrintJsonLine(j);
   } else {
     absl::PrintF("eval %s: %d parameters", a.model, r->parameters);
