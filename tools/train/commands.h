@@ -60,6 +60,14 @@ struct EvalArgs {
 void AddEvalCommand(CLI::App& app, EvalArgs& args);
 int RunEval(EvalArgs& args);
 
+struct RobotArgs {
+  std::string system;
+  std::string robot_file;
+  bool json = false;
+};
+void AddRobotCommand(CLI::App& app, RobotArgs& args);
+int RunRobot(RobotArgs& args);
+
 }  // namespace lcplan::train
 
 #endif  // LCPLAN_TOOLS_TRAIN_COMMANDS_H_

@@ -2,6 +2,7 @@
 //   lcplan-train datagen --system first_order|second_order -o data.lcd [--json]
 //   lcplan-train train --data data.lcd -o model.lcm [--json]
 //   lcplan-train eval --model model.lcm [--data data.lcd] [--json] [--png-dir DIR]
+//   lcplan-train robot --robot FILE|--system SYSTEM [--json]
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -16,8 +17,11 @@ int main(int argc, char** argv) {
   lcplan::train::AddTrainCommand(app, train);
   lcplan::train::EvalArgs eval;
   lcplan::train::AddEvalCommand(app, eval);
+  lcplan::train::RobotArgs robot;
+  lcplan::train::AddRobotCommand(app, robot);
   CLI11_PARSE(app, argc, argv);
   if (app.got_subcommand("datagen")) return lcplan::train::RunDatagen(datagen);
+  if (app.got_subcommand("robot")) return lcplan::train::RunRobot(robot);
   std::string command_line = "lcplan-train";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
   if (app.got_subcommand("train")) return lcplan::train::RunTrain(train, command_line);
