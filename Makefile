@@ -52,7 +52,8 @@ image-test: build
 	@BUILD_DIR=$(BUILD_DIR) bash deploy/image.sh test
 
 # `make models` reproduces the shipped models; `make models ROBOT=robots/mine.yaml` trains one
-# model for that robot file instead (models/mine.lcm).
+# model for that robot file instead (models/mine.lcm), with the shipped recipe of its system. Both
+# print each model's evaluation against its targets (deploy/make-models.sh).
 ROBOT ?=
 models: deps build
 	@ROBOT=$(ROBOT) bash deploy/make-models.sh $(BUILD_DIR)

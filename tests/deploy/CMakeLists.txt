@@ -1,6 +1,7 @@
 # Deployment tests: offline checks of the manifests, compose file, Prometheus config and gRPC
-# service config (each proven to bite on a broken copy), TLS, the Python example client, the
-# README's flags table, and scale-out over three servers. All loopback (127.0.0.1), all bounded.
+# service config (each proven to bite on a broken copy), make-models.sh's recipe, TLS, the Python
+# example client, the README's flags table, and scale-out over three servers. All loopback
+# (127.0.0.1), all bounded.
 set(DEPLOY_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(mode manifests prometheus broken)
@@ -8,6 +9,14 @@ foreach(mode manifests prometheus broken)
            COMMAND bash ${DEPLOY_TESTS}/deploy_check_test.sh ${PROJECT_SOURCE_DIR} ${mode})
   set_tests_properties(deploy_check_${mode}_test PROPERTIES TIMEOUT 120 LABELS deploy)
 endforeach()
+
+if(TARGET lcplan-train)
+  # make-models.sh's recipe for a robot file (dry run), training progress, eval targets.
+  add_test(NAME deploy_make_models_test
+           COMMAND bash ${DEPLOY_TESTS}/make_models_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(deploy_make_models_test PROPERTIES TIMEOUT 120 LABELS deploy)
+endif()
 
 if(TARGET lcplan-server AND TARGET lcplan)
   set(BIN_DIR $<TARGET_FILE_DIR:lcplan-server>)
