@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "lcplan/dynamics/dynamics.h"
@@ -12,6 +13,7 @@
 #include "lcplan/train/eval.h"
 #include "lcplan/train/robot_file.h"
 #include "lcplan/train/train.h"
+#include "progress.h"
 
 namespace lcplan::train {
 
@@ -36,6 +38,8 @@ struct TrainArgs {
   std::string curve_csv;
   std::string curve_png;
   bool json = false;
+  // Plain progress lines (stderr not a terminal) at most this often; 0: every epoch.
+  double progress_interval_s = kPlainProgressIntervalS;
   train::TrainOptions options;
 };
 void AddTrainCommand(CLI::App& app, TrainArgs& args);
@@ -47,10 +51,22 @@ struct EvalArgs {
   std::string data;
   std::string png_dir;
   bool json = false;
+  // Targets the reach metrics are checked against (a summary and, when one is missed, a WARNING
+  // on stderr; the exit status stays 0). Unset: no check.
+  std::optional<double> max_median_position_error_m;
+  std::optional<double> min_within_epsilon_share;
   train::EvalOptions options;
 };
 void AddEvalCommand(CLI::App& app, EvalArgs& args);
 int RunEval(EvalArgs& args);
+
+struct RobotArgs {
+  std::string system;
+  std::string robot_file;
+  bool json = false;
+};
+void AddRobotCommand(CLI::App& app, RobotArgs& args);
+int RunRobot(RobotArgs& args);
 
 }  // namespace lcplan::train
 
