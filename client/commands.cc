@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "absl/strings/str_format.h"
 #include "client/channel.h"
 #include "client/draw.h"
 #include "client/json.h"
@@ -452,6 +453,12 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
   return CheckOutputs(common, flags, request, final_response, outputs);
 }
 
+// A prediction that ends further than this from its waypoint (or turned further off) is noted as
+// likely outside what one control of the robot reaches (the model's data): the shipped models'
+// median errors are 0.04-0.05 m, their p90 about 0.1 m.
+constexpr double kPredictNotePositionM = 0.25;
+constexpr double kPredictNoteHeadingRad = 0.5;
+
 int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
   if (flags.states.size() != flags.waypoints.size() || flags.states.empty()) {
     return Usage("give --state and --waypoint equally often (once per query)");
@@ -491,6 +498,14 @@ int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
                   p.control().values_size() > 1 ? p.control().values(1) : 0.0, p.duration_s(),
                   reached.c_str(), p.position_error_m(), p.heading_error_rad());
     PrintLine(line);
+    if (p.position_error_m() > kPredictNotePositionM ||
+        p.heading_error_rad() > kPredictNoteHeadingRad) {
+      PrintLine(absl::StrFormat(
+          "  note: the control ends %.2f m / %.2f rad from the waypoint: one control of this robot "
+          "probably does not reach it from this state (outside the model's data: nearer, less "
+          "turned, or speeds the robot can reach within one control)",
+          p.position_error_m(), p.heading_error_rad()));
+    }
   }
   return 0;
 }

@@ -366,6 +366,28 @@ TEST_F(ClientTest, PredictBatch) {
   EXPECT_THAT(r.out, HasSubstr("\"reached\":["));
 }
 
+// The human output notes a prediction that misses its waypoint by far (one control does not get
+// there), and not one that reaches it.
+TEST_F(ClientTest, PredictNotesAWaypointOneControlDoesNotReach) {
+  const plan::Problem p = *problem_;
+  const bool second = server_->World().robot.state_dim() == 5;
+  const std::string state =
+      absl::StrFormat("%.4f,%.4f,0%s", p.start.x, p.start.y, second ? ",0,0" : "");
+  // Reached by one control from rest (README's example, as an offset), and half a turn behind.
+  const std::string near = absl::StrFormat("%.4f,%.4f,0.15%s", p.start.x + 0.8, p.start.y + 0.1,
+                                           second ? ",0.4,0.45" : "");
+  const std::string behind = absl::StrFormat("%.4f,%.4f,3.1%s", p.start.x - 1.0, p.start.y + 0.5,
+                                             second ? ",0.5,0.5" : "");
+  CliResult r = RunCli(absl::StrFormat("predict %s --model %s --state %s --waypoint %s", Server(),
+                                       server_->model(), state, near));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, Not(HasSubstr("note:"))) << r.out;
+  r = RunCli(absl::StrFormat("predict %s --model %s --state %s --waypoint %s", Server(),
+                             server_->model(), state, behind));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("note: the control ends")) << r.out;
+}
+
 TEST_F(ClientTest, RpcErrorIsOneStderrLineWithTheCodeName) {
   CliResult r = RunCli("plan " + Server() + " " + PlanArgs(200, "dirt_ma", "nan"));
   EXPECT_EQ(r.exit_code, 1);
