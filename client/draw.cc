@@ -27,6 +27,9 @@ constexpr image::Rgb kSwitch{20, 20, 20};
 constexpr image::Rgb kInk{20, 20, 20};
 constexpr double kHeaderPx = 30.0;  // the caption's line above the map
 constexpr double kFooterPx = 72.0;
+// The narrowest picture: what the legend's one line needs (with the occupied / unknown entries).
+constexpr int kMinWidthPx = 900;
+constexpr int kMinWidthWithUnknownPx = 1000;
 constexpr double kSceneLegendPx = 28.0;  // the extra legend line for obstacles and the patch
 constexpr int kSnapshots = 6;            // about this many snapshot times with moving obstacles
 constexpr double kFontPx = 14.0;
@@ -237,7 +240,7 @@ absl::StatusOr<DrawnMap> LoadDrawnMap(const std::string& map_file, const v1::Map
   return out;
 }
 
-void DrawLegend(double x, double y, const LegendOptions& options, image::Canvas* canvas) {
+double DrawLegend(double x, double y, const LegendOptions& options, image::Canvas* canvas) {
   const image::TextStyle style{.size_px = kFontPx};
   const auto label = [&](const char* text) {
     canvas->Text(x, y - 8, text, kInk, style);
@@ -279,6 +282,7 @@ void DrawLegend(double x, double y, const LegendOptions& options, image::Canvas*
     x += 20;
     label("unknown (planned as blocked)");
   }
+  return x - 22;  // after the last label (label() moved on by its width and a gap)
 }
 
 PlanPicture DrawPlan(const DrawnMap& map, const v1::MapInfo& info, const v1::ModelInfo& model,
@@ -288,7 +292,7 @@ PlanPicture DrawPlan(const DrawnMap& map, const v1::MapInfo& info, const v1::Mod
   const int map_w = grid.width() * scale, map_h = grid.height() * scale;
   const double footer_px = kFooterPx + (HasScene(request) ? kSceneLegendPx : 0.0);
   PlanPicture picture{
-      image::Canvas(std::max(map_w, 900),
+      image::Canvas(std::max(map_w, map.unknown_cells > 0 ? kMinWidthWithUnknownPx : kMinWidthPx),
                     static_cast<int>(kHeaderPx) + map_h + static_cast<int>(footer_px),
                     colors::kWhite),
       Projection{scale / grid.resolution_m(), static_cast<double>(map_h), grid.origin(),

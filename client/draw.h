@@ -74,7 +74,8 @@ struct LegendOptions {
 // Legend entries in a row from (x, y) (the marks' centre line): a sample of each mark, then its
 // label. The path's sample is the first mark, kLegendPathSamplePx wide from x.
 inline constexpr double kLegendPathSamplePx = 36.0;
-void DrawLegend(double x, double y, const LegendOptions& options, image::Canvas* canvas);
+// Returns the x where the last label ends.
+double DrawLegend(double x, double y, const LegendOptions& options, image::Canvas* canvas);
 
 }  // namespace lcplan::client
 

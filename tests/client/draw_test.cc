@@ -207,6 +207,23 @@ TEST(DrawTest, UnknownCellsAreDrawnApartFromOccupiedOnesWithALegendEntry) {
   EXPECT_FALSE(legend_has(false, kUnknownCellColor));
 }
 
+// README's floor plan (400 x 200 cells, drawn 800 px wide, with an unknown patch): the picture is
+// wide enough for the legend with the occupied and unknown entries (drawn from x = 12).
+TEST(DrawTest, TheLegendFitsThePictureOfANarrowMapWithUnknownCells) {
+  const v1::MapInfo info = InfoOf("floor2", 400, 200, 0.05);
+  absl::StatusOr<DrawnMap> map =
+      LoadDrawnMap(std::string(LCPLAN_SOURCE_DIR) + "/examples/maps/floor2.yaml", info);
+  ASSERT_TRUE(map.ok()) << map.status();
+  ASSERT_GT(map->unknown_cells, 0u);
+  v1::PlanRequest request;
+  v1::PlanResponse response;
+  StraightPlan(0.0, -0.5, 1.5, 0.5, &request, &response);
+  const PlanPicture picture = DrawPlan(*map, info, ModelOf("first_order"), request, response);
+  image::Canvas scratch(1600, 40);
+  EXPECT_LE(DrawLegend(12, 20, {.sampled = true, .unknown_cells = true}, &scratch),
+            picture.canvas.width() - 4);
+}
+
 TEST(DrawTest, MovingAiMapsHaveNoUnknownCells) {
   TempDir dir;
   absl::StatusOr<DrawnMap> map =
