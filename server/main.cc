@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -182,9 +183,10 @@ class PidFile {
  public:
   // False (with *error) when `path` cannot be written.
   bool Write(const std::string& path, std::string* error) {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (f == nullptr || std::fprintf(f, "%ld\n", static_cast<long>(getpid())) < 0 ||
-        std::fclose(f) != 0) {
+    std::ofstream out(path, std::ios::trunc);
+    out << getpid() << "\n";
+    out.close();
+    if (!out) {
       *error = "--pid-file " + path + ": cannot write: " + std::strerror(errno);
       return false;
     }

@@ -434,41 +434,6 @@ class Search {
     return nullptr;
   }
 
- private:
-  // Grow's loop; *invalid is set when an edge reached the validity check and failed it.
-  Node* GrowPending(Node* n, bool* invalid) {
-    while (!n->pending.empty()) {
-      const Candidate c = n->pending.back();
-      n->pending.pop_back();
-      const long total_steps = n->total_steps + c.edge.steps;
-      const double g = static_cast<double>(total_steps) * step_s_;
-      const double f = g + c.h;
-      if (m_.best_goal != nullptr && f > m_.best_cost) continue;  // branch and bound on h(end)
-      double r = DistanceE(c.end, n->x);
-      m_.nbrs.clear();
-      m_.grid->Within(c.end.x, c.end.y, std::max(r, m_.max_radius), &m_.nbrs);
-      for (Node* o : m_.nbrs) {
-        if (f > o->f()) r = std::min(r, DistanceE(c.end, o->x));
-      }
-      if (params_.use_pruning && Dominated(c.end, f, r)) continue;
-      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
-      if (!edge_valid_(m_.traj, n->total_steps)) {
-        *invalid = true;
-        continue;
-      }
-      n->failed_grows = 0;
-      Node* v = AddChild(n, c, total_steps, g, r);
-      if (v->h < n->h || c.edge.exploit) {
-        m_.child_ext = true;
-        m_.sel = v;
-      }
-      tree_.Activate(v);
-      return v;
-    }
-    return nullptr;
-  }
-
- public:
   // Grows the warm start's edges from the root (Dirt::SetWarmStart), recording each child; true
   // when one of them became the best exact solution.
   bool SeedChain(const std::vector<Edge>& edges) {
@@ -508,6 +473,39 @@ class Search {
   }
 
  private:
+  // Grow's loop; *invalid is set when an edge reached the validity check and failed it.
+  Node* GrowPending(Node* n, bool* invalid) {
+    while (!n->pending.empty()) {
+      const Candidate c = n->pending.back();
+      n->pending.pop_back();
+      const long total_steps = n->total_steps + c.edge.steps;
+      const double g = static_cast<double>(total_steps) * step_s_;
+      const double f = g + c.h;
+      if (m_.best_goal != nullptr && f > m_.best_cost) continue;  // branch and bound on h(end)
+      double r = DistanceE(c.end, n->x);
+      m_.nbrs.clear();
+      m_.grid->Within(c.end.x, c.end.y, std::max(r, m_.max_radius), &m_.nbrs);
+      for (Node* o : m_.nbrs) {
+        if (f > o->f()) r = std::min(r, DistanceE(c.end, o->x));
+      }
+      if (params_.use_pruning && Dominated(c.end, f, r)) continue;
+      robot_.Propagate(n->x, c.edge.control, c.edge.steps, &m_.traj);
+      if (!edge_valid_(m_.traj, n->total_steps)) {
+        *invalid = true;
+        continue;
+      }
+      n->failed_grows = 0;
+      Node* v = AddChild(n, c, total_steps, g, r);
+      if (v->h < n->h || c.edge.exploit) {
+        m_.child_ext = true;
+        m_.sel = v;
+      }
+      tree_.Activate(v);
+      return v;
+    }
+    return nullptr;
+  }
+
   // Some neighbour with a lower f already covers a region of radius r around `end`.
   bool Dominated(const State& end, double f, double r) const {
     return std::any_of(m_.nbrs.begin(), m_.nbrs.end(),
