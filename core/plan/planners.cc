@@ -151,9 +151,9 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0
             "per-goal search over the map's cells before planning, about 13 ms on a 1024 x 1024 "
             "map); 0: the straight line (the paper's)"),
   };
-  // 4: among people crossing (the obstacles bench, second order, 13 problems a map at 2 s), dirt_ma
-  // solved 13/13 on Berlin_1_512 and Boston_1_512 instead of 11/13 and 8/13 (2: the same, 8: a
-  // little dearer); it costs a static world nothing, where it is off.
+  // 4: among people crossing (the obstacles bench, second order, 19 problems a map at 2 s), dirt_ma
+  // solved 19/19 on Berlin_1_512 and Boston_1_512 instead of 15/19 and 14/19 (2 and 8: the same
+  // problems, at a paired cost 1-3 % apart); it costs a static world nothing, where it is off.
   p.push_back(Param("retire_after_failures", Type::kInt, 4, "0:1:64",
                     "with moving request obstacles: retire a node after this many expansions in a "
                     "row whose every edge was invalid (one they will run into; 0: never)"));
