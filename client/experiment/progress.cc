@@ -6,19 +6,6 @@
 
 namespace lcplan::client::experiment {
 
-std::string FormatDuration(double seconds) {
-  const long s = seconds > 0 ? static_cast<long>(seconds + 0.5) : 0;
-  char buf[32];
-  if (s >= 3600) {
-    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s % 3600) / 60);
-  } else if (s >= 60) {
-    std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
-  } else {
-    std::snprintf(buf, sizeof(buf), "%lds", s);
-  }
-  return buf;
-}
-
 Progress::Progress(size_t todo, size_t already_done, bool enabled)
     : todo_(todo),
       already_done_(already_done),

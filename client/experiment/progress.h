@@ -12,12 +12,13 @@
 #include <mutex>
 #include <string>
 
+#include "lcplan/stats/duration.h"
+
 namespace lcplan::client::experiment {
 
 inline constexpr double kPlainIntervalS = 10.0;
 
-// "1h02m", "3m05s", "42s".
-std::string FormatDuration(double seconds);
+using stats::FormatDuration;  // "1h02m", "3m05s", "42s", "4.0s"
 
 class Progress {
  public:

@@ -14,6 +14,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lcplan/image/image.h"
+#include "tests/support/temp_dir.h"
 
 namespace lcplan::client {
 namespace {
@@ -21,21 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "lcplan-draw-XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using lcplan::testing::TempDir;
 
 // Channel-wise within `tolerance` (anti-aliased edges, cairo's rounding).
 bool Near(image::Rgb a, image::Rgb b, int tolerance = 3) {

@@ -11,6 +11,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lcplan/mapfile/map_file.h"
+#include "tests/support/temp_dir.h"
 
 namespace lcplan {
 namespace {
@@ -18,23 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    do {
-      path_ = fs::temp_directory_path() / absl::StrFormat("lcplan-files-%08x", rd());
-    } while (!fs::create_directory(path_));
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using lcplan::testing::TempDir;
 
 void Write(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

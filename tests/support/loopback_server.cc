@@ -45,19 +45,6 @@ ArtifactChoice DefaultArtifacts(const std::string& source_dir, const std::string
           source_dir + "/models", binary_dir + "/maps"};
 }
 
-TempDir::TempDir() {
-  std::random_device rd;
-  for (;;) {
-    path_ = fs::temp_directory_path() / absl::StrFormat("lcplan-test-%08x", rd());
-    if (fs::create_directory(path_)) break;
-  }
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
 absl::StatusOr<std::unique_ptr<LoopbackServer>> LoopbackServer::Start(
     const ArtifactChoice& artifacts, ServerOptions options) {
   std::unique_ptr<LoopbackServer> s(new LoopbackServer);

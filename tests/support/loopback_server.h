@@ -19,6 +19,7 @@
 #include "lcplan/v1/planner.grpc.pb.h"
 #include "server/options.h"
 #include "server/server.h"
+#include "tests/support/temp_dir.h"
 
 namespace lcplan::server {
 
@@ -32,19 +33,7 @@ struct ArtifactChoice {
 };
 ArtifactChoice DefaultArtifacts(const std::string& source_dir, const std::string& binary_dir);
 
-// A temporary directory removed (recursively) on destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
+using TempDir = lcplan::testing::TempDir;  // (tests/support/temp_dir.h)
 
 // How a test plans: the planner, its seed and an iteration cap that ends the search long before
 // the budget (kLongBudgetMs) would.

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "absl/status/statusor.h"
 #include "lcplan/dynamics/dynamics.h"
 #include "lcplan/jsonl/json_line.h"
 #include "lcplan/train/datagen.h"
@@ -19,6 +20,13 @@ namespace lcplan::train {
 
 using jsonl::Json;
 using jsonl::PrintJsonLine;
+
+// The exclusive --system / --robot pair of a sub-command that needs a robot.
+void AddRobotChoice(CLI::App* cmd, std::string* system, std::string* robot_file);
+// The robot of `robot_file` when given, else the shipped robot of `system`; the error names what
+// is wrong (the file's key or line, or what to give).
+absl::StatusOr<RobotDescription> ChooseRobot(const std::string& system,
+                                             const std::string& robot_file);
 
 struct DatagenArgs {
   std::string system;

@@ -11,12 +11,7 @@ namespace lcplan::train {
 
 void AddDatagenCommand(CLI::App& app, DatagenArgs& a) {
   CLI::App* cmd = app.add_subcommand("datagen", "Generate the pruned control dataset (Alg. 2)");
-  CLI::Option* system = cmd->add_option(
-      "--system", a.system, "first_order | second_order: a shipped robot (robots/<system>.yaml)");
-  CLI::Option* robot =
-      cmd->add_option("--robot", a.robot_file, "robot file (YAML or JSON, see robots/)");
-  system->excludes(robot);
-  robot->excludes(system);
+  AddRobotChoice(cmd, &a.system, &a.robot_file);
   cmd->add_option("--controls", a.options.controls,
                   "candidates to compare, both phases (0: 600k first order, 2.4M second order)");
   cmd->add_option("--seed", a.options.seed, "random seed");
@@ -32,33 +27,13 @@ void AddDatagenCommand(CLI::App& app, DatagenArgs& a) {
   cmd->add_flag("--json", a.json, "print one JSON line of results");
 }
 
-namespace {
-
-// The robot of --robot FILE, or the shipped robot of --system; nullopt (after printing why) when
-// neither or a bad one is given.
-std::optional<RobotDescription> ChooseRobot(const DatagenArgs& a) {
-  if (!a.robot_file.empty()) {
-    absl::StatusOr<RobotDescription> d = LoadRobotFile(a.robot_file);
-    if (d.ok()) return *d;
-    std::fprintf(stderr, "lcplan-train datagen: %s\n", std::string(d.status().message()).c_str());
-    return std::nullopt;
-  }
-  dynamics::System system;
-  if (!dynamics::ParseSystem(a.system, &system)) {
-    std::fprintf(stderr,
-                 "lcplan-train datagen: give --robot FILE, or --system first_order or "
-                 "second_order (not '%s')\n",
-                 a.system.c_str());
-    return std::nullopt;
-  }
-  return DefaultRobotDescription(system);
-}
-
-}  // namespace
-
 int RunDatagen(DatagenArgs& a) {
-  const std::optional<RobotDescription> description = ChooseRobot(a);
-  if (!description) return 2;
+  const absl::StatusOr<RobotDescription> description = ChooseRobot(a.system, a.robot_file);
+  if (!description.ok()) {
+    std::fprintf(stderr, "lcplan-train datagen: %s\n",
+                 std::string(description.status().message()).c_str());
+    return 2;
+  }
   const dynamics::Robot& robot = description->robot;
   a.system = std::string(dynamics::SystemName(robot.system()));
   ProgressBar bar("datagen");

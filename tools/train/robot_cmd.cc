@@ -6,39 +6,41 @@
 
 namespace lcplan::train {
 
+void AddRobotChoice(CLI::App* cmd, std::string* system, std::string* robot_file) {
+  CLI::Option* by_system = cmd->add_option(
+      "--system", *system, "first_order | second_order: a shipped robot (robots/<system>.yaml)");
+  CLI::Option* by_file =
+      cmd->add_option("--robot", *robot_file, "robot file (YAML or JSON, see robots/)");
+  by_system->excludes(by_file);
+  by_file->excludes(by_system);
+}
+
+absl::StatusOr<RobotDescription> ChooseRobot(const std::string& system,
+                                             const std::string& robot_file) {
+  if (!robot_file.empty()) return LoadRobotFile(robot_file);
+  dynamics::System s;
+  if (!dynamics::ParseSystem(system, &s)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "give --robot FILE, or --system first_order or second_order (not '%s')", system));
+  }
+  return DefaultRobotDescription(s);
+}
+
 void AddRobotCommand(CLI::App& app, RobotArgs& a) {
   CLI::App* cmd = app.add_subcommand(
       "robot", "Check a robot file and print the robot it describes, with its longest edge");
-  CLI::Option* system = cmd->add_option(
-      "--system", a.system, "first_order | second_order: a shipped robot (robots/<system>.yaml)");
-  CLI::Option* robot =
-      cmd->add_option("--robot", a.robot_file, "robot file (YAML or JSON, see robots/)");
-  system->excludes(robot);
-  robot->excludes(system);
+  AddRobotChoice(cmd, &a.system, &a.robot_file);
   cmd->add_flag("--json", a.json, "print one JSON line");
 }
 
 int RunRobot(RobotArgs& a) {
-  RobotDescription d;
-  if (!a.robot_file.empty()) {
-    absl::StatusOr<RobotDescription> loaded = LoadRobotFile(a.robot_file);
-    if (!loaded.ok()) {
-      std::fprintf(stderr, "lcplan-train robot: %s\n",
-                   std::string(loaded.status().message()).c_str());
-      return 1;
-    }
-    d = *std::move(loaded);
-  } else {
-    dynamics::System s;
-    if (!dynamics::ParseSystem(a.system, &s)) {
-      std::fprintf(stderr,
-                   "lcplan-train robot: give --robot FILE, or --system first_order or "
-                   "second_order (not '%s')\n",
-                   a.system.c_str());
-      return 2;
-    }
-    d = DefaultRobotDescription(s);
+  absl::StatusOr<RobotDescription> chosen = ChooseRobot(a.system, a.robot_file);
+  if (!chosen.ok()) {
+    std::fprintf(stderr, "lcplan-train robot: %s\n",
+                 std::string(chosen.status().message()).c_str());
+    return a.robot_file.empty() ? 2 : 1;  // a usage error, or a bad file
   }
+  const RobotDescription d = *std::move(chosen);
   const dynamics::Robot& r = d.robot;
   const bool second = r.system() == dynamics::System::kSecondOrder;
   const std::string system(dynamics::SystemName(r.system()));
