@@ -455,7 +455,8 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
 
 // A prediction that ends further than this from its waypoint (or turned further off) is noted as
 // likely outside what one control of the robot reaches (the model's data): the shipped models'
-// median errors are 0.04-0.05 m, their p90 about 0.1 m.
+// median position errors are 0.04-0.05 m, their p90 0.11-0.12 m and 0.38-0.40 rad
+// (models/eval/*.eval.json).
 constexpr double kPredictNotePositionM = 0.25;
 constexpr double kPredictNoteHeadingRad = 0.5;
 

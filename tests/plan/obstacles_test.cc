@@ -294,7 +294,6 @@ TEST_P(Obstacles, StepsAsideIntoASideStreetForAGroupWalkingAtIt) {
               world.scene->robot().radius_m - 2e-3)
         << notes.back();
   }
-  std::fprintf(stderr, "%s\n", absl::StrJoin(notes, "\n").c_str());
   EXPECT_GE(solved, 7) << absl::StrJoin(notes, "\n");
   EXPECT_GE(solved, solved_never_retiring) << absl::StrJoin(notes, "\n");
 }
