@@ -67,6 +67,11 @@ Json PlanResponseJson(const v1::PlanResponse& r) {
   out["effective_budget_ms"] = st.effective_budget_ms();
   out["goal_distance_m"] = st.goal_distance_m();
   out["straight_line_bound_s"] = st.straight_line_bound_s();
+  const v1::RefineStatistics& refine = st.refinement();
+  out["refinement"] = Json{{"attempts", refine.attempts()},
+                           {"accepted", refine.accepted()},
+                           {"saved_s", refine.saved_s()},
+                           {"time_s", refine.time_s()}};
   Json trace = Json::array();
   for (const v1::CostSample& c : st.cost_trace()) {
     trace.push_back(Json::array({c.time_s(), c.iteration(), c.cost_s()}));

@@ -157,6 +157,12 @@ std::string PlanSummary(const v1::PlanResponse& r) {
       st.goal_distance_m(), st.elapsed_s() * 1e3, st.effective_budget_ms(),
       static_cast<unsigned long long>(r.seed()));
   std::string out = buf;
+  if (const v1::RefineStatistics& refine = st.refinement(); refine.attempts() > 0) {
+    std::snprintf(buf, sizeof(buf), "\n  refinement: %.1f s off in %llu of %llu attempts (%.0f ms)",
+                  refine.saved_s(), static_cast<unsigned long long>(refine.accepted()),
+                  static_cast<unsigned long long>(refine.attempts()), refine.time_s() * 1e3);
+    out += buf;
+  }
   if (!r.message().empty()) out += "\n  " + r.message();
   return out;
 }

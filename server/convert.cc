@@ -363,6 +363,11 @@ void ResultToResponse(const plan::PlanResult& result, const dynamics::Robot& rob
   for (const plan::CostSample& c : st.cost_trace) SampleToProto(c, out->add_cost_trace());
   out->set_goal_distance_m(st.goal_distance_m);
   out->set_straight_line_bound_s(st.straight_line_bound_s);
+  v1::RefineStatistics* refine = out->mutable_refinement();
+  refine->set_attempts(st.refine_attempts);
+  refine->set_accepted(st.refine_accepted);
+  refine->set_saved_s(st.refine_saved_s);
+  refine->set_time_s(st.refine_time_s);
   if (result.warm_start.outcome != plan::WarmOutcome::kNone) {
     WarmStartToProto(result.warm_start, robot, response->mutable_warm_start());
   }

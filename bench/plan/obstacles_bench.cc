@@ -58,7 +58,10 @@ struct Args {
   int seeds = 2;
   std::uint64_t iterations = 20000;  // speed: the cap of every run
   double budget_ms = 2000.0;         // quality
-  double reference_ms = 10000.0;     // quality: for problems nobody solved in budget_ms
+  // quality: an iteration cap of every planner's run, 0 = none (with a large --budget-ms the runs
+  // are then repeatable on any machine and load: for comparing variants, not planners' speed)
+  std::uint64_t quality_iterations = 0;
+  double reference_ms = 10000.0;  // quality: for problems nobody solved in budget_ms
   // quality: the obstacle-free plan the scenes are made from, capped by iterations (so the scenes,
   // and with them the problems, are the same on every machine and run) and a budget, ms
   std::uint64_t free_plan_iterations = 100000;
@@ -172,6 +175,10 @@ double IterationRate(const PlanWorld& world, const std::vector<Problem>& problem
              {"seed", seed},
              {"outcome", OutcomeName(r.outcome)},
              {"iterations", r.stats.iterations},
+             {"refine_attempts", r.stats.refine_attempts},
+             {"refine_accepted", r.stats.refine_accepted},
+             {"refine_saved_s", r.stats.refine_saved_s},
+             {"refine_time_s", r.stats.refine_time_s},
              {"elapsed_s", r.stats.elapsed_s},
              {"cost_s", r.stats.cost_s}});
     }
@@ -314,7 +321,7 @@ void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& 
   std::map<std::string, PlanResult> result;
   bool any = false;
   for (const std::string& planner : planners) {
-    result[planner] = RunQuery(w, QueryOf(p, planner, 1, a.budget_ms, 0));
+    result[planner] = RunQuery(w, QueryOf(p, planner, 1, a.budget_ms, a.quality_iterations));
     any = any || result[planner].outcome == Outcome::kExactSolution;
   }
   bool reference = false;
@@ -341,6 +348,10 @@ void QualityProblem(const PlanWorld& world, const Problem& p, const Trajectory& 
            {"cost_s", r.stats.cost_s},
            {"first_solution_s", r.stats.first_solution_s.value_or(-1.0)},
            {"iterations", r.stats.iterations},
+           {"refine_attempts", r.stats.refine_attempts},
+           {"refine_accepted", r.stats.refine_accepted},
+           {"refine_saved_s", r.stats.refine_saved_s},
+           {"refine_time_s", r.stats.refine_time_s},
            {"free_plan_cost_s", free_plan.cost_s()},
            {"check_clearance_m", exact ? clearance : -1.0},
            {"check_rejected", rejected},
@@ -395,6 +406,7 @@ int QualityPart(const Args& a) {
                {"robot", robot},
                {"kind", kind},
                {"budget_ms", a.budget_ms},
+               {"quality_iterations", a.quality_iterations},
                {"problems", t.problems},
                {"solvable", t.solvable},
                {"dirt_ma_solved", t.ma_solved},
@@ -430,6 +442,9 @@ int Main(int argc, char** argv) {
   app.add_option("--seeds", a.seeds, "speed: seeds per problem");
   app.add_option("--iterations", a.iterations, "speed: iteration cap of every run");
   app.add_option("--budget-ms", a.budget_ms, "quality: budget of every planner, ms");
+  app.add_option("--quality-iterations", a.quality_iterations,
+                 "quality: iteration cap of every planner's run (0: none; with a large --budget-ms "
+                 "repeatable on any machine, for comparing variants)");
   app.add_option("--reference-ms", a.reference_ms,
                  "quality: budget of the runs that decide whether nobody could solve it, ms");
   app.add_option("--free-plan-iterations", a.free_plan_iterations,

@@ -1,6 +1,7 @@
 #include "core/plan/dirt.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -226,6 +227,7 @@ Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
                      &Dirt::GetStopAtFirstSolution, "0,1");
   declareParam<int>("retire_after_failures", this, &Dirt::SetRetireAfterFailures,
                     &Dirt::GetRetireAfterFailures, "0:64");
+  declareParam<int>("refine_every", this, &Dirt::SetRefineEvery, &Dirt::GetRefineEvery, "0:64");
   addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
   addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(best_cost_s()); });
   addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(tree_size()); });
@@ -252,6 +254,8 @@ void Dirt::clear() {
   m.child_ext = false;
   m.rng.seed(seed_);
   iterations_ = 0;
+  refine_attempts_ = refine_accepted_ = 0;
+  refine_saved_s_ = refine_time_s_ = 0.0;
 }
 
 namespace {
@@ -437,9 +441,42 @@ class Search {
   // Grows the warm start's edges from the root (Dirt::SetWarmStart), recording each child; true
   // when one of them became the best exact solution.
   bool SeedChain(const std::vector<Edge>& edges) {
-    Node* n = m_.root;
+    const bool improved = GrowChain(m_.root, edges.begin(), edges.end(), &m_.sel);
+    m_.child_ext = true;
+    return improved;
+  }
+
+  // One refinement attempt on the incumbent (REQUIRES: one exists); true when it was improved.
+  bool Refine(Refiner* refiner) {
+    std::vector<Node*> path;  // root first
+    for (Node* v = m_.best_goal; v != nullptr; v = v->parent) path.push_back(v);
+    std::reverse(path.begin(), path.end());
+    std::vector<Edge> edges;
+    for (std::size_t k = 1; k < path.size(); ++k) edges.push_back(path[k]->edge);
+    if (!refiner->Attempt(m_.root->x, m_.goal->spec(), edge_valid_, m_.rng, &edges)) return false;
+    std::size_t shared = 0;  // edges the new path shares with the old one
+    while (shared < edges.size() && shared + 1 < path.size() &&
+           SameEdge(path[shared + 1]->edge, edges[shared])) {
+      ++shared;
+    }
+    Node* end = nullptr;
+    return GrowChain(path[shared], edges.begin() + static_cast<std::ptrdiff_t>(shared), edges.end(),
+                     &end);
+  }
+
+ private:
+  static bool SameEdge(const Edge& a, const Edge& b) {
+    return a.steps == b.steps && a.control.left == b.control.left &&
+           a.control.right == b.control.right;
+  }
+
+  // Grows the edges [first, last) as a chain of active children from n, recording each; stops at
+  // the first invalid one, its last node into *end. True when one became the best exact solution.
+  template <typename It>
+  bool GrowChain(Node* n, It first, It last, Node** end) {
     bool improved = false;
-    for (const Edge& e : edges) {
+    for (It it = first; it != last; ++it) {
+      const Edge& e = *it;
       robot_.Propagate(n->x, e.control, e.steps, &m_.traj);
       if (!edge_valid_(m_.traj, n->total_steps)) break;
       const Candidate c{e, m_.traj.back(), m_.goal->HeuristicS(m_.traj.back())};
@@ -452,11 +489,11 @@ class Search {
       improved = Record(v) || improved;
       n = v;
     }
-    m_.sel = n;
-    m_.child_ext = true;
+    *end = n;
     return improved;
   }
 
+ public:
   // Updates the closest node and, when v reaches the goal cheaper than the best so far, the best
   // path (with branch and bound). True when v is the new best exact solution.
   bool Record(Node* v) {
@@ -596,6 +633,20 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       on_improvement_) {
     on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
   }
+  // One refinement attempt (DirtParams::refine_every) with its statistics and report.
+  const auto refine_once = [&] {
+    ++refine_attempts_;
+    const double before_s = m.best_cost;
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool improved = search.Refine(refiner_.get());
+    refine_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!improved) return;
+    ++refine_accepted_;
+    refine_saved_s_ += before_s - m.best_cost;
+    if (on_improvement_) {
+      on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
+    }
+  };
   while (!ptc) {
     if (params_.stop_at_first_solution && m.best_goal != nullptr) break;
     // An iteration adds at most one node: checked here, the tree never holds more than the cap.
@@ -604,6 +655,11 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       break;
     }
     ++iterations_;
+    if (refiner_ != nullptr && params_.refine_every > 0 && m.best_goal != nullptr &&
+        iterations_ % static_cast<std::uint64_t>(params_.refine_every) == 0) {
+      refine_once();
+      continue;
+    }
     Node* n = search.Select();
     if (n->pending.empty()) search.Expand(n);
     Node* v = search.Grow(n);

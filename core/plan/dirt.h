@@ -23,6 +23,11 @@
 //     has moving obstacles), a node whose expansions failed the validity check that many times in
 //     a row is retired (deactivated, kept in the tree): a node that someone will walk into is
 //     doomed for ever, and its region would keep being selected and keep later arrivals out.
+//   - with refine_every and a refiner (core/plan/refine.h), once an exact solution exists every
+//     refine_every-th iteration is a refinement attempt on it instead of an expansion: a few of
+//     its edges made faster and re-shot onto their old end, the rest following earlier. An
+//     accepted attempt's nodes (after the part it shares with the old path) join the tree, and it
+//     is the new incumbent (branch and bound as for any).
 // The problem's goal must be a SpecGoal. Solutions go to the ProblemDefinition as PathControl
 // (approximate: the node closest to the goal).
 //
@@ -32,7 +37,8 @@
 // edge with this probability, else the expander's: the same number of propagations, a mixture of
 // the two), refine_random_fraction [0:1] (that share once an exact solution exists; negative, the
 // default: random_fraction throughout), stop_at_first_solution [0,1] 0, retire_after_failures
-// [0:64] 0 (with world_moves; the registry's default is 4).
+// [0:64] 0 (with world_moves; the registry's default is 4), refine_every [0:64] 0 (the
+// registry's default is 16).
 // Progress properties: "iterations INTEGER", "best cost REAL", "tree size INTEGER".
 //
 // Thread-safety: one solve() at a time per instance; instances are independent. Deterministic:
@@ -51,6 +57,7 @@
 #include <ompl/control/SpaceInformation.h>
 
 #include "core/plan/expanders/expander.h"
+#include "core/plan/refine.h"
 #include "lcplan/dynamics/dynamics.h"
 
 namespace lcplan::plan {
@@ -76,6 +83,11 @@ struct DirtParams {
   // The edge validator depends on the edge's time (moving obstacles): retire_after_failures
   // applies. Off in a static world, where a node's failures say nothing of its future ones.
   bool world_moves = false;
+  // Once an exact solution exists, every refine_every-th iteration is a refinement attempt on it
+  // (Refiner::Attempt, a shortcut steered by the learned controller) instead of an expansion: at
+  // 8, one iteration in eight. 0 = never; needs a refiner (SetRefiner). An accepted attempt adds
+  // the new path's nodes after the part it shares with the old one and becomes the incumbent.
+  int refine_every = 0;
 };
 
 class Dirt : public ompl::base::Planner {
@@ -108,6 +120,15 @@ class Dirt : public ompl::base::Planner {
   // Used by the next solve() that starts a tree.
   void SetWarmStart(std::vector<Edge> edges) { warm_start_ = std::move(edges); }
   void SetEdgeValidator(EdgeValidFn fn) { edge_valid_ = std::move(fn); }
+  // The refinement attempts' steering (DirtParams::refine_every); null: none.
+  void SetRefiner(std::unique_ptr<Refiner> refiner) { refiner_ = std::move(refiner); }
+  // Refinement attempts made and accepted since clear(), and the cost they took off the
+  // incumbents, seconds (the sum over accepted attempts of old cost - new cost), and the wall
+  // time they took, seconds.
+  std::uint64_t refine_attempts() const { return refine_attempts_; }
+  std::uint64_t refine_accepted() const { return refine_accepted_; }
+  double refine_saved_s() const { return refine_saved_s_; }
+  double refine_time_s() const { return refine_time_s_; }
 
   const DirtParams& dirt_params() const { return params_; }
   // Parameter accessors (declared as OMPL parameters in the constructor).
@@ -125,6 +146,8 @@ class Dirt : public ompl::base::Planner {
   bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
   void SetRetireAfterFailures(int failures) { params_.retire_after_failures = failures; }
   int GetRetireAfterFailures() const { return params_.retire_after_failures; }
+  void SetRefineEvery(int iterations) { params_.refine_every = iterations; }
+  int GetRefineEvery() const { return params_.refine_every; }
   std::uint64_t iterations() const { return iterations_; }
   std::size_t tree_size() const;
   // True when the last solve() stopped because the tree held dirt_params().max_tree_nodes nodes.
@@ -153,6 +176,7 @@ class Dirt : public ompl::base::Planner {
   const ompl::control::SpaceInformation* siC_;
   dynamics::Robot robot_;
   std::unique_ptr<Expander> expander_;
+  std::unique_ptr<Refiner> refiner_;
   std::uint64_t seed_;
   DirtParams params_;
   ImprovementFn on_improvement_;
@@ -160,6 +184,10 @@ class Dirt : public ompl::base::Planner {
   std::vector<Edge> warm_start_;
   std::uint64_t iterations_ = 0;
   bool hit_node_cap_ = false;
+  std::uint64_t refine_attempts_ = 0;
+  std::uint64_t refine_accepted_ = 0;
+  double refine_saved_s_ = 0.0;
+  double refine_time_s_ = 0.0;
 };
 
 }  // namespace lcplan::plan

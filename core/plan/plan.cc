@@ -529,6 +529,12 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
   // OMPL's RRT and SST test the goal exactly once per node they add (and 1.5.2 SST never deletes
   // nodes, see plan.h), so 1 + tests counts their tree without the cost of getPlannerData.
   result.stats.tree_size = dirt != nullptr ? dirt->tree_size() : 1 + goal->tests();
+  if (dirt != nullptr) {
+    result.stats.refine_attempts = dirt->refine_attempts();
+    result.stats.refine_accepted = dirt->refine_accepted();
+    result.stats.refine_saved_s = dirt->refine_saved_s();
+    result.stats.refine_time_s = dirt->refine_time_s();
+  }
   message = absl::StrCat("planner status: ", status.asString());
   if (run.hit_node_cap || (dirt != nullptr && dirt->hit_node_cap())) {
     absl::StrAppend(&message, "; stopped early: the tree reached its cap of ", query.max_tree_nodes,

@@ -15,6 +15,7 @@
 #include "core/plan/expanders/expander.h"
 #include "core/plan/expanders/learned_control_sampler.h"
 #include "core/plan/expanders/learned_expanders.h"
+#include "core/plan/refine.h"
 #include "lcplan/medial/vector_field.h"
 #include "lcplan/scene/scene.h"
 
@@ -113,8 +114,10 @@ PlannerFactory DirtFactory(std::string name, ExpanderFactory expander) {
     p.max_tree_nodes = query.max_tree_nodes;
     p.retire_after_failures = static_cast<int>(params.Double("retire_after_failures"));
     p.world_moves = world.scene != nullptr && world.scene->has_moving();
+    p.refine_every = static_cast<int>(params.Double("refine_every"));
     auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
     dirt->setName(name);
+    if (p.refine_every > 0) dirt->SetRefiner(std::make_unique<Refiner>(world.robot));
     return dirt;
   };
 }
@@ -154,6 +157,15 @@ std::vector<ParamSpec> DirtParamSpecs(bool learned, double random_fraction = 0.0
   // 4: among people crossing (the obstacles bench, second order, 19 problems a map at 2 s), dirt_ma
   // solved 19/19 on Berlin_1_512 and Boston_1_512 instead of 15/19 and 14/19 (2 and 8: the same
   // problems, at a paired cost 1-3 % apart); it costs a static world nothing, where it is off.
+  // 16: Berlin_1_512's blocking and crossing scenes, 10 problems each at 2 s (the obstacles
+  // bench), paired cost with / without: dirt_ma first order 0.94 / 0.98, second order 0.98 /
+  // 0.95; dirt_rand first order 0.80 / 0.86, second order 0.90 / 1.07; 32 was about the same for
+  // dirt_ma and less for dirt_rand, 8 spent too much of the budget (an attempt costs about as much
+  // as ten iterations).
+  p.push_back(Param("refine_every", Type::kInt, 16, "0:1:64",
+                    "once a solution exists, every this many iterations one is a refinement "
+                    "attempt on it (a few edges made faster and re-shot onto their old end) "
+                    "instead of an expansion (0: never)"));
   p.push_back(Param("retire_after_failures", Type::kInt, 4, "0:1:64",
                     "with moving request obstacles: retire a node after this many expansions in a "
                     "row whose every edge was invalid (one they will run into; 0: never)"));

@@ -9,3 +9,4 @@ lcplan_test(plan_obstacles_test SOURCES obstacles_test.cc DEPS lcplan_plan lcpla
             TIMEOUT 300)
 lcplan_test(plan_warm_start_test SOURCES warm_start_test.cc DEPS lcplan_plan lcplan_learn lcplan_bundle lcplan_scene
             TIMEOUT 200)
+lcplan_test(plan_refine_test SOURCES refine_test.cc DEPS lcplan_plan TIMEOUT 120)

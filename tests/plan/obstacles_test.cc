@@ -93,6 +93,46 @@ TEST_P(Obstacles, PassesPeopleWalkingTowardsItInACorridor) {
   EXPECT_GE(slower, solved - 1) << absl::StrJoin(notes, "\n");
 }
 
+// Refinement among moving people: its attempts shift the rest of a path earlier, so every step is
+// checked again at its new time. In an open 40 x 12 m street crossed by six people, every
+// improvement the plan streams (refined ones among them) validates and keeps clear of them at
+// every instant, some attempts are accepted, and with refine_every=0 none are made.
+TEST_P(Obstacles, RefinedAnswersStayClearOfMovingPeople) {
+  PlanWorld world;
+  ASSERT_NO_FATAL_FAILURE(WorldFor(GetParam(), MapOf(40, 12, {}), &world));
+  scene::SceneSpec spec;
+  for (int k = 0; k < 6; ++k) {
+    scene::ObstacleSpec p = Disc(8.0 + 4.5 * k, k % 2 ? 11.0 : 1.0, 0.3);
+    p.motion = scene::MotionKind::kVelocity;
+    p.vy_mps = k % 2 ? -1.2 : 1.2;
+    spec.obstacles.push_back(p);
+  }
+  ASSERT_TRUE(SetScene(&world, spec, {}).ok());
+  std::uint64_t accepted = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    PlanQuery q = Query("dirt_ma", 3, 6, 37, 6, seed, 20000);
+    int improvements = 0, bad = 0;
+    absl::StatusOr<ValidQuery> valid = ValidQuery::Create(world, q);
+    ASSERT_TRUE(valid.ok()) << valid.status();
+    const PlanResult r = Plan(world, *valid, nullptr, [&](const CostSample&, const Trajectory& t) {
+      ++improvements;
+      if (!ValidateTrajectory(world, t, &q.goal).ok() ||
+          SmallestSceneClearanceM(world, t) < world.scene->robot().radius_m - 2e-3) {
+        ++bad;
+      }
+    });
+    ASSERT_EQ(r.outcome, Outcome::kExactSolution) << "seed " << seed;
+    EXPECT_EQ(bad, 0) << "seed " << seed << ": " << improvements << " improvements";
+    EXPECT_GT(r.stats.refine_attempts, 0u);
+    EXPECT_LE(r.stats.refine_accepted, r.stats.refine_attempts);
+    EXPECT_GE(r.stats.refine_saved_s, 0.0);
+    accepted += r.stats.refine_accepted;
+    q.params["refine_every"] = "0";
+    EXPECT_EQ(PlanOnce(world, q).stats.refine_attempts, 0u);
+  }
+  EXPECT_GT(accepted, 0u);
+}
+
 // Two streets around a block (x 8..22, y 5..13): the upper one (y 13..16) is the short way from
 // (3, 12) to (27, 12), and the medial axis prefers it. Road works close it; dirt_ma must take the
 // lower street within a bounded number of iterations for almost every seed, and cutting the

@@ -184,6 +184,13 @@ struct PlanStats {
   std::vector<CostSample> cost_trace;
   double goal_distance_m = 0.0;        // trajectory end (or start when empty) to goal position
   double straight_line_bound_s = 0.0;  // see the header comment
+  // DIRT's refinement attempts (planner parameter refine_every): made, accepted, the cost the
+  // accepted ones took off the incumbents and the wall time they took, seconds (0 for other
+  // planners).
+  std::uint64_t refine_attempts = 0;
+  std::uint64_t refine_accepted = 0;
+  double refine_saved_s = 0.0;
+  double refine_time_s = 0.0;
 };
 
 struct PlanResult {
