@@ -1,11 +1,12 @@
 // The refinement attempts (core/plan/refine.h), both robots, on hand-made slow zig-zags in an open
 // rectangle: every accepted attempt is strictly shorter, re-propagates into the goal and passes
-// the edge validator at its own times; many attempts take a good share off; the same seed gives
-// the same path; a validator that closes the straight way keeps the path out of it.
+// the edge validator at its own times; first order reaches the straight line's time; the same
+// seed gives the same path; a barrier that opens late holds every refined path back until then.
 #include "core/plan/refine.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -131,10 +132,18 @@ TEST_P(RefineTest, AcceptedAttemptsAreShorterValidAndEndInTheGoal) {
   const double after_s = Steps(refined) * robot_.step_s();
   RecordProperty("before_s", std::to_string(before_s));
   RecordProperty("after_s", std::to_string(after_s));
+  const State end = EndOf(robot_, start_, weave_);
+  const double straight_s = std::hypot(end.x - start_.x, end.y - start_.y) / robot_.max_speed_mps();
+  RecordProperty("straight_s", std::to_string(straight_s));
   EXPECT_GT(accepted, 20);
-  // A slow weave has a lot to take off.
-  EXPECT_LT(after_s, 0.85 * before_s)
-      << before_s << " s -> " << after_s << " s, " << accepted << " attempts accepted";
+  // A slow weave has a lot to take off: first order down to the straight line's time at top
+  // speed (34.5 s -> 16.6 s, the line 16.6 s), second order (which must speed up from rest and
+  // steer by accelerations) at least a sixth (34.5 s -> 19.8 s).
+  if (robot_.system() == dynamics::System::kFirstOrder) {
+    EXPECT_LT(after_s, 1.05 * straight_s) << before_s << " s -> " << after_s << " s";
+  } else {
+    EXPECT_LT(after_s, 0.85 * before_s) << before_s << " s -> " << after_s << " s";
+  }
 }
 
 TEST_P(RefineTest, TheSameSeedGivesTheSamePath) {
