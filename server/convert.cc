@@ -113,8 +113,8 @@ void StateToProto(const dynamics::State& state, const dynamics::Robot& robot, v1
 }
 
 absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
-                                                 const dynamics::Robot& robot, std::uint64_t seed,
-                                                 const RequestDefaults& defaults) {
+                                                 const dynamics::Robot& robot, std::uint64_t seed) {
+  const plan::PlanQuery defaults;
   plan::PlanQuery q;
   q.planner = request.planner();
   // Out-of-range blossoms stay out of range (1..64 is checked by ValidateQuery) without overflow.
@@ -135,9 +135,10 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
   }
   q.goal.x_m = g.x_m();
   q.goal.y_m = g.y_m();
-  q.goal.tolerance_m = g.tolerance_m() == 0.0 ? defaults.tolerance_m : g.tolerance_m();
-  q.goal.heading_tolerance_rad =
-      g.heading_tolerance_rad() == 0.0 ? defaults.heading_tolerance_rad : g.heading_tolerance_rad();
+  q.goal.tolerance_m = g.tolerance_m() == 0.0 ? defaults.goal.tolerance_m : g.tolerance_m();
+  q.goal.heading_tolerance_rad = g.heading_tolerance_rad() == 0.0
+                                     ? defaults.goal.heading_tolerance_rad
+                                     : g.heading_tolerance_rad();
   if (g.has_theta_rad()) {
     absl::Status s = CheckFinite(g.theta_rad(), "goal.theta_rad");
     if (!s.ok()) return s;

@@ -20,13 +20,6 @@
 
 namespace lcplan::server {
 
-// Server defaults of the request's "0 means default" fields.
-struct RequestDefaults {
-  int blossom = 8;
-  double tolerance_m = 0.5;
-  double heading_tolerance_rad = 0.5235987755982988;  // pi / 6
-};
-
 // Bounds of PlanRequest.sample_period_s and of the samples an answer carries (the server's come
 // from ServerOptions).
 struct SampleLimits {
@@ -68,11 +61,11 @@ absl::StatusOr<dynamics::State> StateFromProto(const v1::State& proto, const dyn
                                                std::string_view field);
 void StateToProto(const dynamics::State& state, const dynamics::Robot& robot, v1::State* proto);
 
-// The query of a request, with `seed` used when the request has none. The budget is the
-// request's; the caller replaces it with the effective one after validation.
+// The query of a request, with `seed` used when the request has none and plan::PlanQuery's
+// defaults (its goal's too) for the request's "0 means default" fields. The budget is the
+// request's (the server plans with the effective one, see PlanJob).
 absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
-                                                 const dynamics::Robot& robot, std::uint64_t seed,
-                                                 const RequestDefaults& defaults = {});
+                                                 const dynamics::Robot& robot, std::uint64_t seed);
 
 // The request's obstacles, safety_margin_m and occupancy as a scene spec (empty when it has
 // none of them), with the start's position (SceneSpec::start: a start inside an obstacle's

@@ -252,17 +252,14 @@ EffectiveBudget PlannerService::BudgetNow(const grpc::CallbackServerContext& ctx
 
 void PlannerService::RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const {
   const EffectiveBudget now = BudgetNow(ctx, job->budget.budget_ms);
-  // A wait is at most half the budget, so some is left; the guard keeps LimitBudgetMs's
-  // precondition should the clock jump.
+  // A wait is at most half the budget, so some is left; the guard keeps the budget positive
+  // should the clock jump.
   if (now.budget_ms < job->budget.budget_ms && now.budget_ms > 0.0) {
     job->budget = {now.budget_ms, BudgetLimit::kDeadline};
-    job->query->LimitBudgetMs(now.budget_ms);
   }
-  // The planner starts now: its lateness is measured from here, so that an admission wait of a
-  // call the deadline does not limit is not taken for a late answer.
-  job->planned_end =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double, std::milli>(job->budget.budget_ms));
+  // The planner starts now: its deadline, and its lateness, are measured from here, so that an
+  // admission wait of a call the deadline does not limit is not taken for a late answer.
+  job->stop.StartMs(job->budget.budget_ms);
 }
 
 grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, PlanJob* job,
@@ -271,9 +268,7 @@ grpc::Status PlannerService::Submit(const grpc::CallbackServerContext& ctx, Plan
   WorkerPool::Admission admission;
   admission.max_wait = absl::Milliseconds(
       std::min(options_.admission_wait_ms, 0.5 * std::max(job->budget.budget_ms, 0.0)));
-  admission.cancelled = [this, &ctx] {
-    return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled();
-  };
+  admission.cancelled = [job] { return job->stop.Cancelled(); };
   const Clock::time_point queued = Clock::now();
   // The waiting gauge counts the call once Submit says it waits; whichever of Submit's return and
   // the wait's end comes second adjusts it, so a call that did not wait is never counted and one
@@ -372,14 +367,15 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
   }
   job->query = *std::move(valid);
   job->samples = *samples;
-  job->budget = BudgetNow(ctx, job->query->query().budget_ms);
+  job->budget = BudgetNow(ctx, request.budget_ms());  // > 0: checked by ValidQuery::Create
   if (job->budget.budget_ms <= 0.0) {
     metrics_->Rejected(RejectReason::kDeadline);
     return ToGrpcStatus(absl::DeadlineExceededError(absl::StrFormat(
         "the client deadline leaves no time to plan (%.1f ms after the %.1f ms margin)",
         job->budget.budget_ms, options_.deadline_margin_ms)));
   }
-  job->query->LimitBudgetMs(job->budget.budget_ms);
+  job->stop = plan::Termination(
+      [this, &ctx] { return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled(); });
   return grpc::Status::OK;
 }
 
@@ -387,11 +383,8 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
                                      const plan::ImprovementFn& on_improvement,
                                      v1::PlanResponse* response) {
   metrics_->inflight_plans().Increment();
-  const plan::CancelledFn cancelled = [this, &ctx] {
-    return cancel_all_.load(std::memory_order_relaxed) || ctx.IsCancelled();
-  };
   // plan::Plan checks the trajectory it returns (plan.h), so it is not checked again here.
-  const plan::PlanResult result = plan::Plan(job.world, *job.query, cancelled, on_improvement);
+  const plan::PlanResult result = plan::Plan(job.world, *job.query, job.stop, on_improvement);
   absl::Status status = absl::OkStatus();
   if (status.ok() && ctx.IsCancelled()) {
     const bool expired = ctx.deadline() <= std::chrono::system_clock::now();
@@ -417,7 +410,8 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
   // early (an iteration cap, its first solution, a cancel) answers before its planned end.
   if (result.stats.elapsed_s * 1e3 >= job.budget.budget_ms) {
     const Clock::time_point now = Clock::now();
-    lateness_.Record(std::chrono::duration<double, std::milli>(now - job.planned_end).count(), now);
+    lateness_.Record(std::chrono::duration<double, std::milli>(now - job.stop.deadline()).count(),
+                     now);
   }
   return ToGrpcStatus(status);
 }

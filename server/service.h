@@ -34,10 +34,12 @@ namespace lcplan::server {
 struct PlanJob {
   std::string request_id;
   plan::PlanWorld world;
-  std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the effective budget
-  EffectiveBudget budget;
-  // When the plan should end: set by RefreshBudget as its worker starts it, plus `budget`.
-  std::chrono::steady_clock::time_point planned_end;
+  std::optional<plan::ValidQuery> query;  // set by Prepare; budget_ms is the request's
+  EffectiveBudget budget;  // set by Prepare, lowered by RefreshBudget as a worker starts the plan
+  // When the plan stops: the call's cancellation (set by Prepare, polled while the call waits
+  // for a worker too) and its deadline, the plan's end: `budget` from when RefreshBudget starts
+  // it. What plan::Plan is handed.
+  plan::Termination stop;
   SamplePeriod samples;  // the request's sample_period_s, checked by Prepare
   std::chrono::steady_clock::time_point received;
 };
@@ -114,7 +116,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   // The effective budget of a plan of request_ms whose call has the deadline of `ctx`, now.
   EffectiveBudget BudgetNow(const grpc::CallbackServerContext& ctx, double request_ms) const;
   // As a worker starts the plan (after an admission wait, or the hand-over to the worker): lowers
-  // job's budget to what the deadline of `ctx` leaves now, and sets its planned end from now.
+  // job's budget to what the deadline of `ctx` leaves now, and starts job->stop's deadline.
   void RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const;
   grpc::Status DoPredict(const v1::PredictRequest& request, v1::PredictResponse* response);
   std::string NewRequestId();

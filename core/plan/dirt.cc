@@ -202,6 +202,53 @@ struct Dirt::Impl {
   mutable std::vector<oc::Control*> pd_controls;
 };
 
+const DirtParamFields& DirtFields() {
+  static const DirtParamFields* const kFields = new DirtParamFields{
+      Field("blossom", &DirtParams::blossom,
+            std::to_string(kMinBlossom) + ":" + std::to_string(kMaxBlossom),
+            "edges generated at a node's first expansion (PlanQuery::blossom)"),
+      Field("use_pruning", &DirtParams::use_pruning, "0,1",
+            "drop / prune nodes whose dominance region lies inside a better node's"),
+      Field("add_random_control", &DirtParams::add_random_control, "0,1",
+            "add one uniform random edge to every expansion batch (probabilistic completeness)"),
+      Field("random_fraction", &DirtParams::random_fraction, "0.:0.05:1.",
+            "share of edges drawn as uniform random edges instead of learned ones (same number "
+            "of propagations) until the first exact solution"),
+      Field("refine_random_fraction", &DirtParams::refine_random_fraction, "0.:0.05:1.",
+            "random_fraction once an exact solution exists, while refining it"),
+      Field("stop_at_first_solution", &DirtParams::stop_at_first_solution, "0,1",
+            "stop at the first exact solution (PlanQuery::stop_at_first_solution)"),
+      Field("retire_after_failures", &DirtParams::retire_after_failures, "0:1:64",
+            "with moving request obstacles: retire a node after this many expansions in a row "
+            "whose every edge was invalid (one they will run into; 0: never)"),
+  };
+  return *kFields;
+}
+
+void Dirt::DeclareToOmpl(const ParamField<DirtParams>& field) {
+  const ParamSpec& spec = field.spec;
+  DirtParams* const p = &params_;
+  ob::ParamSet& set = params();  // OMPL's (Planner::params_), not DirtParams
+  switch (spec.type) {
+    case ParamSpec::Type::kBool:
+      set.declareParam<bool>(
+          spec.name, [p, f = field.set](bool v) { f(*p, v ? 1.0 : 0.0); },
+          [p, f = field.get] { return f(*p) != 0.0; });
+      break;
+    case ParamSpec::Type::kInt:
+      set.declareParam<int>(
+          spec.name, [p, f = field.set](int v) { f(*p, v); },
+          [p, f = field.get] { return static_cast<int>(f(*p)); });
+      break;
+    case ParamSpec::Type::kDouble:
+      set.declareParam<double>(
+          spec.name, [p, f = field.set](double v) { f(*p, v); },
+          [p, f = field.get] { return f(*p); });
+      break;
+  }
+  set[spec.name].setRangeSuggestion(spec.range);
+}
+
 Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
            std::unique_ptr<Expander> expander, std::uint64_t seed, const DirtParams& params)
     : ob::Planner(si, "DIRT"),
@@ -214,18 +261,7 @@ Dirt::Dirt(const oc::SpaceInformationPtr& si, const dynamics::Robot& robot,
   specs_.approximateSolutions = true;
   specs_.optimizingPaths = true;
   specs_.directed = true;
-  declareParam<int>("blossom", this, &Dirt::SetBlossom, &Dirt::GetBlossom, "1:64");
-  declareParam<bool>("use_pruning", this, &Dirt::SetUsePruning, &Dirt::GetUsePruning, "0,1");
-  declareParam<bool>("add_random_control", this, &Dirt::SetAddRandomControl,
-                     &Dirt::GetAddRandomControl, "0,1");
-  declareParam<double>("random_fraction", this, &Dirt::SetRandomFraction, &Dirt::GetRandomFraction,
-                       "0.:0.05:1.");
-  declareParam<double>("refine_random_fraction", this, &Dirt::SetRefineRandomFraction,
-                       &Dirt::GetRefineRandomFraction, "0.:0.05:1.");
-  declareParam<bool>("stop_at_first_solution", this, &Dirt::SetStopAtFirstSolution,
-                     &Dirt::GetStopAtFirstSolution, "0,1");
-  declareParam<int>("retire_after_failures", this, &Dirt::SetRetireAfterFailures,
-                    &Dirt::GetRetireAfterFailures, "0:64");
+  for (const ParamField<DirtParams>* field : DirtFields().all()) DeclareToOmpl(*field);
   addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(iterations_); });
   addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(best_cost_s()); });
   addPlannerProgressProperty("tree size INTEGER", [this] { return std::to_string(tree_size()); });

@@ -26,13 +26,8 @@
 // The problem's goal must be a SpecGoal. Solutions go to the ProblemDefinition as PathControl
 // (approximate: the node closest to the goal).
 //
-// Parameters (OMPL declareParam; names as in PlanQuery::params): blossom [1:64] 8, use_pruning
-// [0,1] 1, add_random_control [0,1] 0 (one extra uniform random edge in every expansion batch, for
-// probabilistic completeness), random_fraction [0:1] 0 (each edge of a batch is a uniform random
-// edge with this probability, else the expander's: the same number of propagations, a mixture of
-// the two), refine_random_fraction [0:1] (that share once an exact solution exists; negative, the
-// default: random_fraction throughout), stop_at_first_solution [0,1] 0, retire_after_failures
-// [0:64] 0 (with world_moves; the registry's default is 4).
+// Parameters: DirtParams, each tunable declared once in DirtFields() (name, type, OMPL range,
+// description; its default is DirtParams{}'s) and declared to OMPL from there by the constructor.
 // Progress properties: "iterations INTEGER", "best cost REAL", "tree size INTEGER".
 //
 // Thread-safety: one solve() at a time per instance; instances are independent. Deterministic:
@@ -51,12 +46,15 @@
 #include <ompl/control/SpaceInformation.h>
 
 #include "core/plan/expanders/expander.h"
+#include "core/plan/params.h"
 #include "lcplan/dynamics/dynamics.h"
+#include "lcplan/plan/plan.h"
 
 namespace lcplan::plan {
 
 struct DirtParams {
-  int blossom = 8;                  // edges generated at a node's first expansion, 1..64
+  // Edges generated at a node's first expansion, kMinBlossom..kMaxBlossom (plan.h).
+  int blossom = kDefaultBlossom;
   bool use_pruning = true;          // drop/prune nodes whose region lies in a better node's
   bool add_random_control = false;  // one extra random edge per expansion batch
   // Share of a batch's edges drawn as uniform random edges instead of from the expander, each edge
@@ -72,11 +70,38 @@ struct DirtParams {
   // (every edge tried in each) is retired: no longer selected, and its region no longer dominates
   // others there. Among moving obstacles a node they will run into is doomed for ever, and its
   // region keeps later arrivals there out; 0 = never.
-  int retire_after_failures = 0;
+  // 4: among people crossing (the obstacles bench, second order, 19 problems a map at 2 s),
+  // dirt_ma solved 19/19 on Berlin_1_512 and Boston_1_512 instead of 15/19 and 14/19 (2 and 8: the
+  // same problems, at a paired cost 1-3 % apart); it costs a static world nothing, where it is off.
+  int retire_after_failures = 4;
   // The edge validator depends on the edge's time (moving obstacles): retire_after_failures
   // applies. Off in a static world, where a node's failures say nothing of its future ones.
   bool world_moves = false;
 };
+
+// DIRT's parameters, each declared once: name, type, OMPL range and description, with the field
+// of DirtParams it sets (ParamField, params.h; default DirtParams{}'s). The constructor of Dirt
+// declares all() to OMPL; the registry (planners.h) lists and sets the tunable ones (blossom and
+// stop_at_first_solution are the query's own fields, PlanQuery). Immutable, thread-safe.
+struct DirtParamFields {
+  ParamField<DirtParams> blossom;
+  ParamField<DirtParams> use_pruning;
+  ParamField<DirtParams> add_random_control;
+  ParamField<DirtParams> random_fraction;
+  ParamField<DirtParams> refine_random_fraction;
+  ParamField<DirtParams> stop_at_first_solution;
+  ParamField<DirtParams> retire_after_failures;
+  std::vector<const ParamField<DirtParams>*> all() const {
+    return {&blossom,
+            &use_pruning,
+            &add_random_control,
+            &random_fraction,
+            &refine_random_fraction,
+            &stop_at_first_solution,
+            &retire_after_failures};
+  }
+};
+const DirtParamFields& DirtFields();
 
 class Dirt : public ompl::base::Planner {
  public:
@@ -110,21 +135,6 @@ class Dirt : public ompl::base::Planner {
   void SetEdgeValidator(EdgeValidFn fn) { edge_valid_ = std::move(fn); }
 
   const DirtParams& dirt_params() const { return params_; }
-  // Parameter accessors (declared as OMPL parameters in the constructor).
-  void SetBlossom(int blossom) { params_.blossom = blossom; }
-  int GetBlossom() const { return params_.blossom; }
-  void SetUsePruning(bool on) { params_.use_pruning = on; }
-  bool GetUsePruning() const { return params_.use_pruning; }
-  void SetAddRandomControl(bool on) { params_.add_random_control = on; }
-  bool GetAddRandomControl() const { return params_.add_random_control; }
-  void SetRandomFraction(double share) { params_.random_fraction = share; }
-  double GetRandomFraction() const { return params_.random_fraction; }
-  void SetRefineRandomFraction(double share) { params_.refine_random_fraction = share; }
-  double GetRefineRandomFraction() const { return params_.refine_random_fraction; }
-  void SetStopAtFirstSolution(bool on) { params_.stop_at_first_solution = on; }
-  bool GetStopAtFirstSolution() const { return params_.stop_at_first_solution; }
-  void SetRetireAfterFailures(int failures) { params_.retire_after_failures = failures; }
-  int GetRetireAfterFailures() const { return params_.retire_after_failures; }
   std::uint64_t iterations() const { return iterations_; }
   std::size_t tree_size() const;
   // True when the last solve() stopped because the tree held dirt_params().max_tree_nodes nodes.
@@ -143,6 +153,8 @@ class Dirt : public ompl::base::Planner {
   struct Impl;
 
  private:
+  // Declares `field` of params_ as the OMPL parameter of its name, type and range.
+  void DeclareToOmpl(const ParamField<DirtParams>& field);
   // Checks every step state after the first with the SpaceInformation's validity checker.
   EdgeValidFn DefaultEdgeValidator() const;
   // Adds the best exact solution (else the approximate one nearest the goal) to the problem

@@ -16,7 +16,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "core/plan/dirt.h"
 #include "core/plan/goal.h"
 #include "core/plan/planners.h"
 #include "core/plan/warm_start.h"
@@ -114,9 +113,9 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
     return absl::InvalidArgumentError(
         absl::StrCat("planner: unknown '", query.planner, "' (known: ", names, ")"));
   }
-  if (query.blossom < 1 || query.blossom > 64) {
+  if (query.blossom < kMinBlossom || query.blossom > kMaxBlossom) {
     return absl::InvalidArgumentError(
-        absl::StrCat("blossom: ", query.blossom, " is outside 1..64"));
+        absl::StrCat("blossom: ", query.blossom, " is outside ", kMinBlossom, "..", kMaxBlossom));
   }
   absl::StatusOr<ParamValues> params = ParseParams(*entry, query.params);
   if (!params.ok()) return params.status();
@@ -174,9 +173,16 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
   return ValidQuery(std::move(query), *std::move(params));
 }
 
-void ValidQuery::LimitBudgetMs(double budget_ms) {
-  assert(budget_ms > 0.0 && budget_ms <= query_.budget_ms);
-  query_.budget_ms = budget_ms;
+Termination Termination::AfterMs(double budget_ms, CancelledFn cancelled) {
+  Termination t(std::move(cancelled));
+  t.StartMs(budget_ms);
+  return t;
+}
+
+void Termination::StartMs(double budget_ms) {
+  started_ = Clock::now();
+  deadline_ = *started_ + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double, std::milli>(budget_ms));
 }
 
 absl::Status SetScene(PlanWorld* world, const scene::SceneSpec& spec,
@@ -236,14 +242,8 @@ bool Same(const Trajectory& a, const Trajectory& b) {
 // The planning-time state shared by the termination condition and the callbacks.
 struct Run {
   Clock::time_point start;
-  Clock::time_point deadline;
   std::uint64_t max_iterations = 0;
   std::uint64_t iterations = 0;  // ptc evaluations that let planning go on
-  std::uint64_t max_tree_nodes = 0;
-  // OMPL's planners' tree size (sst, rrt, rrt_lc: 1 + goal tests, see Plan); empty for DIRT,
-  // which checks its cap where it adds nodes.
-  std::function<std::uint64_t()> tree_nodes;
-  bool hit_node_cap = false;
   bool cancelled = false;
   bool stop_at_first = false;
   std::optional<double> first_solution_s;
@@ -321,38 +321,39 @@ ob::ProblemDefinitionPtr MakeProblem(const oc::SpaceInformationPtr& si,
   return pdef;
 }
 
-// DIRT's improvements as they come: the cost trace, and on_improvement for each one that passes
-// ValidateTrajectory (the last of them kept, so that the final result is not checked again).
+// Improvements as the planner reports them: the cost trace, and on_improvement for each one that
+// passes ValidateTrajectory (the last of them kept, so that the final result is not checked
+// again).
 struct Improvements {
   std::vector<CostSample>* trace = nullptr;
   std::optional<double> first_time_s;
   std::optional<Trajectory> checked;
 };
 
-// Hooks DIRT to the world: edges checked step by step, improvements recorded in `out`.
-void AttachDirt(Dirt* dirt, const PlanWorld& world, const WorldChecker& checker,
-                const GoalSpec& goal, Run* run, const ImprovementFn& on_improvement,
-                Improvements* out) {
+// The hooks of one run: edges checked step by step in the world, improvements recorded in
+// `out`, goal hits marking the first solution.
+RunHooks Hooks(const PlanWorld& world, const WorldChecker& checker, const GoalSpec& goal, Run* run,
+               const ImprovementFn& on_improvement, Improvements* out) {
   const dynamics::Robot& robot = world.robot;
-  dirt->SetEdgeValidator(
-      [&checker, &robot](const std::vector<dynamics::State>& s, long start_steps) {
-        return checker.EdgeFree(robot, s, start_steps);
-      });
-  dirt->SetImprovementCallback(
-      [&world, &goal, run, &on_improvement, out](const oc::PathControl& path, double /*cost_s*/,
-                                                 std::uint64_t /*iteration*/) {
-        run->MarkFirstSolution();
-        Trajectory t = FromPath(world.robot, path);
-        const CostSample sample{run->Elapsed(), run->iterations, t.cost_s()};
-        if (out->trace->empty()) out->first_time_s = sample.time_s;
-        out->trace->push_back(sample);
-        if (!on_improvement || !ValidateTrajectory(world, t, &goal).ok()) return;
-        on_improvement(sample, t);
-        out->checked = std::move(t);
-      });
+  RunHooks hooks;
+  hooks.edge_valid = [&checker, &robot](const std::vector<dynamics::State>& s, long start_steps) {
+    return checker.EdgeFree(robot, s, start_steps);
+  };
+  hooks.improved = [&world, &goal, run, &on_improvement, out](const oc::PathControl& path) {
+    run->MarkFirstSolution();
+    Trajectory t = FromPath(world.robot, path);
+    const CostSample sample{run->Elapsed(), run->iterations, t.cost_s()};
+    if (out->trace->empty()) out->first_time_s = sample.time_s;
+    out->trace->push_back(sample);
+    if (!on_improvement || !ValidateTrajectory(world, t, &goal).ok()) return;
+    on_improvement(sample, t);
+    out->checked = std::move(t);
+  };
+  hooks.goal_reached = [run] { run->MarkFirstSolution(); };
+  return hooks;
 }
 
-// The edges of a warm start's valid prefix, for Dirt::SetWarmStart.
+// The edges of a warm start's valid prefix, for PlannerAdapter::SetWarmStart.
 std::vector<Edge> WarmEdges(const Trajectory& prefix) {
   std::vector<Edge> edges;
   for (std::size_t i = 0; i < prefix.controls.size(); ++i) {
@@ -379,17 +380,15 @@ void KeepWarmStart(const PlanWorld& world, const PlanQuery& query, const WarmPre
   *result = std::move(chosen);
 }
 
-// Stops at the cap, the deadline, a cancel, or the first solution when asked to; counts the
-// iterations that go on.
-ob::PlannerTerminationCondition Termination(Run* run, const CancelledFn& cancelled) {
-  return ob::PlannerTerminationCondition([run, &cancelled] {
+// Stops at the iteration cap, the node cap, stop's deadline or cancel, or the first solution when
+// asked to; counts the iterations that go on.
+ob::PlannerTerminationCondition PlannerStop(Run* run, PlannerAdapter* planner,
+                                            const Termination& stop) {
+  return ob::PlannerTerminationCondition([run, planner, &stop] {
     if (run->max_iterations != 0 && run->iterations >= run->max_iterations) return true;
-    if (run->max_tree_nodes != 0 && run->tree_nodes && run->tree_nodes() >= run->max_tree_nodes) {
-      run->hit_node_cap = true;
-      return true;
-    }
-    if (Clock::now() >= run->deadline) return true;
-    if (cancelled && cancelled()) {
+    if (planner->AtNodeCap()) return true;
+    if (stop.Expired(Clock::now())) return true;
+    if (stop.Cancelled()) {
       run->cancelled = true;
       return true;
     }
@@ -431,6 +430,18 @@ map::CostToGo::PointBlockedFn StaticSceneClosed(const PlanWorld& world) {
   return StaticSceneBlockedFn(world, -map::CostToGo::ClosedSlackM(world.bundle->distance_field()));
 }
 
+// The map's cost-to-go to the goal when the planner bounds its heuristic by it (and there is a
+// map), else null.
+std::shared_ptr<const map::CostToGo> MapCostToGo(const PlanWorld& world,
+                                                 const WorldChecker& checker,
+                                                 const PlanQuery& query,
+                                                 const PlannerAdapter& planner) {
+  if (!planner.map_heuristic() || world.bundle == nullptr) return nullptr;
+  return std::make_shared<const map::CostToGo>(map::CostToGo::Compute(
+      world.bundle->distance_field(), query.goal.x_m, query.goal.y_m, query.goal.tolerance_m,
+      checker.radius_m(), query.start.x, query.start.y, StaticSceneClosed(world)));
+}
+
 // "; safety margin lowered to 0.055 m for request obstacle 2 ('car') (the start is that close)"
 // for each obstacle whose margin the start lowered (SceneSpec::start); empty when none.
 std::string LoweredMarginsNote(const scene::Scene* scene) {
@@ -448,15 +459,18 @@ std::string LoweredMarginsNote(const scene::Scene* scene) {
 
 PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const CancelledFn& cancelled,
                 const ImprovementFn& on_improvement) {
+  return Plan(world, valid, Termination::AfterMs(valid.query().budget_ms, cancelled),
+              on_improvement);
+}
+
+PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Termination& stop,
+                const ImprovementFn& on_improvement) {
   const PlanQuery& query = valid.query();
   const dynamics::Robot& robot = world.robot;
   Run run;
-  run.start = Clock::now();
-  run.deadline = run.start + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double, std::milli>(query.budget_ms));
+  run.start = stop.started().value_or(Clock::now());
   run.max_iterations = query.max_iterations;
   run.stop_at_first = query.stop_at_first_solution;
-  run.max_tree_nodes = query.max_tree_nodes;
 
   PlanResult result;
   result.trajectory.step_s = robot.step_s();
@@ -488,49 +502,36 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
 
   // 2. The planner and its problem.
   oc::SpaceInformationPtr si = MakeSpace(checker, robot);
-  absl::StatusOr<ob::PlannerPtr> planner = MakePlanner(world, valid, si);
-  if (!planner.ok()) return finish(Outcome::kNoSolution, std::string(planner.status().message()));
+  absl::StatusOr<std::unique_ptr<PlannerAdapter>> made = MakePlanner(world, valid, si);
+  if (!made.ok()) return finish(Outcome::kNoSolution, std::string(made.status().message()));
+  PlannerAdapter& planner = **made;
   si->setup();
-  auto* dirt = dynamic_cast<Dirt*>(planner->get());
-  std::shared_ptr<const map::CostToGo> cost_to_go;
-  if (dirt != nullptr && world.bundle != nullptr && valid.params().Bool(kMapHeuristicParam)) {
-    cost_to_go = std::make_shared<const map::CostToGo>(map::CostToGo::Compute(
-        world.bundle->distance_field(), query.goal.x_m, query.goal.y_m, query.goal.tolerance_m,
-        checker.radius_m(), query.start.x, query.start.y, StaticSceneClosed(world)));
-  }
-  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal, cost_to_go);
-  if (dirt == nullptr) {
-    goal->SetObserver([&run] { run.MarkFirstSolution(); });
-    // Each node OMPL's RRT and SST add is goal-tested once, before the next ptc evaluation.
-    run.tree_nodes = [g = goal.get()] { return 1 + g->tests(); };
-  }
+  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal,
+                                         MapCostToGo(world, checker, query, planner));
   const ob::ProblemDefinitionPtr pdef = MakeProblem(si, robot, query.start, goal);
   Improvements improvements;
   improvements.trace = &result.stats.cost_trace;
-  if (dirt != nullptr) {
-    AttachDirt(dirt, world, checker, query.goal, &run, on_improvement, &improvements);
-  }
+  planner.Attach(goal.get(),
+                 Hooks(world, checker, query.goal, &run, on_improvement, &improvements));
   std::optional<WarmPrefix> warm;
-  if (dirt != nullptr && query.warm_start.has_value()) {
+  if (query.warm_start.has_value()) {
     warm = ValidWarmPrefix(world, checker, query.start, query.goal, *query.warm_start);
-    dirt->SetWarmStart(WarmEdges(warm->trajectory));
+    planner.SetWarmStart(WarmEdges(warm->trajectory));
   }
-  (*planner)->setProblemDefinition(pdef);
-  (*planner)->setup();
+  planner.planner()->setProblemDefinition(pdef);
+  planner.planner()->setup();
 
   // 3. Solve.
-  const ob::PlannerStatus status = (*planner)->solve(Termination(&run, cancelled));
+  const ob::PlannerStatus status = planner.planner()->solve(PlannerStop(&run, &planner, stop));
 
   // 4. Statistics and the solution.
   result.stats.iterations = run.iterations;
   result.stats.first_solution_s =
       improvements.first_time_s ? improvements.first_time_s : run.first_solution_s;
   result.stats.first_solution_iteration = run.first_solution_iteration;
-  // OMPL's RRT and SST test the goal exactly once per node they add (and 1.5.2 SST never deletes
-  // nodes, see plan.h), so 1 + tests counts their tree without the cost of getPlannerData.
-  result.stats.tree_size = dirt != nullptr ? dirt->tree_size() : 1 + goal->tests();
+  result.stats.tree_size = planner.tree_size();
   message = absl::StrCat("planner status: ", status.asString());
-  if (run.hit_node_cap || (dirt != nullptr && dirt->hit_node_cap())) {
+  if (planner.hit_node_cap()) {
     absl::StrAppend(&message, "; stopped early: the tree reached its cap of ", query.max_tree_nodes,
                     " nodes (max_tree_nodes, the plan's memory bound)");
   }
@@ -548,8 +549,8 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Cancelled
     const dynamics::State& end = result.trajectory.states.back();
     result.stats.goal_distance_m = std::hypot(end.x - query.goal.x_m, end.y - query.goal.y_m);
     result.stats.cost_s = result.trajectory.cost_s();
-    if (outcome == Outcome::kExactSolution && dirt == nullptr) {
-      // OMPL's planners report no improvements: their one solution is the trace.
+    if (outcome == Outcome::kExactSolution && !planner.reports_improvements()) {
+      // A planner that reports no improvements (OMPL's): its one solution is the trace.
       result.stats.cost_trace.push_back({run.first_solution_s.value_or(run.Elapsed()),
                                          run.first_solution_iteration.value_or(0),
                                          result.stats.cost_s});

@@ -388,7 +388,7 @@ TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
       auto base = MakePlanner(w, Valid(w, q), si);
       ASSERT_TRUE(base.ok()) << base.status();
       si->setup();
-      auto* dirt = dynamic_cast<Dirt*>(base->get());
+      auto* dirt = dynamic_cast<Dirt*>((*base)->planner().get());
       ASSERT_NE(dirt, nullptr);
       auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
       ompl::base::ScopedState<> start(si);
@@ -547,7 +547,9 @@ TEST(ListPlanners, NamesAndParametersMatchTheFactory) {
   const WorldChecker checker(w);
   auto build = [&](const PlanQuery& q) {
     auto si = dynamics::MakeSpaceInformation(w.robot, checker.extent());
-    return MakePlanner(w, Valid(w, q), si);
+    absl::StatusOr<std::unique_ptr<PlannerAdapter>> made = MakePlanner(w, Valid(w, q), si);
+    return made.ok() ? absl::StatusOr<ompl::base::PlannerPtr>((*made)->planner())
+                     : absl::StatusOr<ompl::base::PlannerPtr>(made.status());
   };
   for (const PlannerInfo& p : ListPlanners()) {
     SCOPED_TRACE(p.name);
@@ -629,6 +631,70 @@ TEST(PlannerRegistry, ParsesTypedValuesWithDefaultsAndRangesStatedOnce) {
   const PlannerEntry* ma = FindPlannerEntry("dirt_ma");
   ASSERT_NE(ma, nullptr);
   EXPECT_EQ(ParseParams(*ma, {})->Double("medial_weight"), medial::VectorFieldOptions{}.w);
+}
+
+// A parameter is read through its declaration; a name no planner declares is a loud error, never
+// a silent 0 (a misspelt key).
+TEST(ParamValuesDeathTest, AnUndeclaredNameAbortsNamingIt) {
+  const PlannerEntry* lc = FindPlannerEntry("dirt_lc");
+  ASSERT_NE(lc, nullptr);
+  const absl::StatusOr<ParamValues> values = ParseParams(*lc, {});
+  ASSERT_TRUE(values.ok()) << values.status();
+  EXPECT_EQ(values->Bool("use_pruning"), true);
+  EXPECT_DEATH(values->Double("use_prunning"), "use_prunning");
+  EXPECT_DEATH(values->Bool("medial_weight"), "medial_weight");  // dirt_ma's, not dirt_lc's
+}
+
+// DIRT's parameters are declared once (DirtFields): Dirt declares every one of them to OMPL with
+// that declaration's range, and every DIRT parameter the registry lists is one of them or a
+// planner-level option, with the listing's range.
+TEST(DirtFields, OmplAndTheRegistryDeclareFromTheSameFields) {
+  const PlanWorld& w = MapWorld();
+  const WorldChecker checker(w);
+  auto si = dynamics::MakeSpaceInformation(w.robot, checker.extent());
+  absl::StatusOr<std::unique_ptr<PlannerAdapter>> made =
+      MakePlanner(w, Valid(w, QueryFor("dirt_lc", MapProblems()[0], 100, 1)), si);
+  ASSERT_TRUE(made.ok()) << made.status();
+  const ompl::base::ParamSet& omplParams = (*made)->planner()->params();
+  for (const ParamField<DirtParams>* f : DirtFields().all()) {
+    ASSERT_TRUE(omplParams.hasParam(f->spec.name)) << f->spec.name;
+    EXPECT_EQ(omplParams.getParams().at(f->spec.name)->getRangeSuggestion(), f->spec.range);
+  }
+  EXPECT_EQ(DirtFields().blossom.spec.range, absl::StrCat(kMinBlossom, ":", kMaxBlossom));
+  const PlannerEntry* lc = FindPlannerEntry("dirt_lc");
+  ASSERT_NE(lc, nullptr);
+  for (const ParamSpec& listed : lc->params) {
+    for (const ParamField<DirtParams>* f : DirtFields().all()) {
+      if (f->spec.name == listed.name) {
+        EXPECT_EQ(f->spec.range, listed.range) << listed.name;
+      }
+    }
+  }
+}
+
+// A Termination that has already expired ends a plan before its first iteration: the same
+// answer as the smallest budget a query can have (the old way of saying "no time").
+TEST(Termination, AnExpiredOneEndsLikeTheSmallestBudget) {
+  const PlanWorld& w = MapWorld();
+  for (const char* planner : kPlanners) {
+    SCOPED_TRACE(planner);
+    const ValidQuery valid = Valid(w, QueryFor(planner, MapProblems()[1], 1e-6, 4));
+    const PlanResult expired = Plan(w, valid, Termination::AfterMs(0.0), nullptr);
+    const PlanResult smallest = Plan(w, valid, nullptr, nullptr);
+    EXPECT_EQ(expired.outcome, smallest.outcome) << OutcomeName(expired.outcome);
+    EXPECT_EQ(expired.outcome, Outcome::kNoSolution) << expired.message;
+    EXPECT_EQ(expired.stats.iterations, 0u);
+    EXPECT_EQ(smallest.stats.iterations, 0u);
+    EXPECT_EQ(expired.stats.tree_size, smallest.stats.tree_size);
+    EXPECT_TRUE(expired.trajectory.empty());
+    EXPECT_TRUE(expired.stats.cost_trace.empty());
+    EXPECT_EQ(expired.message, smallest.message);
+  }
+  // Never started: no deadline; cancelled at once, it ends as cancelled.
+  const ValidQuery valid = Valid(w, QueryFor("dirt_rand", MapProblems()[1], 1000, 4));
+  const PlanResult cancelled = Plan(w, valid, Termination([] { return true; }), nullptr);
+  EXPECT_EQ(cancelled.outcome, Outcome::kCancelled);
+  EXPECT_EQ(cancelled.stats.iterations, 0u);
 }
 
 }  // namespace

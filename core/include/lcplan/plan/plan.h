@@ -26,6 +26,7 @@
 #ifndef LCPLAN_PLAN_PLAN_H_
 #define LCPLAN_PLAN_PLAN_H_
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -94,15 +95,23 @@ struct WarmStart {
   double switch_margin = 0.0;  // [0, 1): the answer stays the warm start unless cheaper by more
 };
 
-// One planning problem and how to solve it. Mirrors lcplan.v1.PlanRequest.
+// Blossom sizes of a query (PlanQuery::blossom): DIRT's edges at a node's first expansion, rrt's k.
+inline constexpr int kMinBlossom = 1;
+inline constexpr int kMaxBlossom = 64;
+inline constexpr int kDefaultBlossom = 8;
+
+// One planning problem and how to solve it. Mirrors lcplan.v1.PlanRequest; its defaults are the
+// defaults of the request's "0 means default" fields.
 struct PlanQuery {
   std::string planner = "dirt_ma";  // one of ListPlanners()
-  int blossom = 8;                  // 1..64: blossom size (DIRT), k (rrt)
+  int blossom = kDefaultBlossom;    // kMinBlossom..kMaxBlossom: blossom size (DIRT), k (rrt)
   // Further planner parameters by name, values as text (ListPlanners() names them).
   std::map<std::string, std::string> params;
   dynamics::State start;  // wheel speeds ignored (must be 0 or finite) for first order
   GoalSpec goal;
-  double budget_ms = 1000.0;         // > 0, wall time
+  // > 0, wall time: the budget of Plan(world, query, cancelled, ...); a caller that hands Plan a
+  // Termination of its own (the server: the effective budget) sets the deadline there.
+  double budget_ms = 1000.0;
   std::uint64_t max_iterations = 0;  // 0 = no cap
   // Nodes the planner's tree may hold, 0 = no cap: a plan's memory bound. A plan that reaches it
   // stops there with its best solution (exact, else approximate) and its message says so.
@@ -176,8 +185,10 @@ struct PlanStats {
   std::uint64_t tree_size = 0;   // nodes in the tree at the end (OMPL planners: nodes added)
   std::optional<double> first_solution_s;
   std::optional<std::uint64_t> first_solution_iteration;
-  double cost_s = 0.0;     // of the returned trajectory (0 when empty)
-  double elapsed_s = 0.0;  // wall time of Plan()
+  double cost_s = 0.0;  // of the returned trajectory (0 when empty)
+  // Wall time of Plan(), from the start of its Termination's clock (Termination::started; Plan's
+  // own start for one without). The times below count from there too.
+  double elapsed_s = 0.0;
   // Every improvement of the exact solution, in order, costs strictly decreasing. For sst / rrt /
   // rrt_lc (OMPL planners do not report improvements with their controls) it holds the final
   // solution only; first_solution_* still come from the first goal hit.
@@ -258,10 +269,13 @@ const std::vector<PlannerInfo>& ListPlanners();
 const PlannerInfo* FindPlanner(const std::string& name);
 
 // The values of a planner's parameters for one query: every parameter ListPlanners() declares
-// for it, the query's value where it gives one, else the default (bool values are 0 or 1).
+// for it, the query's value where it gives one, else the default (bool values are 0 or 1). The
+// planners read them through their declared fields (core/plan/params.h), never by a name typed
+// twice.
 class ParamValues {
  public:
-  // The value of `name`; 0 for a name the planner does not declare.
+  // The value of `name`. A name the planner does not declare is a programming error (a misspelt
+  // key): it aborts, naming the key, instead of reading as 0.
   double Double(std::string_view name) const;
   bool Bool(std::string_view name) const { return Double(name) != 0.0; }
   void Set(std::string name, double value) { values_[std::move(name)] = value; }
@@ -289,9 +303,6 @@ class ValidQuery {
   const PlanQuery& query() const { return query_; }
   // The planner's parameters, typed, defaults filled in.
   const ParamValues& params() const { return params_; }
-  // Lowers the budget (e.g. to what the caller's deadline leaves).
-  // REQUIRES: 0 < budget_ms <= query().budget_ms.
-  void LimitBudgetMs(double budget_ms);
 
  private:
   ValidQuery(PlanQuery query, ParamValues params)
@@ -306,16 +317,53 @@ absl::Status ValidateQuery(const PlanWorld& world, const PlanQuery& query);
 using CancelledFn = std::function<bool()>;
 using ImprovementFn = std::function<void(const CostSample&, const Trajectory&)>;
 
+// When a plan must stop besides its own limits (max_iterations, max_tree_nodes,
+// stop_at_first_solution): a deadline on the steady clock and a cancellation poll. The caller
+// builds it once (the server: from the call's cancellation when it admits the call, and the
+// deadline from the effective budget when a worker starts it) and hands it to Plan, which polls
+// Expired and Cancelled once per iteration.
+// Thread-safety: Cancelled() may be called from any thread (it reads only what the constructor
+// set; the poll must be thread-safe itself); StartMs must not run concurrently with Plan.
+class Termination {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // Never expires until StartMs sets a deadline; cancelled when `cancelled` (may be empty) says so.
+  explicit Termination(CancelledFn cancelled = {}) : cancelled_(std::move(cancelled)) {}
+  // Expires budget_ms of wall time from now (at once for budget_ms <= 0).
+  static Termination AfterMs(double budget_ms, CancelledFn cancelled = {});
+
+  // Starts the plan's clock now, with the deadline budget_ms of wall time from now.
+  void StartMs(double budget_ms);
+  // When StartMs was called (Plan's statistics count their times from it); empty before.
+  std::optional<Clock::time_point> started() const { return started_; }
+  // Clock::time_point::max() until StartMs.
+  Clock::time_point deadline() const { return deadline_; }
+  bool Expired(Clock::time_point now) const { return now >= deadline_; }
+  bool Cancelled() const { return cancelled_ && cancelled_(); }
+
+ private:
+  std::optional<Clock::time_point> started_;
+  Clock::time_point deadline_ = Clock::time_point::max();
+  CancelledFn cancelled_;
+};
+
 // Plans `query` in `world` (the world it was validated against). Stops at the first of:
-// budget_ms of wall time, max_iterations, cancelled() returning true (polled once per iteration,
-// so within one expansion), the first exact solution if stop_at_first_solution (DIRT/sst; rrt and
-// rrt_lc always stop at their first solution). on_improvement (may be empty) is called from the
-// calling thread for every improved exact solution. cancelled may be empty.
+// stop.Expired(now), max_iterations, stop.Cancelled() (both polled once per iteration, so within
+// one expansion; outcome kCancelled), the first exact solution if stop_at_first_solution
+// (DIRT/sst; rrt and rrt_lc always stop at their first solution). query.budget_ms is not read:
+// the deadline is stop's. on_improvement (may be empty) is called from the calling thread for
+// every improved exact solution.
 // The promise: every returned non-empty trajectory passes ValidateTrajectory(world, trajectory,
 // exact ? &goal : nullptr), and every trajectory passed to on_improvement passes
 // ValidateTrajectory(world, trajectory, &goal); Plan checks each once, here, so callers need not
 // (a planner's trajectory that fails is dropped: not reported, or returned as kNoSolution with an
 // "internal error" message).
+PlanResult Plan(const PlanWorld& world, const ValidQuery& query, const Termination& stop,
+                const ImprovementFn& on_improvement);
+
+// Plan(world, query, Termination::AfterMs(query.budget_ms, cancelled), on_improvement): the
+// query's own budget from now. cancelled may be empty.
 PlanResult Plan(const PlanWorld& world, const ValidQuery& query, const CancelledFn& cancelled,
                 const ImprovementFn& on_improvement);
 
