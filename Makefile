@@ -5,7 +5,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-sanitize demo bench fuzz models image image-test clean format
+.PHONY: all deps configure build test test-sanitize thread-safety demo bench fuzz models image image-test clean format
 
 all: build
 
@@ -27,6 +27,13 @@ test: deps build
 SANITIZE_TESTS ?=
 test-sanitize: deps build
 	@bash tests/sanitizers/run.sh $(BUILD_DIR) $(JOBS) '$(SANITIZE_TESTS)'
+
+# Clang's thread-safety analysis (-Wthread-safety -Werror=thread-safety) over every source that
+# uses lcplan/sync/mutex.h, with the include paths of $(BUILD_DIR) (ctest runs it too, as
+# sync_thread_safety_test, when clang++-14 is installed).
+thread-safety: build
+	@bash deploy/install-deps.sh --fuzz
+	@python3 tests/sync/thread_safety_check.py $(BUILD_DIR) clang++-14
 
 demo: deps build
 	@bash deploy/demo.sh $(BUILD_DIR)

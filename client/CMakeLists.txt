@@ -39,7 +39,7 @@ target_link_libraries(lcplan_drive PUBLIC lcplan_client lcplan_trajectory_check)
 lcplan_target_defaults(lcplan_drive)
 target_include_directories(lcplan_client PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(lcplan_client PUBLIC lcplan_grpc lcplan_health_grpc gRPC::grpc++
-                                           lcplan_image lcplan_mapfile lcplan_stats
+                                           lcplan_image lcplan_mapfile lcplan_stats lcplan_sync
                                            lcplan_trajectory_check yaml-cpp lcplan_jsonl
                                            nlohmann_json::nlohmann_json Threads::Threads)
 lcplan_target_defaults(lcplan_client)

@@ -5,10 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <memory>
-#include <mutex>
 #include <random>
 #include <thread>
 #include <vector>
@@ -17,6 +15,7 @@
 
 #include "client/json.h"
 #include "client/requests.h"
+#include "lcplan/sync/mutex.h"
 
 namespace lcplan::client {
 namespace {
@@ -50,13 +49,13 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       ClosedLoop();
     }
     {
-      std::unique_lock lock(mu_);
-      changed_.wait(lock, [this] { return AllDoneLocked(); });
+      sync::MutexLock lock(&mu_);
+      while (!AllDoneLocked()) changed_.Wait();
       finished_ = true;
-      changed_.notify_all();
+      changed_.SignalAll();
     }
     if (progress.joinable()) progress.join();
-    std::lock_guard lock(mu_);
+    sync::MutexLock lock(&mu_);
     return ReportLocked();
   }
 
@@ -75,10 +74,9 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     v1::ListModelsResponse list_response;
   };
 
-  // The *Locked functions require mu_ held.
-  bool AllDoneLocked() const { return outstanding_ == 0 && dispatch_done_; }
+  bool AllDoneLocked() const REQUIRES(mu_) { return outstanding_ == 0 && dispatch_done_; }
 
-  bool MayIssueLocked(Clock::time_point now) const {
+  bool MayIssueLocked(Clock::time_point now) const REQUIRES(mu_) {
     if (options_.count > 0 && issued_ >= options_.count) return false;
     if (options_.duration_s > 0 && now >= end_) return false;
     return true;
@@ -87,13 +85,13 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   void ClosedLoop() {
     std::vector<uint64_t> first;
     {
-      std::lock_guard lock(mu_);
+      sync::MutexLock lock(&mu_);
       for (int k = 0; k < options_.concurrency && MayIssueLocked(Clock::now()); ++k) {
         first.push_back(issued_++);
         ++outstanding_;
       }
       dispatch_done_ = true;  // completions keep the loop going
-      changed_.notify_all();
+      changed_.SignalAll();
     }
     for (uint64_t i : first) Issue(i, Clock::now());
   }
@@ -104,12 +102,12 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       const Clock::time_point due =
           start_ + std::chrono::duration_cast<Clock::duration>(period * static_cast<double>(i));
       {
-        std::lock_guard lock(mu_);
+        sync::MutexLock lock(&mu_);
         if (!MayIssueLocked(due)) break;
       }
       std::this_thread::sleep_until(due);
       {
-        std::lock_guard lock(mu_);
+        sync::MutexLock lock(&mu_);
         if (outstanding_ >= kMaxOutstanding) {
           ++issued_;
           ++skipped_;
@@ -120,9 +118,9 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       }
       Issue(i, due);
     }
-    std::lock_guard lock(mu_);
+    sync::MutexLock lock(&mu_);
     dispatch_done_ = true;
-    changed_.notify_all();
+    changed_.SignalAll();
   }
 
   // Starts call `index`, due at `intended`; the call holds a reference to this run until its
@@ -173,14 +171,14 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
         kRetryMaxBackoffMs, kRetryFirstBackoffMs * std::pow(2.0, std::min(call->attempts - 1, 20)));
     double factor = 0.5;
     {
-      std::lock_guard lock(mu_);
+      sync::MutexLock lock(&mu_);
       factor = std::uniform_real_distribution<double>(0.5, 1.0)(rng_);
       ++retries_;
     }
     const auto at = std::chrono::system_clock::now() +
                     std::chrono::microseconds(static_cast<int64_t>(base_ms * factor * 1e3));
     if (at >= call->deadline) {
-      std::lock_guard lock(mu_);
+      sync::MutexLock lock(&mu_);
       --retries_;
       return false;
     }
@@ -209,11 +207,11 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     bool again = false;
     uint64_t next = 0;
     {
-      std::lock_guard lock(mu_);
+      sync::MutexLock lock(&mu_);
       records_.push_back(std::move(r));
       last_done_ = now;
       --outstanding_;
-      changed_.notify_all();
+      changed_.SignalAll();
       if (options_.rate_rps <= 0 && MayIssueLocked(now)) {
         next = issued_++;
         ++outstanding_;
@@ -225,8 +223,12 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
 
   void ProgressLoop() {
     const bool tty = isatty(STDERR_FILENO) != 0;
-    std::unique_lock lock(mu_);
-    while (!changed_.wait_for(lock, std::chrono::milliseconds(500), [this] { return finished_; })) {
+    sync::MutexLock lock(&mu_);
+    for (;;) {
+      const Clock::time_point until = Clock::now() + std::chrono::milliseconds(500);
+      while (!finished_ && changed_.WaitUntil(until)) {
+      }
+      if (finished_) break;
       const double t = MsBetween(start_, Clock::now()) / 1e3;
       uint64_t errors = skipped_;
       for (const CallRecord& r : records_) errors += r.code != grpc::StatusCode::OK;
@@ -239,7 +241,7 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     if (tty) std::fprintf(stderr, "\n");
   }
 
-  LoadReport ReportLocked() {
+  LoadReport ReportLocked() REQUIRES(mu_) {
     LoadReport rep;
     rep.records = std::move(records_);
     rep.count = rep.records.size();
@@ -280,19 +282,18 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   const LoadOptions& options_;
   Clock::time_point start_, end_;
 
-  // mu_ guards the members below; changed_ is notified when outstanding_, dispatch_done_ or
-  // finished_ changes.
-  std::mutex mu_;
-  std::condition_variable changed_;
-  uint64_t issued_ = 0;
-  uint64_t outstanding_ = 0;
-  uint64_t skipped_ = 0;
-  uint64_t retries_ = 0;
-  std::mt19937_64 rng_{std::random_device{}()};  // backoff jitter
-  bool dispatch_done_ = false;
-  bool finished_ = false;
-  Clock::time_point last_done_;
-  std::vector<CallRecord> records_;
+  // changed_ is signalled when outstanding_, dispatch_done_ or finished_ changes.
+  sync::Mutex mu_;
+  sync::CondVar changed_{&mu_};
+  uint64_t issued_ GUARDED_BY(mu_) = 0;
+  uint64_t outstanding_ GUARDED_BY(mu_) = 0;
+  uint64_t skipped_ GUARDED_BY(mu_) = 0;
+  uint64_t retries_ GUARDED_BY(mu_) = 0;
+  std::mt19937_64 rng_ GUARDED_BY(mu_){std::random_device{}()};  // backoff jitter
+  bool dispatch_done_ GUARDED_BY(mu_) = false;
+  bool finished_ GUARDED_BY(mu_) = false;
+  Clock::time_point last_done_ GUARDED_BY(mu_);
+  std::vector<CallRecord> records_ GUARDED_BY(mu_);
 };
 
 // The summary's min, mean, p50, p90, p95, p99, p999 and max, each key with `suffix`, into `json`.

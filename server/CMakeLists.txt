@@ -5,7 +5,7 @@
 add_library(lcplan_server_base STATIC budget.cc metrics.cc status.cc worker_pool.cc)
 target_include_directories(lcplan_server_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcplan_server_base PUBLIC
-  gRPC::grpc++ prometheus-cpp::core absl::status absl::time Threads::Threads)
+  lcplan_sync gRPC::grpc++ prometheus-cpp::core absl::status absl::time Threads::Threads)
 lcplan_target_defaults(lcplan_server_base)
 
 add_library(lcplan_server STATIC catalog.cc convert.cc names.cc plan_limits.cc reloader.cc server.cc service.cc)

@@ -29,14 +29,14 @@ EffectiveBudget ComputeBudget(double request_ms, double max_budget_ms, double ma
 }
 
 void LatenessTracker::Record(double late_ms, Clock::time_point now) {
-  const std::lock_guard<std::mutex> lock(mu_);
+  const sync::MutexLock lock(&mu_);
   samples_[next_] = {now, std::max(late_ms, 0.0)};
   next_ = (next_ + 1) % kSamples;
   count_ = std::min(count_ + 1, kSamples);
 }
 
 double LatenessTracker::MarginMs(Clock::time_point now) const {
-  const std::lock_guard<std::mutex> lock(mu_);
+  const sync::MutexLock lock(&mu_);
   double margin_ms = 0.0;
   for (int i = 0; i < count_; ++i) {
     if (now - samples_[i].at <= kWindow) margin_ms = std::max(margin_ms, samples_[i].late_ms);

@@ -4,7 +4,8 @@
 
 #include <array>
 #include <chrono>
-#include <mutex>
+
+#include "lcplan/sync/mutex.h"
 
 namespace lcplan::server {
 
@@ -59,10 +60,10 @@ class LatenessTracker {
     Clock::time_point at;
     double late_ms = 0.0;
   };
-  mutable std::mutex mu_;
-  std::array<Sample, kSamples> samples_;  // a ring; the oldest is overwritten
-  int next_ = 0;
-  int count_ = 0;
+  mutable sync::Mutex mu_;
+  std::array<Sample, kSamples> samples_ GUARDED_BY(mu_);  // a ring; the oldest is overwritten
+  int next_ GUARDED_BY(mu_) = 0;
+  int count_ GUARDED_BY(mu_) = 0;
 };
 
 }  // namespace lcplan::server

@@ -35,26 +35,26 @@ CatalogReloader::~CatalogReloader() { Stop(); }
 
 void CatalogReloader::Stop() {
   {
-    std::lock_guard lock(mu_);
+    sync::MutexLock lock(&mu_);
     stop_ = true;
-    wake_.notify_all();
+    wake_.SignalAll();
   }
   if (thread_.joinable()) thread_.join();
 }
 
 void CatalogReloader::Request() {
-  std::lock_guard lock(mu_);
+  sync::MutexLock lock(&mu_);
   requested_ = true;
-  wake_.notify_all();
+  wake_.SignalAll();
 }
 
 std::shared_ptr<const Catalog> CatalogReloader::current() const {
-  std::lock_guard lock(mu_);
+  sync::MutexLock lock(&mu_);
   return current_;
 }
 
 RescanResult CatalogReloader::ReloadNow() {
-  std::lock_guard rescan(rescan_mu_);
+  sync::MutexLock rescan(&rescan_mu_);
   const auto start = std::chrono::steady_clock::now();
   RescanResult result = Catalog::Rescan(*current(), models_dir_, maps_dir_, options_);
   for (const absl::Status& s : result.directory_failures) {
@@ -66,7 +66,7 @@ RescanResult CatalogReloader::ReloadNow() {
                               result.directory_failures.size());
   if (result.catalog == nullptr) return result;
   {
-    std::lock_guard lock(mu_);
+    sync::MutexLock lock(&mu_);
     current_ = result.catalog;
   }
   publish_(result.catalog);
@@ -85,11 +85,14 @@ void CatalogReloader::Loop() {
   const std::chrono::duration<double> interval(interval_s_);
   for (;;) {
     {
-      std::unique_lock lock(mu_);
+      const auto until = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(interval);
+      sync::MutexLock lock(&mu_);
       if (interval_s_ > 0.0) {
-        wake_.wait_for(lock, interval, [this] { return Woken(); });
+        while (!Woken() && wake_.WaitUntil(until)) {
+        }
       } else {
-        wake_.wait(lock, [this] { return Woken(); });
+        while (!Woken()) wake_.Wait();
       }
       if (stop_) return;
       requested_ = false;

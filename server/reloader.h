@@ -9,13 +9,12 @@
 #ifndef LCPLAN_SERVER_RELOADER_H_
 #define LCPLAN_SERVER_RELOADER_H_
 
-#include <condition_variable>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 
+#include "lcplan/sync/mutex.h"
 #include "server/catalog.h"
 #include "server/metrics.h"
 
@@ -46,7 +45,7 @@ class CatalogReloader {
 
  private:
   void Loop();
-  bool Woken() const;  // requires mu_ held
+  bool Woken() const REQUIRES(mu_);
 
   const std::string models_dir_;
   const std::string maps_dir_;
@@ -54,13 +53,13 @@ class CatalogReloader {
   ServiceMetrics* const metrics_;
   const PublishFn publish_;
   const CatalogOptions options_;
-  std::mutex rescan_mu_;  // held for a whole rescan: rescans never overlap
-  // mu_ guards current_, requested_ and stop_; wake_ is notified when requested_ or stop_ is set.
-  mutable std::mutex mu_;
-  std::condition_variable wake_;
-  std::shared_ptr<const Catalog> current_;
-  bool requested_ = false;
-  bool stop_ = false;
+  sync::Mutex rescan_mu_;  // held for a whole rescan: rescans never overlap
+  // wake_ is signalled when requested_ or stop_ is set.
+  mutable sync::Mutex mu_;
+  sync::CondVar wake_{&mu_};
+  std::shared_ptr<const Catalog> current_ GUARDED_BY(mu_);
+  bool requested_ GUARDED_BY(mu_) = false;
+  bool stop_ GUARDED_BY(mu_) = false;
   std::thread thread_;
 };
 

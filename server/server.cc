@@ -190,7 +190,7 @@ absl::Status LcplanServer::Init() {
 }
 
 void LcplanServer::Shutdown() {
-  std::lock_guard lock(shutdown_mu_);
+  sync::MutexLock lock(&shutdown_mu_);
   if (shut_down_) return;
   shut_down_ = true;
   if (reloader_ != nullptr) reloader_->Stop();  // no rescan from here on

@@ -9,11 +9,11 @@
 #define LCPLAN_SERVER_SERVER_H_
 
 #include <memory>
-#include <mutex>
 #include <string>
 
 #include "absl/status/statusor.h"
 #include "grpcpp/server.h"
+#include "lcplan/sync/mutex.h"
 #include "server/catalog.h"
 #include "server/metrics.h"
 #include "server/options.h"
@@ -71,8 +71,8 @@ class LcplanServer {
   std::unique_ptr<CatalogReloader> reloader_;  // set once the first catalog has loaded
   int port_ = 0;
   int metrics_port_ = 0;
-  std::mutex shutdown_mu_;  // held for a whole Shutdown(); guards shut_down_
-  bool shut_down_ = false;
+  sync::Mutex shutdown_mu_;  // held for a whole Shutdown()
+  bool shut_down_ GUARDED_BY(shutdown_mu_) = false;
 };
 
 }  // namespace lcplan::server

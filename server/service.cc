@@ -1,7 +1,6 @@
 #include "server/service.h"
 
 #include <algorithm>
-#include <mutex>
 #include <random>
 #include <string>
 #include <thread>
@@ -14,6 +13,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
 #include "absl/time/time.h"
+#include "lcplan/sync/mutex.h"
 #include "server/convert.h"
 #include "server/names.h"
 #include "server/plan_limits.h"
@@ -103,7 +103,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   }
 
   void OnWriteDone(bool ok) override {
-    mu_.lock();
+    mu_.Lock();
     writing_ = false;
     if (!ok) write_failed_ = true;
     UnlockAndNext();
@@ -131,7 +131,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     service_->Finished(Method::kPlanStream, status, job_.received,
                        [&] { return DescribePlan(*request_, job_, &response); });
     slot.Release();
-    mu_.lock();
+    mu_.Lock();
     status_ = status;
     if (status.ok()) *final_.mutable_final() = std::move(response);
     done_ = true;
@@ -147,15 +147,14 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
     TrajectoryToProto(trajectory, job_.world.robot, out);
     const SampleLimits limits = service_->sample_limits();
     if (!SamplesToProto(trajectory, job_.world.robot, job_.samples, limits, out).ok()) return;
-    mu_.lock();
+    mu_.Lock();
     pending_ = std::move(progress);
     has_pending_ = true;
     UnlockAndNext();
   }
 
   // Decides the next gRPC operation under the lock, releases it, then starts the operation.
-  // Requires mu_ held; releases it.
-  void UnlockAndNext() {
+  void UnlockAndNext() RELEASE(mu_) {
     enum { kNothing, kWrite, kWriteFinal, kFinish } op = kNothing;
     if (writing_ || finished_) {
       op = kNothing;
@@ -174,7 +173,7 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
         write_failed_ && status_.ok()
             ? grpc::Status(grpc::StatusCode::CANCELLED, "stream write failed")
             : status_;
-    mu_.unlock();
+    mu_.Unlock();
     switch (op) {
       case kWrite:
         StartWrite(&current_);
@@ -195,20 +194,20 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   const v1::PlanRequest* const request_;
   PlanJob job_;  // written in the constructor (and its budget before Work), read-only afterwards
 
-  // mu_ guards pending_, status_ and the flags below; locked and unlocked by hand (mu_.lock() ...
-  // UnlockAndNext()) because the unlock must come before the gRPC call that may delete this.
-  std::mutex mu_;
+  // Locked and unlocked by hand (mu_.Lock() ... UnlockAndNext()) because the unlock must come
+  // before the gRPC call that may delete this.
+  sync::Mutex mu_;
   // The message being written: set under mu_ when a write starts, read by gRPC until it is done.
   v1::PlanProgress current_;
-  v1::PlanProgress pending_;
+  v1::PlanProgress pending_ GUARDED_BY(mu_);
   // Written under mu_ before the final write starts, read by gRPC after.
   v1::PlanProgress final_;
-  grpc::Status status_;
-  bool has_pending_ = false;
-  bool writing_ = false;
-  bool write_failed_ = false;
-  bool done_ = false;      // the worker has finished
-  bool finished_ = false;  // Finish was started
+  grpc::Status status_ GUARDED_BY(mu_);
+  bool has_pending_ GUARDED_BY(mu_) = false;
+  bool writing_ GUARDED_BY(mu_) = false;
+  bool write_failed_ GUARDED_BY(mu_) = false;
+  bool done_ GUARDED_BY(mu_) = false;      // the worker has finished
+  bool finished_ GUARDED_BY(mu_) = false;  // Finish was started
 };
 
 }  // namespace

@@ -17,12 +17,12 @@ WorkerPool::WorkerPool(int threads) {
 
 WorkerPool::~WorkerPool() {
   {
-    std::unique_lock lock(mu_);
+    sync::MutexLock lock(&mu_);
     closed_ = true;  // the admission thread drops every waiting task
-    changed_.notify_all();
-    changed_.wait(lock, [this] { return Idle(); });
+    changed_.SignalAll();
+    while (!Idle()) changed_.Wait();
     stopping_ = true;
-    changed_.notify_all();
+    changed_.SignalAll();
   }
   for (std::thread& t : threads_) t.join();
   admission_thread_.join();
@@ -39,8 +39,8 @@ void WorkerPool::StartLocked(Task task, std::optional<absl::Duration> waited) {
 }
 
 void WorkerPool::ReleaseSlot() {
-  std::lock_guard lock(mu_);
-  changed_.notify_all();  // whichever way the slot goes, busy_ or the queues change
+  sync::MutexLock lock(&mu_);
+  changed_.SignalAll();  // whichever way the slot goes, busy_ or the queues change
   const absl::Time now = absl::Now();
   // The slot passes to the oldest waiter still wanting it; the others are the admission
   // thread's to drop.
@@ -55,12 +55,12 @@ void WorkerPool::ReleaseSlot() {
 }
 
 WorkerPool::Submitted WorkerPool::Submit(Task task, Admission admission) {
-  std::lock_guard lock(mu_);
+  sync::MutexLock lock(&mu_);
   if (closed_) return Submitted::kRefused;
   if (busy_ < capacity()) {
     ++busy_;
     StartLocked(std::move(task), std::nullopt);
-    changed_.notify_all();
+    changed_.SignalAll();
     return Submitted::kRunning;
   }
   if (admission.max_wait <= absl::ZeroDuration() ||
@@ -70,7 +70,7 @@ WorkerPool::Submitted WorkerPool::Submit(Task task, Admission admission) {
   const absl::Time now = absl::Now();
   const absl::Duration max_wait = admission.max_wait;
   waiting_.push_back({std::move(task), std::move(admission), now, now + max_wait});
-  changed_.notify_all();
+  changed_.SignalAll();
   return Submitted::kWaiting;
 }
 
@@ -102,41 +102,47 @@ absl::Time WorkerPool::NextAdmissionCheckLocked(absl::Time now) const {
 }
 
 void WorkerPool::Admit() {
-  std::unique_lock lock(mu_);
+  mu_.Lock();
   for (;;) {
-    changed_.wait(lock, [this] { return HasWaitersOrStopping(); });
+    while (!HasWaitersOrStopping()) changed_.Wait();
     if (stopping_) break;  // the destructor saw no waiters before it set stopping_
     // absl::Time is wall-clock time, so the check time is a system_clock deadline.
-    changed_.wait_until(lock, absl::ToChronoTime(NextAdmissionCheckLocked(absl::Now())),
-                        [this] { return ClosedWithWaiters(); });
+    const auto check = absl::ToChronoTime(NextAdmissionCheckLocked(absl::Now()));
+    while (!ClosedWithWaiters() && changed_.WaitUntil(check)) {
+    }
     std::vector<Dropped> dropped = TakeDroppedLocked(absl::Now());
     if (dropped.empty()) continue;
-    changed_.notify_all();  // waiting_ shrank: the pool may be idle now
-    lock.unlock();
+    changed_.SignalAll();  // waiting_ shrank: the pool may be idle now
+    mu_.Unlock();
     for (Dropped& d : dropped) d.refused(d.why);
     dropped.clear();  // the callbacks' captures go before the lock is taken again
-    lock.lock();
+    mu_.Lock();
   }
+  mu_.Unlock();
 }
 
 void WorkerPool::Close() {
-  std::lock_guard lock(mu_);
+  sync::MutexLock lock(&mu_);
   closed_ = true;
-  changed_.notify_all();
+  changed_.SignalAll();
 }
 
 bool WorkerPool::WaitIdle(int timeout_ms) {
-  std::unique_lock lock(mu_);
-  return changed_.wait_for(lock, std::chrono::milliseconds(timeout_ms), [this] { return Idle(); });
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  sync::MutexLock lock(&mu_);
+  while (!Idle()) {
+    if (!changed_.WaitUntil(deadline)) return Idle();
+  }
+  return true;
 }
 
 int WorkerPool::busy() const {
-  std::lock_guard lock(mu_);
+  sync::MutexLock lock(&mu_);
   return busy_;
 }
 
 int WorkerPool::waiting() const {
-  std::lock_guard lock(mu_);
+  sync::MutexLock lock(&mu_);
   return static_cast<int>(waiting_.size());
 }
 
@@ -144,8 +150,8 @@ void WorkerPool::Run() {
   for (;;) {
     Queued next;
     {
-      std::unique_lock lock(mu_);
-      changed_.wait(lock, [this] { return HasWorkOrStopping(); });
+      sync::MutexLock lock(&mu_);
+      while (!HasWorkOrStopping()) changed_.Wait();
       if (tasks_.empty()) return;  // stopping_ and nothing left
       next = std::move(tasks_.front());
       tasks_.pop_front();

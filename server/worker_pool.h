@@ -10,22 +10,21 @@
 // `refused` is called, on the pool's admission thread. So nothing waits unboundedly, and beyond
 // capacity() running plus capacity() waiting tasks every submission is refused at once.
 //
-// Thread-safety: every method may be called from any thread; mu_ guards the pool's state and
-// changed_ is notified after every change of it. The destructor refuses waiting
-// tasks, waits for running tasks to finish (callers make them finish, e.g. by cancelling), then
-// joins the threads.
+// Thread-safety: every method may be called from any thread; mu_ guards the pool's state
+// (GUARDED_BY below) and changed_ is signalled after every change of it. The destructor refuses
+// waiting tasks, waits for running tasks to finish (callers make them finish, e.g. by cancelling),
+// then joins the threads.
 #ifndef LCPLAN_SERVER_WORKER_POOL_H_
 #define LCPLAN_SERVER_WORKER_POOL_H_
 
-#include <condition_variable>
 #include <deque>
 #include <functional>
-#include <mutex>
 #include <optional>
 #include <thread>
 #include <vector>
 
 #include "absl/time/time.h"
+#include "lcplan/sync/mutex.h"
 
 namespace lcplan::server {
 
@@ -107,30 +106,31 @@ class WorkerPool {
     Refusal why;
   };
 
-  void Run();
-  void Admit();  // the admission thread: drops waiters whose wait is over
-  void ReleaseSlot();
-  // The *Locked functions and the wait predicates below require mu_ held.
+  void Run() EXCLUDES(mu_);
+  void Admit() EXCLUDES(mu_);  // the admission thread: drops waiters whose wait is over
+  void ReleaseSlot() EXCLUDES(mu_);
   // Queues `task` for a worker, with the wait it had.
-  void StartLocked(Task task, std::optional<absl::Duration> waited);
+  void StartLocked(Task task, std::optional<absl::Duration> waited) REQUIRES(mu_);
   // Removes the waiters whose wait is over at `now` (every one when closed).
-  std::vector<Dropped> TakeDroppedLocked(absl::Time now);
-  absl::Time NextAdmissionCheckLocked(absl::Time now) const;
+  std::vector<Dropped> TakeDroppedLocked(absl::Time now) REQUIRES(mu_);
+  absl::Time NextAdmissionCheckLocked(absl::Time now) const REQUIRES(mu_);
   // Wait predicates (changed_).
-  bool Idle() const { return busy_ == 0 && waiting_.empty(); }
-  bool HasWorkOrStopping() const { return stopping_ || !tasks_.empty(); }
-  bool HasWaitersOrStopping() const { return stopping_ || !waiting_.empty(); }
-  bool ClosedWithWaiters() const { return stopping_ || (closed_ && !waiting_.empty()); }
+  bool Idle() const REQUIRES(mu_) { return busy_ == 0 && waiting_.empty(); }
+  bool HasWorkOrStopping() const REQUIRES(mu_) { return stopping_ || !tasks_.empty(); }
+  bool HasWaitersOrStopping() const REQUIRES(mu_) { return stopping_ || !waiting_.empty(); }
+  bool ClosedWithWaiters() const REQUIRES(mu_) {
+    return stopping_ || (closed_ && !waiting_.empty());
+  }
 
-  // mu_ guards tasks_, waiting_, busy_, closed_ and stopping_; every function that changes one
-  // of them notifies changed_ (all waiters) before it unlocks.
-  mutable std::mutex mu_;
-  std::condition_variable changed_;
-  std::deque<Queued> tasks_;    // admitted, not started; <= capacity()
-  std::deque<Waiter> waiting_;  // oldest first; <= capacity()
-  int busy_ = 0;                // slots taken
-  bool closed_ = false;
-  bool stopping_ = false;
+  // Every function that changes the state mu_ guards signals changed_ (all waiters) before it
+  // unlocks.
+  mutable sync::Mutex mu_;
+  sync::CondVar changed_{&mu_};
+  std::deque<Queued> tasks_ GUARDED_BY(mu_);    // admitted, not started; <= capacity()
+  std::deque<Waiter> waiting_ GUARDED_BY(mu_);  // oldest first; <= capacity()
+  int busy_ GUARDED_BY(mu_) = 0;                // slots taken
+  bool closed_ GUARDED_BY(mu_) = false;
+  bool stopping_ GUARDED_BY(mu_) = false;
   std::vector<std::thread> threads_;  // constant after construction
   std::thread admission_thread_;
 };

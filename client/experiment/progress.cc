@@ -13,7 +13,7 @@ Progress::Progress(size_t todo, size_t already_done, bool enabled)
       tty_(isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()),
       last_print_(start_) {
-  std::lock_guard<std::mutex> lock(mu_);
+  sync::MutexLock lock(&mu_);
   if (enabled_ && already_done_ > 0) {
     std::fprintf(stderr, "resuming: %zu runs already done, %zu to make\n", already_done_, todo_);
   }
@@ -21,12 +21,12 @@ Progress::Progress(size_t todo, size_t already_done, bool enabled)
 }
 
 size_t Progress::done() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  sync::MutexLock lock(&mu_);
   return done_;
 }
 
 void Progress::Done(uint64_t retries) {
-  std::lock_guard<std::mutex> lock(mu_);
+  sync::MutexLock lock(&mu_);
   ++done_;
   retries_ = retries;
   if (!enabled_) return;
@@ -38,7 +38,7 @@ void Progress::Done(uint64_t retries) {
 }
 
 void Progress::Finish() {
-  std::lock_guard<std::mutex> lock(mu_);
+  sync::MutexLock lock(&mu_);
   if (enabled_) Print(true);
 }
 

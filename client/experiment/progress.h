@@ -9,10 +9,10 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <mutex>
 #include <string>
 
 #include "lcplan/stats/duration.h"
+#include "lcplan/sync/mutex.h"
 
 namespace lcplan::client::experiment {
 
@@ -29,12 +29,14 @@ class Progress {
   size_t done() const;
 
  private:
-  void Print(bool final_line);
-  mutable std::mutex mu_;
-  size_t todo_, already_done_, done_ = 0;
-  uint64_t retries_ = 0;
-  bool enabled_, tty_;
-  std::chrono::steady_clock::time_point start_, last_print_;
+  void Print(bool final_line) REQUIRES(mu_);
+  mutable sync::Mutex mu_;
+  const size_t todo_, already_done_;
+  size_t done_ GUARDED_BY(mu_) = 0;
+  uint64_t retries_ GUARDED_BY(mu_) = 0;
+  const bool enabled_, tty_;
+  const std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_print_ GUARDED_BY(mu_);
 };
 
 }  // namespace lcplan::client::experiment

@@ -96,6 +96,7 @@ bool ResultWriter::Open(const std::string& dir, std::string* error) {
       return false;
     }
   }
+  sync::MutexLock lock(&mu_);
   file_ = std::fopen(path.c_str(), "a");
   if (!file_) {
     *error = "cannot open " + path + " for appending";
@@ -106,7 +107,7 @@ bool ResultWriter::Open(const std::string& dir, std::string* error) {
 
 bool ResultWriter::Append(const nlohmann::json& line) {
   const std::string text = line.dump() + "\n";
-  std::lock_guard<std::mutex> lock(mu_);
+  sync::MutexLock lock(&mu_);
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) return false;
   if (std::fflush(file_) != 0) return false;
   return fsync(fileno(file_)) == 0;

@@ -10,11 +10,11 @@
 #define LCPLAN_CLIENT_EXPERIMENT_RESULTS_H_
 
 #include <cstdio>
-#include <mutex>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "lcplan/sync/mutex.h"
 #include "nlohmann/json.hpp"
 
 namespace lcplan::client::experiment {
@@ -43,8 +43,8 @@ class ResultWriter {
   bool Append(const nlohmann::json& line);
 
  private:
-  std::mutex mu_;
-  std::FILE* file_ = nullptr;
+  sync::Mutex mu_;
+  std::FILE* file_ GUARDED_BY(mu_) = nullptr;
 };
 
 }  // namespace lcplan::client::experiment

@@ -11,7 +11,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <random>
 #include <set>
 #include <sstream>
@@ -26,6 +25,7 @@
 #include "client/requests.h"
 #include "google/protobuf/util/json_util.h"
 #include "lcplan/jsonl/json_line.h"
+#include "lcplan/sync/mutex.h"
 #include "lcplan/v1/planner.grpc.pb.h"
 
 namespace lcplan::client::experiment {
@@ -244,14 +244,20 @@ struct Shared {
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> retries{0};
   std::atomic<uint64_t> check_failures{0};
-  std::mutex mu;
-  std::string error;  // the first error that stopped the experiment
+  sync::Mutex mu;
+  std::string error GUARDED_BY(mu);  // the first error that stopped the experiment
 };
 
 void Fail(Shared* s, const std::string& error) {
-  std::lock_guard<std::mutex> lock(s->mu);
+  sync::MutexLock lock(&s->mu);
   if (s->error.empty()) s->error = error;
   s->stop = true;
+}
+
+// The error that stopped the experiment; "" when none did.
+std::string FirstError(Shared* s) {
+  sync::MutexLock lock(&s->mu);
+  return s->error;
 }
 
 // One run to its final answer; false when it could not be made (the experiment stops).
@@ -391,7 +397,7 @@ int RunExperiment(const RunFlags& flags) {
                     {"check_failures", shared.check_failures.load()},
                     {"inflight", inflight},
                     {"elapsed_s", elapsed_s},
-                    {"error", shared.error}};
+                    {"error", FirstError(&shared)}};
     std::cout << jsonl::JsonLine(jsonl::Json(summary)) << "\n";
   } else {
     std::cout << progress.done() << " runs made, " << all.size() - pending.size()
@@ -399,8 +405,8 @@ int RunExperiment(const RunFlags& flags) {
               << "/" << kRunsFile << ", " << shared.retries << " retries, " << shared.check_failures
               << " trajectory check failures, " << FormatSeconds(elapsed_s) << "\n";
   }
-  if (!shared.error.empty()) {
-    std::cerr << "error: " << shared.error << "\n";
+  if (const std::string stopped_by = FirstError(&shared); !stopped_by.empty()) {
+    std::cerr << "error: " << stopped_by << "\n";
     return 1;
   }
   return shared.check_failures > 0 ? 3 : 0;

@@ -175,7 +175,7 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
   if (absl::Status s = CheckGoal(goal_x_m, goal_y_m); !s.ok()) return s;
   const std::pair<double, double> key{goal_x_m, goal_y_m};
   {
-    std::lock_guard lock(cache_mu_);
+    sync::MutexLock lock(&cache_mu_);
     for (auto it = cache_.begin(); it != cache_.end(); ++it) {
       if (it->first == key) {
         cache_.splice(cache_.begin(), cache_, it);
@@ -184,7 +184,7 @@ absl::StatusOr<std::shared_ptr<const AttractiveField>> VectorFields::ForGoal(
     }
   }
   std::shared_ptr<const AttractiveField> field = Compute(goal_x_m, goal_y_m, nullptr);
-  std::lock_guard lock(cache_mu_);
+  sync::MutexLock lock(&cache_mu_);
   for (const auto& entry : cache_) {
     if (entry.first == key) return entry.second;  // another thread was faster
   }

@@ -6,13 +6,13 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <numbers>
 
 #include "absl/strings/str_format.h"
 #include "core/train/parallel.h"
 #include "lcplan/learn/controller.h"
 #include "lcplan/learn/random.h"
+#include "lcplan/sync/mutex.h"
 
 namespace lcplan::train {
 
@@ -485,7 +485,7 @@ class PhaseProgress {
       : progress_(progress), tasks_(2.0 * origins) {}
   void TaskDone() {
     if (!progress_) return;
-    std::lock_guard lock(mu_);
+    sync::MutexLock lock(&mu_);
     ++done_;
     progress_(static_cast<double>(done_) / tasks_);
   }
@@ -493,8 +493,8 @@ class PhaseProgress {
  private:
   const std::function<void(double)>& progress_;
   const double tasks_;
-  std::mutex mu_;
-  int done_ = 0;  // guarded by mu_
+  sync::Mutex mu_;
+  int done_ GUARDED_BY(mu_) = 0;
 };
 
 // What each origin's two phases produced.

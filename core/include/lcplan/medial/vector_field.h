@@ -25,7 +25,6 @@
 #include <functional>
 #include <list>
 #include <memory>
-#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -34,6 +33,7 @@
 #include "lcplan/map/distance_field.h"
 #include "lcplan/map/grid_map.h"
 #include "lcplan/medial/medial_axis.h"
+#include "lcplan/sync/mutex.h"
 
 namespace lcplan::medial {
 
@@ -201,10 +201,10 @@ class VectorFields {
   std::vector<uint32_t> bucket_offsets_;
   std::vector<uint32_t> bucket_nodes_;
 
-  mutable std::mutex cache_mu_;
-  // Most recent first: ((goal x, goal y), field). Guarded by cache_mu_.
+  mutable sync::Mutex cache_mu_;
+  // Most recent first: ((goal x, goal y), field).
   mutable std::list<std::pair<std::pair<double, double>, std::shared_ptr<const AttractiveField>>>
-      cache_;
+      cache_ GUARDED_BY(cache_mu_);
 };
 
 }  // namespace lcplan::medial
