@@ -57,11 +57,14 @@ std::unique_ptr<v1::Planner::Stub> Stub(const CommonFlags& common, std::string* 
 
 void PrintLine(const std::string& line) { std::cout << line << "\n" << std::flush; }
 
+// A unary method of the Planner stub.
+template <typename Request, typename Response>
+using StubMethod = grpc::Status (v1::Planner::Stub::*)(grpc::ClientContext*, const Request&,
+                                                       Response*);
+
 // One unary Planner call under the command's deadline (--deadline-ms, else fallback_deadline_ms).
 template <typename Request, typename Response>
-grpc::Status Call(v1::Planner::Stub* stub,
-                  grpc::Status (v1::Planner::Stub::*method)(grpc::ClientContext*, const Request&,
-                                                            Response*),
+grpc::Status Call(v1::Planner::Stub* stub, StubMethod<Request, Response> method,
                   const CommonFlags& common, double fallback_deadline_ms, const Request& request,
                   Response* response) {
   grpc::ClientContext ctx;
@@ -69,39 +72,31 @@ grpc::Status Call(v1::Planner::Stub* stub,
   return (stub->*method)(&ctx, request, response);
 }
 
-// The map's info from ListMaps (resolution, radius) for drawing.
-bool FindMapInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std::string& name,
-                 v1::MapInfo* info, grpc::Status* status) {
-  v1::ListMapsResponse maps;
-  *status = Call(stub, &v1::Planner::Stub::ListMaps, common, kDefaultDeadlineMs,
-                 v1::ListMapsRequest(), &maps);
+// The entry called `name` of a listing (ListMaps: the map's resolution and radius, for drawing;
+// ListModels: the model's step, wheel speeds and state names, for samples and drawing).
+// `entries(response)` is the listing's repeated field and `noun` its entries' name ("map").
+// False with *status the call's error, or NOT_FOUND when no entry has that name.
+template <typename Request, typename Response, typename Entries, typename Info>
+bool FindInfo(v1::Planner::Stub* stub, const CommonFlags& common,
+              StubMethod<Request, Response> method, Entries entries, const char* noun,
+              const std::string& name, Info* info, grpc::Status* status) {
+  Response response;
+  *status = Call(stub, method, common, kDefaultDeadlineMs, Request(), &response);
   if (!status->ok()) return false;
-  for (const v1::MapInfo& m : maps.maps()) {
-    if (m.name() == name) {
-      *info = m;
+  for (const Info& entry : entries(response)) {
+    if (entry.name() == name) {
+      *info = entry;
       return true;
     }
   }
-  *status = grpc::Status(grpc::StatusCode::NOT_FOUND, "map \"" + name + "\" is not loaded");
+  *status = grpc::Status(grpc::StatusCode::NOT_FOUND,
+                         std::string(noun) + " \"" + name + "\" is not loaded");
   return false;
 }
 
-// The model's info from ListModels (step, wheel speeds, state names) for samples and drawing.
-bool FindModelInfo(v1::Planner::Stub* stub, const CommonFlags& common, const std::string& name,
-                   v1::ModelInfo* info, grpc::Status* status) {
-  v1::ListModelsResponse models;
-  *status = Call(stub, &v1::Planner::Stub::ListModels, common, kDefaultDeadlineMs,
-                 v1::ListModelsRequest(), &models);
-  if (!status->ok()) return false;
-  for (const v1::ModelInfo& m : models.models()) {
-    if (m.name() == name) {
-      *info = m;
-      return true;
-    }
-  }
-  *status = grpc::Status(grpc::StatusCode::NOT_FOUND, "model \"" + name + "\" is not loaded");
-  return false;
-}
+// The listings' entries, for FindInfo.
+const auto& MapEntries(const v1::ListMapsResponse& response) { return response.maps(); }
+const auto& ModelEntries(const v1::ListModelsResponse& response) { return response.models(); }
 
 // The model's state names with units, the samples' columns.
 std::vector<std::string> StateNames(const v1::ModelInfo& model) {
@@ -180,14 +175,16 @@ int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
     return 0;
   }
   grpc::Status status;
-  if (!FindModelInfo(stub, common, request->model(), &outputs->model, &status)) {
+  if (!FindInfo(stub, common, &v1::Planner::Stub::ListModels, ModelEntries, "model",
+                request->model(), &outputs->model, &status)) {
     return RpcFailed(status, common.channel);
   }
   if (!flags.png.empty() && request->sample_period_s() == 0.0) {
     request->set_sample_period_s(outputs->model.step_s());
   }
   if (flags.png.empty() && !flags.check) return 0;
-  if (!FindMapInfo(stub, common, request->map(), &outputs->map, &status)) {
+  if (!FindInfo(stub, common, &v1::Planner::Stub::ListMaps, MapEntries, "map", request->map(),
+                &outputs->map, &status)) {
     return RpcFailed(status, common.channel);
   }
   const std::string pass = "; pass --map-file FILE (the map its bundle was made from)";
@@ -268,6 +265,56 @@ int WriteOutputs(const CommonFlags& common, const PlanCommandFlags& flags,
   return 0;
 }
 
+// `lcplan maps` and `lcplan models`: one listing call, printed as one JSON line (--json: `json`)
+// or as `print_text` prints it. Returns an exit code.
+template <typename Request, typename Response, typename PrintText>
+int RunListing(const CommonFlags& common, StubMethod<Request, Response> method,
+               std::string (*json)(const Response&), PrintText print_text) {
+  std::string error;
+  auto stub = Stub(common, &error);
+  if (!stub) return Usage(error);
+  Response response;
+  const grpc::Status status =
+      Call(stub.get(), method, common, kDefaultDeadlineMs, Request(), &response);
+  if (!status.ok()) return RpcFailed(status, common.channel);
+  if (common.json) {
+    PrintLine(json(response));
+  } else {
+    print_text(response);
+  }
+  return 0;
+}
+
+// One line of `lcplan maps`.
+std::string MapLine(const v1::MapInfo& m) {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "%-16s %5ux%-5u cells  %.2f m/cell  %.1f x %.1f m  radius %.2f m  %llu free  "
+                "medial axis %u nodes / %u edges",
+                m.name().c_str(), m.width_cells(), m.height_cells(), m.resolution_m(), m.width_m(),
+                m.height_m(), m.radius_m(), static_cast<unsigned long long>(m.free_cells()),
+                m.medial_axis_nodes(), m.medial_axis_edges());
+  std::string text = line;
+  if (m.origin_x_m() != 0.0 || m.origin_y_m() != 0.0) {
+    std::snprintf(line, sizeof(line), "  origin (%g, %g) m", m.origin_x_m(), m.origin_y_m());
+    text += line;
+  }
+  return text;
+}
+
+// One line of `lcplan models`.
+std::string ModelLine(const v1::ModelInfo& m) {
+  char line[512];
+  std::snprintf(line, sizeof(line),
+                "%-14s %-12s track %.2f m  |v| <= %.2f m/s  control in [%g, %g]  step %.2f s  "
+                "t in [%.1f, %.1f] s  footprint r %.2f m  %u parameters  validation loss %.4g",
+                m.name().c_str(), m.system().c_str(), m.track_width_m(), m.wheel_speed_max_mps(),
+                m.control_min_size() ? m.control_min(0) : 0.0,
+                m.control_max_size() ? m.control_max(0) : 0.0, m.step_s(), m.t_min_s(), m.t_max_s(),
+                m.footprint_radius_m(), m.parameters(), m.validation_loss());
+  return line;
+}
+
 }  // namespace
 
 int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
@@ -306,60 +353,17 @@ int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
 }
 
 int RunMaps(const CommonFlags& common) {
-  std::string error;
-  auto stub = Stub(common, &error);
-  if (!stub) return Usage(error);
-  v1::ListMapsResponse response;
-  const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListMaps, common,
-                                   kDefaultDeadlineMs, v1::ListMapsRequest(), &response);
-  if (!status.ok()) return RpcFailed(status, common.channel);
-  if (common.json) {
-    PrintLine(MapsJson(response));
-    return 0;
-  }
-  for (const v1::MapInfo& m : response.maps()) {
-    char line[256];
-    std::snprintf(line, sizeof(line),
-                  "%-16s %5ux%-5u cells  %.2f m/cell  %.1f x %.1f m  radius %.2f m  %llu free  "
-                  "medial axis %u nodes / %u edges",
-                  m.name().c_str(), m.width_cells(), m.height_cells(), m.resolution_m(),
-                  m.width_m(), m.height_m(), m.radius_m(),
-                  static_cast<unsigned long long>(m.free_cells()), m.medial_axis_nodes(),
-                  m.medial_axis_edges());
-    std::string text = line;
-    if (m.origin_x_m() != 0.0 || m.origin_y_m() != 0.0) {
-      std::snprintf(line, sizeof(line), "  origin (%g, %g) m", m.origin_x_m(), m.origin_y_m());
-      text += line;
-    }
-    PrintLine(text);
-  }
-  return 0;
+  return RunListing(common, &v1::Planner::Stub::ListMaps, MapsJson,
+                    [](const v1::ListMapsResponse& response) {
+                      for (const v1::MapInfo& m : response.maps()) PrintLine(MapLine(m));
+                    });
 }
 
 int RunModels(const CommonFlags& common) {
-  std::string error;
-  auto stub = Stub(common, &error);
-  if (!stub) return Usage(error);
-  v1::ListModelsResponse response;
-  const grpc::Status status = Call(stub.get(), &v1::Planner::Stub::ListModels, common,
-                                   kDefaultDeadlineMs, v1::ListModelsRequest(), &response);
-  if (!status.ok()) return RpcFailed(status, common.channel);
-  if (common.json) {
-    PrintLine(ModelsJson(response));
-    return 0;
-  }
-  for (const v1::ModelInfo& m : response.models()) {
-    char line[512];
-    std::snprintf(line, sizeof(line),
-                  "%-14s %-12s track %.2f m  |v| <= %.2f m/s  control in [%g, %g]  step %.2f s  "
-                  "t in [%.1f, %.1f] s  footprint r %.2f m  %u parameters  validation loss %.4g",
-                  m.name().c_str(), m.system().c_str(), m.track_width_m(), m.wheel_speed_max_mps(),
-                  m.control_min_size() ? m.control_min(0) : 0.0,
-                  m.control_max_size() ? m.control_max(0) : 0.0, m.step_s(), m.t_min_s(),
-                  m.t_max_s(), m.footprint_radius_m(), m.parameters(), m.validation_loss());
-    PrintLine(line);
-  }
-  return 0;
+  return RunListing(common, &v1::Planner::Stub::ListModels, ModelsJson,
+                    [](const v1::ListModelsResponse& response) {
+                      for (const v1::ModelInfo& m : response.models()) PrintLine(ModelLine(m));
+                    });
 }
 
 int RunPlan(const CommonFlags& common, const PlanCommandFlags& flags) {

@@ -20,6 +20,7 @@ namespace lcplan::client {
 using jsonl::Json;
 // `value` as one compact line (no trailing newline).
 using jsonl::JsonLine;
+using jsonl::PrintJsonLine;
 
 // A proto message through protobuf's JSON printer, as one compact line: the proto field names
 // (snake_case, as in planner.proto), every field present (defaults included, repeated fields as

@@ -550,38 +550,36 @@ grpc::ServerUnaryReactor* PlannerService::Predict(grpc::CallbackServerContext* c
   return reactor;
 }
 
-grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* ctx,
-                                                   const v1::ListMapsRequest*,
-                                                   v1::ListMapsResponse* response) {
+grpc::ServerUnaryReactor* PlannerService::ListCatalog(grpc::CallbackServerContext* ctx,
+                                                      Method method, const char* noun,
+                                                      absl::FunctionRef<int(const Catalog&)> list) {
   const Clock::time_point received = Clock::now();
-  metrics_->RpcStarted(Method::kListMaps);
+  metrics_->RpcStarted(method);
   const std::shared_ptr<const Catalog> catalog = catalog_.load();
-  grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
-  if (catalog != nullptr) {
-    for (const auto& [name, entry] : catalog->maps()) *response->add_maps() = entry.info;
-  }
-  Finished(Method::kListMaps, status, received,
-           [&] { return absl::StrFormat("maps=%d", response->maps_size()); });
+  const grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
+  const int listed = catalog == nullptr ? 0 : list(*catalog);
+  Finished(method, status, received, [&] { return absl::StrFormat("%s=%d", noun, listed); });
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   reactor->Finish(status);
   return reactor;
 }
 
+grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* ctx,
+                                                   const v1::ListMapsRequest*,
+                                                   v1::ListMapsResponse* response) {
+  return ListCatalog(ctx, Method::kListMaps, "maps", [response](const Catalog& catalog) {
+    for (const auto& [name, entry] : catalog.maps()) *response->add_maps() = entry.info;
+    return response->maps_size();
+  });
+}
+
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* ctx,
                                                      const v1::ListModelsRequest*,
                                                      v1::ListModelsResponse* response) {
-  const Clock::time_point received = Clock::now();
-  metrics_->RpcStarted(Method::kListModels);
-  const std::shared_ptr<const Catalog> catalog = catalog_.load();
-  grpc::Status status = catalog == nullptr ? Unavailable() : grpc::Status::OK;
-  if (catalog != nullptr) {
-    for (const auto& [name, entry] : catalog->models()) *response->add_models() = entry.info;
-  }
-  Finished(Method::kListModels, status, received,
-           [&] { return absl::StrFormat("models=%d", response->models_size()); });
-  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
-  reactor->Finish(status);
-  return reactor;
+  return ListCatalog(ctx, Method::kListModels, "models", [response](const Catalog& catalog) {
+    for (const auto& [name, entry] : catalog.models()) *response->add_models() = entry.info;
+    return response->models_size();
+  });
 }
 
 }  // namespace lcplan::server

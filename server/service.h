@@ -117,6 +117,12 @@ class PlannerService final : public v1::Planner::CallbackService {
   // job's budget to what the deadline of `ctx` leaves now, and sets its planned end from now.
   void RefreshBudget(const grpc::CallbackServerContext& ctx, PlanJob* job) const;
   grpc::Status DoPredict(const v1::PredictRequest& request, v1::PredictResponse* response);
+  // ListMaps and ListModels: `list` copies the catalog's entries into the response and returns how
+  // many it copied; UNAVAILABLE (nothing listed) before the first catalog is published. `noun`
+  // names the entries in the request log ("maps=3").
+  grpc::ServerUnaryReactor* ListCatalog(grpc::CallbackServerContext* ctx, Method method,
+                                        const char* noun,
+                                        absl::FunctionRef<int(const Catalog&)> list);
   std::string NewRequestId();
   std::uint64_t NewSeed();
 

@@ -141,7 +141,7 @@ int RunDrive(const CommonFlags& common, const DriveFlags& flags) {
     return 2;
   }
   if (common.json) {
-    std::cout << JsonLine(j) << "\n";
+    PrintJsonLine(j);
   } else {
     PrintText(j);
   }

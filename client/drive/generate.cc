@@ -232,10 +232,9 @@ int RunDriveScenarios(const CommonFlags& common, const GenerateFlags& flags) {
                         << ")\n"
                         << ScenarioYaml(sc);
     if (common.json) {
-      std::cout << JsonLine(Json{{"file", file},
-                                 {"reference_duration_s", sc.reference_duration_s},
-                                 {"people", sc.obstacles.size()}})
-                << "\n";
+      PrintJsonLine(Json{{"file", file},
+                         {"reference_duration_s", sc.reference_duration_s},
+                         {"people", sc.obstacles.size()}});
     } else {
       std::cout << file << "\n";
     }

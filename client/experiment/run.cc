@@ -398,7 +398,7 @@ int RunExperiment(const RunFlags& flags) {
                     {"inflight", inflight},
                     {"elapsed_s", elapsed_s},
                     {"error", FirstError(&shared)}};
-    std::cout << jsonl::JsonLine(jsonl::Json(summary)) << "\n";
+    jsonl::PrintJsonLine(jsonl::Json(summary));
   } else {
     std::cout << progress.done() << " runs made, " << all.size() - pending.size()
               << " already done, " << results.size() << "/" << all.size() << " in " << flags.out_dir
