@@ -21,6 +21,10 @@ namespace lcplan::train {
 using jsonl::Json;
 using jsonl::PrintJsonLine;
 
+// Prints "lcplan-train COMMAND: <status message>" on stderr and returns `exit_code`: the one
+// error report of every sub-command.
+int Fail(const char* command, const absl::Status& status, int exit_code = 1);
+
 // The exclusive --system / --robot pair of a sub-command that needs a robot.
 void AddRobotChoice(CLI::App* cmd, std::string* system, std::string* robot_file);
 // The robot of `robot_file` when given, else the shipped robot of `system`; the error names what

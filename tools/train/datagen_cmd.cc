@@ -30,9 +30,7 @@ void AddDatagenCommand(CLI::App& app, DatagenArgs& a) {
 int RunDatagen(DatagenArgs& a) {
   const absl::StatusOr<RobotDescription> description = ChooseRobot(a.system, a.robot_file);
   if (!description.ok()) {
-    std::fprintf(stderr, "lcplan-train datagen: %s\n",
-                 std::string(description.status().message()).c_str());
-    return 2;
+    return Fail("datagen", description.status(), 2);
   }
   const dynamics::Robot& robot = description->robot;
   a.system = std::string(dynamics::SystemName(robot.system()));
@@ -42,13 +40,11 @@ int RunDatagen(DatagenArgs& a) {
   absl::StatusOr<v1::ControlDataset> d = train::GenerateDataset(robot, a.options, &stats);
   bar.Finish();
   if (!d.ok()) {
-    std::fprintf(stderr, "lcplan-train datagen: %s\n", std::string(d.status().message()).c_str());
-    return 1;
+    return Fail("datagen", d.status());
   }
   *d->mutable_robot() = ToProto(*description);  // the dynamics plus footprint and name
   if (absl::Status s = artifact::WriteArtifact(a.output, *d); !s.ok()) {
-    std::fprintf(stderr, "lcplan-train datagen: %s\n", std::string(s.message()).c_str());
-    return 1;
+    return Fail("datagen", s);
   }
   const v1::VelocityHistogram& h = d->velocity_histogram();
   const dynamics::Epsilon eps = train::EffectiveEpsilon(robot, a.options);

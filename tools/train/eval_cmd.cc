@@ -178,22 +178,19 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
 int RunEval(EvalArgs& a) {
   absl::StatusOr<std::shared_ptr<const learn::Controller>> c = learn::Controller::Load(a.model);
   if (!c.ok()) {
-    std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(c.status().message()).c_str());
-    return 1;
+    return Fail("eval", c.status());
   }
   v1::ControlDataset data;
   const bool have_data = !a.data.empty();
   if (have_data) {
     if (absl::Status s = artifact::ReadArtifact(a.data, &data); !s.ok()) {
-      std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(s.message()).c_str());
-      return 1;
+      return Fail("eval", s);
     }
   }
   absl::StatusOr<train::EvalResult> r =
       train::EvaluateController(**c, have_data ? &data : nullptr, a.options);
   if (!r.ok()) {
-    std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(r.status().message()).c_str());
-    return 1;
+    return Fail("eval", r.status());
   }
   std::vector<std::string> pictures;
   if (!a.png_dir.empty()) {
@@ -222,8 +219,7 @@ int RunEval(EvalArgs& a) {
     }
     for (const absl::Status& s : status) {
       if (!s.ok()) {
-        std::fprintf(stderr, "lcplan-train eval: %s\n", std::string(s.message()).c_str());
-        return 1;
+        return Fail("eval", s);
       }
     }
   }

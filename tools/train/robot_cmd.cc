@@ -6,6 +6,11 @@
 
 namespace lcplan::train {
 
+int Fail(const char* command, const absl::Status& status, int exit_code) {
+  std::fprintf(stderr, "lcplan-train %s: %s\n", command, std::string(status.message()).c_str());
+  return exit_code;
+}
+
 void AddRobotChoice(CLI::App* cmd, std::string* system, std::string* robot_file) {
   CLI::Option* by_system = cmd->add_option(
       "--system", *system, "first_order | second_order: a shipped robot (robots/<system>.yaml)");
@@ -36,9 +41,7 @@ void AddRobotCommand(CLI::App& app, RobotArgs& a) {
 int RunRobot(RobotArgs& a) {
   absl::StatusOr<RobotDescription> chosen = ChooseRobot(a.system, a.robot_file);
   if (!chosen.ok()) {
-    std::fprintf(stderr, "lcplan-train robot: %s\n",
-                 std::string(chosen.status().message()).c_str());
-    return a.robot_file.empty() ? 2 : 1;  // a usage error, or a bad file
+    return Fail("robot", chosen.status(), a.robot_file.empty() ? 2 : 1);  // usage, or a bad file
   }
   const RobotDescription d = *std::move(chosen);
   const dynamics::Robot& r = d.robot;

@@ -104,20 +104,25 @@ void AddTrainCommand(CLI::App& app, TrainArgs& a) {
   cmd->add_flag("--json", a.json, "print one JSON line of results");
 }
 
+// The dataset of --data, with the robot of --robot when given (AdoptDatasetRobot).
+absl::Status LoadTrainingData(const TrainArgs& a, v1::ControlDataset* data) {
+  if (absl::Status s = artifact::ReadArtifact(a.data, data); !s.ok()) return s;
+  if (a.robot_file.empty()) return absl::OkStatus();
+  absl::StatusOr<RobotDescription> robot = LoadRobotFile(a.robot_file);
+  return robot.ok() ? AdoptDatasetRobot(*robot, a.data, data) : robot.status();
+}
+
+// The model, then its training curve as CSV and as a picture.
+absl::Status WriteTrainingOutputs(const TrainArgs& a, const train::TrainResult& r,
+                                  const std::string& csv, const std::string& png) {
+  if (absl::Status s = artifact::WriteArtifact(a.output, r.model); !s.ok()) return s;
+  if (absl::Status s = WriteCurveCsv(csv, r.curve); !s.ok()) return s;
+  return WriteCurvePng(png, r.curve, absl::StrFormat("training %s", a.output));
+}
+
 int RunTrain(TrainArgs& a, const std::string& command_line) {
   v1::ControlDataset data;
-  if (absl::Status s = artifact::ReadArtifact(a.data, &data); !s.ok()) {
-    std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
-    return 1;
-  }
-  if (!a.robot_file.empty()) {
-    absl::StatusOr<RobotDescription> robot = LoadRobotFile(a.robot_file);
-    absl::Status s = robot.ok() ? AdoptDatasetRobot(*robot, a.data, &data) : robot.status();
-    if (!s.ok()) {
-      std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
-      return 1;
-    }
-  }
+  if (absl::Status s = LoadTrainingData(a, &data); !s.ok()) return Fail("train", s);
   try {
     if (!a.hidden.empty()) a.options.hidden = ParseHidden(a.hidden);
   } catch (const std::exception&) {
@@ -145,24 +150,11 @@ int RunTrain(TrainArgs& a, const std::string& command_line) {
   };
   absl::StatusOr<train::TrainResult> r = train::TrainController(data, a.options);
   bar.Finish();
-  if (!r.ok()) {
-    std::fprintf(stderr, "lcplan-train train: %s\n", std::string(r.status().message()).c_str());
-    return 1;
-  }
-  if (absl::Status s = artifact::WriteArtifact(a.output, r->model); !s.ok()) {
-    std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
-    return 1;
-  }
+  if (!r.ok()) return Fail("train", r.status());
   const std::string csv = a.curve_csv.empty() ? a.output + ".curve.csv" : a.curve_csv;
   const std::string png = a.curve_png.empty() ? a.output + ".curve.png" : a.curve_png;
+  if (absl::Status s = WriteTrainingOutputs(a, *r, csv, png); !s.ok()) return Fail("train", s);
   const v1::TrainingInfo& t = r->model.training();
-  for (absl::Status s : {WriteCurveCsv(csv, r->curve),
-                         WriteCurvePng(png, r->curve, absl::StrFormat("training %s", a.output))}) {
-    if (!s.ok()) {
-      std::fprintf(stderr, "lcplan-train train: %s\n", std::string(s.message()).c_str());
-      return 1;
-    }
-  }
   int params = 0;
   for (const v1::DenseLayer& l : r->model.layers()) params += l.weights_size() + l.bias_size();
   if (a.json) {
