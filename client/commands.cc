@@ -11,6 +11,8 @@
 #include <optional>
 #include <thread>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/str_format.h"
 #include "client/channel.h"
 #include "client/draw.h"
@@ -207,11 +209,11 @@ int PrepareOutputs(v1::Planner::Stub* stub, const CommonFlags& common,
 // The request from the flags and the files they name, all checked before anything is sent.
 // Returns an exit code (0: go on).
 int BuildRequest(const PlanCommandFlags& flags, v1::PlanRequest* request) {
+  absl::StatusOr<v1::PlanRequest> built = BuildPlanRequest(flags.plan);
+  if (!built.ok()) return Usage(std::string(built.status().message()));
+  *request = *std::move(built);
   std::string error;
-  if (!BuildPlanRequest(flags.plan, request, &error) ||
-      !AddSceneFiles(flags.obstacles, flags.occupancy, request, &error)) {
-    return Usage(error);
-  }
+  if (!AddSceneFiles(flags.obstacles, flags.occupancy, request, &error)) return Usage(error);
   return 0;
 }
 
@@ -457,6 +459,23 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
   return CheckOutputs(common, flags, request, final_response, outputs);
 }
 
+namespace {
+
+// One query from --state and --waypoint text; kInvalidArgument naming the flag (ParseNumbers).
+absl::Status AddPredictQuery(const std::string& state, const std::string& waypoint,
+                             v1::PredictRequest* request) {
+  absl::StatusOr<std::vector<double>> s = ParseNumbers(state, "--state");
+  if (!s.ok()) return s.status();
+  absl::StatusOr<std::vector<double>> w = ParseNumbers(waypoint, "--waypoint");
+  if (!w.ok()) return w.status();
+  v1::PredictQuery* q = request->add_queries();
+  for (double v : *s) q->mutable_state()->add_values(v);
+  for (double v : *w) q->mutable_waypoint()->add_values(v);
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 // A prediction that ends further than this from its waypoint (or turned further off) is noted as
 // likely outside what one control of the robot reaches (the model's data): the shipped models'
 // median position errors are 0.04-0.05 m, their p90 0.11-0.12 m and 0.38-0.40 rad
@@ -474,14 +493,8 @@ int RunPredict(const CommonFlags& common, const PredictFlags& flags) {
   v1::PredictRequest request;
   request.set_model(flags.model);
   for (size_t i = 0; i < flags.states.size(); ++i) {
-    std::vector<double> s, w;
-    if (!ParseNumbers(flags.states[i], "--state", &s, &error) ||
-        !ParseNumbers(flags.waypoints[i], "--waypoint", &w, &error)) {
-      return Usage(error);
-    }
-    v1::PredictQuery* q = request.add_queries();
-    for (double v : s) q->mutable_state()->add_values(v);
-    for (double v : w) q->mutable_waypoint()->add_values(v);
+    absl::Status s = AddPredictQuery(flags.states[i], flags.waypoints[i], &request);
+    if (!s.ok()) return Usage(std::string(s.message()));
   }
   v1::PredictResponse response;
   const grpc::Status status =
@@ -532,22 +545,17 @@ int RunLoad(const CommonFlags& common, const LoadFlags& flags) {
     if (flags.predict.states.size() != 1 || flags.predict.waypoints.size() != 1) {
       return Usage("load --rpc predict needs --model, one --state and one --waypoint");
     }
-    std::vector<double> s, w;
-    if (!ParseNumbers(flags.predict.states[0], "--state", &s, &error) ||
-        !ParseNumbers(flags.predict.waypoints[0], "--waypoint", &w, &error)) {
-      return Usage(error);
-    }
+    absl::Status s =
+        AddPredictQuery(flags.predict.states[0], flags.predict.waypoints[0], &o.predict);
+    if (!s.ok()) return Usage(std::string(s.message()));
     o.predict.set_model(flags.predict.model);
-    for (int i = 0; i < std::max(1, flags.batch); ++i) {
-      v1::PredictQuery* q = o.predict.add_queries();
-      for (double v : s) q->mutable_state()->add_values(v);
-      for (double v : w) q->mutable_waypoint()->add_values(v);
-    }
+    const v1::PredictQuery query = o.predict.queries(0);
+    for (int i = 1; i < std::max(1, flags.batch); ++i) *o.predict.add_queries() = query;
   } else if (flags.rpc == "plan") {
     o.rpc = LoadRpc::kPlan;
-    v1::PlanRequest request;
-    if (!BuildPlanRequest(flags.plan, &request, &error)) return Usage(error);
-    o.plan_request = [request](uint64_t) { return request; };
+    absl::StatusOr<v1::PlanRequest> built = BuildPlanRequest(flags.plan);
+    if (!built.ok()) return Usage(std::string(built.status().message()));
+    o.plan_request = [request = *std::move(built)](uint64_t) { return request; };
   } else if (flags.rpc == "list_models") {
     o.rpc = LoadRpc::kListModels;
   } else {

@@ -15,6 +15,7 @@
 #include "client/channel.h"
 #include "client/load.h"
 #include "client/requests.h"
+#include "lcplan/map/map_dir.h"
 
 namespace lcplan::client {
 
@@ -37,7 +38,7 @@ struct PlanCommandFlags {
   // The map file to draw and check (.map, ROS .yaml, .png/.pgm); default: the first of
   // <map_dir>/<map>.map, .yaml, .yml, .png, .pgm that exists.
   std::string map_file;
-  std::string map_dir = "data/maps";
+  std::string map_dir = map::kDefaultMapDir;
   std::string obstacles;  // request obstacles and safety margin, YAML or JSON (client/scene.h)
   std::string occupancy;  // a map_server YAML + PGM/PNG occupancy patch (client/scene.h)
   bool check = false;     // check the answer with the independent checker (client/plan_check.h)

@@ -8,61 +8,72 @@
 
 namespace lcplan::client {
 
-bool ParseNumbers(const std::string& text, const std::string& what, std::vector<double>* out,
-                  std::string* error) {
-  out->clear();
+absl::StatusOr<std::vector<double>> ParseNumbers(const std::string& text, const std::string& what) {
+  std::vector<double> out;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
     if (item.empty() || end == item.c_str() || *end != '\0') {
-      *error = what + ": \"" + item + "\" is not a number (expected a comma-separated list)";
-      return false;
+      return absl::InvalidArgumentError(what + ": \"" + item +
+                                        "\" is not a number (expected a comma-separated list)");
     }
-    out->push_back(v);
+    out.push_back(v);
   }
-  if (out->empty()) {
-    *error = what + " is empty";
-    return false;
-  }
-  return true;
+  if (out.empty()) return absl::InvalidArgumentError(what + " is empty");
+  return out;
 }
 
-bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::string* error) {
-  request->Clear();
-  request->set_request_id(flags.request_id);
-  request->set_map(flags.map);
-  request->set_model(flags.model);
-  request->set_planner(flags.planner);
-  request->set_blossom(flags.blossom);
-  for (const std::string& p : flags.params) {
+namespace {
+
+// --param name=value into planner_params.
+absl::Status AddPlannerParams(const std::vector<std::string>& params, v1::PlanRequest* request) {
+  for (const std::string& p : params) {
     const size_t eq = p.find('=');
     if (eq == std::string::npos || eq == 0) {
-      *error = "--param \"" + p + "\" is not name=value";
-      return false;
+      return absl::InvalidArgumentError("--param \"" + p + "\" is not name=value");
     }
     (*request->mutable_planner_params())[p.substr(0, eq)] = p.substr(eq + 1);
   }
-  std::vector<double> start, goal;
-  if (!ParseNumbers(flags.start, "--start", &start, error)) return false;
-  if (!ParseNumbers(flags.goal, "--goal", &goal, error)) return false;
-  for (double v : start) request->mutable_start()->add_values(v);
-  if (goal.size() < 2 || goal.size() > 3) {
-    *error = "--goal takes x,y or x,y,theta";
-    return false;
+  return absl::OkStatus();
+}
+
+// --start and --goal (with --tolerance-m) into start and goal.
+absl::Status SetStartAndGoal(const PlanFlags& flags, v1::PlanRequest* request) {
+  absl::StatusOr<std::vector<double>> start = ParseNumbers(flags.start, "--start");
+  if (!start.ok()) return start.status();
+  absl::StatusOr<std::vector<double>> goal = ParseNumbers(flags.goal, "--goal");
+  if (!goal.ok()) return goal.status();
+  for (double v : *start) request->mutable_start()->add_values(v);
+  if (goal->size() < 2 || goal->size() > 3) {
+    return absl::InvalidArgumentError("--goal takes x,y or x,y,theta");
   }
   v1::Goal* g = request->mutable_goal();
-  g->set_x_m(goal[0]);
-  g->set_y_m(goal[1]);
-  if (goal.size() == 3) g->set_theta_rad(goal[2]);
+  g->set_x_m((*goal)[0]);
+  g->set_y_m((*goal)[1]);
+  if (goal->size() == 3) g->set_theta_rad((*goal)[2]);
   g->set_tolerance_m(flags.tolerance_m);
-  request->set_budget_ms(flags.budget_ms);
-  request->set_max_iterations(flags.max_iterations);
-  if (flags.seed) request->set_seed(*flags.seed);
-  request->set_stop_at_first_solution(flags.stop_at_first_solution);
-  request->set_sample_period_s(flags.sample_period_s);
-  return true;
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags) {
+  v1::PlanRequest request;
+  request.set_request_id(flags.request_id);
+  request.set_map(flags.map);
+  request.set_model(flags.model);
+  request.set_planner(flags.planner);
+  request.set_blossom(flags.blossom);
+  if (absl::Status s = AddPlannerParams(flags.params, &request); !s.ok()) return s;
+  if (absl::Status s = SetStartAndGoal(flags, &request); !s.ok()) return s;
+  request.set_budget_ms(flags.budget_ms);
+  request.set_max_iterations(flags.max_iterations);
+  if (flags.seed) request.set_seed(*flags.seed);
+  request.set_stop_at_first_solution(flags.stop_at_first_solution);
+  request.set_sample_period_s(flags.sample_period_s);
+  return request;
 }
 
 const char* StatusCodeName(grpc::StatusCode code) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "grpcpp/support/status.h"
 #include "lcplan/v1/planner.pb.h"
 
@@ -31,13 +32,13 @@ struct PlanFlags {
   double sample_period_s = 0.0;  // 0: no samples in the answer
 };
 
-// "1,2.5,-0.3" -> {1, 2.5, -0.3}. Accepts "nan" / "inf" (the server rejects them). False with
-// *error naming `what` on anything else.
-bool ParseNumbers(const std::string& text, const std::string& what, std::vector<double>* out,
-                  std::string* error);
+// "1,2.5,-0.3" -> {1, 2.5, -0.3}. Accepts "nan" / "inf" (the server rejects them).
+// kInvalidArgument naming `what` on anything else (an empty item, a non-number, empty text).
+absl::StatusOr<std::vector<double>> ParseNumbers(const std::string& text, const std::string& what);
 
-// False with *error on a malformed flag.
-bool BuildPlanRequest(const PlanFlags& flags, v1::PlanRequest* request, std::string* error);
+// The request the flags describe. kInvalidArgument naming the flag on a malformed one (--param
+// without name=value, --start or --goal not numbers, --goal not x,y or x,y,theta).
+absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags);
 
 // "INVALID_ARGUMENT: start.x_m is NaN".
 std::string StatusLine(const grpc::Status& status);

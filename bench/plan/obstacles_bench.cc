@@ -32,6 +32,7 @@
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/jsonl/json_line.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/map/map_dir.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
 #include "lcplan/plan/scenarios.h"
@@ -46,7 +47,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Args {
   std::string part = "speed";
-  std::string maps_dir = "data/maps";
+  std::string maps_dir = map::kDefaultMapDir;
   std::string maps = "Berlin_1_512";
   std::string models_dir = "models";
   std::string robots = "second_order";

@@ -33,6 +33,7 @@
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/jsonl/json_line.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/map/map_dir.h"
 #include "lcplan/ompl_log/ompl_log.h"
 #include "lcplan/plan/plan.h"
 #include "lcplan/plan/problems.h"
@@ -45,7 +46,7 @@ using jsonl::Json;
 using Params = std::map<std::string, std::string>;  // name -> value as text
 
 struct Args {
-  std::string maps_dir = "data/maps";
+  std::string maps_dir = map::kDefaultMapDir;
   std::string maps = "Berlin_1_512";
   std::string model;
   std::string robot = "first_order";

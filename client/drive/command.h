@@ -9,6 +9,7 @@
 
 #include "client/commands.h"
 #include "client/drive/drive.h"
+#include "lcplan/map/map_dir.h"
 
 namespace lcplan::client::drive {
 
@@ -16,10 +17,11 @@ struct DriveFlags {
   std::string scenario;                  // the scenario file (scenario.h)
   std::string svg;                       // write the animation here ("" none)
   std::optional<double> svg_still_at_s;  // write a still frame at this time instead
-  std::string map_dir = "data/maps";     // where <map>.map is when the scenario has no map_file
-  std::string prediction;                // "" the scenario's
-  std::optional<double> switch_margin;   // the scenario's unless given
-  std::optional<double> noise;           // the scenario's actuation_noise unless given
+  // Where <map>.map is when the scenario has no map_file.
+  std::string map_dir = map::kDefaultMapDir;
+  std::string prediction;               // "" the scenario's
+  std::optional<double> switch_margin;  // the scenario's unless given
+  std::optional<double> noise;          // the scenario's actuation_noise unless given
   uint64_t noise_seed = 1;
   bool realtime = false;
 };
@@ -35,7 +37,7 @@ struct GenerateFlags {
   int count = 30;
   uint64_t seed = 1;
   std::string out_dir;
-  std::string map_dir = "data/maps";
+  std::string map_dir = map::kDefaultMapDir;
   int people_min = 4;
   int people_max = 10;
   double turn_share = 0.3;       // people who walk beside the route first, then turn to cross it

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <set>
 #include <sstream>
 #include <type_traits>
 
+#include "absl/status/status.h"
 #include "nlohmann/json.hpp"
 #include "yaml-cpp/yaml.h"
 
@@ -21,10 +23,6 @@ const std::set<std::string>& KnownKeys() {
                                              "inflight",  "problems",       "problems_file"};
   return keys;
 }
-
-struct Error {
-  std::string what;
-};
 
 // Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF), which the JSON
 // the config is echoed into requires.
@@ -60,182 +58,266 @@ bool ValidUtf8(const std::string& s) {
   return true;
 }
 
+// Every parse error is kInvalidArgument.
+absl::Status Invalid(const std::string& message) { return absl::InvalidArgumentError(message); }
+
+// `node` as T into *out: "<what> has the wrong type", or for a string "<what> is not valid UTF-8".
 template <typename T>
-T As(const YAML::Node& node, const std::string& what) {
-  T value;
+absl::Status Read(const YAML::Node& node, const std::string& what, T* out) {
   try {
-    value = node.as<T>();
+    *out = node.as<T>();
   } catch (const YAML::Exception&) {
-    throw Error{what + " has the wrong type"};
+    return Invalid(what + " has the wrong type");
   }
   if constexpr (std::is_same_v<T, std::string>) {
-    if (!ValidUtf8(value)) throw Error{what + " is not valid UTF-8"};
+    if (!ValidUtf8(*out)) return Invalid(what + " is not valid UTF-8");
   }
-  return value;
+  return absl::OkStatus();
 }
 
-std::vector<std::string> StringList(const YAML::Node& node, const std::string& what) {
-  if (!node.IsSequence() || node.size() == 0) throw Error{what + " must be a non-empty list"};
-  std::vector<std::string> out;
-  for (const YAML::Node& n : node) out.push_back(As<std::string>(n, what + " entry"));
-  return out;
+// Read() when the key is given; *out keeps its default otherwise.
+template <typename T>
+absl::Status ReadIfGiven(const YAML::Node& node, const std::string& what, T* out) {
+  return node ? Read(node, what, out) : absl::OkStatus();
 }
 
-PlannerSpec ParsePlanner(const YAML::Node& node) {
+// Every entry of `list` appended to *out.
+template <typename T>
+absl::Status ReadEach(const YAML::Node& list, const std::string& what, std::vector<T>* out) {
+  for (const YAML::Node& n : list) {
+    T value{};
+    if (absl::Status s = Read(n, what, &value); !s.ok()) return s;
+    out->push_back(std::move(value));
+  }
+  return absl::OkStatus();
+}
+
+// The first error of `steps`, in order (each step reads its own key, so all may run).
+absl::Status FirstNotOk(std::initializer_list<absl::Status> steps) {
+  for (const absl::Status& s : steps) {
+    if (!s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+// A non-empty list of strings, when given.
+absl::Status ReadStringList(const YAML::Node& node, const std::string& what,
+                            std::vector<std::string>* out) {
+  if (!node) return absl::OkStatus();
+  if (!node.IsSequence() || node.size() == 0) return Invalid(what + " must be a non-empty list");
+  return ReadEach(node, what + " entry", out);
+}
+
+// A planner entry's keys are name, blossom and params.
+absl::Status CheckPlannerKeys(const YAML::Node& node, const std::string& name) {
+  for (const auto& kv : node) {
+    std::string key;
+    if (absl::Status s = Read(kv.first, "a planners[] key", &key); !s.ok()) return s;
+    if (key != "name" && key != "blossom" && key != "params") {
+      return Invalid("planners[] entry " + name + ": unknown key \"" + key +
+                     "\" (an entry has name, blossom and params)");
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ReadPlannerParams(const YAML::Node& params, const std::string& name,
+                               std::map<std::string, std::string>* out) {
+  if (!params) return absl::OkStatus();
+  if (!params.IsMap()) return Invalid("planners[].params of " + name + " must be a mapping");
+  for (const auto& kv : params) {
+    std::string key;
+    absl::Status s = Read(kv.first, "planners[].params key", &key);
+    if (s.ok()) s = Read(kv.second, "planners[].params." + key, &(*out)[key]);
+    if (!s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+// blossom: one size or a list of them.
+absl::Status ReadBlossom(const YAML::Node& b, std::vector<uint32_t>* out) {
+  if (!b) return absl::OkStatus();
+  if (!b.IsScalar()) return ReadEach(b, "planners[].blossom", out);
+  out->emplace_back();
+  return Read(b, "planners[].blossom", &out->back());
+}
+
+absl::StatusOr<PlannerSpec> ParsePlanner(const YAML::Node& node) {
   PlannerSpec p;
+  absl::Status s;
   if (node.IsScalar()) {
-    p.name = As<std::string>(node, "planners entry");
+    s = Read(node, "planners entry", &p.name);
   } else if (node.IsMap() && node["name"]) {
-    p.name = As<std::string>(node["name"], "planners[].name");
-    for (const auto& kv : node) {
-      const std::string key = As<std::string>(kv.first, "a planners[] key");
-      if (key != "name" && key != "blossom" && key != "params") {
-        throw Error{"planners[] entry " + p.name + ": unknown key \"" + key +
-                    "\" (an entry has name, blossom and params)"};
-      }
-    }
-    if (const YAML::Node params = node["params"]) {
-      if (!params.IsMap()) throw Error{"planners[].params of " + p.name + " must be a mapping"};
-      for (const auto& kv : params) {
-        const std::string key = As<std::string>(kv.first, "planners[].params key");
-        p.params[key] = As<std::string>(kv.second, "planners[].params." + key);
-      }
-    }
-    if (const YAML::Node b = node["blossom"]) {
-      if (b.IsScalar()) {
-        p.blossom.push_back(As<uint32_t>(b, "planners[].blossom"));
-      } else {
-        for (const YAML::Node& n : b) p.blossom.push_back(As<uint32_t>(n, "planners[].blossom"));
-      }
-    }
+    s = Read(node["name"], "planners[].name", &p.name);
+    if (s.ok()) s = CheckPlannerKeys(node, p.name);
+    if (s.ok()) s = ReadPlannerParams(node["params"], p.name, &p.params);
+    if (s.ok()) s = ReadBlossom(node["blossom"], &p.blossom);
   } else {
-    throw Error{"planners entries are a name or {name, blossom, params}"};
+    s = Invalid("planners entries are a name or {name, blossom, params}");
   }
+  if (!s.ok()) return s;
   if (p.blossom.empty()) p.blossom.push_back(0);
   return p;
 }
 
-ProblemSpec ParseProblem(const YAML::Node& node, const std::string& what) {
+// The planners list, when given; an entry (name and blossom size) listed twice is refused.
+absl::Status ParsePlanners(const YAML::Node& node, std::vector<PlannerSpec>* planners) {
+  if (!node) return absl::OkStatus();
+  if (!node.IsSequence()) return Invalid("planners must be a list");
+  std::set<std::string> seen;
+  for (const YAML::Node& n : node) {
+    absl::StatusOr<PlannerSpec> p = ParsePlanner(n);
+    if (!p.ok()) return p.status();
+    for (uint32_t b : p->blossom) {
+      const std::string label = p->name + " blossom " + std::to_string(b);
+      if (!seen.insert(label).second) return Invalid("planners lists " + label + " twice");
+    }
+    planners->push_back(*std::move(p));
+  }
+  return absl::OkStatus();
+}
+
+// seeds: N (1..N, at most 100000) or a list.
+absl::Status ParseSeeds(const YAML::Node& node, std::vector<uint64_t>* seeds) {
+  if (!node) return absl::OkStatus();
+  if (!node.IsScalar()) return ReadEach(node, "seeds entry", seeds);
+  uint64_t n = 0;
+  if (absl::Status s = Read(node, "seeds", &n); !s.ok()) return s;
+  for (uint64_t i = 1; i <= n && i <= 100000; ++i) seeds->push_back(i);
+  return absl::OkStatus();
+}
+
+// bottleneck_clearance_m: a number, or inf / .inf.
+absl::Status ReadClearance(const YAML::Node& node, const std::string& what, double* out) {
+  std::string text;
+  if (absl::Status s = Read(node, what, &text); !s.ok()) return s;
+  if (text != "inf" && text != ".inf") return Read(node, what, out);
+  *out = std::numeric_limits<double>::infinity();
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ProblemSpec> ParseProblem(const YAML::Node& node, const std::string& what) {
   ProblemSpec p;
   const YAML::Node start = node["start"], goal = node["goal"];
   if (!start || !start.IsSequence() || (start.size() != 2 && start.size() != 3)) {
-    throw Error{what + ".start must be [x, y] or [x, y, theta]"};
+    return Invalid(what + ".start must be [x, y] or [x, y, theta]");
   }
-  if (!goal || !goal.IsSequence() || goal.size() != 2) throw Error{what + ".goal must be [x, y]"};
-  for (size_t i = 0; i < start.size(); ++i) p.start[i] = As<double>(start[i], what + ".start");
-  for (size_t i = 0; i < 2; ++i) p.goal[i] = As<double>(goal[i], what + ".goal");
-  if (node["tolerance_m"]) p.tolerance_m = As<double>(node["tolerance_m"], what + ".tolerance_m");
-  if (node["lower_bound_s"]) {
-    p.lower_bound_s = As<double>(node["lower_bound_s"], what + ".lower_bound_s");
+  if (!goal || !goal.IsSequence() || goal.size() != 2)
+    return Invalid(what + ".goal must be [x, y]");
+  absl::Status s;
+  for (size_t i = 0; s.ok() && i < start.size(); ++i)
+    s = Read(start[i], what + ".start", &p.start[i]);
+  for (size_t i = 0; s.ok() && i < 2; ++i) s = Read(goal[i], what + ".goal", &p.goal[i]);
+  if (s.ok()) s = ReadIfGiven(node["tolerance_m"], what + ".tolerance_m", &p.tolerance_m);
+  if (s.ok()) s = ReadIfGiven(node["lower_bound_s"], what + ".lower_bound_s", &p.lower_bound_s);
+  if (s.ok() && node["bottleneck_clearance_m"]) {
+    s = ReadClearance(node["bottleneck_clearance_m"], what, &p.bottleneck_clearance_m);
   }
-  if (node["bottleneck_clearance_m"]) {
-    const std::string text = As<std::string>(node["bottleneck_clearance_m"], what);
-    p.bottleneck_clearance_m = (text == "inf" || text == ".inf")
-                                   ? std::numeric_limits<double>::infinity()
-                                   : As<double>(node["bottleneck_clearance_m"], what);
-  }
+  if (!s.ok()) return s;
   return p;
 }
 
-void ParseProblems(const YAML::Node& node, ExperimentConfig* c) {
-  if (!node.IsMap()) throw Error{"problems must map each map name to a list"};
+absl::Status ParseProblems(const YAML::Node& node, ExperimentConfig* c) {
+  if (!node.IsMap()) return Invalid("problems must map each map name to a list");
   for (const auto& kv : node) {
-    const std::string map = As<std::string>(kv.first, "problems key");
+    std::string map;
+    if (absl::Status s = Read(kv.first, "problems key", &map); !s.ok()) return s;
     std::vector<ProblemSpec>& list = c->problems[map];
     int i = 0;
-    for (const YAML::Node& p : kv.second) {
-      list.push_back(ParseProblem(p, "problems." + map + "[" + std::to_string(i++) + "]"));
+    for (const YAML::Node& n : kv.second) {
+      absl::StatusOr<ProblemSpec> p =
+          ParseProblem(n, "problems." + map + "[" + std::to_string(i++) + "]");
+      if (!p.ok()) return p.status();
+      list.push_back(*p);
     }
   }
+  return absl::OkStatus();
 }
 
-void Validate(ExperimentConfig* c) {
-  if (c->maps.empty()) throw Error{"maps is missing"};
-  if (c->robots.empty()) throw Error{"robots is missing"};
-  if (c->planners.empty()) throw Error{"planners is missing"};
-  if (c->seeds.empty()) throw Error{"seeds is missing"};
-  if (!(c->budget_ms > 0)) throw Error{"budget_ms must be > 0"};
-  if (c->problems_per_map < 0) throw Error{"problems_per_map must be >= 0"};
-  if (c->inflight < 0) throw Error{"inflight must be >= 0"};
+// problems_file, relative to base_dir: a regular file with a problems: mapping.
+absl::Status ParseProblemsFile(const YAML::Node& node, const std::string& base_dir,
+                               ExperimentConfig* c) {
+  std::string name;
+  if (absl::Status s = Read(node, "problems_file", &name); !s.ok()) return s;
+  const std::filesystem::path file = std::filesystem::path(base_dir) / name;
+  const std::string what = "problems_file " + file.string();
+  // A device or pipe (/dev/zero, a FIFO) would be read without end.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return Invalid(what + " is not a regular file");
+  YAML::Node other;
+  try {
+    other = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    return Invalid(what + ": " + e.what());
+  }
+  if (!other.IsMap() || !other["problems"]) return Invalid(what + " has no problems: mapping");
+  return ParseProblems(other["problems"], c);
+}
+
+absl::Status CheckProblemsPerMap(ExperimentConfig* c) {
   for (const std::string& m : c->maps) {
     auto it = c->problems.find(m);
     if (it == c->problems.end() || it->second.empty()) {
-      throw Error{"no problems listed for map " + m};
+      return Invalid("no problems listed for map " + m);
     }
     if (c->problems_per_map > 0) {
       if (static_cast<int>(it->second.size()) < c->problems_per_map) {
-        throw Error{"map " + m + " lists " + std::to_string(it->second.size()) +
-                    " problems, fewer than problems_per_map"};
+        return Invalid("map " + m + " lists " + std::to_string(it->second.size()) +
+                       " problems, fewer than problems_per_map");
       }
       it->second.resize(c->problems_per_map);
     }
   }
+  return absl::OkStatus();
+}
+
+absl::Status Validate(ExperimentConfig* c) {
+  if (c->maps.empty()) return Invalid("maps is missing");
+  if (c->robots.empty()) return Invalid("robots is missing");
+  if (c->planners.empty()) return Invalid("planners is missing");
+  if (c->seeds.empty()) return Invalid("seeds is missing");
+  if (!(c->budget_ms > 0)) return Invalid("budget_ms must be > 0");
+  if (c->problems_per_map < 0) return Invalid("problems_per_map must be >= 0");
+  if (c->inflight < 0) return Invalid("inflight must be >= 0");
+  if (absl::Status s = CheckProblemsPerMap(c); !s.ok()) return s;
   // Problems of maps the experiment does not use play no part.
   for (auto it = c->problems.begin(); it != c->problems.end();) {
     bool used = false;
     for (const std::string& m : c->maps) used = used || m == it->first;
     it = used ? std::next(it) : c->problems.erase(it);
   }
+  return absl::OkStatus();
 }
 
-void ParseRoot(const YAML::Node& root, const std::string& base_dir, ExperimentConfig* c) {
-  if (!root.IsMap()) throw Error{"the config must be a mapping"};
+absl::Status CheckKeys(const YAML::Node& root) {
+  if (!root.IsMap()) return Invalid("the config must be a mapping");
   for (const auto& kv : root) {
-    const std::string key = As<std::string>(kv.first, "a key");
-    if (!KnownKeys().count(key)) throw Error{"unknown key \"" + key + "\""};
+    std::string key;
+    if (absl::Status s = Read(kv.first, "a key", &key); !s.ok()) return s;
+    if (!KnownKeys().count(key)) return Invalid("unknown key \"" + key + "\"");
   }
-  if (root["name"]) c->name = As<std::string>(root["name"], "name");
-  if (root["map_dir"]) c->map_dir = As<std::string>(root["map_dir"], "map_dir");
-  if (root["maps"]) c->maps = StringList(root["maps"], "maps");
-  if (root["robots"]) c->robots = StringList(root["robots"], "robots");
-  if (const YAML::Node p = root["planners"]) {
-    if (!p.IsSequence()) throw Error{"planners must be a list"};
-    std::set<std::string> seen;
-    for (const YAML::Node& n : p) {
-      c->planners.push_back(ParsePlanner(n));
-      for (uint32_t b : c->planners.back().blossom) {
-        const std::string label = c->planners.back().name + " blossom " + std::to_string(b);
-        if (!seen.insert(label).second) throw Error{"planners lists " + label + " twice"};
-      }
-    }
+  return absl::OkStatus();
+}
+
+absl::Status ParseRoot(const YAML::Node& root, const std::string& base_dir, ExperimentConfig* c) {
+  absl::Status s = CheckKeys(root);
+  if (s.ok()) {
+    s = FirstNotOk({ReadIfGiven(root["name"], "name", &c->name),
+                    ReadIfGiven(root["map_dir"], "map_dir", &c->map_dir),
+                    ReadStringList(root["maps"], "maps", &c->maps),
+                    ReadStringList(root["robots"], "robots", &c->robots)});
   }
-  if (const YAML::Node s = root["seeds"]) {
-    if (s.IsScalar()) {
-      const uint64_t n = As<uint64_t>(s, "seeds");
-      for (uint64_t i = 1; i <= n && i <= 100000; ++i) c->seeds.push_back(i);
-    } else {
-      for (const YAML::Node& n : s) c->seeds.push_back(As<uint64_t>(n, "seeds entry"));
-    }
+  if (s.ok()) s = ParsePlanners(root["planners"], &c->planners);
+  if (s.ok()) s = ParseSeeds(root["seeds"], &c->seeds);
+  if (s.ok()) {
+    s = FirstNotOk({ReadIfGiven(root["budget_ms"], "budget_ms", &c->budget_ms),
+                    ReadIfGiven(root["max_iterations"], "max_iterations", &c->max_iterations),
+                    ReadIfGiven(root["problems_per_map"], "problems_per_map", &c->problems_per_map),
+                    ReadIfGiven(root["inflight"], "inflight", &c->inflight)});
   }
-  if (root["budget_ms"]) c->budget_ms = As<double>(root["budget_ms"], "budget_ms");
-  if (root["max_iterations"]) {
-    c->max_iterations = As<uint64_t>(root["max_iterations"], "max_iterations");
-  }
-  if (root["problems_per_map"]) {
-    c->problems_per_map = As<int>(root["problems_per_map"], "problems_per_map");
-  }
-  if (root["inflight"]) c->inflight = As<int>(root["inflight"], "inflight");
-  if (root["problems"]) ParseProblems(root["problems"], c);
-  if (root["problems_file"]) {
-    const std::filesystem::path file =
-        std::filesystem::path(base_dir) / As<std::string>(root["problems_file"], "problems_file");
-    // A device or pipe (/dev/zero, a FIFO) would be read without end.
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) {
-      throw Error{"problems_file " + file.string() + " is not a regular file"};
-    }
-    YAML::Node other;
-    try {
-      other = YAML::LoadFile(file.string());
-    } catch (const YAML::Exception& e) {
-      throw Error{"problems_file " + file.string() + ": " + e.what()};
-    }
-    if (!other.IsMap() || !other["problems"]) {
-      throw Error{"problems_file " + file.string() + " has no problems: mapping"};
-    }
-    ParseProblems(other["problems"], c);
-  }
-  Validate(c);
+  if (s.ok() && root["problems"]) s = ParseProblems(root["problems"], c);
+  if (s.ok() && root["problems_file"]) s = ParseProblemsFile(root["problems_file"], base_dir, c);
+  return s.ok() ? Validate(c) : s;
 }
 
 }  // namespace
@@ -246,35 +328,30 @@ std::string RunSpec::key() const {
   return out.str();
 }
 
-bool ParseConfig(const std::string& text, const std::string& base_dir, ExperimentConfig* config,
-                 std::string* error) {
-  *config = ExperimentConfig{};
+absl::StatusOr<ExperimentConfig> ParseConfig(const std::string& text, const std::string& base_dir) {
+  ExperimentConfig config;
+  absl::Status s;
   try {
-    ParseRoot(YAML::Load(text), base_dir, config);
-  } catch (const Error& e) {
-    *error = e.what;
-    return false;
-  } catch (const YAML::Exception& e) {
-    *error = e.what();
-    return false;
+    s = ParseRoot(YAML::Load(text), base_dir, &config);
+  } catch (const YAML::Exception& e) {  // yaml-cpp's own: syntax errors, a subscript of a scalar
+    s = Invalid(e.what());
   }
-  return true;
+  if (!s.ok()) return s;
+  return config;
 }
 
-bool LoadConfig(const std::string& path, ExperimentConfig* config, std::string* error) {
+absl::StatusOr<ExperimentConfig> LoadConfig(const std::string& path) {
   std::ifstream in(path);
-  if (!in) {
-    *error = "cannot read " + path;
-    return false;
-  }
+  if (!in) return absl::NotFoundError("cannot read " + path);
   std::stringstream text;
   text << in.rdbuf();
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  if (!ParseConfig(text.str(), dir.empty() ? "." : dir, config, error)) {
-    *error = path + ": " + *error;
-    return false;
+  absl::StatusOr<ExperimentConfig> config = ParseConfig(text.str(), dir.empty() ? "." : dir);
+  if (!config.ok()) {
+    return absl::Status(config.status().code(),
+                        path + ": " + std::string(config.status().message()));
   }
-  return true;
+  return config;
 }
 
 std::string CanonicalJson(const ExperimentConfig& c) {

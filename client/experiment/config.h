@@ -17,6 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "lcplan/map/map_dir.h"
+
 namespace lcplan::client::experiment {
 
 struct ProblemSpec {
@@ -38,7 +41,7 @@ struct PlannerSpec {
 
 struct ExperimentConfig {
   std::string name = "experiment";
-  std::string map_dir = "data/maps";  // NAME.map files for the client-side trajectory check
+  std::string map_dir = map::kDefaultMapDir;  // NAME.map files for the client-side trajectory check
   std::vector<std::string> maps;
   std::vector<std::string> robots;  // controller model names (lcplan models)
   std::vector<PlannerSpec> planners;
@@ -60,13 +63,14 @@ struct RunSpec {
   std::string key() const;
 };
 
-// Parses the file; false with *error naming the file and the key that is wrong. A planner entry
-// is a name or {name, blossom, params}; any other key in it is refused, and so are two entries
-// with the same name and blossom size (their runs would share keys).
-bool LoadConfig(const std::string& path, ExperimentConfig* config, std::string* error);
-// Same, from text; `base_dir` resolves problems_file.
-bool ParseConfig(const std::string& text, const std::string& base_dir, ExperimentConfig* config,
-                 std::string* error);
+// Parses the file. kNotFound "cannot read PATH" when it cannot be opened; otherwise ParseConfig's
+// error (same code) with its message after "PATH: ".
+absl::StatusOr<ExperimentConfig> LoadConfig(const std::string& path);
+// Same, from text; `base_dir` resolves problems_file. kInvalidArgument naming the key that is
+// wrong (or yaml-cpp's message for text that is not YAML). A planner entry is a name or {name,
+// blossom, params}; any other key in it is refused, and so are two entries with the same name and
+// blossom size (their runs would share keys).
+absl::StatusOr<ExperimentConfig> ParseConfig(const std::string& text, const std::string& base_dir);
 
 // The config as canonical JSON (every key, problems expanded): two configs that make the same
 // runs give the same text. Stored in the output directory to refuse resuming with another.

@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <string>
 
+#include "lcplan/map/map_dir.h"
+
 namespace lcplan::client::experiment {
 
 struct ReportFlags {
   std::string in_dir;
   std::string out_dir;  // "": in_dir
-  std::string map_dir = "data/maps";
+  std::string map_dir = map::kDefaultMapDir;
   std::string python = "/usr/bin/python3";
   std::string plot_script;  // "": FindPlotScript's search
   bool figures = true;

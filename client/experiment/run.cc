@@ -330,12 +330,13 @@ int CountServers(const std::string& servers) {
 }  // namespace
 
 int RunExperiment(const RunFlags& flags) {
-  ExperimentConfig config;
-  std::string error;
-  if (!LoadConfig(flags.config, &config, &error)) {
-    std::cerr << "error: " << error << "\n";
+  absl::StatusOr<ExperimentConfig> loaded = LoadConfig(flags.config);
+  if (!loaded.ok()) {
+    std::cerr << "error: " << loaded.status().message() << "\n";
     return 2;
   }
+  const ExperimentConfig config = *std::move(loaded);
+  std::string error;
   if (!PrepareOutputDir(flags.out_dir, CanonicalJson(config), &error)) {
     std::cerr << "error: " << error << "\n";
     return 2;

@@ -286,15 +286,16 @@ TEST(RequestsTest, DurationsAreRoundedToWhatMatters) {
 }
 
 TEST(RequestsTest, ParseNumbers) {
-  std::vector<double> v;
-  std::string error;
-  ASSERT_TRUE(ParseNumbers("1,2.5,-0.25", "--start", &v, &error));
-  EXPECT_EQ(v, (std::vector<double>{1, 2.5, -0.25}));
-  ASSERT_TRUE(ParseNumbers("nan,1", "--start", &v, &error));
-  EXPECT_TRUE(std::isnan(v[0]));
-  EXPECT_FALSE(ParseNumbers("1,,2", "--start", &v, &error));
-  EXPECT_FALSE(ParseNumbers("1,x", "--goal", &v, &error));
-  EXPECT_NE(error.find("--goal"), std::string::npos);
+  absl::StatusOr<std::vector<double>> v = ParseNumbers("1,2.5,-0.25", "--start");
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(*v, (std::vector<double>{1, 2.5, -0.25}));
+  v = ParseNumbers("nan,1", "--start");
+  ASSERT_TRUE(v.ok());
+  EXPECT_TRUE(std::isnan((*v)[0]));
+  EXPECT_FALSE(ParseNumbers("1,,2", "--start").ok());
+  v = ParseNumbers("1,x", "--goal");
+  EXPECT_FALSE(v.ok());
+  EXPECT_NE(std::string(v.status().message()).find("--goal"), std::string::npos);
 }
 
 TEST(RequestsTest, BuildPlanRequest) {
@@ -306,9 +307,9 @@ TEST(RequestsTest, BuildPlanRequest) {
   f.budget_ms = 250;
   f.seed = 9;
   f.params = {"add_random_control=true"};
-  v1::PlanRequest r;
-  std::string error;
-  ASSERT_TRUE(BuildPlanRequest(f, &r, &error)) << error;
+  absl::StatusOr<v1::PlanRequest> built = BuildPlanRequest(f);
+  ASSERT_TRUE(built.ok()) << built.status().message();
+  const v1::PlanRequest& r = *built;
   EXPECT_EQ(r.start().values_size(), 5);
   EXPECT_EQ(r.goal().x_m(), 10);
   EXPECT_TRUE(r.goal().has_theta_rad());
@@ -317,10 +318,10 @@ TEST(RequestsTest, BuildPlanRequest) {
   EXPECT_TRUE(r.has_seed());
   EXPECT_EQ(r.planner_params().at("add_random_control"), "true");
   f.params = {"broken"};
-  EXPECT_FALSE(BuildPlanRequest(f, &r, &error));
+  EXPECT_FALSE(BuildPlanRequest(f).ok());
   f.params = {};
   f.goal = "1";
-  EXPECT_FALSE(BuildPlanRequest(f, &r, &error));
+  EXPECT_FALSE(BuildPlanRequest(f).ok());
 }
 
 TEST(RequestsTest, StatusLineStartsWithTheCodeName) {

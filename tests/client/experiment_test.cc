@@ -26,27 +26,31 @@ std::string TempDir(const std::string& name) {
   return dir.string();
 }
 
+// ParseConfig's message for `text`, which it must refuse (`note` goes with that failure).
+std::string Refusal(const std::string& text, const std::string& note = "") {
+  const absl::Status s = ParseConfig(text, ".").status();
+  EXPECT_FALSE(s.ok()) << note;
+  return std::string(s.message());
+}
+
 TEST(Config, ShippedQuickConfigExpands) {
-  ExperimentConfig c;
-  std::string error;
-  ASSERT_TRUE(
-      LoadConfig(std::string(LCPLAN_SOURCE_DIR) + "/bench/experiments/quick.yaml", &c, &error))
-      << error;
-  EXPECT_EQ(c.maps.size(), 3u);
-  EXPECT_EQ(c.robots.size(), 2u);
-  EXPECT_EQ(c.seeds, (std::vector<uint64_t>{1, 2}));
-  for (const auto& m : c.maps) EXPECT_EQ(c.problems.at(m).size(), 3u) << m;
+  absl::StatusOr<ExperimentConfig> c =
+      LoadConfig(std::string(LCPLAN_SOURCE_DIR) + "/bench/experiments/quick.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_EQ(c->maps.size(), 3u);
+  EXPECT_EQ(c->robots.size(), 2u);
+  EXPECT_EQ(c->seeds, (std::vector<uint64_t>{1, 2}));
+  for (const auto& m : c->maps) EXPECT_EQ(c->problems.at(m).size(), 3u) << m;
   // 2 robots x 3 maps x 3 problems x 2 seeds x (3 x 3 DIRT + 3 others) = 432.
-  const std::vector<RunSpec> runs = ExpandRuns(c);
+  const std::vector<RunSpec> runs = ExpandRuns(*c);
   EXPECT_EQ(runs.size(), 432u);
   std::set<std::string> keys;
   for (const RunSpec& r : runs) keys.insert(r.key());
   EXPECT_EQ(keys.size(), runs.size());
-  ExperimentConfig paper;
-  ASSERT_TRUE(
-      LoadConfig(std::string(LCPLAN_SOURCE_DIR) + "/bench/experiments/paper.yaml", &paper, &error))
-      << error;
-  EXPECT_EQ(ExpandRuns(paper).size(), 21600u);
+  absl::StatusOr<ExperimentConfig> paper =
+      LoadConfig(std::string(LCPLAN_SOURCE_DIR) + "/bench/experiments/paper.yaml");
+  ASSERT_TRUE(paper.ok()) << paper.status().message();
+  EXPECT_EQ(ExpandRuns(*paper).size(), 21600u);
 }
 
 const char* const kTiny = R"(
@@ -61,22 +65,19 @@ problems:
 )";
 
 TEST(Config, ParsesAndNamesWhatIsWrong) {
-  ExperimentConfig c;
-  std::string error;
-  ASSERT_TRUE(ParseConfig(kTiny, ".", &c, &error)) << error;
-  EXPECT_EQ(ExpandRuns(c).size(), 6u);
-  EXPECT_TRUE(std::isinf(c.problems.at("M")[0].bottleneck_clearance_m));
-  EXPECT_FALSE(ParseConfig(std::string(kTiny) + "budget: 3\n", ".", &c, &error));
+  absl::StatusOr<ExperimentConfig> c = ParseConfig(kTiny, ".");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_EQ(ExpandRuns(*c).size(), 6u);
+  EXPECT_TRUE(std::isinf(c->problems.at("M")[0].bottleneck_clearance_m));
+  std::string error = Refusal(std::string(kTiny) + "budget: 3\n");
   EXPECT_NE(error.find("unknown key \"budget\""), std::string::npos) << error;
-  EXPECT_FALSE(
-      ParseConfig("maps: [M, N]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: "
-                  "[{start: [1, 2], goal: [3, 4]}]}\n",
-                  ".", &c, &error));
+  error = Refusal(
+      "maps: [M, N]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: "
+      "[{start: [1, 2], goal: [3, 4]}]}\n");
   EXPECT_NE(error.find("no problems listed for map N"), std::string::npos) << error;
-  EXPECT_FALSE(
-      ParseConfig("maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: "
-                  "[{start: [1], goal: [3, 4]}]}\n",
-                  ".", &c, &error));
+  error = Refusal(
+      "maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: "
+      "[{start: [1], goal: [3, 4]}]}\n");
   EXPECT_NE(error.find("problems.M[0].start"), std::string::npos) << error;
 }
 
@@ -86,51 +87,45 @@ TEST(Config, ParsesAndNamesWhatIsWrong) {
 TEST(Config, PlannerEntriesTakeParamsAndRefuseOtherKeys) {
   const std::string rest =
       "maps: [M]\nrobots: [a]\nseeds: 1\nproblems: {M: [{start: [1, 2, 0], goal: [3, 4]}]}\n";
-  ExperimentConfig c;
-  std::string error;
-  ASSERT_TRUE(
-      ParseConfig("planners: [{name: dirt_ma, blossom: 8, params: {use_pruning: 0, "
-                  "medial_weight: 0.25}}, sst]\n" +
-                      rest,
-                  ".", &c, &error))
-      << error;
+  absl::StatusOr<ExperimentConfig> c = ParseConfig(
+      "planners: [{name: dirt_ma, blossom: 8, params: {use_pruning: 0, "
+      "medial_weight: 0.25}}, sst]\n" +
+          rest,
+      ".");
+  ASSERT_TRUE(c.ok()) << c.status().message();
   const std::map<std::string, std::string> want = {{"medial_weight", "0.25"}, {"use_pruning", "0"}};
-  EXPECT_EQ(c.planners[0].params, want);
-  EXPECT_TRUE(c.planners[1].params.empty());
-  const std::vector<RunSpec> runs = ExpandRuns(c);
+  EXPECT_EQ(c->planners[0].params, want);
+  EXPECT_TRUE(c->planners[1].params.empty());
+  const std::vector<RunSpec> runs = ExpandRuns(*c);
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0].params, want);
   EXPECT_TRUE(runs[1].params.empty());
-  EXPECT_NE(CanonicalJson(c).find(R"("params":{"medial_weight":"0.25","use_pruning":"0"})"),
+  EXPECT_NE(CanonicalJson(*c).find(R"("params":{"medial_weight":"0.25","use_pruning":"0"})"),
             std::string::npos)
-      << CanonicalJson(c);
+      << CanonicalJson(*c);
 
-  EXPECT_FALSE(
-      ParseConfig("planners: [{name: dirt_ma, use_prunning: 0}]\n" + rest, ".", &c, &error));
+  std::string error = Refusal("planners: [{name: dirt_ma, use_prunning: 0}]\n" + rest);
   EXPECT_NE(error.find("planners[] entry dirt_ma: unknown key \"use_prunning\""), std::string::npos)
       << error;
-  EXPECT_FALSE(ParseConfig("planners: [{name: dirt_ma, params: [1]}]\n" + rest, ".", &c, &error));
+  error = Refusal("planners: [{name: dirt_ma, params: [1]}]\n" + rest);
   EXPECT_NE(error.find("planners[].params of dirt_ma must be a mapping"), std::string::npos)
       << error;
-  EXPECT_FALSE(
-      ParseConfig("planners: [{name: dirt_ma, blossom: [1, 8]}, {name: dirt_ma, "
-                  "blossom: 8, params: {use_pruning: 0}}]\n" +
-                      rest,
-                  ".", &c, &error));
+  error = Refusal(
+      "planners: [{name: dirt_ma, blossom: [1, 8]}, {name: dirt_ma, "
+      "blossom: 8, params: {use_pruning: 0}}]\n" +
+      rest);
   EXPECT_NE(error.find("planners lists dirt_ma blossom 8 twice"), std::string::npos) << error;
   // A config without parameters keeps its canonical text.
-  ASSERT_TRUE(ParseConfig(kTiny, ".", &c, &error));
-  EXPECT_EQ(CanonicalJson(c).find("params"), std::string::npos);
+  c = ParseConfig(kTiny, ".");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(CanonicalJson(*c).find("params"), std::string::npos);
 }
 
 // problems_file must name a regular file: a device or a pipe would be read without end.
 TEST(Config, ProblemsFileThatIsNotARegularFileIsRefused) {
-  ExperimentConfig c;
-  std::string error;
   for (const char* file : {"/dev/zero", "/tmp"}) {
-    EXPECT_FALSE(ParseConfig(
-        std::string("maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems_file: ") + file,
-        ".", &c, &error));
+    const std::string error = Refusal(
+        std::string("maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems_file: ") + file);
     EXPECT_NE(error.find(std::string("problems_file ") + file + " is not a regular file"),
               std::string::npos)
         << error;
@@ -141,39 +136,36 @@ TEST(Config, ProblemsFileThatIsNotARegularFileIsRefused) {
 // config is echoed into then threw out of CanonicalJson (the program aborted). It is refused,
 // named, in any string of the config; well-formed multi-byte names are fine.
 TEST(Config, StringsThatAreNotUtf8AreRefused) {
-  ExperimentConfig c;
-  std::string error;
   const std::string rest =
       "maps: [M]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: [{start: [1, 2, 0], "
       "goal: [3, 4]}]}\n";
   for (const std::string bad :
        {"inl\xa2ine", "cut\xe2\x82", "over\xc0\xaflong", "sur\xed\xa0\x80"}) {
-    EXPECT_FALSE(ParseConfig("name: \"" + bad + "\"\n" + rest, ".", &c, &error)) << bad;
+    const std::string error = Refusal("name: \"" + bad + "\"\n" + rest, bad);
     EXPECT_NE(error.find("name is not valid UTF-8"), std::string::npos) << error;
   }
-  EXPECT_FALSE(
-      ParseConfig("maps: [\"M\xff\"]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: []}\n",
-                  ".", &c, &error));
+  const std::string error =
+      Refusal("maps: [\"M\xff\"]\nrobots: [a]\nplanners: [sst]\nseeds: 1\nproblems: {M: []}\n");
   EXPECT_NE(error.find("maps entry is not valid UTF-8"), std::string::npos) << error;
-  ASSERT_TRUE(
-      ParseConfig("name: \"Stra\xc3\x9f"
-                  "e \xe2\x86\x92 \xf0\x9f\x9a\x97\"\n" +
-                      rest,
-                  ".", &c, &error))
-      << error;
-  EXPECT_NE(CanonicalJson(c).find("Stra\xc3\x9f"
-                                  "e"),
+  absl::StatusOr<ExperimentConfig> c = ParseConfig(
+      "name: \"Stra\xc3\x9f"
+      "e \xe2\x86\x92 \xf0\x9f\x9a\x97\"\n" +
+          rest,
+      ".");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_NE(CanonicalJson(*c).find("Stra\xc3\x9f"
+                                   "e"),
             std::string::npos);
 }
 
 TEST(Config, CanonicalJsonChangesWithTheRunsOnly) {
-  ExperimentConfig a, b;
-  std::string error;
-  ASSERT_TRUE(ParseConfig(kTiny, ".", &a, &error));
-  ASSERT_TRUE(ParseConfig(std::string(kTiny) + "inflight: 7\n", ".", &b, &error));
-  EXPECT_EQ(CanonicalJson(a), CanonicalJson(b));
-  b.seeds.push_back(3);
-  EXPECT_NE(CanonicalJson(a), CanonicalJson(b));
+  absl::StatusOr<ExperimentConfig> a = ParseConfig(kTiny, ".");
+  absl::StatusOr<ExperimentConfig> b = ParseConfig(std::string(kTiny) + "inflight: 7\n", ".");
+  ASSERT_TRUE(a.ok());
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(CanonicalJson(*a), CanonicalJson(*b));
+  b->seeds.push_back(3);
+  EXPECT_NE(CanonicalJson(*a), CanonicalJson(*b));
 }
 
 TEST(Results, RefusesAnotherConfigAndReadsEachRunOnce) {

@@ -59,12 +59,11 @@ void CheckAccepted(const ex::ExperimentConfig& c) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  ex::ExperimentConfig config;
-  std::string error;
-  if (ex::ParseConfig(text, LCPLAN_SOURCE_DIR "/tests/fuzz/client/experiment_config", &config,
-                      &error)) {
-    CheckAccepted(config);
-  } else if (error.empty()) {
+  const absl::StatusOr<ex::ExperimentConfig> config =
+      ex::ParseConfig(text, LCPLAN_SOURCE_DIR "/tests/fuzz/client/experiment_config");
+  if (config.ok()) {
+    CheckAccepted(*config);
+  } else if (config.status().message().empty()) {
     Fail("refused without an error message");
   }
   return 0;
