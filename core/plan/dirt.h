@@ -84,13 +84,13 @@ struct DirtParams {
   // applies. Off in a static world, where a node's failures say nothing of its future ones.
   bool world_moves = false;
   // Once an exact solution exists, every refine_every-th iteration is a refinement attempt on it
-  // (Refiner::Attempt, a shortcut steered by the learned controller) instead of an expansion: at
-  // 8, one iteration in eight. 0 = never; needs a refiner (SetRefiner). An accepted attempt adds
-  // the new path's nodes after the part it shares with the old one and becomes the incumbent.
-  // 16: the obstacles bench's blocking and crossing scenes on the three _1_512 maps at 2 s
-  // (bench/plan/README.md), paired cost refined / unrefined: first order dirt_ma 0.94-0.98,
-  // dirt_rand 0.79-0.96; second order about even (0.95-1.01, dirt_rand 0.90-1.07), the attempts
-  // taking about half of the budget; 8 was worse (dirt_rand 1.36), 32 about as 16.
+  // (Refiner::Attempt: a few edges made faster and re-shot onto their old end) instead of an
+  // expansion: at 16, one iteration in sixteen. 0 = never; needs a refiner (SetRefiner). An
+  // accepted attempt adds the new path's nodes after the part it shares with the old one and
+  // becomes the incumbent. 16: the obstacles bench's blocking and crossing scenes on the three
+  // _1_512 maps at 2 s (bench/plan/README.md), paired cost refined / unrefined: first order dirt_ma
+  // 0.94-0.98, dirt_rand 0.79-0.96; second order about even (0.95-1.01, dirt_rand 0.90-1.07), the
+  // attempts taking about half of the budget; 8 was worse (dirt_rand 1.36), 32 about as 16.
   int refine_every = 16;
 };
 
@@ -131,8 +131,7 @@ class Dirt : public ompl::base::Planner {
   // start must pass that checker too. With a validator set, the problem's first start state is
   // taken as given (the caller checked it; the validator sees the edges from it, start_steps 0),
   // so a start closer to an obstacle than the per-state rule asks can still be left.
-  using EdgeValidFn =
-      std::function<bool(const std::vector<dynamics::State>& states, long start_steps)>;
+  using EdgeValidFn = Refiner::EdgeValidFn;
 
   Dirt(const ompl::control::SpaceInformationPtr& si, const dynamics::Robot& robot,
        std::unique_ptr<Expander> expander, std::uint64_t seed, const DirtParams& params = {});
