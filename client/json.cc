@@ -67,6 +67,7 @@ Json PlanResponseJson(const v1::PlanResponse& r) {
   out["effective_budget_ms"] = st.effective_budget_ms();
   out["goal_distance_m"] = st.goal_distance_m();
   out["straight_line_bound_s"] = st.straight_line_bound_s();
+  out["lower_bound_s"] = st.lower_bound_s();
   const v1::RefineStatistics& refine = st.refinement();
   out["refinement"] = Json{{"attempts", refine.attempts()},
                            {"accepted", refine.accepted()},

@@ -32,7 +32,7 @@ std::string ProtoJsonLine(const google::protobuf::Message& message);
 Json TrajectoryJson(const v1::Trajectory& trajectory);
 // The plan's fields: request_id, outcome (short name, e.g. "exact_solution"), message, seed,
 // cost_s, iterations, tree_size, first_solution_s and first_solution_iteration (null when unset),
-// elapsed_s, effective_budget_ms, goal_distance_m, straight_line_bound_s, refinement
+// elapsed_s, effective_budget_ms, goal_distance_m, straight_line_bound_s, lower_bound_s, refinement
 // ({attempts, accepted, saved_s, time_s}), cost_trace as [time_s, iteration, cost_s] lists,
 // trajectory.
 Json PlanResponseJson(const v1::PlanResponse& response);

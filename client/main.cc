@@ -44,6 +44,10 @@ void AddPlanFlags(CLI::App* cmd, lcplan::client::PlanFlags* p) {
   cmd->add_option("--seed", p->seed, "random seed (default: the server picks one)");
   cmd->add_flag("--stop-at-first-solution", p->stop_at_first_solution,
                 "stop at the first exact solution");
+  cmd->add_option("--target-cost-ratio", p->target_cost_ratio,
+                  "DIRT planners: stop at the first exact solution within this ratio (>= 1) of "
+                  "the answer's lower bound (0: off)")
+      ->capture_default_str();
   cmd->add_option("--request-id", p->request_id, "id echoed in the response and server logs");
   cmd->add_option("--sample-period-s", p->sample_period_s,
                   "also answer the states every this many seconds (a multiple of the model's "

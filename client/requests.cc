@@ -72,6 +72,7 @@ absl::StatusOr<v1::PlanRequest> BuildPlanRequest(const PlanFlags& flags) {
   request.set_max_iterations(flags.max_iterations);
   if (flags.seed) request.set_seed(*flags.seed);
   request.set_stop_at_first_solution(flags.stop_at_first_solution);
+  request.set_target_cost_ratio(flags.target_cost_ratio);
   request.set_sample_period_s(flags.sample_period_s);
   return request;
 }
@@ -168,6 +169,11 @@ std::string PlanSummary(const v1::PlanResponse& r) {
       st.goal_distance_m(), st.elapsed_s() * 1e3, st.effective_budget_ms(),
       static_cast<unsigned long long>(r.seed()));
   std::string out = buf;
+  if (r.outcome() == v1::OUTCOME_EXACT_SOLUTION && st.lower_bound_s() > 0.0) {
+    std::snprintf(buf, sizeof(buf), "\n  quality: cost %.3f x the lower bound %.1f s",
+                  st.cost_s() / st.lower_bound_s(), st.lower_bound_s());
+    out += buf;
+  }
   if (const v1::RefineStatistics& refine = st.refinement(); refine.attempts() > 0) {
     std::snprintf(buf, sizeof(buf), "\n  refinement: %.1f s off in %llu of %llu attempts (%.0f ms)",
                   refine.saved_s(), static_cast<unsigned long long>(refine.accepted()),

@@ -28,6 +28,7 @@ struct PlanFlags {
   uint64_t max_iterations = 0;
   std::optional<uint64_t> seed;
   bool stop_at_first_solution = false;
+  double target_cost_ratio = 0.0;  // 0: off (PlanRequest.target_cost_ratio)
   std::string request_id;
   double sample_period_s = 0.0;  // 0: no samples in the answer
 };

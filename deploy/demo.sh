@@ -102,7 +102,7 @@ import json, sys
 r = json.loads(sys.argv[1])
 t = r["trajectory"]
 print("demo: outcome %s, cost %.1f s (lower bound %.1f s), %d controls (%d time samples drawn),"
-      " %d iterations, tree %d," % (r["outcome"], r["cost_s"], r["straight_line_bound_s"],
+      " %d iterations, tree %d," % (r["outcome"], r["cost_s"], r["lower_bound_s"],
                                      len(t["controls"]), len(t.get("samples", [])),
                                      r["iterations"], r["tree_size"]))
 fs = r["first_solution_s"]

@@ -157,6 +157,7 @@ absl::StatusOr<plan::PlanQuery> QueryFromRequest(const v1::PlanRequest& request,
   q.max_iterations = request.max_iterations();
   q.seed = request.has_seed() ? request.seed() : seed;
   q.stop_at_first_solution = request.stop_at_first_solution();
+  q.target_cost_ratio = request.target_cost_ratio();  // checked by plan::ValidQuery::Create
   return q;
 }
 
@@ -364,6 +365,7 @@ void ResultToResponse(const plan::PlanResult& result, const dynamics::Robot& rob
   for (const plan::CostSample& c : st.cost_trace) SampleToProto(c, out->add_cost_trace());
   out->set_goal_distance_m(st.goal_distance_m);
   out->set_straight_line_bound_s(st.straight_line_bound_s);
+  out->set_lower_bound_s(st.lower_bound_s);
   v1::RefineStatistics* refine = out->mutable_refinement();
   refine->set_attempts(st.refine_attempts);
   refine->set_accepted(st.refine_accepted);

@@ -164,6 +164,21 @@ void BM_CostToGo1024(benchmark::State& state) {
 }
 BENCHMARK(BM_CostToGo1024)->Unit(benchmark::kMillisecond);
 
+// The answer's lower bound alone (every plan computes it): the same search, ending at the start.
+void BM_CostToGoStartBound1024(benchmark::State& state) {
+  const Bundle& b = *Berlin1024();
+  const auto points = FreePoints(b, 16, 9);
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& a = points[i % 16];
+    const auto& c = points[(i + 5) % 16];
+    ++i;
+    benchmark::DoNotOptimize(CostToGo::StartLowerBoundM(b.distance_field(), c.first, c.second, 0.5,
+                                                        b.options().radius_m, a.first, a.second));
+  }
+}
+BENCHMARK(BM_CostToGoStartBound1024)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace lcplan::map
 

@@ -192,6 +192,7 @@ Json RunJson(const Args& a, const Setup& setup, const Run& r) {
   j["goal_distance_m"] = s.goal_distance_m;
   j["straight_line_bound_s"] = s.straight_line_bound_s;
   j["lower_bound_s"] = r.problem.lower_bound_s;
+  j["answer_lower_bound_s"] = s.lower_bound_s;  // PlanStats::lower_bound_s (admissible)
   j["shortest_path_m"] = r.problem.shortest_path_m;
   j["bottleneck_clearance_m"] = r.problem.bottleneck_clearance_m;
   j["cost_over_lower_bound"] =

@@ -163,6 +163,16 @@ absl::StatusOr<ValidQuery> ValidQuery::Create(const PlanWorld& world, PlanQuery 
         absl::StrCat("warm_start: needs a DIRT planner (dirt_rand, dirt_lc, dirt_ma); ",
                      query.planner, " cannot be seeded"));
   }
+  if (!Finite(query.target_cost_ratio) ||
+      (query.target_cost_ratio != 0.0 && query.target_cost_ratio < 1.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "target_cost_ratio: must be 0 (off) or finite and >= 1, got ", query.target_cost_ratio));
+  }
+  if (query.target_cost_ratio != 0.0 && !entry->info.timed) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("target_cost_ratio: needs a DIRT planner (dirt_rand, dirt_lc, dirt_ma); ",
+                     query.planner, " reports no improvements to stop at"));
+  }
   if (entry->info.needs_controller) {
     if (world.controller == nullptr) {
       return absl::FailedPreconditionError(
@@ -246,6 +256,8 @@ struct Run {
   std::uint64_t iterations = 0;  // ptc evaluations that let planning go on
   bool cancelled = false;
   bool stop_at_first = false;
+  double target_cost_s = 0.0;  // stop once an exact solution costs at most this (0: never)
+  bool reached_target = false;
   std::optional<double> first_solution_s;
   std::optional<std::uint64_t> first_solution_iteration;
 
@@ -343,6 +355,7 @@ RunHooks Hooks(const PlanWorld& world, const WorldChecker& checker, const GoalSp
     run->MarkFirstSolution();
     Trajectory t = FromPath(world.robot, path);
     const CostSample sample{run->Elapsed(), run->iterations, t.cost_s()};
+    if (sample.cost_s <= run->target_cost_s) run->reached_target = true;
     if (out->trace->empty()) out->first_time_s = sample.time_s;
     out->trace->push_back(sample);
     if (!on_improvement || !ValidateTrajectory(world, t, &goal).ok()) return;
@@ -393,6 +406,7 @@ ob::PlannerTerminationCondition PlannerStop(Run* run, PlannerAdapter* planner,
       return true;
     }
     if (run->stop_at_first && run->first_solution_s.has_value()) return true;
+    if (run->reached_target) return true;
     ++run->iterations;
     return false;
   });
@@ -442,6 +456,23 @@ std::shared_ptr<const map::CostToGo> MapCostToGo(const PlanWorld& world,
       checker.radius_m(), query.start.x, query.start.y, StaticSceneClosed(world)));
 }
 
+// PlanStats::lower_bound_s: the map's cost-to-go at the start (from `field` when the planner
+// computed one, else a search that ends at the start's cell), as time; the map part is dropped
+// where it finds no path (+infinity is not a useful number to report).
+double ProblemLowerBoundS(const PlanWorld& world, const WorldChecker& checker,
+                          const PlanQuery& query, const map::CostToGo* field) {
+  double path_m = 0.0;
+  if (field != nullptr) {
+    path_m = field->LowerBoundM(query.start.x, query.start.y);
+  } else if (world.bundle != nullptr) {
+    path_m = map::CostToGo::StartLowerBoundM(
+        world.bundle->distance_field(), query.goal.x_m, query.goal.y_m, query.goal.tolerance_m,
+        checker.radius_m(), query.start.x, query.start.y, StaticSceneClosed(world));
+  }
+  if (!std::isfinite(path_m)) path_m = 0.0;
+  return SpeedAwareBoundS(world.robot, query.goal, query.start, path_m);
+}
+
 // "; safety margin lowered to 0.055 m for request obstacle 2 ('car') (the start is that close)"
 // for each obstacle whose margin the start lowered (SceneSpec::start); empty when none.
 std::string LoweredMarginsNote(const scene::Scene* scene) {
@@ -471,10 +502,12 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Terminati
   run.start = stop.started().value_or(Clock::now());
   run.max_iterations = query.max_iterations;
   run.stop_at_first = query.stop_at_first_solution;
+  run.target_cost_s = -1.0;  // no cost reaches it (set below once the bound is known)
 
   PlanResult result;
   result.trajectory.step_s = robot.step_s();
   result.stats.straight_line_bound_s = StraightLineBoundS(robot, query.goal, query.start);
+  result.stats.lower_bound_s = result.stats.straight_line_bound_s;
   result.stats.goal_distance_m =
       std::hypot(query.start.x - query.goal.x_m, query.start.y - query.goal.y_m);
   const std::string margin_note = LoweredMarginsNote(world.scene.get());
@@ -506,8 +539,12 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Terminati
   if (!made.ok()) return finish(Outcome::kNoSolution, std::string(made.status().message()));
   PlannerAdapter& planner = **made;
   si->setup();
-  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal,
-                                         MapCostToGo(world, checker, query, planner));
+  std::shared_ptr<const map::CostToGo> cost_to_go = MapCostToGo(world, checker, query, planner);
+  result.stats.lower_bound_s = ProblemLowerBoundS(world, checker, query, cost_to_go.get());
+  if (query.target_cost_ratio != 0.0) {
+    run.target_cost_s = query.target_cost_ratio * result.stats.lower_bound_s;
+  }
+  auto goal = std::make_shared<SpecGoal>(si, robot, query.goal, std::move(cost_to_go));
   const ob::ProblemDefinitionPtr pdef = MakeProblem(si, robot, query.start, goal);
   Improvements improvements;
   improvements.trace = &result.stats.cost_trace;
@@ -532,6 +569,12 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Terminati
   result.stats.tree_size = planner.tree_size();
   planner.AddStats(&result.stats);
   message = absl::StrCat("planner status: ", status.asString());
+  if (run.reached_target) {
+    absl::StrAppend(
+        &message, absl::StrFormat("; stopped early: cost within target_cost_ratio %g of the lower "
+                                  "bound %.2f s",
+                                  query.target_cost_ratio, result.stats.lower_bound_s));
+  }
   if (planner.hit_node_cap()) {
     absl::StrAppend(&message, "; stopped early: the tree reached its cap of ", query.max_tree_nodes,
                     " nodes (max_tree_nodes, the plan's memory bound)");

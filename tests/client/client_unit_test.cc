@@ -146,6 +146,7 @@ TEST(JsonTest, PlanRoundTripsAwkwardStringsWithTheDocumentedFields) {
                                          "effective_budget_ms",
                                          "goal_distance_m",
                                          "straight_line_bound_s",
+                                         "lower_bound_s",
                                          "refinement",
                                          "cost_trace",
                                          "trajectory",

@@ -151,5 +151,28 @@ TEST(CostToGoTest, AHorizonKeepsTheFieldALowerBound) {
   EXPECT_LT(near.LowerBoundM(90.0, 5.0), 0.5 * straight(90.0, 5.0)) << "no horizon";
 }
 
+// The bound at the start alone (a search that ends at the start's cell) is the full field's value
+// there: around the wall, through open space, with a closed gap (none) and outside the map (0).
+TEST(CostToGoTest, TheStartBoundAloneIsTheFieldsValueAtTheStart) {
+  const DistanceField f = DistanceField::Compute(Wall());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(0.5, 29.5), uy(0.5, 9.5);
+  int finite = 0;
+  for (int i = 0; i < 60; ++i) {
+    const double sx = ux(rng), sy = uy(rng), gx = ux(rng), gy = uy(rng);
+    const double full = CostToGo::Compute(f, gx, gy, kTol, kRadius, sx, sy).LowerBoundM(sx, sy);
+    ASSERT_EQ(CostToGo::StartLowerBoundM(f, gx, gy, kTol, kRadius, sx, sy), full)
+        << "from (" << sx << ", " << sy << ") to (" << gx << ", " << gy << ")";
+    if (std::isfinite(full) && full > 1.0) ++finite;
+  }
+  EXPECT_GE(finite, 20);
+  const auto gap = [&](double x, double y) {
+    return std::hypot(x - 15.2, y - 9.0) - 1.0 < kRadius - CostToGo::ClosedSlackM(f);
+  };
+  EXPECT_EQ(CostToGo::StartLowerBoundM(f, 20.0, 2.0, kTol, kRadius, 10.0, 2.0, gap),
+            std::numeric_limits<double>::infinity());
+  EXPECT_EQ(CostToGo::StartLowerBoundM(f, 20.0, 2.0, kTol, kRadius, -1.0, 2.0), 0.0);
+}
+
 }  // namespace
 }  // namespace lcplan::map

@@ -143,6 +143,13 @@ TEST(ValidateQuery, NamesTheBadField) {
          q->params["goal_bias"] = "2";
        },
        "params[goal_bias]"},
+      {[](PlanQuery* q) { q->target_cost_ratio = 0.5; }, "target_cost_ratio"},
+      {[](PlanQuery* q) { q->target_cost_ratio = std::nan(""); }, "target_cost_ratio"},
+      {[](PlanQuery* q) {
+         q->planner = "sst";
+         q->target_cost_ratio = 1.2;
+       },
+       "target_cost_ratio"},
   };
   for (const Case& c : cases) {
     PlanQuery q = good;
@@ -427,6 +434,50 @@ TEST(Dirt, BranchAndBoundKeepsTheBestPathAndHeuristicIsAdmissible) {
 // Results that only need a solution use an iteration cap (the budget never ends these searches),
 // so they are the same on any machine.
 constexpr double kLongBudgetMs = 60000;
+
+// The answer's lower bound is admissible (no exact answer is cheaper), never below the straight
+// line, and counts the map: on some problems the way round a block is longer than the line.
+TEST(Plan, TheLowerBoundIsAdmissibleAndCountsTheMap) {
+  const PlanWorld& w = MapWorld();
+  int exact = 0, above_the_line = 0;
+  for (std::size_t k = 0; k < MapProblems().size(); ++k) {
+    PlanQuery q = QueryFor("dirt_ma", MapProblems()[k], kLongBudgetMs, 3 + k);
+    q.max_iterations = 20000;
+    const PlanResult r = Plan(w, Valid(w, q), nullptr, {});
+    SCOPED_TRACE(absl::StrCat("problem ", k));
+    EXPECT_GE(r.stats.lower_bound_s, r.stats.straight_line_bound_s);
+    if (r.stats.lower_bound_s > 1.05 * r.stats.straight_line_bound_s) ++above_the_line;
+    if (r.outcome != Outcome::kExactSolution) continue;
+    ++exact;
+    EXPECT_GE(r.stats.cost_s, r.stats.lower_bound_s);
+  }
+  EXPECT_GE(exact, 16) << "of " << MapProblems().size();
+  EXPECT_GE(above_the_line, 2) << "the map's distance never exceeded the straight line by 5 %";
+}
+
+// target_cost_ratio set to the first solution's own ratio: the same search (same seed) stops right
+// there, with that answer, and says why; without it the search runs to its cap.
+TEST(Plan, TargetCostRatioStopsAtTheFirstGoodEnoughAnswer) {
+  const PlanWorld& w = MapWorld();
+  PlanQuery q = QueryFor("dirt_ma", MapProblems()[8], kLongBudgetMs, 5);
+  q.max_iterations = 30000;
+  const PlanResult full = Plan(w, Valid(w, q), nullptr, {});
+  ASSERT_EQ(full.outcome, Outcome::kExactSolution) << full.message;
+  ASSERT_GE(full.stats.cost_trace.size(), 2u) << "need an improvement after the first solution";
+  EXPECT_EQ(full.stats.iterations, q.max_iterations);
+  const CostSample& first = full.stats.cost_trace.front();
+  q.target_cost_ratio = first.cost_s / full.stats.lower_bound_s;
+  ASSERT_GE(q.target_cost_ratio, 1.0);
+  const PlanResult early = Plan(w, Valid(w, q), nullptr, {});
+  ASSERT_EQ(early.outcome, Outcome::kExactSolution) << early.message;
+  EXPECT_EQ(early.stats.cost_s, first.cost_s);
+  EXPECT_LE(early.stats.cost_s, q.target_cost_ratio * early.stats.lower_bound_s);
+  EXPECT_EQ(early.stats.iterations, first.iteration);
+  EXPECT_EQ(early.stats.cost_trace.size(), 1u);
+  EXPECT_NE(early.message.find("stopped early: cost within target_cost_ratio"), std::string::npos)
+      << early.message;
+  EXPECT_TRUE(ValidateTrajectory(w, early.trajectory, &q.goal).ok());
+}
 
 TEST(Plan, ImprovementsStrictlyDecreaseAndValidate) {
   const PlanWorld& w = MapWorld();

@@ -244,6 +244,8 @@ TEST_F(ServerTest, PlanReturnsAValidExactTrajectory) {
   EXPECT_DOUBLE_EQ(response.statistics().effective_budget_ms(), kLongBudgetMs);
   EXPECT_TRUE(response.statistics().has_first_solution_s());
   EXPECT_GE(response.statistics().cost_s(), response.statistics().straight_line_bound_s());
+  EXPECT_GE(response.statistics().lower_bound_s(), response.statistics().straight_line_bound_s());
+  EXPECT_GE(response.statistics().cost_s(), response.statistics().lower_bound_s());
   // Re-check the trajectory from the wire format with the independent checker (client/check: its
   // own map reader and integrator), not the core validator the server already ran, and its end
   // against the requested goal.
@@ -467,6 +469,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadPlanRow{"StartNaN", [](v1::PlanRequest* r) { r->mutable_start()->set_values(0, kNaN); },
                    grpc::StatusCode::INVALID_ARGUMENT, "start.x_m is NaN"},
+        BadPlanRow{"TargetCostRatioBelowOne",
+                   [](v1::PlanRequest* r) { r->set_target_cost_ratio(0.9); },
+                   grpc::StatusCode::INVALID_ARGUMENT, "target_cost_ratio"},
         BadPlanRow{"GoalInf", [](v1::PlanRequest* r) { r->mutable_goal()->set_y_m(kInf); },
                    grpc::StatusCode::INVALID_ARGUMENT, "goal.y_m is inf"},
         BadPlanRow{"WrongStateSize", [](v1::PlanRequest* r) { r->mutable_start()->add_values(0); },

@@ -57,6 +57,14 @@ class CostToGo {
   static CostToGo Compute(const DistanceField& field, double goal_x_m, double goal_y_m,
                           double tolerance_m, double radius_m, double start_x_m, double start_y_m,
                           const PointBlockedFn& closed = {});
+  // LowerBoundM(start_x_m, start_y_m) of the field Compute(same arguments) makes, without the
+  // rest of the field: an A* search towards the start's cell that ends there (a fraction of
+  // Compute's work; with kMaxSettledCells reached first, a smaller bound). An admissible bound on
+  // the length of any valid path from the start into the goal disc, metres (+infinity when none
+  // exists in the map; 0 for a start outside it). O(cells) memory, 5 bytes per cell.
+  static double StartLowerBoundM(const DistanceField& field, double goal_x_m, double goal_y_m,
+                                 double tolerance_m, double radius_m, double start_x_m,
+                                 double start_y_m, const PointBlockedFn& closed = {});
   // The slack `closed` is allowed: sqrt(2)/2 of a cell of `field`, metres.
   static double ClosedSlackM(const DistanceField& field);
 

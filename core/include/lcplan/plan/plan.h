@@ -119,6 +119,9 @@ struct PlanQuery {
   std::uint64_t seed = 1;
   bool stop_at_first_solution = false;
   std::optional<WarmStart> warm_start;  // DIRT planners only
+  // 0 = off, else >= 1 (DIRT planners only): stop at the first exact solution whose cost is at
+  // most target_cost_ratio * PlanStats::lower_bound_s (the answer is then that good, provably).
+  double target_cost_ratio = 0.0;
 };
 
 // What became of a query's warm start (mirrors lcplan.v1.WarmStartOutcome).
@@ -195,6 +198,13 @@ struct PlanStats {
   std::vector<CostSample> cost_trace;
   double goal_distance_m = 0.0;        // trajectory end (or start when empty) to goal position
   double straight_line_bound_s = 0.0;  // see the header comment
+  // An admissible lower bound on the cost of any valid trajectory of the query, seconds (>=
+  // straight_line_bound_s): the shortest time to cover the map's cost-to-go distance from the
+  // start (map::CostToGo, with the request's static obstacles and patch; the straight line without
+  // a map or where the map shows no path), counting the second-order robot's speed-up from its
+  // start speed (SpeedAwareBoundS). cost_s / lower_bound_s is how far an answer can be from the
+  // optimum at most. Computed within the plan's budget (the search stops at the start's cell).
+  double lower_bound_s = 0.0;
   // DIRT's refinement attempts (planner parameter refine_every): made, accepted, the cost the
   // accepted ones took off the incumbents and the wall time they took, seconds (0 for other
   // planners).
@@ -303,8 +313,10 @@ class ValidQuery {
   // its range. FAILED_PRECONDITION when the planner needs a controller and the world has none, or
   // the controller's robot differs from world.robot, or the controller's footprint radius differs
   // from the bundle's radius_m (whatever the planner). INVALID_ARGUMENT naming "obstacles" when the
-  // world's scene has moving obstacles and the planner is not timed. A start or goal in collision
-  // (with the map or the scene) is NOT an error (Plan reports it as an outcome).
+  // world's scene has moving obstacles and the planner is not timed, naming "target_cost_ratio"
+  // when it is not finite, neither 0 nor >= 1, or set for a planner that is not a DIRT one. A start
+  // or goal in collision (with the map or the scene) is NOT an error (Plan reports it as an
+  // outcome).
   static absl::StatusOr<ValidQuery> Create(const PlanWorld& world, PlanQuery query);
 
   const PlanQuery& query() const { return query_; }
@@ -358,7 +370,8 @@ class Termination {
 // Plans `query` in `world` (the world it was validated against). Stops at the first of:
 // stop.Expired(now), max_iterations, stop.Cancelled() (both polled once per iteration, so within
 // one expansion; outcome kCancelled), the first exact solution if stop_at_first_solution
-// (DIRT/sst; rrt and rrt_lc always stop at their first solution). query.budget_ms is not read:
+// (DIRT/sst; rrt and rrt_lc always stop at their first solution), the first exact solution within
+// target_cost_ratio of the lower bound when set (the message says so). query.budget_ms is not read:
 // the deadline is stop's. on_improvement (may be empty) is called from the calling thread for
 // every improved exact solution.
 // The promise: every returned non-empty trajectory passes ValidateTrajectory(world, trajectory,
