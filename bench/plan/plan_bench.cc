@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -159,6 +160,22 @@ Json ParamsUsed(const std::string& planner, const Params& given) {
   return out;
 }
 
+// The planar length the robot's centre drives along `t`, metres: every propagation step of every
+// control, re-propagated (a loop or a detour shows as length over the shortest path's).
+double PathLengthM(const dynamics::Robot& robot, const Trajectory& t) {
+  double length_m = 0.0;
+  std::vector<dynamics::State> steps;
+  for (std::size_t i = 0; i < t.controls.size(); ++i) {
+    robot.Propagate(t.states[i], t.controls[i], t.steps[i], &steps);
+    const dynamics::State* prev = &t.states[i];
+    for (const dynamics::State& s : steps) {
+      length_m += std::hypot(s.x - prev->x, s.y - prev->y);
+      prev = &s;
+    }
+  }
+  return length_m;
+}
+
 Json RunJson(const Args& a, const Setup& setup, const Run& r) {
   const PlanStats& s = r.result.stats;
   const bool solved = r.result.outcome == Outcome::kExactSolution;
@@ -194,6 +211,7 @@ Json RunJson(const Args& a, const Setup& setup, const Run& r) {
   j["lower_bound_s"] = r.problem.lower_bound_s;
   j["answer_lower_bound_s"] = s.lower_bound_s;  // PlanStats::lower_bound_s (admissible)
   j["shortest_path_m"] = r.problem.shortest_path_m;
+  j["path_length_m"] = solved ? Json(PathLengthM(setup.base.robot, r.result.trajectory)) : Json();
   j["bottleneck_clearance_m"] = r.problem.bottleneck_clearance_m;
   j["cost_over_lower_bound"] =
       solved && r.problem.lower_bound_s > 0 ? Json(s.cost_s / r.problem.lower_bound_s) : Json();
