@@ -211,6 +211,10 @@ Json RunJson(const Args& a, const Setup& setup, const Run& r) {
   j["lower_bound_s"] = r.problem.lower_bound_s;
   j["answer_lower_bound_s"] = s.lower_bound_s;  // PlanStats::lower_bound_s (admissible)
   j["shortest_path_m"] = r.problem.shortest_path_m;
+  j["refine_attempts"] = s.refine_attempts;
+  j["refine_accepted"] = s.refine_accepted;
+  j["refine_saved_s"] = s.refine_saved_s;
+  j["refine_time_s"] = s.refine_time_s;
   j["path_length_m"] = solved ? Json(PathLengthM(setup.base.robot, r.result.trajectory)) : Json();
   j["bottleneck_clearance_m"] = r.problem.bottleneck_clearance_m;
   j["cost_over_lower_bound"] =

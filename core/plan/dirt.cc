@@ -226,6 +226,9 @@ const DirtParamFields& DirtFields() {
             "once a solution exists, every this many iterations one is a refinement attempt on "
             "it (a few edges made faster and re-shot onto their old end) instead of an "
             "expansion (0: never)"),
+      Field("refine_backoff", &DirtParams::refine_backoff, "0:1:1024",
+            "after this many failed refinement attempts in a row the gap to the next doubles "
+            "(up to 16 x refine_every) until the incumbent improves again (0: a fixed gap)"),
   };
   return *kFields;
 }
@@ -298,6 +301,44 @@ void Dirt::clear() {
 }
 
 namespace {
+
+// When refinement attempts are due (DirtParams::refine_every, refine_backoff). Without backoff an
+// attempt is every refine_every-th iteration; with it, the gap doubles after each run of
+// refine_backoff failed attempts and falls back to refine_every when the incumbent improves.
+class RefineSchedule {
+ public:
+  RefineSchedule(int every, int backoff) : every_(std::max(0, every)), backoff_(backoff) {
+    gap_ = static_cast<std::uint64_t>(every_);
+  }
+  bool Due(std::uint64_t iteration) const {
+    if (every_ == 0) return false;
+    if (backoff_ <= 0) return iteration % static_cast<std::uint64_t>(every_) == 0;
+    return iteration >= next_;
+  }
+  void Attempted(std::uint64_t iteration, bool accepted) {
+    if (accepted) {
+      Improved(iteration);
+      return;
+    }
+    if (backoff_ > 0 && ++fails_ >= backoff_) {
+      fails_ = 0;
+      gap_ = std::min(2 * gap_, static_cast<std::uint64_t>(kMaxRefineGapFactor) * every_);
+    }
+    next_ = iteration + gap_;
+  }
+  void Improved(std::uint64_t iteration) {
+    fails_ = 0;
+    gap_ = static_cast<std::uint64_t>(every_);
+    next_ = iteration + gap_;
+  }
+
+ private:
+  const int every_;
+  const int backoff_;
+  std::uint64_t gap_ = 0;
+  std::uint64_t next_ = 0;
+  int fails_ = 0;
+};
 
 // The tree operations of one DIRT instance; a thin view over Dirt::Impl.
 class Tree {
@@ -672,6 +713,7 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       on_improvement_) {
     on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
   }
+  RefineSchedule schedule(params_.refine_every, params_.refine_backoff);
   // One refinement attempt (DirtParams::refine_every) with its statistics and report.
   const auto refine_once = [&] {
     ++refine_attempts_;
@@ -679,6 +721,7 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool improved = search.Refine(refiner_.get());
     refine_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    schedule.Attempted(iterations_, improved);
     if (!improved) return;
     ++refine_accepted_;
     refine_saved_s_ += before_s - m.best_cost;
@@ -694,16 +737,18 @@ ob::PlannerStatus Dirt::solve(const ob::PlannerTerminationCondition& ptc) {
       break;
     }
     ++iterations_;
-    if (refiner_ != nullptr && params_.refine_every > 0 && m.best_goal != nullptr &&
-        iterations_ % static_cast<std::uint64_t>(params_.refine_every) == 0) {
+    if (refiner_ != nullptr && m.best_goal != nullptr && schedule.Due(iterations_)) {
       refine_once();
       continue;
     }
     Node* n = search.Select();
     if (n->pending.empty()) search.Expand(n);
     Node* v = search.Grow(n);
-    if (v != nullptr && search.Record(v) && on_improvement_) {
-      on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
+    if (v != nullptr && search.Record(v)) {
+      schedule.Improved(iterations_);
+      if (on_improvement_) {
+        on_improvement_(*BuildPath(siC_ptr, robot_, m.best_goal), m.best_cost, iterations_);
+      }
     }
   }
   return AddSolution(siC_ptr);

@@ -92,7 +92,16 @@ struct DirtParams {
   // 0.94-0.98, dirt_rand 0.79-0.96; second order about even (0.95-1.01, dirt_rand 0.90-1.07), the
   // attempts taking about half of the budget; 8 was worse (dirt_rand 1.36), 32 about as 16.
   int refine_every = 16;
+  // 0 = off. After this many failed refinement attempts in a row the gap to the next attempt
+  // doubles (up to kMaxRefineGapFactor * refine_every); an improved incumbent (refined or grown)
+  // brings it back to refine_every. Time goes back to expansion while the incumbent resists: 8
+  // cut refinement's share of a plan from about half to 9-15 % and, dirt_ma on the three _1_512
+  // maps, 30 problems x 2 seeds (bench/plan/README.md), took the median cost over the lower bound
+  // at 2 s from 1.152 to 1.135 (second order) and 1.082 to 1.076 (first order); 32 was between.
+  int refine_backoff = 8;
 };
+// The widest gap refine_backoff opens between attempts, in units of refine_every.
+inline constexpr int kMaxRefineGapFactor = 16;
 
 // DIRT's parameters, each declared once: name, type, OMPL range and description, with the field
 // of DirtParams it sets (ParamField, params.h; default DirtParams{}'s). The constructor of Dirt
@@ -107,6 +116,7 @@ struct DirtParamFields {
   ParamField<DirtParams> stop_at_first_solution;
   ParamField<DirtParams> retire_after_failures;
   ParamField<DirtParams> refine_every;
+  ParamField<DirtParams> refine_backoff;
   std::vector<const ParamField<DirtParams>*> all() const {
     return {&blossom,
             &use_pruning,
@@ -115,7 +125,8 @@ struct DirtParamFields {
             &refine_random_fraction,
             &stop_at_first_solution,
             &retire_after_failures,
-            &refine_every};
+            &refine_every,
+            &refine_backoff};
   }
 };
 const DirtParamFields& DirtFields();

@@ -236,6 +236,7 @@ std::vector<ParamField<DirtOptions>> DirtOptionFields(bool learned) {
             "map); 0: the straight line (the paper's)"),
       Within(&DirtOptions::dirt, dirt.retire_after_failures),
       Within(&DirtOptions::dirt, dirt.refine_every),
+      Within(&DirtOptions::dirt, dirt.refine_backoff),
   };
   if (learned) {
     f.push_back(Within(&DirtOptions::dirt, dirt.add_random_control));

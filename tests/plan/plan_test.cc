@@ -455,6 +455,28 @@ TEST(Plan, TheLowerBoundIsAdmissibleAndCountsTheMap) {
   EXPECT_GE(above_the_line, 2) << "the map's distance never exceeded the straight line by 5 %";
 }
 
+// Refinement's schedule: without backoff one iteration in refine_every after the first solution
+// is an attempt; with refine_backoff, failed runs widen the gap, so the same iterations make fewer
+// attempts (and more expansions), and the answer is still exact and valid.
+TEST(Plan, RefineBackoffWidensTheGapWhileAttemptsFail) {
+  const PlanWorld& w = MapWorld();
+  PlanQuery q = QueryFor("dirt_ma", MapProblems()[8], kLongBudgetMs, 5);
+  q.max_iterations = 30000;
+  q.params["refine_backoff"] = "0";
+  const PlanResult fixed = Plan(w, Valid(w, q), nullptr, {});
+  ASSERT_EQ(fixed.outcome, Outcome::kExactSolution) << fixed.message;
+  ASSERT_TRUE(fixed.stats.first_solution_iteration.has_value());
+  const double after_first = static_cast<double>(q.max_iterations) -
+                             static_cast<double>(*fixed.stats.first_solution_iteration);
+  EXPECT_NEAR(static_cast<double>(fixed.stats.refine_attempts), after_first / 16.0, 2.0);
+  q.params["refine_backoff"] = "4";
+  const PlanResult backoff = Plan(w, Valid(w, q), nullptr, {});
+  ASSERT_EQ(backoff.outcome, Outcome::kExactSolution) << backoff.message;
+  EXPECT_GT(backoff.stats.refine_attempts, 0u);
+  EXPECT_LT(backoff.stats.refine_attempts, fixed.stats.refine_attempts / 2);
+  EXPECT_TRUE(ValidateTrajectory(w, backoff.trajectory, &q.goal).ok());
+}
+
 // target_cost_ratio set to the first solution's own ratio: the same search (same seed) stops right
 // there, with that answer, and says why; without it the search runs to its cap.
 TEST(Plan, TargetCostRatioStopsAtTheFirstGoodEnoughAnswer) {
