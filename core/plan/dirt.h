@@ -90,7 +90,8 @@ struct DirtParams {
   // becomes the incumbent. 16: the obstacles bench's blocking and crossing scenes on the three
   // _1_512 maps at 2 s (bench/plan/README.md), paired cost refined / unrefined: first order dirt_ma
   // 0.94-0.98, dirt_rand 0.79-0.96; second order about even (0.95-1.01, dirt_rand 0.90-1.07), the
-  // attempts taking about half of the budget; 8 was worse (dirt_rand 1.36), 32 about as 16.
+  // attempts taking about half of the budget (before refine_backoff); 8 was worse (dirt_rand
+  // 1.36), 32 about as 16.
   int refine_every = 16;
   // 0 = off. After this many failed refinement attempts in a row the gap to the next attempt
   // doubles (up to kMaxRefineGapFactor * refine_every); an improved incumbent (refined or grown)
