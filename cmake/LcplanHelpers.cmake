@@ -1,5 +1,11 @@
 # Helpers shared by every CMakeLists.txt of lcplan.
 
+# The skip policy of lcplan_test's programs: ctest-time script, and the allow-list it reads (a
+# test program's skips fail unless declared there; cmake/SkipPolicy.cmake says how).
+set(LCPLAN_SKIP_POLICY "${CMAKE_CURRENT_LIST_DIR}/SkipPolicy.cmake")
+set(LCPLAN_ALLOWED_SKIPS "${CMAKE_CURRENT_LIST_DIR}/../tests/allowed_skips.txt"
+    CACHE FILEPATH "tests that may be reported Skipped (one 'Suite.Test reason' a line)")
+
 # Project-code compile settings: C++20, -Wall -Wextra, warnings as errors (project targets only).
 function(lcplan_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
@@ -58,6 +64,29 @@ function(lcplan_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES ${props}
                        DISCOVERY_TIMEOUT 60)
+  lcplan_apply_skip_policy(${name})
+endfunction()
+
+# Replaces the ctest include file that gtest_discover_tests just added for `name` by one that
+# loads the same discovered tests through cmake/SkipPolicy.cmake: there a "[  SKIPPED ]" in a
+# test's output (GTEST_SKIP, or a failed SetUpTestSuite, which CMake's discovery reports as
+# Skipped) fails the test unless LCPLAN_ALLOWED_SKIPS declares it.
+function(lcplan_apply_skip_policy name)
+  get_property(includes DIRECTORY PROPERTY TEST_INCLUDE_FILES)
+  list(POP_BACK includes gtest_include)
+  if(NOT gtest_include MATCHES "/${name}\\[[0-9]+\\]_include\\.cmake$")
+    message(FATAL_ERROR "lcplan_test(${name}): gtest_discover_tests added '${gtest_include}', "
+                        "not its include file: cmake/LcplanHelpers.cmake needs updating")
+  endif()
+  string(REGEX REPLACE "_include\\.cmake$" "_tests.cmake" gtest_tests "${gtest_include}")
+  set(policy "${CMAKE_CURRENT_BINARY_DIR}/${name}_skip_policy.cmake")
+  file(WRITE "${policy}"
+       "set(lcplan_program [==[${name}]==])\n"
+       "set(lcplan_tests_file [==[${gtest_tests}]==])\n"
+       "set(lcplan_allowed_skips [==[${LCPLAN_ALLOWED_SKIPS}]==])\n"
+       "include([==[${LCPLAN_SKIP_POLICY}]==])\n")
+  list(APPEND includes "${policy}")
+  set_property(DIRECTORY PROPERTY TEST_INCLUDE_FILES "${includes}")
 endfunction()
 
 # lcplan_benchmark(NAME SOURCES ... DEPS ...): a Google Benchmark program in build/bin/.

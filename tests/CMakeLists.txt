@@ -24,6 +24,17 @@ add_test(NAME ctest_timeouts_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/ctest_timeouts_test.py
                  ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(ctest_timeouts_test PROPERTIES TIMEOUT 120)
+# A skip never hides a failure (cmake/SkipPolicy.cmake): a fixture project that fails and skips
+# on purpose must turn its run red, and no test of this suite can be skipped unless declared in
+# tests/allowed_skips.txt.
+add_test(NAME skip_policy_fixture_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/skip_policy_test.py fixture
+                 ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(skip_policy_fixture_test PROPERTIES TIMEOUT 600)
+add_test(NAME skip_policy_suite_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/skip_policy_test.py suite
+                 ${CMAKE_CTEST_COMMAND} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(skip_policy_suite_test PROPERTIES TIMEOUT 120)
 # Every fuzz target replays its committed corpus (tests/fuzz/corpus/<target>).
 add_test(NAME fuzz_corpus_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/meta/fuzz_corpus_test.py
