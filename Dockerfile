@@ -7,7 +7,9 @@
 #
 # The build stage installs what deploy/install-deps.sh installs for a build (no test tools), builds
 # with the tests and benchmarks off, bundles the shipped maps, and copies the stripped server and
-# client, the map bundles and the committed models out.
+# client, the map bundles and the committed models out, and the experiment configs with the .map
+# files their trajectory check reads (/opt/lcplan/experiments: the Kubernetes experiment Job runs
+# `lcplan experiment run --config paper.yaml` there, deploy/k8s/experiment).
 ARG BUILD_BASE=debian:bookworm
 ARG RUNTIME_BASE=debian:bookworm-slim
 
@@ -19,10 +21,13 @@ COPY . .
 RUN make build BUILD_DIR=/src/build \
       CMAKE_FLAGS="-DLCPLAN_BUILD_TESTS=OFF -DLCPLAN_BUILD_BENCHMARKS=OFF" \
     && mkdir -p /opt/lcplan/bin /opt/lcplan/maps /opt/lcplan/models \
+                /opt/lcplan/experiments/data/maps \
     && install -m 0755 -s build/bin/lcplan-server build/bin/lcplan /opt/lcplan/bin/ \
     && install -m 0644 bench/experiments/plot_experiment.py /opt/lcplan/bin/ \
     && install -m 0644 build/maps/*.lcmap /opt/lcplan/maps/ \
-    && install -m 0644 models/*.lcm /opt/lcplan/models/
+    && install -m 0644 models/*.lcm /opt/lcplan/models/ \
+    && install -m 0644 bench/experiments/*.yaml /opt/lcplan/experiments/ \
+    && install -m 0644 data/maps/*.map /opt/lcplan/experiments/data/maps/
 
 FROM ${RUNTIME_BASE}
 # libcairo2 is for the client's --png only (the server does not link it); it brings fontconfig and

@@ -1,5 +1,6 @@
 // Offline checks of the deployment files, run by ctest (tests/deploy):
 //   node deploy/check/check.mjs FILE...
+//   node deploy/check/check.mjs --render DIR     (a kustomization rendered, see render())
 // Kubernetes manifests (*.yaml with apiVersion/kind, several documents per file) are validated
 // against the Kubernetes API schemas of kubernetes-models (types, required fields, formats) and
 // for unknown fields: every key of the manifest must be one the schema's validator reads, so a
@@ -27,6 +28,8 @@ const KINDS = {
     "kubernetes-models/_schemas/IoK8sApiNetworkingV1NetworkPolicy",
   "autoscaling/v2/HorizontalPodAutoscaler":
     "kubernetes-models/_schemas/IoK8sApiAutoscalingV2HorizontalPodAutoscaler",
+  "batch/v1/Job": "kubernetes-models/_schemas/IoK8sApiBatchV1Job",
+  "v1/PersistentVolumeClaim": "kubernetes-models/_schemas/IoK8sApiCoreV1PersistentVolumeClaim",
   "monitoring.coreos.com/v1/ServiceMonitor":
     "@kubernetes-models/prometheus-operator/_schemas/ComGithubPrometheusOperatorPrometheusOperatorPkgApisMonitoringV1ServiceMonitor",
 };
@@ -138,38 +141,212 @@ const KUSTOMIZATION_KEYS = new Set([
   "commonAnnotations", "components", "patches", "replicas", "configMapGenerator",
 ]);
 
-async function checkKustomization(file, doc) {
-  if (doc.apiVersion !== "kustomize.config.k8s.io/v1beta1" || doc.kind !== "Kustomization")
-    fail(file, "want apiVersion kustomize.config.k8s.io/v1beta1, kind Kustomization");
+// A kustomization directory rendered as kustomize renders the parts lcplan uses: resources
+// (manifest files, or directories with a kustomization.yaml, rendered first), components
+// (directories whose kustomization.yaml is a kind: Component; their resources join, then their
+// patches apply to everything so far), then the kustomization's own JSON 6902 patches
+// (patches: [{path, target: {kind, name}}]) and images (name -> newName, newTag or digest, on
+// containers and init containers). Anything else kustomize could do is refused by name, so a
+// check never passes on a file it did not understand. Returns the documents; errors go to fail().
+function render(dir, wantKind, stack = []) {
+  const file = path.join(dir, "kustomization.yaml");
+  if (stack.includes(dir)) return fail(file, `cycle: ${[...stack, dir].join(" -> ")}`), [];
+  if (!fs.existsSync(file)) return fail(dir, "no kustomization.yaml"), [];
+  const doc = YAML.parse(fs.readFileSync(file, "utf8")) ?? {};
+  const [api, kind] = wantKind === "Component"
+    ? ["kustomize.config.k8s.io/v1alpha1", "Component"] : ["kustomize.config.k8s.io/v1beta1", "Kustomization"];
+  if (doc.apiVersion !== api || doc.kind !== kind) fail(file, `want apiVersion ${api}, kind ${kind}`);
   for (const key of Object.keys(doc)) if (!KUSTOMIZATION_KEYS.has(key)) fail(file, `/${key}: unknown field`);
-  const images = new Set();
-  const deployments = new Map();  // name -> spec.replicas
-  const scaled = [];              // Deployments an HPA scales
+  for (const key of ["labels", "namespace", "namePrefix", "nameSuffix", "commonAnnotations", "replicas", "configMapGenerator"])
+    if (doc[key] !== undefined) fail(file, `/${key}: check.mjs does not render it (extend render() first)`);
+  const inner = [...stack, dir];
+  let docs = [];
   for (const res of doc.resources ?? []) {
-    const p = path.join(path.dirname(file), res);
-    if (!fs.existsSync(p)) {
-      fail(file, `resources: ${res} does not exist`);
-      continue;
-    }
-    for (const d of YAML.parseAllDocuments(fs.readFileSync(p, "utf8")).map((x) => x.toJS())) {
-      if (d?.kind === "Deployment") deployments.set(d.metadata?.name, d.spec?.replicas);
-      if (d?.kind === "HorizontalPodAutoscaler" && d.spec?.scaleTargetRef?.kind === "Deployment")
-        scaled.push([res, d.spec.scaleTargetRef.name]);
-      for (const c of [...(d?.spec?.template?.spec?.containers ?? []), ...(d?.spec?.template?.spec?.initContainers ?? [])])
-        images.add(c.image.split(":")[0]);
-    }
+    const p = path.join(dir, res);
+    if (!fs.existsSync(p)) fail(file, `resources: ${res} does not exist`);
+    else if (fs.statSync(p).isDirectory()) docs.push(...render(p, "Kustomization", inner));
+    else docs.push(...YAML.parseAllDocuments(fs.readFileSync(p, "utf8")).map((x) => x.toJS()).filter((d) => d !== null));
   }
-  // A fixed replica count fights the autoscaler: every apply resets what the HPA chose.
-  for (const [res, name] of scaled) {
-    if (!deployments.has(name)) fail(file, `${res}: the HPA scales Deployment ${name}, which no resource defines`);
-    else if (deployments.get(name) !== undefined) fail(file, `Deployment ${name} sets spec.replicas, but the HPA in ${res} owns the replica count`);
+  for (const c of doc.components ?? []) {
+    const p = path.join(dir, c);
+    if (!fs.existsSync(p) || !fs.statSync(p).isDirectory()) { fail(file, `components: ${c} is no directory`); continue; }
+    docs = render(p, "Component", inner).reduce((all, d) => (d.__patch ? applyPatch(all, d) : [...all, d]), docs);
+  }
+  for (const [i, patch] of (doc.patches ?? []).entries()) {
+    const p = loadPatch(file, dir, i, patch);
+    if (p && wantKind === "Component") docs.push(p);  // applied by the including kustomization
+    else if (p) docs = applyPatch(docs, p);
   }
   for (const [i, img] of (doc.images ?? []).entries()) {
     for (const key of Object.keys(img))
       if (!["name", "newName", "newTag", "digest"].includes(key)) fail(file, `/images/${i}/${key}: unknown field`);
-    if (!images.has(img.name)) fail(file, `/images/${i}/name: ${img.name} is no container image of the resources (${[...images].join(", ")})`);
+    const used = containersOf(docs).filter((c) => c.image.split(/[:@]/)[0] === img.name);
+    if (used.length === 0) fail(file, `/images/${i}/name: ${img.name} is no container image of the resources (${[...new Set(containersOf(docs).map((c) => c.image.split(/[:@]/)[0]))].join(", ")})`);
     if (img.newName && !img.newName.split("/")[0].includes(".")) fail(file, `/images/${i}/newName: ${img.newName} is not registry-qualified`);
+    for (const c of used) {
+      const tag = c.image.includes(":") ? c.image.split(":")[1] : undefined;
+      c.image = (img.newName ?? img.name) + (img.digest ? `@${img.digest}` : (img.newTag ?? tag) ? `:${img.newTag ?? tag}` : "");
+    }
   }
+  return docs;
+}
+
+function containersOf(docs) {
+  return docs.flatMap((d) => [...(d?.spec?.template?.spec?.containers ?? []), ...(d?.spec?.template?.spec?.initContainers ?? [])]);
+}
+
+// patches[i] of `file`: a JSON 6902 patch file (a YAML list of add / replace / remove operations)
+// with its target; returned as {__patch, where, target, ops}.
+function loadPatch(file, dir, i, patch) {
+  const where = `${file} /patches/${i}`;
+  for (const key of Object.keys(patch)) if (!["path", "target"].includes(key)) return fail(where, `${key}: check.mjs renders path + target patches only`);
+  if (!patch.path || !patch.target?.kind || !patch.target?.name) return fail(where, "needs path and target {kind, name}");
+  const p = path.join(dir, patch.path);
+  if (!fs.existsSync(p)) return fail(where, `${patch.path} does not exist`);
+  const ops = YAML.parse(fs.readFileSync(p, "utf8"));
+  if (!Array.isArray(ops)) return fail(`${p}`, "not a JSON 6902 patch (a list of operations; strategic merge patches are not rendered)");
+  return { __patch: true, where: p, target: patch.target, ops };
+}
+
+function applyPatch(docs, patch) {
+  const targets = docs.filter((d) => d.kind === patch.target.kind && d.metadata?.name === patch.target.name);
+  if (targets.length === 0) fail(patch.where, `target ${patch.target.kind} ${patch.target.name} is in no resource`);
+  for (const doc of targets) {
+    for (const [i, op] of patch.ops.entries()) {
+      const err = applyOp(doc, op);
+      if (err) fail(patch.where, `operation ${i} (${op.op} ${op.path}): ${err}`);
+    }
+  }
+  return docs;
+}
+
+// One RFC 6902 operation on `doc` (add, replace, remove); an error message, or "" when applied.
+function applyOp(doc, op) {
+  for (const key of Object.keys(op)) if (!["op", "path", "value"].includes(key)) return `unknown key ${key}`;
+  if (!["add", "replace", "remove"].includes(op.op)) return `unknown op '${op.op}' (add, replace, remove)`;
+  if (typeof op.path !== "string" || !op.path.startsWith("/")) return "path must be a JSON pointer";
+  const parts = op.path.slice(1).split("/").map((p) => p.replace(/~1/g, "/").replace(/~0/g, "~"));
+  const last = parts.pop();
+  let node = doc;
+  for (const p of parts) {
+    if (node === null || typeof node !== "object" || !(p in node)) return `no /${p} in the target`;
+    node = node[p];
+  }
+  if (node === null || typeof node !== "object") return "the parent is no object or list";
+  const value = structuredClone(op.value);
+  if (Array.isArray(node)) {
+    const index = last === "-" ? node.length : Number(last);
+    if (!Number.isInteger(index) || index < 0 || index > node.length - (op.op === "add" ? 0 : 1)) return `no index ${last}`;
+    if (op.op === "add") node.splice(index, 0, value);
+    else if (op.op === "replace") node[index] = value;
+    else node.splice(index, 1);
+    return "";
+  }
+  if (op.op !== "add" && !(last in node)) return `no /${last} to ${op.op}`;
+  if (op.op === "remove") delete node[last];
+  else node[last] = value;
+  return "";
+}
+
+async function checkKustomization(file, doc) {
+  const kind = doc?.kind === "Component" ? "Component" : "Kustomization";
+  const docs = render(path.dirname(file), kind);
+  const manifests = docs.filter((d) => !d.__patch);
+  const deployments = new Map();  // name -> spec.replicas
+  for (const d of manifests) if (d.kind === "Deployment") deployments.set(d.metadata?.name, d.spec?.replicas);
+  // A fixed replica count fights the autoscaler: every apply resets what the HPA chose.
+  for (const d of manifests) {
+    const ref = d.kind === "HorizontalPodAutoscaler" && d.spec?.scaleTargetRef;
+    if (!ref || ref.kind !== "Deployment") continue;
+    if (!deployments.has(ref.name)) fail(file, `the HPA ${d.metadata?.name} scales Deployment ${ref.name}, which no resource defines`);
+    else if (deployments.get(ref.name) !== undefined) fail(file, `Deployment ${ref.name} sets spec.replicas, but the HPA ${d.metadata?.name} owns the replica count`);
+  }
+  // Rendered overlays and components: every document as the API server would get it.
+  if (kind === "Component" || (doc.resources ?? []).some((r) => fs.statSync(path.join(path.dirname(file), r), { throwIfNoEntry: false })?.isDirectory())) {
+    for (const [i, d] of manifests.entries())
+      await checkManifest(`${file} rendered ${i + 1} (${d.kind} ${d.metadata?.name ?? ""})`, d);
+  }
+  const images = new Set(containersOf(manifests).map((c) => c.image));
+  if (kind === "Kustomization" && images.size > 1) fail(file, `the rendered containers run different images (${[...images].join(", ")}): the experiment's client must be the server's version`);
+  for (const d of manifests) checkTlsProbes(`${file} (${d.kind} ${d.metadata?.name})`, d);
+  if (kind === "Kustomization") for (const d of manifests) checkExperimentJob(`${file} (${d.kind} ${d.metadata?.name})`, d, manifests);
+}
+
+// The value of --NAME=VALUE or --NAME VALUE in an argument list (undefined when absent).
+function flag(args, name) {
+  for (const [i, a] of (args ?? []).entries()) {
+    if (a === `--${name}`) return args[i + 1];
+    if (a.startsWith(`--${name}=`)) return a.slice(name.length + 3);
+  }
+  return undefined;
+}
+
+// Whether `file` lies under a volume mount of container `c`.
+const mounted = (c, file) => (c.volumeMounts ?? []).some((m) => file.startsWith(m.mountPath.replace(/\/?$/, "/")));
+
+// A server with --tls-cert: Kubernetes' native gRPC probes speak plaintext only, so every probe
+// must be an exec probe running `lcplan health` with --tls-ca (and, with --tls-client-ca, a client
+// certificate), and every certificate file the server or a probe names must be mounted.
+function checkTlsProbes(where, doc) {
+  for (const [i, c] of (doc.spec?.template?.spec?.containers ?? []).entries()) {
+    const cert = flag(c.args, "tls-cert");
+    if (!cert) continue;
+    const at = `/spec/template/spec/containers/${i}`;
+    for (const f of ["tls-cert", "tls-key", "tls-client-ca"].map((n) => flag(c.args, n)).filter(Boolean))
+      if (!mounted(c, f)) fail(where, `${at}/args: ${f} is under no volumeMount`);
+    if (!flag(c.args, "tls-key")) fail(where, `${at}/args: --tls-cert without --tls-key`);
+    const mtls = flag(c.args, "tls-client-ca") !== undefined;
+    for (const probe of ["startupProbe", "livenessProbe", "readinessProbe"]) {
+      const p = c[probe];
+      const here = `${at}/${probe}`;
+      if (!p) { fail(where, `${here}: missing (the base has it)`); continue; }
+      if (p.grpc) { fail(where, `${here}/grpc: the native gRPC probe speaks plaintext only; with --tls-cert use an exec probe running lcplan health`); continue; }
+      const cmd = p.exec?.command ?? [];
+      if (!(cmd[0] ?? "").endsWith("/lcplan") || cmd[1] !== "health") { fail(where, `${here}/exec/command: must run lcplan health`); continue; }
+      const ca = flag(cmd, "tls-ca");
+      if (!ca) fail(where, `${here}/exec/command: no --tls-ca (the probe would dial plaintext)`);
+      else if (!mounted(c, ca)) fail(where, `${here}/exec/command: --tls-ca ${ca} is under no volumeMount`);
+      if (mtls && (!flag(cmd, "tls-cert") || !flag(cmd, "tls-key"))) fail(where, `${here}/exec/command: the server wants client certificates (--tls-client-ca): pass --tls-cert and --tls-key`);
+      for (const f of ["tls-cert", "tls-key"].map((n) => flag(cmd, n)).filter(Boolean))
+        if (!mounted(c, f)) fail(where, `${here}/exec/command: ${f} is under no volumeMount`);
+      const server = flag(cmd, "server") ?? "";
+      if (!/^(localhost|127\.0\.0\.1):50051$/.test(server)) fail(where, `${here}/exec/command: --server ${server}: the probe asks its own pod (localhost:50051)`);
+      if (probe === "livenessProbe" && flag(cmd, "service") !== "") fail(where, `${here}/exec/command: liveness asks the "" service (--service ""), not the readiness name`);
+    }
+  }
+}
+
+// A Job running `lcplan experiment run`: a restart policy a Job may have, --server the dns:///
+// name of a headless Service of the rendered resources on one of its ports, --out on a
+// PersistentVolumeClaim the resources define (so a retried pod resumes), and a report step.
+function checkExperimentJob(where, doc, docs) {
+  if (doc.kind !== "Job") return;
+  const pod = doc.spec?.template?.spec ?? {};
+  if (!["OnFailure", "Never"].includes(pod.restartPolicy)) fail(where, `/spec/template/spec/restartPolicy: ${pod.restartPolicy} (a Job's pods: OnFailure or Never)`);
+  const steps = [...(pod.initContainers ?? []), ...(pod.containers ?? [])];
+  const run = steps.find((c) => (c.args ?? []).slice(0, 2).join(" ") === "experiment run");
+  if (!run) return fail(where, "no container runs `lcplan experiment run`");
+  const server = flag(run.args, "server") ?? "";
+  const m = server.match(/^dns:\/\/\/([a-z0-9-]+)\.\$\(POD_NAMESPACE\)\.svc\.cluster\.local:([0-9]+)$/);
+  if (!m) fail(where, `--server ${server}: want dns:///SERVICE.$(POD_NAMESPACE).svc.cluster.local:PORT (round_robin over the headless Service)`);
+  else {
+    const svc = docs.find((d) => d.kind === "Service" && d.metadata?.name === m[1]);
+    if (!svc) fail(where, `--server: no Service ${m[1]} in the rendered resources`);
+    else if (svc.spec?.clusterIP !== "None") fail(where, `--server: Service ${m[1]} is not headless (clusterIP: None): round_robin would see one address`);
+    else if (!(svc.spec?.ports ?? []).some((p) => String(p.port) === m[2])) fail(where, `--server: Service ${m[1]} has no port ${m[2]}`);
+    const ns = (run.env ?? []).find((e) => e.name === "POD_NAMESPACE");
+    if (ns?.valueFrom?.fieldRef?.fieldPath !== "metadata.namespace") fail(where, "--server uses $(POD_NAMESPACE): set it from the downward API (fieldRef metadata.namespace)");
+  }
+  const out = flag(run.args, "out") ?? "";
+  const mount = (run.volumeMounts ?? []).find((vm) => out.startsWith(vm.mountPath.replace(/\/?$/, "/")));
+  const volume = mount && (pod.volumes ?? []).find((v) => v.name === mount.name);
+  const claim = volume?.persistentVolumeClaim?.claimName;
+  if (!claim) fail(where, `--out ${out} is on no PersistentVolumeClaim volume: a retried pod would start again from nothing`);
+  else if (!docs.some((d) => d.kind === "PersistentVolumeClaim" && d.metadata?.name === claim)) fail(where, `volume ${mount.name}: PersistentVolumeClaim ${claim} is in no resource`);
+  const report = steps.find((c) => (c.args ?? []).slice(0, 2).join(" ") === "experiment report");
+  if (!report) fail(where, "no container runs `lcplan experiment report` (the report step)");
+  else if (flag(report.args, "in") !== out) fail(where, `the report reads --in ${flag(report.args, "in")}, the run writes --out ${out}`);
+  else if (!(pod.initContainers ?? []).includes(run) || !(pod.containers ?? []).includes(report)) fail(where, "the run must be an init container and the report a container (so the report starts after the run ends)");
 }
 
 function checkCompose(file, doc) {
@@ -251,15 +428,26 @@ async function checkFile(file) {
   const values = docs.map((d) => d.toJS()).filter((d) => d !== null);
   if (values.length === 0) return fail(file, "no document");
   if (path.basename(file) === "kustomization.yaml") return checkKustomization(file, values[0]);
+  // A JSON 6902 patch: its operations are applied and checked where a kustomization uses it.
+  if (values.length === 1 && Array.isArray(values[0])) return;
   if (values.length === 1 && values[0].services) return checkCompose(file, values[0]);
   for (const [i, doc] of values.entries()) {
     await checkManifest(`${file} document ${i + 1} (${doc.kind ?? "no kind"} ${doc.metadata?.name ?? ""})`, doc);
   }
 }
 
+// node check.mjs --render DIR: the kustomization DIR rendered (render(): what kubectl apply -k
+// would send, for the features lcplan uses), as YAML documents; exit 1 on an error.
+if (process.argv[2] === "--render" && process.argv.length === 4) {
+  const docs = render(process.argv[3], "Kustomization");
+  for (const e of errors) console.error(e);
+  if (errors.length) process.exit(1);
+  process.stdout.write(docs.map((d) => YAML.stringify(d)).join("---\n"));
+  process.exit(0);
+}
 const files = process.argv.slice(2);
 if (files.length === 0) {
-  console.error("usage: node check.mjs FILE...");
+  console.error("usage: node check.mjs FILE... | node check.mjs --render DIR");
   process.exit(2);
 }
 for (const f of files) await checkFile(f);

@@ -33,6 +33,10 @@ broken() {
   local target=$copy out=0
   case "$file" in
     k8s/lcplan.yaml | k8s/hpa.yaml) target="$WORK/deploy/k8s/kustomization.yaml $copy" ;;
+    # Rendered where they are used: an overlay's patches by the overlay, the experiment
+    # component by the overlay that includes it.
+    overlays/*/*) target="$WORK/deploy/$(dirname "$file")/kustomization.yaml" ;;
+    k8s/experiment/*) target="$WORK/deploy/overlays/paper/kustomization.yaml $copy" ;;
   esac
   if [ "$file" = prometheus.yml ]; then
     promtool check config "$copy" >"$WORK/out" 2>&1 || out=$?
@@ -64,7 +68,8 @@ readme_image() {
 
 case "$MODE" in
   manifests)
-    "${CHECK[@]}" "$ROOT"/deploy/k8s/*.yaml "$ROOT/deploy/compose.yaml" "$ROOT/deploy/service-config.json"
+    "${CHECK[@]}" "$ROOT"/deploy/k8s/*.yaml "$ROOT/deploy/compose.yaml" "$ROOT/deploy/service-config.json" \
+      "$ROOT"/deploy/k8s/experiment/*.yaml "$ROOT"/deploy/overlays/*/kustomization.yaml
     readme_image "$ROOT/deploy/k8s/kustomization.yaml" "$ROOT/README.md" \
       || fail "README.md and deploy/k8s/kustomization.yaml name different images"
     echo "ok: README.md names the kustomization's image"
@@ -98,6 +103,31 @@ case "$MODE" in
       'is not registry-qualified'
     broken k8s/kustomization.yaml 's/^  - name: lcplan-server/  - name: lcplan-srv/' \
       'lcplan-srv is no container image of the resources'
+    # The TLS overlays: exec probes over TLS with the server's files, every file mounted.
+    broken overlays/tls/tls-patch.yaml \
+      's#--tls-ca, /etc/lcplan/tls/ca.crt, --deadline-ms, "1500"\]$#--deadline-ms, "1500"]#' \
+      'no --tls-ca (the probe would dial plaintext)'
+    broken overlays/tls/tls-patch.yaml 's/op: replace/op: rplace/' "unknown op 'rplace'"
+    broken overlays/tls/tls-patch.yaml 's#mountPath: /etc/lcplan/tls,#mountPath: /etc/lcplan/certs,#' \
+      '/etc/lcplan/tls/tls.crt is under no volumeMount'
+    broken overlays/tls/tls-patch.yaml 's#path: /spec/template/spec/containers/0/livenessProbe#path: /spec/template/spec/containers/0/livenesProbe#' \
+      'livenessProbe/grpc: the native gRPC probe speaks plaintext only'
+    broken overlays/mtls/mtls-patch.yaml \
+      's#value: /etc/lcplan/probe-tls/tls\.\(crt\|key\)$#value: "1500"#; s#value: --tls-\(cert\|key\)$#value: --deadline-ms#' \
+      'the server wants client certificates (--tls-client-ca): pass --tls-cert and --tls-key'
+    # The experiment Job: a Job's restart policy, the headless Service, results on the claim.
+    broken k8s/experiment/experiment.yaml 's/restartPolicy: OnFailure/restartPolicy: Always/' \
+      "(a Job's pods: OnFailure or Never)"
+    broken k8s/experiment/experiment.yaml 's#dns:///lcplan-headless\.#dns:///lcplan-metrics.#' \
+      'Service lcplan-metrics is not headless'
+    broken k8s/experiment/experiment.yaml 's#--out=/results/paper#--out=/tmp/paper#' \
+      '--out /tmp/paper is on no PersistentVolumeClaim volume'
+    broken k8s/experiment/experiment.yaml 's/backoffLimit: 20/backoffLimt: 20/' \
+      '/spec/backoffLimt: unknown field'
+    broken k8s/experiment/experiment.yaml 's/claimName: lcplan-experiment/claimName: lcplan-results/' \
+      'PersistentVolumeClaim lcplan-results is in no resource'
+    broken overlays/paper/kustomization.yaml 's/newTag: 0.1.0/newTag: 0.2.0/' \
+      "the rendered containers run different images"
     broken compose.yaml 's/read_only: true/read_onlyy: true/' '"additionalProperty":"read_onlyy"'
     broken compose.yaml 's/stop_grace_period: 30s/stop_grace_period: 30/' 'stop_grace_period must be string'
     broken service-config.json 's/"UNAVAILABLE"/"UNAVAILABEL"/' 'retryableStatusCodes/0 must be equal to one of the allowed values'
