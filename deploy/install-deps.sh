@@ -4,18 +4,22 @@
 # Idempotent: does nothing (and needs no network) when everything is already present.
 # Used by `make test`, `make demo`, CI and the Dockerfile (`--build-only`: what a build needs).
 #
-# Usage: deploy/install-deps.sh [--build-only | --fuzz]   (--fuzz: also clang and libFuzzer, for
-# `make fuzz`; `make test` never needs them)
+# Usage: deploy/install-deps.sh [--build-only | --fuzz] [--list]   (--fuzz: also clang and
+# libFuzzer, for `make fuzz`; `make test` never needs them; --list: print the Debian packages of
+# that set, one a line, and install nothing: tests/deploy/image_packages_test.py reads it)
 set -euo pipefail
 
 BUILD_ONLY=0
 FUZZ=0
-case "${1:-}" in
-  "") ;;
-  --build-only) BUILD_ONLY=1 ;;
-  --fuzz) FUZZ=1 ;;
-  *) echo "usage: $0 [--build-only | --fuzz]" >&2; exit 2 ;;
-esac
+LIST=0
+for arg in "$@"; do
+  case "$arg" in
+    --build-only) BUILD_ONLY=1 ;;
+    --fuzz) FUZZ=1 ;;
+    --list) LIST=1 ;;
+    *) echo "usage: $0 [--build-only | --fuzz] [--list]" >&2; exit 2 ;;
+  esac
+done
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 PACKAGES=(
@@ -50,6 +54,11 @@ if ! command -v npm >/dev/null || [ "$node_major" -lt 18 ]; then TEST_PACKAGES+=
 if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
 # `make fuzz`: clang 14 with its sanitizer and libFuzzer runtimes.
 if [ "$FUZZ" -eq 1 ]; then PACKAGES+=(clang-14 libclang-rt-14-dev); fi
+
+if [ "$LIST" -eq 1 ]; then
+  printf '%s\n' "${PACKAGES[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -29,6 +29,17 @@ if(TARGET lcplan-server AND TARGET lcplan)
                    ${PROJECT_BINARY_DIR}/maps)
   set_tests_properties(deploy_tls_test PROPERTIES TIMEOUT 180 LABELS deploy)
 
+  # The TLS overlays' exec probes, run against a server with the overlays' own --tls-* flags.
+  add_test(NAME deploy_k8s_tls_probes_test
+           COMMAND bash ${DEPLOY_TESTS}/k8s_tls_probes_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/maps)
+  set_tests_properties(deploy_k8s_tls_probes_test PROPERTIES TIMEOUT 180 LABELS deploy)
+  # The Dockerfile's runtime packages against install-deps.sh and what the binaries load.
+  add_test(NAME deploy_image_packages_test
+           COMMAND /usr/bin/python3 ${DEPLOY_TESTS}/image_packages_test.py ${PROJECT_SOURCE_DIR}
+                   ${BIN_DIR})
+  set_tests_properties(deploy_image_packages_test PROPERTIES TIMEOUT 120 LABELS deploy)
+
   add_test(NAME deploy_server_log_test
            COMMAND bash ${DEPLOY_TESTS}/server_log_test.sh ${BIN_DIR} ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/maps)
