@@ -52,10 +52,11 @@ fuzz: deps build
 
 # The server's container image (docker, buildah or podman; deploy/image.sh says how), and its
 # test: the image's entrypoint serving a plan, a prediction and /metrics, then SIGTERM -> exit 0.
+# `make image-test` builds the host's client and the image first, so it passes on a clean clone.
 image:
 	@bash deploy/image.sh build
 
-image-test: build
+image-test: build image
 	@BUILD_DIR=$(BUILD_DIR) bash deploy/image.sh test
 
 # `make models` reproduces the shipped models; `make models ROBOT=robots/mine.yaml` trains one
