@@ -187,6 +187,48 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
   for (size_t k = 0; k < loaded_.size(); ++k) {
     loaded_[k] = &loaded.Add({{"kind", std::string(kArtifactKinds[k])}});
   }
+  RegisterModelHealth();
+  lateness_ = &BuildGauge()
+                   .Name("lcplan_deadline_lateness_seconds")
+                   .Help(
+                       "Lateness margin kept back from the last plan's budget (the largest "
+                       "lateness of recent plans that ran to their budget), seconds.")
+                   .Register(*registry_)
+                   .Add({});
+}
+
+void ServiceMetrics::RegisterModelHealth() {
+  using prometheus::BuildCounter;
+  model_queries_ = &BuildCounter()
+                        .Name("lcplan_model_queries_total")
+                        .Help("Queries of a learned model: a planner's learned edges or Predict.")
+                        .Register(*registry_);
+  model_out_of_range_ = &BuildCounter()
+                             .Name("lcplan_model_queries_out_of_range_total")
+                             .Help(
+                                 "Queries of a learned model with an input outside the range "
+                                 "the model was trained on.")
+                             .Register(*registry_);
+  input_out_of_range_ = &BuildCounter()
+                             .Name("lcplan_model_inputs_out_of_range_total")
+                             .Help(
+                                 "Out-of-range queries of a learned model by their first input "
+                                 "outside the training range.")
+                             .Register(*registry_);
+  edges_measured_ = &BuildCounter()
+                         .Name("lcplan_learned_edges_measured_total")
+                         .Help("Learned planner edges propagated to measure their miss.")
+                         .Register(*registry_);
+  edges_within_ = &BuildCounter()
+                       .Name("lcplan_learned_edges_within_epsilon_total")
+                       .Help(
+                           "Measured learned edges that ended within the paper's epsilon of "
+                           "their waypoint.")
+                       .Register(*registry_);
+  edge_miss_ = &prometheus::BuildHistogram()
+                    .Name("lcplan_learned_edge_miss_meters")
+                    .Help("Position miss of measured learned edges from their waypoint, metres.")
+                    .Register(*registry_);
 }
 
 void ServiceMetrics::RpcStarted(Method method) { started_[static_cast<int>(method)]->Increment(); }
@@ -237,6 +279,28 @@ void ServiceMetrics::ArtifactsReloaded(double model_failures, double map_failure
 void ServiceMetrics::ArtifactsLoaded(double models, double maps) {
   loaded_[0]->Set(models);
   loaded_[1]->Set(maps);
+}
+
+void ServiceMetrics::ModelQueried(const std::string& model, QuerySource source,
+                                  std::span<const std::string_view> input_names,
+                                  const plan::ModelHealthStats& health) {
+  const prometheus::Labels by_source = {
+      {"model", model}, {"source", source == QuerySource::kPlan ? "plan" : "predict"}};
+  model_queries_->Add(by_source).Increment(static_cast<double>(health.queries));
+  model_out_of_range_->Add(by_source).Increment(static_cast<double>(health.out_of_range));
+  for (size_t i = 0; i < input_names.size() && i < health.out_of_range_by_input.size(); ++i) {
+    if (health.out_of_range_by_input[i] == 0) continue;
+    input_out_of_range_->Add({{"model", model}, {"input", std::string(input_names[i])}})
+        .Increment(static_cast<double>(health.out_of_range_by_input[i]));
+  }
+  if (health.measured == 0) return;
+  const prometheus::Labels by_model = {{"model", model}};
+  edges_measured_->Add(by_model).Increment(static_cast<double>(health.measured));
+  edges_within_->Add(by_model).Increment(static_cast<double>(health.within_epsilon));
+  const prometheus::Histogram::BucketBoundaries bounds(plan::kModelHealthMissBucketsM.begin(),
+                                                       plan::kModelHealthMissBucketsM.end());
+  std::vector<double> counts(health.miss_counts.begin(), health.miss_counts.end());
+  edge_miss_->Add(by_model, bounds).ObserveMultiple(counts, health.miss_sum_m);
 }
 
 double ServiceMetrics::reload_count() const { return reloads_->Value(); }

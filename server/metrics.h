@@ -9,9 +9,12 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
+#include <string>
 #include <string_view>
 
 #include "grpcpp/support/status.h"
+#include "lcplan/plan/plan.h"
 #include "prometheus/counter.h"
 #include "prometheus/family.h"
 #include "prometheus/gauge.h"
@@ -45,6 +48,9 @@ enum class RejectReason {
 };
 // How a plan's wait for a free slot ended (label of lcplan_admission_waits_total).
 enum class WaitResult { kAdmitted, kRefused, kCancelled };
+// Who asked a model (label `source` of lcplan_model_queries_total and
+// lcplan_model_queries_out_of_range_total): a planner's learned edges or a Predict call.
+enum class QuerySource { kPlan, kPredict };
 
 class ServiceMetrics {
  public:
@@ -73,6 +79,17 @@ class ServiceMetrics {
   void ArtifactsReloaded(double model_failures, double map_failures, double directory_failures);
   // The artifacts being served now (lcplan_artifacts_loaded{kind="model"|"map"}).
   void ArtifactsLoaded(double models, double maps);
+  // What model `model` (its name, as loaded) was asked and how its answers fared
+  // (plan::ModelHealthStats; a Predict call fills only queries and out_of_range*): adds
+  // lcplan_model_queries_total{model,source}, lcplan_model_queries_out_of_range_total{model,
+  // source}, lcplan_model_inputs_out_of_range_total{model,input} (input_names: the model's, in
+  // its input order) and, when edges were measured, lcplan_learned_edges_measured_total{model},
+  // lcplan_learned_edges_within_epsilon_total{model} and lcplan_learned_edge_miss_meters{model}.
+  void ModelQueried(const std::string& model, QuerySource source,
+                    std::span<const std::string_view> input_names, const plan::ModelHealthStats& health);
+  // The lateness margin the last plan's budget kept back (LatenessTracker::MarginMs, capped by
+  // --deadline-lateness-max-ms), seconds (lcplan_deadline_lateness_seconds).
+  void DeadlineLatenessKept(double seconds) { lateness_->Set(seconds); }
   prometheus::Gauge& inflight_plans() { return *inflight_; }
   // Predict calls being answered now (lcplan_inflight_predicts).
   prometheus::Gauge& inflight_predicts() { return *inflight_predicts_; }
@@ -87,6 +104,9 @@ class ServiceMetrics {
   double reload_failure_count(std::string_view kind) const;
 
  private:
+  // The lcplan_model_* and lcplan_learned_edge* families (their series appear per model).
+  void RegisterModelHealth();
+
   std::shared_ptr<prometheus::Registry> registry_;
   std::array<prometheus::Counter*, kNumMethods> started_{};
   std::array<std::array<prometheus::Counter*, kNumCodes>, kNumMethods> handled_{};
@@ -107,6 +127,14 @@ class ServiceMetrics {
   prometheus::Counter* reloads_ = nullptr;
   std::array<prometheus::Counter*, 3> reload_failures_{};  // model, map, directory
   std::array<prometheus::Gauge*, 2> loaded_{};             // model, map
+  // Per model (labels added as models are asked).
+  prometheus::Family<prometheus::Counter>* model_queries_ = nullptr;
+  prometheus::Family<prometheus::Counter>* model_out_of_range_ = nullptr;
+  prometheus::Family<prometheus::Counter>* input_out_of_range_ = nullptr;
+  prometheus::Family<prometheus::Counter>* edges_measured_ = nullptr;
+  prometheus::Family<prometheus::Counter>* edges_within_ = nullptr;
+  prometheus::Family<prometheus::Histogram>* edge_miss_ = nullptr;
+  prometheus::Gauge* lateness_ = nullptr;
 };
 
 }  // namespace lcplan::server

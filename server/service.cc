@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <span>
 #include <string>
 #include <thread>
 #include <utility>
@@ -13,6 +14,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
 #include "absl/time/time.h"
+#include "lcplan/learn/features.h"
 #include "lcplan/sync/mutex.h"
 #include "server/convert.h"
 #include "server/names.h"
@@ -210,6 +212,22 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   bool finished_ GUARDED_BY(mu_) = false;  // Finish was started
 };
 
+// The training-range check of a Predict batch (Controller::OutOfRangeInput): queries,
+// out_of_range and out_of_range_by_input of a ModelHealthStats, nothing measured.
+plan::ModelHealthStats RangeCheck(const learn::Controller& controller,
+                                  std::span<const dynamics::State> from,
+                                  std::span<const dynamics::State> waypoints) {
+  plan::ModelHealthStats health;
+  health.queries = from.size();
+  for (size_t i = 0; i < from.size(); ++i) {
+    const int input = controller.OutOfRangeInput(from[i], waypoints[i]);
+    if (input < 0) continue;
+    ++health.out_of_range;
+    ++health.out_of_range_by_input[input];
+  }
+  return health;
+}
+
 }  // namespace
 
 PlannerService::PlannerService(const ServerOptions& options, ServiceMetrics* metrics,
@@ -244,6 +262,7 @@ EffectiveBudget PlannerService::BudgetNow(const grpc::CallbackServerContext& ctx
                                           double request_ms) const {
   const double lateness_ms =
       std::min(options_.deadline_lateness_max_ms, lateness_.MarginMs(Clock::now()));
+  metrics_->DeadlineLatenessKept(lateness_ms / 1e3);
   return ComputeBudget(request_ms, options_.max_budget_ms, options_.deadline_margin_ms,
                        ctx.deadline(), std::chrono::system_clock::now(),
                        options_.deadline_margin_fraction, lateness_ms);
@@ -336,6 +355,7 @@ grpc::Status PlannerService::Prepare(const grpc::CallbackServerContext& ctx,
             : absl::StrFormat("model \"%s\" is not loaded (ListModels names the loaded models)",
                               request.model())));
   }
+  job->model = request.model();
   job->world.bundle = map->bundle;
   job->world.controller = model->controller;
   job->world.robot = model->controller->robot();
@@ -404,6 +424,11 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
       result.stats.first_solution_s,
       result.outcome == plan::Outcome::kExactSolution ? std::optional<double>(result.stats.cost_s)
                                                       : std::nullopt);
+  if (result.stats.model_health.queries > 0) {
+    metrics_->ModelQueried(job.model, QuerySource::kPlan,
+                           learn::FeatureNames(job.world.robot.system()),
+                           result.stats.model_health);
+  }
   metrics_->inflight_plans().Decrement();
   // Only a plan that ran until its budget ended says how late answers come; one that stopped
   // early (an iteration cap, its first solution, a cancel) answers before its planned end.
@@ -411,6 +436,8 @@ grpc::Status PlannerService::RunPlan(const PlanJob& job, const grpc::CallbackSer
     const Clock::time_point now = Clock::now();
     lateness_.Record(std::chrono::duration<double, std::milli>(now - job.stop.deadline()).count(),
                      now);
+    metrics_->DeadlineLatenessKept(
+        std::min(options_.deadline_lateness_max_ms, lateness_.MarginMs(now)) / 1e3);
   }
   return ToGrpcStatus(status);
 }
@@ -503,6 +530,9 @@ grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
   }
   std::vector<learn::Prediction> predictions(n);
   controller.PredictBatch(from, waypoints, predictions);
+  metrics_->ModelQueried(request.model(), QuerySource::kPredict,
+                         learn::FeatureNames(robot.system()),
+                         RangeCheck(controller, from, waypoints));
   for (size_t i = 0; i < n; ++i) {
     const learn::Prediction& p = predictions[i];
     v1::Prediction* out = response->add_predictions();

@@ -42,6 +42,7 @@ struct PlanJob {
   plan::Termination stop;
   SamplePeriod samples;  // the request's sample_period_s, checked by Prepare
   std::chrono::steady_clock::time_point received;
+  std::string model;  // the request's model name (checked by Prepare): the metrics' label
 };
 
 class PlannerService final : public v1::Planner::CallbackService {

@@ -26,6 +26,10 @@ constexpr int kBatchBlock = 64;
 constexpr uint64_t kMaxRegionCells = uint64_t{1} << 22;
 // Relative tolerance of CheckRobot / duration-in-steps checks.
 constexpr double kRelTol = 1e-9;
+// OutOfRangeInput: how far past [-1, 1] a normalised input may lie and still count as inside the
+// trained range (the range's extremes are stored as doubles of float-rounded data; an angle at
+// +-pi rounds either way).
+constexpr double kRangeSlack = 1e-6;
 
 using Vec = Eigen::Matrix<float, Eigen::Dynamic, 1, 0, kMaxLayerWidth, 1>;
 
@@ -445,6 +449,18 @@ void Controller::Features(const dynamics::State& from, const dynamics::State& wa
   move.init_v_left_mps = from.v_left;
   move.init_v_right_mps = from.v_right;
   MoveFeatures(robot_.system(), move, f);
+}
+
+int Controller::OutOfRangeInput(const dynamics::State& from,
+                                const dynamics::State& waypoint) const {
+  double features[kMaxFeatures];
+  Features(from, waypoint, features);
+  for (int i = 0; i < input_dim_; ++i) {
+    // (value - offset) * scale is the normalised input: the trained range is [-1, 1].
+    const double v = (features[i] - in_offset_[i]) * in_scale_[i];
+    if (!(std::abs(v) <= 1.0 + kRangeSlack)) return i;
+  }
+  return -1;
 }
 
 void Controller::NormalizeInputs(const double* features, float* inputs) const {

@@ -165,6 +165,38 @@ TEST_P(LearnControllerTest, PredictionsStayInBoundsAndWholeSteps) {
   }
 }
 
+// OutOfRangeInput names the first input outside the model's input_min/input_max: inside for a
+// waypoint SampleWaypoint drew, delta_r for one further than the dataset reached, a wheel speed
+// beyond the dataset's for a model whose range is narrower than the robot's speeds, NaN too.
+TEST_P(LearnControllerTest, OutOfRangeInputNamesTheFirstInputOutsideTheTrainingRange) {
+  auto c = Controller_();
+  std::mt19937_64 rng(3);
+  const dynamics::State from{5.0, -2.0, 0.4, 0.0, 0.0};
+  for (int i = 0; i < 200; ++i) {
+    EXPECT_EQ(c->OutOfRangeInput(from, c->SampleWaypoint(from, rng)), -1) << "sample " << i;
+  }
+  dynamics::State far = from;
+  far.x += 2.0 * c->reach_m();
+  EXPECT_EQ(c->OutOfRangeInput(from, far), 0) << "delta_r_m is input 0";
+  dynamics::State nan = from;
+  nan.y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_GE(c->OutOfRangeInput(from, nan), 0);
+  if (!GetParam()) return;  // wheel speeds: second order
+  v1::ControllerModel narrow = model();
+  const int v_init_left = 5;
+  ASSERT_EQ(narrow.input_names(v_init_left), "v_init_left_mps");
+  narrow.set_input_min(v_init_left, -0.1);
+  narrow.set_input_max(v_init_left, 0.1);
+  auto slow = *Controller::FromProto(narrow, "narrow");
+  dynamics::State moving = from;
+  const dynamics::State waypoint = c->SampleWaypoint(from, rng);
+  EXPECT_EQ(slow->OutOfRangeInput(moving, waypoint), -1) << "at rest: inside";
+  moving.v_left = 0.3;
+  EXPECT_EQ(slow->OutOfRangeInput(moving, waypoint), v_init_left) << "0.3 m/s, trained on 0.1";
+  moving.v_left = 0.05;
+  EXPECT_EQ(slow->OutOfRangeInput(moving, waypoint), -1);
+}
+
 TEST_P(LearnControllerTest, BatchEqualsSingleAndIsFrameInvariant) {
   auto c = Controller_();
   std::mt19937_64 rng(2);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "lcplan/dynamics/dynamics.h"
+#include "lcplan/plan/plan.h"
 
 namespace lcplan::plan {
 
@@ -44,6 +45,9 @@ class Expander {
   // are not collision-checked here.
   virtual void Expand(const dynamics::State& from, int count, bool first, Rng& rng,
                       std::vector<Edge>* out) = 0;
+  // The health of the learned controller's edges this expander proposed since it was made
+  // (lcplan/plan/plan.h ModelHealthStats); null for an expander without a learned controller.
+  virtual const ModelHealthStats* health() const { return nullptr; }
 };
 
 // Uniform control within the robot's bounds and uniform whole-step duration in

@@ -1,17 +1,28 @@
 #include "core/plan/expanders/learned_expanders.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "core/plan/world_checker.h"
 #include "lcplan/bundle/bundle.h"
 #include "lcplan/learn/controller.h"
+#include "lcplan/learn/features.h"
 #include "lcplan/medial/vector_field.h"
 #include "lcplan/scene/scene.h"
 
 namespace lcplan::plan {
 
+static_assert(kModelHealthInputs == learn::kMaxFeatures);
+
+void ModelHealthStats::AddMiss(double miss_m) {
+  const auto* bound =
+      std::lower_bound(kModelHealthMissBucketsM.begin(), kModelHealthMissBucketsM.end(), miss_m);
+  ++miss_counts[bound - kModelHealthMissBucketsM.begin()];
+  miss_sum_m += miss_m;
+}
+
 LcSampleExpander::LcSampleExpander(std::shared_ptr<const learn::Controller> controller)
-    : controller_(std::move(controller)) {}
+    : controller_(std::move(controller)), eps_(dynamics::PaperEpsilon(controller_->robot())) {}
 
 LcSampleExpander::~LcSampleExpander() = default;
 
@@ -20,8 +31,22 @@ void LcSampleExpander::Expand(const dynamics::State& from, int count, bool /*fir
   for (int i = 0; i < count; ++i) {
     const dynamics::State waypoint = controller_->SampleWaypoint(from, rng);
     const learn::Prediction p = controller_->Predict(from, waypoint);
+    Count(from, waypoint, p);
     out->push_back({p.control, p.steps});
   }
+}
+
+void LcSampleExpander::Count(const dynamics::State& from, const dynamics::State& waypoint,
+                             const learn::Prediction& p) {
+  if (const int input = controller_->OutOfRangeInput(from, waypoint); input >= 0) {
+    ++health_.out_of_range;
+    ++health_.out_of_range_by_input[input];
+  }
+  if (health_.queries++ % kModelHealthMeasureEvery != 0) return;
+  const dynamics::State reached = controller_->robot().Propagate(from, p.control, p.steps);
+  ++health_.measured;
+  if (dynamics::WithinEpsilon(reached, waypoint, eps_)) ++health_.within_epsilon;
+  health_.AddMiss(dynamics::DistanceE(reached, waypoint));
 }
 
 namespace {
@@ -58,12 +83,15 @@ class MedialExpander : public Expander {
         }
         if (reachable_) waypoint = controller_->NearestReachable(from, waypoint);
         const learn::Prediction p = controller_->Predict(from, waypoint);
+        sample_.Count(from, waypoint, p);
         out->push_back({p.control, p.steps, /*exploit=*/true});
         --rest;
       }
     }
     if (rest > 0) sample_.Expand(from, rest, first, rng, out);
   }
+  // The medial edges and the lc_sample ones together (as lcplan-bench-edges counts them).
+  const ModelHealthStats* health() const override { return sample_.health(); }
 
  private:
   std::shared_ptr<const learn::Controller> controller_;

@@ -10,9 +10,15 @@
 
 #include "absl/status/statusor.h"
 #include "core/plan/expanders/expander.h"
+#include "lcplan/learn/controller.h"
 #include "lcplan/plan/plan.h"
 
 namespace lcplan::plan {
+
+// Every this many learned edges one is propagated to measure how close it ends to its waypoint
+// (ModelHealthStats::measured): an extra propagation for 1/32 of the learned edges, a small
+// share of what DIRT spends propagating and checking all of them.
+inline constexpr int kModelHealthMeasureEvery = 32;
 
 // lc_sample: each edge is the controller's control and duration towards a waypoint sampled in
 // the reachable set of `from` (Controller::SampleWaypoint).
@@ -22,10 +28,17 @@ class LcSampleExpander : public Expander {
   ~LcSampleExpander() override;
   void Expand(const dynamics::State& from, int count, bool first, Rng& rng,
               std::vector<Edge>* out) override;
+  const ModelHealthStats* health() const override { return &health_; }
+  // Counts one learned edge, `p` the controller's answer for (from, waypoint), in health():
+  // always its query and range check, every kModelHealthMeasureEvery-th its miss. Uses no
+  // randomness, so the edges (and the plan) are those of an expander that counts nothing.
+  void Count(const dynamics::State& from, const dynamics::State& waypoint,
+             const learn::Prediction& p);
 
  private:
   std::shared_ptr<const learn::Controller> controller_;
-  std::vector<dynamics::State> from_, waypoints_;
+  dynamics::Epsilon eps_;
+  ModelHealthStats health_;
 };
 
 // lc_ma for `goal`: the first blossom edge (first = true) goes towards the integrated medial-axis

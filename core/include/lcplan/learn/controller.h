@@ -122,6 +122,14 @@ class Controller {
   void Features(const dynamics::State& from, const dynamics::State& waypoint,
                 std::span<double> features) const;
 
+  // The index (in input_names() order) of the first network input for (from, waypoint) that lies
+  // outside the range the model was trained on (model().input_min/input_max: the dataset's
+  // extremes), or -1 when every input is inside. Predict clips such an input to the range, so
+  // its answer is the one for the nearest trained input: the query is outside the training data
+  // (a waypoint further than the dataset reached, wheel speeds beyond the dataset's). NaN counts
+  // as outside. Allocates nothing; thread-safe.
+  int OutOfRangeInput(const dynamics::State& from, const dynamics::State& waypoint) const;
+
   // Samples a waypoint in the reachable set of `from` (sample-based expansion), mapped from the
   // body frame of `from` to the world frame. Thread-safe; uses only `rng`.
   //   Second order with waypoint groups (model().waypoint_groups()): the group whose initial

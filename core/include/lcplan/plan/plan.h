@@ -26,6 +26,7 @@
 #ifndef LCPLAN_PLAN_PLAN_H_
 #define LCPLAN_PLAN_PLAN_H_
 
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -180,6 +181,37 @@ struct CostSample {
   double cost_s = 0.0;          // duration of the solution
 };
 
+// Most inputs of a learned controller (= learn::kMaxFeatures: second order's seven).
+inline constexpr int kModelHealthInputs = 7;
+// Upper bounds of ModelHealthStats' miss histogram, metres: from a hundredth of the paper's
+// epsilon_E to beyond any one edge's reach (3.5 m for the shipped robots).
+inline constexpr std::array<double, 10> kModelHealthMissBucketsM = {0.01, 0.02, 0.05, 0.1, 0.2,
+                                                                    0.5,  1.0,  2.0,  5.0, 10.0};
+
+// How the learned controller's edges fared in one plan (dirt_lc, dirt_ma; all zero for the other
+// planners), for watching a model in production. Filled by the learned expanders
+// (core/plan/expanders/learned_expanders.h), reported through PlannerAdapter::AddStats.
+struct ModelHealthStats {
+  // Learned edges proposed (one controller query each), and those of them with a network input
+  // outside the model's training range (learn::Controller::OutOfRangeInput); by_input counts each
+  // such query under its first input outside, index in the model's input order.
+  std::uint64_t queries = 0;
+  std::uint64_t out_of_range = 0;
+  std::array<std::uint64_t, kModelHealthInputs> out_of_range_by_input{};
+  // Every kModelHealthMeasureEvery-th learned edge (counted per expander, no randomness) is
+  // propagated and its end compared with the waypoint it aimed at: how many were measured, how
+  // many ended within the paper's epsilon (dynamics::PaperEpsilon, every part), and a histogram
+  // of their position miss d_E: miss_counts[i] edges missed by at most
+  // kModelHealthMissBucketsM[i] metres and more than the bound before (the last: more than every
+  // bound), miss_sum_m their total, metres. Fixed size: a long plan keeps no list.
+  std::uint64_t measured = 0;
+  std::uint64_t within_epsilon = 0;
+  std::array<std::uint64_t, kModelHealthMissBucketsM.size() + 1> miss_counts{};
+  double miss_sum_m = 0.0;
+  // Adds one measured edge's miss, metres.
+  void AddMiss(double miss_m);
+};
+
 struct PlanStats {
   std::uint64_t iterations = 0;  // node selections / expansions (ptc evaluations for OMPL's)
   std::uint64_t tree_size = 0;   // nodes in the tree at the end (OMPL planners: nodes added)
@@ -202,6 +234,8 @@ struct PlanStats {
   std::uint64_t refine_accepted = 0;
   double refine_saved_s = 0.0;
   double refine_time_s = 0.0;
+  // The learned controller's edges (dirt_lc, dirt_ma; empty for the other planners).
+  ModelHealthStats model_health;
 };
 
 struct PlanResult {
