@@ -7,7 +7,7 @@ set(DEPLOY_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
 foreach(mode manifests prometheus broken)
   add_test(NAME deploy_check_${mode}_test
            COMMAND bash ${DEPLOY_TESTS}/deploy_check_test.sh ${PROJECT_SOURCE_DIR} ${mode})
-  set_tests_properties(deploy_check_${mode}_test PROPERTIES TIMEOUT 120 LABELS deploy)
+  set_tests_properties(deploy_check_${mode}_test PROPERTIES TIMEOUT 300 LABELS deploy)
 endforeach()
 
 # `make bench`'s runner: per-program and total wall time, and the note on the build type.

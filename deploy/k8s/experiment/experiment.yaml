@@ -36,7 +36,8 @@ spec:
         fsGroup: 10001
         seccompProfile: {type: RuntimeDefault}
       initContainers:
-        # Step 1: every run of the config, resumed from what the volume already holds.
+        # Step 1: every run of the config, resumed from what the volume already holds; a progress
+        # line (done, ETA) every 10 s on stderr (kubectl logs job/lcplan-experiment -c run).
         - name: run
           image: lcplan-server:0.1.0
           workingDir: /opt/lcplan/experiments
@@ -48,7 +49,6 @@ spec:
             - --config=paper.yaml
             - --out=/results/paper
             - --inflight=16
-            - --no-progress
           env:
             - name: POD_NAMESPACE
               valueFrom: {fieldRef: {fieldPath: metadata.namespace}}
