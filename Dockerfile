@@ -42,8 +42,10 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
     && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
          --shell /usr/sbin/nologin lcplan
 COPY --from=build /opt/lcplan /opt/lcplan
-# Fail the build if a shared library is missing at run time, or the programs do not start.
-RUN for b in /opt/lcplan/bin/*; do ! ldd "$b" | grep "not found" || exit 1; "$b" --help >/dev/null; done
+# Fail the build if a shared library is missing at run time, or the programs do not start (the
+# two programs only: bin/ also holds the plot script, which is no executable).
+RUN for b in /opt/lcplan/bin/lcplan-server /opt/lcplan/bin/lcplan; do \
+      ! ldd "$b" | grep "not found" || exit 1; "$b" --help >/dev/null; done
 # The defaults of the server's flags; a flag on the command line wins over its variable. Models
 # (*.lcm) and map bundles (*.lcmap) are read from these two directories only: mount your own over
 # them (read-only is enough; the server writes no file).

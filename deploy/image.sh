@@ -2,7 +2,8 @@
 # Builds and tests the lcplan-server container image.
 #
 #   deploy/image.sh build    build IMAGE from the Dockerfile (`make image`)
-#   deploy/image.sh test     run the built image's entrypoint and check it really serves
+#   deploy/image.sh test     run the built image's entrypoint and check it really serves (and
+#                            that the experiment Job's configs and maps are in it)
 #   deploy/image.sh base     make the Debian base images locally (mmdebstrap), if none exist
 #   deploy/image.sh size     print the image's size
 #
@@ -202,6 +203,14 @@ port_from_log() {  # PATTERN
   sed -n "s/.*$1 \([0-9][0-9]*\).*/\1/p" "$LOG" | head -n 1
 }
 
+ROOTFS=""
+image_has_file() {  # PATH: a regular file in the image (the chroot's mount, or a container's test)
+  case "$TOOL" in
+    docker) docker run --rm --entrypoint /usr/bin/test "$IMAGE" -f "$1" ;;
+    *) [ -f "$ROOTFS$1" ] ;;
+  esac
+}
+
 cmd_test() {
   [ -x "$CLIENT" ] || fail "$CLIENT is missing: build the host client first (make build)"
   has_image "$IMAGE" || fail "image $IMAGE not found: build it first (deploy/image.sh build)"
@@ -220,6 +229,7 @@ cmd_test() {
     CONTAINER="$(tool from --pull-never "$IMAGE")"
     local rootfs
     rootfs="$(tool mount "$CONTAINER")"
+    ROOTFS="$rootfs"
     local argv=() envs=()
     mapfile -t argv < <(image_config Entrypoint | json_lines)
     local cmd=()
@@ -260,6 +270,13 @@ cmd_test() {
   out="$("$CLIENT" predict --server "$addr" --json --model second_order --state 10,10,0,0,0 \
     --waypoint 11,10.5,0.3,0.2,0.2)" || fail "Predict failed"
   echo "image.sh: predict: ${out:0:300}" >&2
+  # What the experiment Job reads (deploy/k8s/experiment): the configs and their maps' .map files.
+  local f
+  for f in paper.yaml quick.yaml problems.yaml data/maps/Berlin_1_512.map \
+    data/maps/Boston_1_512.map data/maps/London_1_512.map; do
+    image_has_file "/opt/lcplan/experiments/$f" \
+      || fail "the image lacks /opt/lcplan/experiments/$f (the experiment Job reads it)"
+  done
 
   if [ -n "$SERVER_PID" ]; then
     local child
