@@ -86,7 +86,8 @@ class ServiceMetrics {
   // its input order) and, when edges were measured, lcplan_learned_edges_measured_total{model},
   // lcplan_learned_edges_within_epsilon_total{model} and lcplan_learned_edge_miss_meters{model}.
   void ModelQueried(const std::string& model, QuerySource source,
-                    std::span<const std::string_view> input_names, const plan::ModelHealthStats& health);
+                    std::span<const std::string_view> input_names,
+                    const plan::ModelHealthStats& health);
   // The lateness margin the last plan's budget kept back (LatenessTracker::MarginMs, capped by
   // --deadline-lateness-max-ms), seconds (lcplan_deadline_lateness_seconds).
   void DeadlineLatenessKept(double seconds) { lateness_->Set(seconds); }
