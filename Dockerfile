@@ -7,7 +7,9 @@
 #
 # The build stage installs what deploy/install-deps.sh installs for a build (no test tools), builds
 # with the tests and benchmarks off, bundles the shipped maps, and copies the stripped server and
-# client, the map bundles and the committed models out.
+# client, the map bundles and the committed models out, and the experiment configs with the .map
+# files their trajectory check reads (/opt/lcplan/experiments: the Kubernetes experiment Job runs
+# `lcplan experiment run --config paper.yaml` there, deploy/k8s/experiment).
 ARG BUILD_BASE=debian:bookworm
 ARG RUNTIME_BASE=debian:bookworm-slim
 
@@ -19,10 +21,13 @@ COPY . .
 RUN make build BUILD_DIR=/src/build \
       CMAKE_FLAGS="-DLCPLAN_BUILD_TESTS=OFF -DLCPLAN_BUILD_BENCHMARKS=OFF" \
     && mkdir -p /opt/lcplan/bin /opt/lcplan/maps /opt/lcplan/models \
+                /opt/lcplan/experiments/data/maps \
     && install -m 0755 -s build/bin/lcplan-server build/bin/lcplan /opt/lcplan/bin/ \
     && install -m 0644 bench/experiments/plot_experiment.py /opt/lcplan/bin/ \
     && install -m 0644 build/maps/*.lcmap /opt/lcplan/maps/ \
-    && install -m 0644 models/*.lcm /opt/lcplan/models/
+    && install -m 0644 models/*.lcm /opt/lcplan/models/ \
+    && install -m 0644 bench/experiments/*.yaml /opt/lcplan/experiments/ \
+    && install -m 0644 data/maps/*.map /opt/lcplan/experiments/data/maps/
 
 FROM ${RUNTIME_BASE}
 # libcairo2 is for the client's --png only (the server does not link it); it brings fontconfig and
@@ -37,8 +42,10 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
     && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
          --shell /usr/sbin/nologin lcplan
 COPY --from=build /opt/lcplan /opt/lcplan
-# Fail the build if a shared library is missing at run time, or the programs do not start.
-RUN for b in /opt/lcplan/bin/*; do ! ldd "$b" | grep "not found" || exit 1; "$b" --help >/dev/null; done
+# Fail the build if a shared library is missing at run time, or the programs do not start (the
+# two programs only: bin/ also holds the plot script, which is no executable).
+RUN for b in /opt/lcplan/bin/lcplan-server /opt/lcplan/bin/lcplan; do \
+      ! ldd "$b" | grep "not found" || exit 1; "$b" --help >/dev/null; done
 # The defaults of the server's flags; a flag on the command line wins over its variable. Models
 # (*.lcm) and map bundles (*.lcmap) are read from these two directories only: mount your own over
 # them (read-only is enough; the server writes no file).
