@@ -95,6 +95,12 @@ std::vector<std::string> Groups(const std::vector<RunRecord>& records, const std
   return groups;
 }
 
+Json FiniteOrNull(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? Json(x) : Json(nullptr));
+  return a;
+}
+
 }  // namespace
 
 std::vector<RunRecord> RecordsFromJson(const std::vector<Json>& lines) {
@@ -298,6 +304,25 @@ std::string MarkdownTables(const std::vector<RunRecord>& records, const std::str
     }
   }
   return out.str();
+}
+
+nlohmann::json CurvesJson(const Curves& c) {
+  Json j;
+  j["time_grid"] = c.time_grid;
+  j["iteration_grid"] = c.iteration_grid;
+  auto put = [&j](const char* name, const std::map<std::string, Curve>& curves) {
+    Json groups = Json::object();
+    for (const auto& [g, curve] : curves) {
+      groups[g] = {{"median", FiniteOrNull(curve.median)},
+                   {"q1", FiniteOrNull(curve.q1)},
+                   {"q3", FiniteOrNull(curve.q3)},
+                   {"solved_share", curve.solved_share}};
+    }
+    j[name] = groups;
+  };
+  put("vs_time", c.vs_time);
+  put("vs_iterations", c.vs_iterations);
+  return j;
 }
 
 }  // namespace lcplan::client::experiment

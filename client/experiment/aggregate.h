@@ -78,6 +78,10 @@ struct Curves {
 };
 Curves ComputeCurves(const std::vector<RunRecord>& records, const std::string& robot,
                      const std::map<std::string, ProblemScale>& scales);
+// The curves as the report's curves_<robot>.json (and `lcplan web`'s results view) have them:
+// {"time_grid", "iteration_grid", "vs_time": {group: {"median", "q1", "q3", "solved_share"}},
+// "vs_iterations": {...}}, infinite values (not yet solved) as null.
+nlohmann::json CurvesJson(const Curves& curves);
 
 // Paired median ratio a / b of `field` over (map, problem, seed) where both groups solved.
 struct Paired {

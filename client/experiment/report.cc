@@ -22,31 +22,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-Json Finite(const std::vector<double>& v) {
-  Json a = Json::array();
-  for (double x : v) a.push_back(std::isfinite(x) ? Json(x) : Json(nullptr));
-  return a;
-}
-
-Json CurvesJson(const Curves& c) {
-  Json j;
-  j["time_grid"] = c.time_grid;
-  j["iteration_grid"] = c.iteration_grid;
-  auto put = [&j](const char* name, const std::map<std::string, Curve>& curves) {
-    Json groups = Json::object();
-    for (const auto& [g, curve] : curves) {
-      groups[g] = {{"median", Finite(curve.median)},
-                   {"q1", Finite(curve.q1)},
-                   {"q3", Finite(curve.q3)},
-                   {"solved_share", curve.solved_share}};
-    }
-    j[name] = groups;
-  };
-  put("vs_time", c.vs_time);
-  put("vs_iterations", c.vs_iterations);
-  return j;
-}
-
 // The runs that carry a path (the example problem), with the start and goal from the request.
 Json PathsJson(const std::vector<Json>& lines, const std::string& robot,
                const std::string& map_dir) {
