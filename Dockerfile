@@ -26,11 +26,11 @@ RUN make build BUILD_DIR=/src/build \
 
 FROM ${RUNTIME_BASE}
 # libcairo2 is for the client's --png only (the server does not link it); it brings fontconfig and
-# fonts-dejavu-core with it.
+# fonts-dejavu-core with it. libcpp-httplib0.11 is for the client's `lcplan web` only.
 RUN apt-get update && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 libompl16 libcivetweb1 libprometheus-cpp-core1.0 \
       libprometheus-cpp-pull1.0 libspdlog1.10 libfmt9 libcairo2 zlib1g libabsl20220623 libssl3 \
-      libyaml-cpp0.7 \
+      libyaml-cpp0.7 libcpp-httplib0.11 \
       tini \
     && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
     && groupadd --system --gid 10001 lcplan \

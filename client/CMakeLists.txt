@@ -62,7 +62,26 @@ target_link_libraries(lcplan_experiment PUBLIC lcplan_client lcplan_trajectory_c
                                                lcplan_stats yaml-cpp nlohmann_json::nlohmann_json)
 lcplan_target_defaults(lcplan_experiment)
 
-lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_drive lcplan_experiment CLI11::CLI11)
+# `lcplan web`: the page (client/web/page/, compiled in by web/embed.cmake) and its JSON API over
+# cpp-httplib (Debian libcpp-httplib-dev), translated to gRPC calls of the one configured server.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(WEB_PAGE_FILES index.html style.css common.js plan.js results.js)
+set(WEB_PAGE_PATHS ${WEB_PAGE_FILES})
+list(TRANSFORM WEB_PAGE_PATHS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/page/)
+string(REPLACE ";" "," WEB_PAGE_LIST "${WEB_PAGE_FILES}")
+set(WEB_ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/gen/client/web/assets.cc)
+add_custom_command(
+  OUTPUT ${WEB_ASSETS_CC}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${WEB_ASSETS_CC} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/web/page
+          -DFILES=${WEB_PAGE_LIST} -P ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+  DEPENDS ${WEB_PAGE_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+  COMMENT "embed the lcplan web page" VERBATIM)
+add_library(lcplan_web STATIC web/api.cc web/web.cc ${WEB_ASSETS_CC})
+target_link_libraries(lcplan_web PUBLIC lcplan_client lcplan_experiment PkgConfig::HTTPLIB)
+lcplan_target_defaults(lcplan_web)
+
+lcplan_executable(lcplan SOURCES main.cc DEPS lcplan_client lcplan_drive lcplan_experiment lcplan_web
+                                      CLI11::CLI11)
 # The report's plot script goes next to the client, where an installed or containerised lcplan
 # finds it (report.h FindPlotScript).
 add_custom_command(TARGET lcplan POST_BUILD

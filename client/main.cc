@@ -6,6 +6,7 @@
 #include "client/drive/command.h"
 #include "client/experiment/report.h"
 #include "client/experiment/run.h"
+#include "client/web/web.h"
 
 namespace {
 
@@ -242,6 +243,22 @@ int main(int argc, char** argv) {
     report.figures = !no_figures;
     code = lcplan::client::experiment::RunReport(report);
   });
+
+  lcplan::client::web::WebFlags web;
+  CLI::App* w = app.add_subcommand(
+      "web", "serve a page that plans on the server's maps and shows experiments (Ctrl-C stops)");
+  AddCommon(w, &common);
+  w->add_option("--listen", web.listen, "HOST:PORT of the page (loopback unless --allow-remote)")
+      ->capture_default_str();
+  w->add_flag("--allow-remote", web.allow_remote,
+              "allow a --listen address that is not loopback (the page has no authentication)");
+  w->add_option("--map-dir", web.map_dir,
+                "the map files the server's bundles were made from (<map>.map, .yaml, .png, ...)")
+      ->capture_default_str();
+  w->add_option("--experiments", web.experiments,
+                "an `lcplan experiment run --out` directory, or a directory of them: the results "
+                "view");
+  w->callback([&] { code = lcplan::client::web::RunWeb(common, web); });
 
   CLI11_PARSE(app, argc, argv);
   return code;

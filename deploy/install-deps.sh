@@ -32,6 +32,8 @@ PACKAGES=(
   libcairo2-dev fonts-dejavu-core
   # libpng reads PNG occupancy images (core/mapfile: ROS map_server maps, plain images).
   libpng-dev
+  # cpp-httplib serves `lcplan web`'s page and JSON API (client/web/).
+  libcpp-httplib-dev
   # python3-grpc-tools imports pkg_resources without depending on the package that has it.
   python3-grpcio python3-grpc-tools python3-pkg-resources
 )
