@@ -31,3 +31,5 @@ lcplan_test(drive_test SOURCES drive_test.cc DEPS lcplan_drive TIMEOUT 60)
 lcplan_test(drive_e2e_test SOURCES drive_e2e_test.cc DEPS lcplan_loopback_server lcplan_client
             TIMEOUT 240)
 add_dependencies(drive_e2e_test lcplan)
+# `lcplan web`: its helpers, and its HTTP API against a loopback server (issue 28).
+lcplan_test(client_web_test SOURCES web_test.cc DEPS lcplan_loopback_server lcplan_web TIMEOUT 120)
