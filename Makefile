@@ -5,7 +5,7 @@ BUILD_TYPE ?= RelWithDebInfo
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-sanitize thread-safety demo bench fuzz models image image-test clean format
+.PHONY: all deps configure build test test-browser test-sanitize thread-safety demo bench fuzz models image image-test clean format
 
 all: build
 
@@ -21,6 +21,11 @@ build: configure
 
 test: deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# Only the browser test of `lcplan web` (headless chromium; `make test` runs it too): screenshots
+# in $(BUILD_DIR)/web-screenshots/.
+test-browser: deps build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -L browser --timeout 600
 
 # The tests under AddressSanitizer + UBSan (whole suite; SANITIZE_TESTS=regex restricts it), then
 # the concurrency tests under ThreadSanitizer, in $(BUILD_DIR)-asan and $(BUILD_DIR)-tsan.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that building, testing and the demo of lcplan need, and the npm
-# packages the deployment checks run with (deploy/check/, pinned by its package-lock.json).
+# packages the deployment checks (deploy/check/) and the browser test (tests/web/) run with, each
+# pinned by its package-lock.json.
 # Idempotent: does nothing (and needs no network) when everything is already present.
 # Used by `make test`, `make demo`, CI and the Dockerfile (`--build-only`: what a build needs).
 #
@@ -47,6 +48,8 @@ TEST_PACKAGES=(openssl prometheus)
 TEST_PACKAGES+=(python3-matplotlib ompl-demos)
 # xmllint: the drive test checks that `lcplan drive --svg` writes well-formed XML.
 TEST_PACKAGES+=(libxml2-utils)
+# chromium: the browser test of `lcplan web` (tests/web/, headless, driven by playwright-core).
+TEST_PACKAGES+=(chromium)
 node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"
 if ! command -v npm >/dev/null || [ "$node_major" -lt 18 ]; then TEST_PACKAGES+=(nodejs npm); fi
 if [ "$BUILD_ONLY" -eq 0 ]; then PACKAGES+=("${TEST_PACKAGES[@]}"); fi
@@ -69,13 +72,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# The npm packages of the manifest checks, exactly as package-lock.json pins them; reinstalled
-# only when the lock file changed since the last install.
-CHECK_DIR="$ROOT/deploy/check"
-if [ "$BUILD_ONLY" -eq 0 ] && [ -f "$CHECK_DIR/package-lock.json" ]; then
-  stamp="$CHECK_DIR/node_modules/.package-lock.json"
-  if [ ! -f "$stamp" ] || [ "$CHECK_DIR/package-lock.json" -nt "$stamp" ]; then
-    echo "install-deps: npm ci in deploy/check" >&2
-    (cd "$CHECK_DIR" && npm ci --no-audit --no-fund --loglevel=error)
-  fi
+# The npm packages of the manifest checks (deploy/check/) and of the browser test (tests/web/),
+# exactly as their package-lock.json files pin them; reinstalled only when a lock file changed
+# since the last install.
+if [ "$BUILD_ONLY" -eq 0 ]; then
+  for dir in "$ROOT/deploy/check" "$ROOT/tests/web"; do
+    [ -f "$dir/package-lock.json" ] || continue
+    stamp="$dir/node_modules/.package-lock.json"
+    if [ ! -f "$stamp" ] || [ "$dir/package-lock.json" -nt "$stamp" ]; then
+      echo "install-deps: npm ci in ${dir#"$ROOT"/}" >&2
+      (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
+  done
 fi

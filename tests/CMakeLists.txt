@@ -18,6 +18,7 @@ add_subdirectory(client)
 add_subdirectory(check)
 add_subdirectory(tools)
 add_subdirectory(deploy)
+add_subdirectory(web)
 
 # The suite itself: every registered test has a timeout.
 add_test(NAME ctest_timeouts_test
