@@ -2,8 +2,10 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -114,6 +116,8 @@ struct WebServer::Impl {
   httplib::Server http;
   sync::Mutex mu;
   std::map<std::string, std::shared_ptr<const std::string>> cells GUARDED_BY(mu);
+  // Serve and Stop may race (Stop before the library listens would be lost): see Stop.
+  std::atomic<bool> serve_called{false}, serve_returned{false}, stop_requested{false};
 
   void Routes();
   httplib::Server::HandlerResponse Guard(const httplib::Request& req, httplib::Response& res);
@@ -300,6 +304,12 @@ void WebServer::Impl::GetExperiment(const httplib::Request& req, httplib::Respon
 }
 
 void WebServer::Impl::Routes() {
+  // SO_REUSEADDR only: the library's default adds SO_REUSEPORT, which would let a second process
+  // bind the same port and take part of this page's connections.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   http.set_payload_max_length(kMaxBodyBytes);
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"},
                             {"Content-Security-Policy",
@@ -374,9 +384,23 @@ absl::StatusOr<int> WebServer::Bind() {
   return port;
 }
 
-bool WebServer::Serve() { return impl_->http.listen_after_bind(); }
+bool WebServer::Serve() {
+  impl_->serve_called = true;
+  const bool ok = impl_->stop_requested || impl_->http.listen_after_bind();
+  impl_->serve_returned = true;
+  return ok;
+}
 
-void WebServer::Stop() { impl_->http.stop(); }
+void WebServer::Stop() {
+  impl_->stop_requested = true;
+  // Serve may have been called and not be listening yet: the library's stop() would then be
+  // lost, so wait (at most 5 s) until it listens or has returned.
+  for (int i = 0;
+       i < 500 && impl_->serve_called && !impl_->serve_returned && !impl_->http.is_running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  impl_->http.stop();
+}
 
 int RunWeb(const CommonFlags& common, const WebFlags& flags) {
   // SIGINT and SIGTERM are taken by one thread (sigwait), blocked everywhere else (the mask is

@@ -399,6 +399,18 @@ TEST_F(WebTest, ExperimentsOnlyFromTheConfiguredDirectory) {
   }
 }
 
+TEST_F(WebTest, APortInUseIsRefusedNotShared) {
+  CommonFlags common;
+  common.server = server_->address();
+  WebFlags flags;
+  flags.listen = "127.0.0.1:" + std::to_string(web_->port());
+  auto second = WebServer::Create(common, flags);
+  ASSERT_TRUE(second.ok()) << second.status();
+  const absl::StatusOr<int> port = (*second)->Bind();
+  EXPECT_EQ(port.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_NE(port.status().message().find(flags.listen), std::string_view::npos);
+}
+
 TEST(WebUnreachable, HealthSaysUnreachableAndListsGiveTheStatus) {
   // A port nobody listens on: bind one, then close it.
   int port = 0;

@@ -40,11 +40,13 @@ async function getJson(path) {
 }
 
 // Reads a server-sent event stream from a fetch response; calls onEvent(name, data) per event.
+// At most MAX_READS reads (lcplan web relays at most 100000 messages of a plan).
+const MAX_READS = 10000000;
 async function readEvents(response, onEvent) {
   const reader = response.body.getReader();
   const decoder = new TextDecoder();
   let buffer = '';
-  for (;;) {
+  for (let reads = 0; reads < MAX_READS; ++reads) {
     const { value, done } = await reader.read();
     if (done) break;
     buffer += decoder.decode(value, { stream: true });

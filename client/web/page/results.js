@@ -156,7 +156,11 @@ function drawAxes(ctx, s, grid, axis) {
   ctx.fillText(`normalised ${axis} (log)`, W / 2 - 60, H - 8);
   ctx.fillText(s.ymax.toFixed(2), 4, PLOT.T + 10);
   ctx.fillText(s.ymin.toFixed(2), 4, H - PLOT.B);
-  ctx.fillText(metric() === 'cost' ? 'cost / best' : 'solved', 4, H / 2);
+  ctx.save();
+  ctx.translate(14, H / 2 + 30);
+  ctx.rotate(-Math.PI / 2);
+  ctx.fillText(metric() === 'cost' ? 'cost / best' : 'share solved', 0, 0);
+  ctx.restore();
 }
 
 function drawGroup(ctx, s, grid, curve, color) {
