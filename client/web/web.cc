@@ -3,7 +3,6 @@
 #include <pthread.h>
 #include <signal.h>
 #include <sys/socket.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -422,13 +421,17 @@ int RunWeb(const CommonFlags& common, const WebFlags& flags) {
   std::cout << "lcplan web: http://" << host << ":" << *port << "/ (planner service "
             << common.server << ")\n"
             << std::flush;
+  std::atomic<bool> signalled{false};
   std::thread waiter([&] {
     int signal = 0;
     sigwait(&stop_signals, &signal);
+    signalled = true;
     (*server)->Stop();
   });
   const bool served = (*server)->Serve();
-  kill(getpid(), SIGTERM);  // wakes the waiter when serving ended by itself (pending: harmless)
+  // Serving ended by itself: wake the waiter with a signal to it alone (a process-directed one
+  // could reach a thread that does not block it and end the process).
+  if (!signalled) pthread_kill(waiter.native_handle(), SIGTERM);
   waiter.join();
   return served ? 0 : 1;
 }
