@@ -3,11 +3,6 @@
 // (tests/support/loopback_server.h). Tests that need a solution end the search with an iteration
 // cap (PlanChoice), never with a wall-clock budget, so their results do not depend on the
 // machine's speed.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -851,25 +846,6 @@ TEST_F(ServerTest, StreamValidationErrorsEndTheStream) {
 }
 
 // ---- Metrics over HTTP. ----
-
-std::string HttpGet(int port, const std::string& path) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string body;
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
-    const std::string request = "GET " + path + " HTTP/1.0\r\nHost: localhost\r\n\r\n";
-    if (write(fd, request.data(), request.size()) == static_cast<ssize_t>(request.size())) {
-      char buf[4096];
-      ssize_t n;
-      while ((n = read(fd, buf, sizeof(buf))) > 0) body.append(buf, n);
-    }
-  }
-  close(fd);
-  return body;
-}
 
 TEST(ServerLifecycleTest, MetricsAreServedOverHttp) {
   ServerOptions options;

@@ -4,11 +4,6 @@
 // training range is narrower than the speeds the robot drives at), and the deadline lateness
 // the server keeps back (lcplan_deadline_lateness_seconds). Each metric is read before and after
 // the calls that must move it.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -66,26 +61,6 @@ double InputsOutOfRange(const LoopbackServer& s, const std::string& model) {
   return sum;
 }
 
-// An HTTP/1.0 GET of /metrics on 127.0.0.1:port (the whole response, "" when it fails).
-std::string ScrapeMetrics(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string body;
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
-    const std::string request = "GET /metrics HTTP/1.0\r\nHost: localhost\r\n\r\n";
-    if (write(fd, request.data(), request.size()) == static_cast<ssize_t>(request.size())) {
-      char buf[4096];
-      ssize_t n;
-      while ((n = read(fd, buf, sizeof(buf))) > 0) body.append(buf, n);
-    }
-  }
-  close(fd);
-  return body;
-}
-
 TEST(ModelHealthTest, LearnedEdgesAreMeasuredPerModelAndAHealthyModelReachesItsWaypoints) {
   auto s = StartServer();
   ASSERT_NE(s, nullptr);
@@ -119,7 +94,7 @@ TEST(ModelHealthTest, LearnedEdgesAreMeasuredPerModelAndAHealthyModelReachesItsW
   ASSERT_TRUE(Plan(*s, s->Request(problems[0], {.planner = "dirt_rand"}), &response).ok());
   EXPECT_EQ(s->MetricValue("lcplan_learned_edges_measured_total", model), measured);
 
-  const std::string page = ScrapeMetrics(s->server().metrics_port());
+  const std::string page = HttpGet(s->server().metrics_port(), "/metrics");
   EXPECT_THAT(page, HasSubstr("lcplan_learned_edge_miss_meters_bucket{"));
   EXPECT_THAT(page,
               HasSubstr("lcplan_learned_edges_within_epsilon_total{model=\"" + s->model() + "\"}"));
@@ -197,7 +172,7 @@ TEST(ModelHealthTest, DeadlineLatenessKeptBackIsExported) {
   const double lateness_s = s->MetricValue("lcplan_deadline_lateness_seconds");
   EXPECT_GT(lateness_s, 0.0);
   EXPECT_LE(lateness_s, s->server().options().deadline_lateness_max_ms / 1e3);
-  EXPECT_THAT(ScrapeMetrics(s->server().metrics_port()),
+  EXPECT_THAT(HttpGet(s->server().metrics_port(), "/metrics"),
               HasSubstr("\nlcplan_deadline_lateness_seconds "));
 }
 

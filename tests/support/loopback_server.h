@@ -104,6 +104,10 @@ class LoopbackServer {
   std::shared_ptr<grpc::Channel> channel_;
 };
 
+// An HTTP/1.0 GET of `path` on 127.0.0.1:port (a server's /metrics): the whole response, headers
+// included; "" when the connection fails.
+std::string HttpGet(int port, const std::string& path);
+
 }  // namespace lcplan::server
 
 #endif  // LCPLAN_TESTS_SUPPORT_LOOPBACK_SERVER_H_
