@@ -82,7 +82,11 @@ std::string ChannelTarget(const std::string& servers, std::string* error) {
     *error = "--server is empty";
     return "";
   }
-  if (parts.size() == 1) return parts[0];
+  // localhost is the loopback address (RFC 6761), resolved here: gRPC's own DNS client asks a DNS
+  // server even for it and fails where none answers (a pod's exec probe, an offline host).
+  if (parts.size() == 1) {
+    return parts[0].rfind("localhost:", 0) == 0 ? "ipv4:127.0.0.1" + parts[0].substr(9) : parts[0];
+  }
   bool v6 = false;
   std::string target;
   for (size_t i = 0; i < parts.size(); ++i) {
@@ -133,6 +137,12 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& servers,
   }
   std::shared_ptr<grpc::ChannelCredentials> credentials = Credentials(options, error);
   if (credentials == nullptr) return nullptr;
+  // A server certificate for localhost still verifies when ChannelTarget turned the name into
+  // the loopback address.
+  if (!options.tls_ca.empty() && servers.rfind("localhost:", 0) == 0 &&
+      servers.find(',') == std::string::npos) {
+    args.SetSslTargetNameOverride("localhost");
+  }
   args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, 60000);
   args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);

@@ -30,7 +30,8 @@ struct ChannelOptions {
 // The service config built in (deploy/service-config.json at build time).
 const char* DefaultServiceConfig();
 
-// The gRPC target for `servers`; empty with *error set when the list cannot be expressed.
+// The gRPC target for `servers` ("localhost:P" becomes the loopback address); empty with *error
+// set when the list cannot be expressed.
 std::string ChannelTarget(const std::string& servers, std::string* error);
 
 // A channel to `servers` with the service config and credentials of `options` and client

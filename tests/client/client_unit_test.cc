@@ -233,7 +233,8 @@ TEST(StatsTest, PercentilesInterpolateLinearly) {
 
 TEST(ChannelTest, TargetsFromServerLists) {
   std::string error;
-  EXPECT_EQ(ChannelTarget("localhost:50051", &error), "localhost:50051");
+  EXPECT_EQ(ChannelTarget("localhost:50051", &error), "ipv4:127.0.0.1:50051");
+  EXPECT_EQ(ChannelTarget("planner:50051", &error), "planner:50051");
   EXPECT_EQ(ChannelTarget("dns:///planner:50051", &error), "dns:///planner:50051");
   EXPECT_EQ(ChannelTarget("127.0.0.1:1,localhost:2", &error), "ipv4:127.0.0.1:1,127.0.0.1:2");
   EXPECT_EQ(ChannelTarget("[::1]:1,[::1]:2", &error), "ipv6:[::1]:1,[::1]:2");
