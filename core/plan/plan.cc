@@ -256,7 +256,7 @@ struct Run {
   std::uint64_t iterations = 0;  // ptc evaluations that let planning go on
   bool cancelled = false;
   bool stop_at_first = false;
-  double target_cost_s = 0.0;  // stop once an exact solution costs at most this (0: never)
+  double target_cost_s = -1.0;  // stop once an exact solution costs at most this (< 0: never)
   bool reached_target = false;
   std::optional<double> first_solution_s;
   std::optional<std::uint64_t> first_solution_iteration;
@@ -502,7 +502,6 @@ PlanResult Plan(const PlanWorld& world, const ValidQuery& valid, const Terminati
   run.start = stop.started().value_or(Clock::now());
   run.max_iterations = query.max_iterations;
   run.stop_at_first = query.stop_at_first_solution;
-  run.target_cost_s = -1.0;  // no cost reaches it (set below once the bound is known)
 
   PlanResult result;
   result.trajectory.step_s = robot.step_s();
