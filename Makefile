@@ -25,7 +25,7 @@ test: deps build
 # Only the browser test of `lcplan web` (headless chromium; `make test` runs it too): screenshots
 # in $(BUILD_DIR)/web-screenshots/.
 test-browser: deps build
-	@cd $(BUILD_DIR) && ctest --output-on-failure -L browser --timeout 600
+	@cd $(BUILD_DIR) && ctest --output-on-failure -L browser --no-tests=error --timeout 600
 
 # The tests under AddressSanitizer + UBSan (whole suite; SANITIZE_TESTS=regex restricts it), then
 # the concurrency tests under ThreadSanitizer, in $(BUILD_DIR)-asan and $(BUILD_DIR)-tsan.

@@ -1,5 +1,7 @@
 #include "client/channel.h"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cctype>
 #include <fstream>
@@ -73,6 +75,11 @@ std::shared_ptr<grpc::ChannelCredentials> Credentials(const ChannelOptions& o, s
 }
 
 }  // namespace
+
+void SetDeadlineMs(grpc::ClientContext* ctx, double ms) {
+  ctx->set_deadline(std::chrono::system_clock::now() +
+                    std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
+}
 
 const char* DefaultServiceConfig() { return kDefaultServiceConfig; }
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "grpcpp/channel.h"
+#include "grpcpp/client_context.h"
 #include "grpcpp/support/status.h"
 
 namespace lcplan::client {
@@ -26,6 +27,9 @@ struct ChannelOptions {
   std::string tls_cert;        // PEM client certificate chain (mutual TLS), with tls_key
   std::string tls_key;         // PEM private key of tls_cert
 };
+
+// Sets ctx's deadline `ms` milliseconds from now.
+void SetDeadlineMs(grpc::ClientContext* ctx, double ms);
 
 // The service config built in (deploy/service-config.json at build time).
 const char* DefaultServiceConfig();

@@ -23,6 +23,27 @@
 #include "lcplan/v1/planner.grpc.pb.h"
 
 namespace lcplan::client {
+
+double DeadlineMs(const CommonFlags& common, double fallback_ms) {
+  return common.deadline_ms > 0 ? common.deadline_ms : fallback_ms;
+}
+
+std::string FindMapFileInDir(const std::string& map_dir, const std::string& map,
+                             std::string* tried) {
+  // The formats mapfile reads, in this order.
+  static constexpr const char* kExtensions[] = {".map", ".yaml", ".yml", ".png", ".pgm"};
+  for (const char* ext : kExtensions) {
+    const std::string path = (std::filesystem::path(map_dir) / (map + ext)).string();
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec) &&
+        std::ifstream(path, std::ios::binary).is_open()) {
+      return path;
+    }
+    *tried += (tried->empty() ? "" : ", ") + path;
+  }
+  return "";
+}
+
 namespace {
 
 constexpr double kDefaultDeadlineMs = 10000.0;
@@ -43,15 +64,6 @@ int RpcFailed(const grpc::Status& status, const ChannelOptions& channel) {
   return 1;
 }
 
-void SetDeadline(grpc::ClientContext* ctx, double ms) {
-  ctx->set_deadline(std::chrono::system_clock::now() +
-                    std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
-}
-
-double DeadlineMs(const CommonFlags& common, double fallback) {
-  return common.deadline_ms > 0 ? common.deadline_ms : fallback;
-}
-
 std::unique_ptr<v1::Planner::Stub> Stub(const CommonFlags& common, std::string* error) {
   std::shared_ptr<grpc::Channel> channel = MakeChannel(common.server, common.channel, error);
   return channel ? v1::Planner::NewStub(channel) : nullptr;
@@ -70,7 +82,7 @@ grpc::Status Call(v1::Planner::Stub* stub, StubMethod<Request, Response> method,
                   const CommonFlags& common, double fallback_deadline_ms, const Request& request,
                   Response* response) {
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, fallback_deadline_ms));
+  SetDeadlineMs(&ctx, DeadlineMs(common, fallback_deadline_ms));
   return (stub->*method)(&ctx, request, response);
 }
 
@@ -105,9 +117,6 @@ std::vector<std::string> StateNames(const v1::ModelInfo& model) {
   return {model.state_names().begin(), model.state_names().end()};
 }
 
-// The map file extensions tried in --map-dir, in order (the formats mapfile reads).
-constexpr const char* kMapFileExtensions[] = {".map", ".yaml", ".yml", ".png", ".pgm"};
-
 bool Readable(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
@@ -125,11 +134,7 @@ std::string FindMapFile(const PlanCommandFlags& flags, const std::string& map, s
     return "";
   }
   std::string tried;
-  for (const char* ext : kMapFileExtensions) {
-    const std::string path = (std::filesystem::path(flags.map_dir) / (map + ext)).string();
-    if (Readable(path)) return path;
-    tried += (tried.empty() ? "" : ", ") + path;
-  }
+  if (std::string path = FindMapFileInDir(flags.map_dir, map, &tried); !path.empty()) return path;
   *error = what + " needs the map file of \"" + map + "\" and none was found (tried " + tried +
            "); pass --map-file FILE (the .map, ROS map .yaml or image its bundle was made from) "
            "or --map-dir DIR (the directory that holds it)";
@@ -332,7 +337,7 @@ int RunHealth(const CommonFlags& common, const HealthFlags& flags) {
                        std::chrono::microseconds(static_cast<int64_t>(flags.wait_ms * 1e3));
   for (;;) {
     grpc::ClientContext ctx;
-    SetDeadline(&ctx, DeadlineMs(common, 2000.0));
+    SetDeadlineMs(&ctx, DeadlineMs(common, 2000.0));
     grpc::health::v1::HealthCheckRequest request;
     request.set_service(flags.service);
     grpc::health::v1::HealthCheckResponse response;
@@ -411,7 +416,7 @@ int RunStream(const CommonFlags& common, const PlanCommandFlags& flags) {
     return code;
   }
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, DeadlineMs(common, flags.plan.budget_ms + kPlanDeadlineSlackMs));
+  SetDeadlineMs(&ctx, DeadlineMs(common, flags.plan.budget_ms + kPlanDeadlineSlackMs));
   const auto t0 = std::chrono::steady_clock::now();
   auto reader = stub->PlanStream(&ctx, request);
   v1::PlanProgress progress;

@@ -26,6 +26,14 @@ struct CommonFlags {
   ChannelOptions channel;                  // service config and TLS, see channel.h
 };
 
+// A call's deadline: --deadline-ms when given, else fallback_ms.
+double DeadlineMs(const CommonFlags& common, double fallback_ms);
+
+// The first readable <map_dir>/<map>.map, .yaml, .yml, .png or .pgm (the files a map's bundle is
+// made from); "" when none is, with the paths tried appended to *tried (", "-separated).
+std::string FindMapFileInDir(const std::string& map_dir, const std::string& map,
+                             std::string* tried);
+
 struct HealthFlags {
   std::string service = "lcplan.v1.Planner";
   double wait_ms = 0.0;  // keep asking until SERVING or this much time passed

@@ -19,11 +19,6 @@ namespace {
 
 constexpr double kListDeadlineMs = 10000.0;
 
-void SetDeadline(grpc::ClientContext* ctx, double ms) {
-  ctx->set_deadline(std::chrono::system_clock::now() +
-                    std::chrono::microseconds(static_cast<int64_t>(ms * 1000)));
-}
-
 // The server's entries for `map` and `model`. False with *error (the RPC's status line, or which
 // one the server does not have).
 bool FindArtifacts(v1::Planner::Stub* stub, const std::string& map, const std::string& model,
@@ -32,13 +27,13 @@ bool FindArtifacts(v1::Planner::Stub* stub, const std::string& map, const std::s
   v1::ListModelsResponse models;
   {
     grpc::ClientContext ctx;
-    SetDeadline(&ctx, kListDeadlineMs);
+    SetDeadlineMs(&ctx, kListDeadlineMs);
     const grpc::Status s = stub->ListMaps(&ctx, {}, &maps);
     if (!s.ok()) return *error = StatusLine(s), false;
   }
   {
     grpc::ClientContext ctx;
-    SetDeadline(&ctx, kListDeadlineMs);
+    SetDeadlineMs(&ctx, kListDeadlineMs);
     const grpc::Status s = stub->ListModels(&ctx, {}, &models);
     if (!s.ok()) return *error = StatusLine(s), false;
   }

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "client/channel.h"
 #include "client/check/trajectory_check.h"
 #include "client/experiment/config.h"
 #include "client/experiment/ompl_log.h"
@@ -48,18 +49,13 @@ bool Retryable(grpc::StatusCode code) {
          code == grpc::StatusCode::DEADLINE_EXCEEDED;
 }
 
-void SetDeadline(grpc::ClientContext* ctx, double ms) {
-  ctx->set_deadline(std::chrono::system_clock::now() +
-                    std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
-}
-
 template <typename Request, typename Response, typename Method>
 grpc::Status CallWithRetry(v1::Planner::Stub* stub, Method method, const Request& request,
                            Response* response) {
   grpc::Status status;
   for (int attempt = 0; attempt < 10; ++attempt) {
     grpc::ClientContext ctx;
-    SetDeadline(&ctx, kListDeadlineMs);
+    SetDeadlineMs(&ctx, kListDeadlineMs);
     status = (stub->*method)(&ctx, request, response);
     if (status.ok() || !Retryable(status.error_code())) return status;
     std::this_thread::sleep_for(std::chrono::milliseconds(200 << std::min(attempt, 3)));
@@ -269,7 +265,7 @@ bool MakeRun(Shared* s, const RunSpec& run, std::mt19937_64* rng) {
   int attempt = 0;
   for (; attempt < kMaxAttemptsPerRun && !s->stop; ++attempt) {
     grpc::ClientContext ctx;
-    SetDeadline(&ctx, s->config->budget_ms + kPlanDeadlineSlackMs);
+    SetDeadlineMs(&ctx, s->config->budget_ms + kPlanDeadlineSlackMs);
     response.Clear();
     status = s->stub->Plan(&ctx, request, &response);
     if (status.ok() || !Retryable(status.error_code())) break;

@@ -22,6 +22,15 @@ bool HasRuns(const fs::path& dir) {
   return fs::is_regular_file(dir / experiment::kRunsFile, ec);
 }
 
+// Whether `name` is one of ListExperiments(root), without listing the directory.
+bool IsExperiment(const std::string& root, const std::string& name) {
+  if (root.empty()) return false;
+  if (name == ".") return HasRuns(root);
+  std::error_code ec;
+  const fs::path dir = fs::path(root) / name;
+  return IsSafeName(name) && !fs::is_symlink(dir, ec) && fs::is_directory(dir, ec) && HasRuns(dir);
+}
+
 // The group label of a runs.jsonl line ("dirt_ma_b8", "sst"), as the report's.
 std::string GroupOf(const Json& line) {
   return experiment::PlannerLabel(line.value("planner", ""), line.value("blossom", 0u));
@@ -126,9 +135,12 @@ std::string MapCellBytes(const DrawnMap& map) {
 
 bool IsSafeName(const std::string& name) { return experiment::IsPlainFileNameComponent(name); }
 
-bool IsLoopbackHost(const std::string& host_header, int port) {
+bool IsLoopbackHost(const std::string& host_header, const std::string& bound_host, int port) {
   const std::string p = ":" + std::to_string(port);
-  for (const char* host : {"127.0.0.1", "localhost", "[::1]"}) {
+  const std::string bound =
+      bound_host.find(':') != std::string::npos ? "[" + bound_host + "]" : bound_host;
+  for (const std::string& host :
+       {std::string("127.0.0.1"), std::string("localhost"), std::string("[::1]"), bound}) {
     if (host_header == host + p) return true;
     if (port == 80 && host_header == host) return true;
   }
@@ -170,8 +182,7 @@ Json ExperimentsJson(const std::string& root) {
 
 absl::StatusOr<Json> ExperimentCurvesJson(const std::string& root, const std::string& name,
                                           const std::string& robot, const std::string& map) {
-  const std::vector<std::string> known = ListExperiments(root);
-  if (std::find(known.begin(), known.end(), name) == known.end()) {
+  if (!IsExperiment(root, name)) {
     return absl::NotFoundError("no experiment \"" + name + "\" in the --experiments directory");
   }
   std::string error;

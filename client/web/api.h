@@ -49,9 +49,10 @@ std::string MapCellBytes(const DrawnMap& map);
 bool IsSafeName(const std::string& name);
 
 // The Host header values a loopback-bound lcplan web accepts: "127.0.0.1:PORT", "localhost:PORT",
-// "[::1]:PORT" (and the same without a port when PORT is 80). Refusing any other Host stops a
-// page of another origin from reaching this one through DNS rebinding.
-bool IsLoopbackHost(const std::string& host_header, int port);
+// "[::1]:PORT" and the address it is bound to, `bound_host` ("127.0.0.2"; an IPv6 one in
+// brackets), with PORT (and the same without a port when PORT is 80). Refusing any other Host
+// stops a page of another origin from reaching this one through DNS rebinding.
+bool IsLoopbackHost(const std::string& host_header, const std::string& bound_host, int port);
 
 // --- the results view (an `lcplan experiment run --out DIR` directory) ---
 
@@ -67,7 +68,8 @@ Json ExperimentsJson(const std::string& root);
 // The curves of one experiment for one robot, over every map or only `map` (empty: all):
 // {"name", "robot", "map", "runs", "groups": [...], "summary": [{group, runs, solved,
 // median_norm_cost, median_first_solution_s}], "curves": experiment::CurvesJson}.
-// kNotFound when `name` is not one of ListExperiments(root) or the robot has no runs there.
+// kNotFound when `name` is not an experiment of root (as ListExperiments names them) or the robot
+// has no runs there.
 absl::StatusOr<Json> ExperimentCurvesJson(const std::string& root, const std::string& name,
                                           const std::string& robot, const std::string& map);
 

@@ -40,13 +40,6 @@ constexpr size_t kMaxBodyBytes = 8u << 20;
 // Messages relayed from one PlanStream at most (improvements are coalesced by the server).
 constexpr int kMaxStreamMessages = 100000;
 constexpr const char* kHealthService = "lcplan.v1.Planner";
-// The map file extensions tried in --map-dir, in order (as `lcplan plan --png`).
-constexpr const char* kMapFileExtensions[] = {".map", ".yaml", ".yml", ".png", ".pgm"};
-
-void SetDeadline(grpc::ClientContext* ctx, double ms) {
-  ctx->set_deadline(std::chrono::system_clock::now() +
-                    std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
-}
 
 void ReplyJson(httplib::Response& res, int http_status, const std::string& json_text) {
   res.status = http_status;
@@ -63,16 +56,7 @@ void ReplyWebError(httplib::Response& res, int http_status, const std::string& c
 
 // The readable map file of `map` in map_dir ("" when there is none; `tried` lists the paths).
 std::string FindMapFile(const std::string& map_dir, const std::string& map, std::string* tried) {
-  if (!IsSafeName(map)) return "";
-  for (const char* ext : kMapFileExtensions) {
-    const fs::path path = fs::path(map_dir) / (map + ext);
-    std::error_code ec;
-    if (fs::is_regular_file(path, ec) && std::ifstream(path, std::ios::binary).is_open()) {
-      return path.string();
-    }
-    *tried += (tried->empty() ? "" : ", ") + path.string();
-  }
-  return "";
+  return IsSafeName(map) ? FindMapFileInDir(map_dir, map, tried) : "";
 }
 
 }  // namespace
@@ -125,6 +109,8 @@ struct WebServer::Impl {
   void GetMaps(httplib::Response& res);
   void GetModels(httplib::Response& res);
   void GetMapCells(const httplib::Request& req, httplib::Response& res);
+  // The cells of the server's map `name` from its map file, cached; null (replied) on failure.
+  std::shared_ptr<const std::string> LoadMapCells(const std::string& name, httplib::Response& res);
   void PostPlan(const httplib::Request& req, httplib::Response& res);
   bool StreamPlan(const v1::PlanRequest& request, httplib::DataSink& sink);
   void GetExperiments(httplib::Response& res);
@@ -134,7 +120,7 @@ struct WebServer::Impl {
 httplib::Server::HandlerResponse WebServer::Impl::Guard(const httplib::Request& req,
                                                         httplib::Response& res) {
   const std::string host = req.get_header_value("Host");
-  if (address.loopback && !IsLoopbackHost(host, port)) {
+  if (address.loopback && !IsLoopbackHost(host, address.host, port)) {
     ReplyWebError(res, 403, "PERMISSION_DENIED",
                   "Host \"" + host + "\" is not this loopback server's address");
     return httplib::Server::HandlerResponse::Handled;
@@ -150,7 +136,7 @@ httplib::Server::HandlerResponse WebServer::Impl::Guard(const httplib::Request& 
 
 void WebServer::Impl::GetHealth(httplib::Response& res) {
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, kHealthDeadlineMs);
+  SetDeadlineMs(&ctx, DeadlineMs(common, kHealthDeadlineMs));
   HealthCheckRequest request;
   request.set_service(kHealthService);
   HealthCheckResponse response;
@@ -170,7 +156,7 @@ void WebServer::Impl::GetHealth(httplib::Response& res) {
 
 bool WebServer::Impl::ListMaps(v1::ListMapsResponse* maps, httplib::Response& res) {
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, kListDeadlineMs);
+  SetDeadlineMs(&ctx, DeadlineMs(common, kListDeadlineMs));
   const grpc::Status status = planner->ListMaps(&ctx, v1::ListMapsRequest(), maps);
   if (!status.ok()) ReplyJson(res, 502, StatusErrorJson(status));
   return status.ok();
@@ -189,7 +175,7 @@ void WebServer::Impl::GetMaps(httplib::Response& res) {
 
 void WebServer::Impl::GetModels(httplib::Response& res) {
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, kListDeadlineMs);
+  SetDeadlineMs(&ctx, DeadlineMs(common, kListDeadlineMs));
   v1::ListModelsResponse models;
   const grpc::Status status = planner->ListModels(&ctx, v1::ListModelsRequest(), &models);
   if (!status.ok()) return ReplyJson(res, 502, StatusErrorJson(status));
@@ -198,38 +184,45 @@ void WebServer::Impl::GetModels(httplib::Response& res) {
 
 void WebServer::Impl::GetMapCells(const httplib::Request& req, httplib::Response& res) {
   const std::string name = req.get_param_value("name");
-  v1::ListMapsResponse maps;
-  if (!ListMaps(&maps, res)) return;
-  const v1::MapInfo* info = nullptr;
-  for (const v1::MapInfo& m : maps.maps()) {
-    if (m.name() == name) info = &m;
-  }
-  if (info == nullptr || !IsSafeName(name)) {
-    return ReplyWebError(res, 404, "NOT_FOUND", "the server has no map \"" + name + "\"");
-  }
   std::shared_ptr<const std::string> bytes;
   {
     sync::MutexLock lock(&mu);
     if (auto it = cells.find(name); it != cells.end()) bytes = it->second;
   }
-  if (!bytes) {
-    std::string tried;
-    const std::string file = FindMapFile(flags.map_dir, name, &tried);
-    if (file.empty()) {
-      return ReplyWebError(res, 404, "NOT_FOUND",
-                           "no map file of \"" + name + "\" (tried " + tried +
-                               "); start lcplan web with --map-dir DIR, the directory of the "
-                               "files the server's bundles were made from");
-    }
-    absl::StatusOr<DrawnMap> drawn = LoadDrawnMap(file, *info);
-    if (!drawn.ok()) return ReplyWebError(res, 500, "INTERNAL", drawn.status().ToString());
-    bytes = std::make_shared<const std::string>(MapCellBytes(*drawn));
-    sync::MutexLock lock(&mu);
-    cells[name] = bytes;
+  if (!bytes) bytes = LoadMapCells(name, res);  // a cached name was checked when it was loaded
+  if (bytes) res.set_content(*bytes, "application/octet-stream");
+}
+
+std::shared_ptr<const std::string> WebServer::Impl::LoadMapCells(const std::string& name,
+                                                                 httplib::Response& res) {
+  v1::ListMapsResponse maps;
+  if (!ListMaps(&maps, res)) return nullptr;
+  const v1::MapInfo* info = nullptr;
+  for (const v1::MapInfo& m : maps.maps()) {
+    if (m.name() == name) info = &m;
   }
-  res.set_header("X-Map-Width", std::to_string(info->width_cells()));
-  res.set_header("X-Map-Height", std::to_string(info->height_cells()));
-  res.set_content(*bytes, "application/octet-stream");
+  if (info == nullptr) {
+    ReplyWebError(res, 404, "NOT_FOUND", "the server has no map \"" + name + "\"");
+    return nullptr;
+  }
+  std::string tried;
+  const std::string file = FindMapFile(flags.map_dir, name, &tried);
+  if (file.empty()) {
+    ReplyWebError(res, 404, "NOT_FOUND",
+                  "no map file of \"" + name + "\" (tried " + tried +
+                      "); start lcplan web with --map-dir DIR, the directory of the files the "
+                      "server's bundles were made from");
+    return nullptr;
+  }
+  absl::StatusOr<DrawnMap> drawn = LoadDrawnMap(file, *info);
+  if (!drawn.ok()) {
+    ReplyWebError(res, 500, "INTERNAL", drawn.status().ToString());
+    return nullptr;
+  }
+  auto bytes = std::make_shared<const std::string>(MapCellBytes(*drawn));
+  sync::MutexLock lock(&mu);
+  cells[name] = bytes;
+  return bytes;
 }
 
 void WebServer::Impl::PostPlan(const httplib::Request& req, httplib::Response& res) {
@@ -248,7 +241,8 @@ void WebServer::Impl::PostPlan(const httplib::Request& req, httplib::Response& r
 // Relays one PlanStream as events; false (the stream cancelled) when the page has gone.
 bool WebServer::Impl::StreamPlan(const v1::PlanRequest& request, httplib::DataSink& sink) {
   grpc::ClientContext ctx;
-  SetDeadline(&ctx, std::max(0.0, request.budget_ms()) + kPlanDeadlineSlackMs);
+  SetDeadlineMs(&ctx,
+                DeadlineMs(common, std::max(0.0, request.budget_ms()) + kPlanDeadlineSlackMs));
   const auto t0 = std::chrono::steady_clock::now();
   auto reader = planner->PlanStream(&ctx, request);
   v1::PlanProgress progress;

@@ -23,6 +23,13 @@ using testing::TempDir;
 
 // --- the helpers, without a network ---
 
+// The request as the page sends it: PlanRequest in protobuf's JSON mapping.
+std::string RequestJson(const v1::PlanRequest& request) {
+  std::string json;
+  EXPECT_TRUE(google::protobuf::util::MessageToJsonString(request, &json).ok());
+  return json;
+}
+
 TEST(WebApi, SseEventIsOneEventWhateverTheData) {
   EXPECT_EQ(SseEvent("final", "{\"a\":1}"), "event: final\ndata: {\"a\":1}\n\n");
   EXPECT_EQ(SseEvent("x", "a\nb\r\nc"), "event: x\ndata: a b  c\n\n");
@@ -57,13 +64,16 @@ TEST(WebApi, MapCellBytesAreTopRowFirstWithUnknownCells) {
 }
 
 TEST(WebApi, OnlyLoopbackHostsOfTheRightPort) {
-  EXPECT_TRUE(IsLoopbackHost("127.0.0.1:8080", 8080));
-  EXPECT_TRUE(IsLoopbackHost("localhost:8080", 8080));
-  EXPECT_TRUE(IsLoopbackHost("[::1]:8080", 8080));
-  EXPECT_TRUE(IsLoopbackHost("localhost", 80));
+  EXPECT_TRUE(IsLoopbackHost("127.0.0.1:8080", "127.0.0.1", 8080));
+  EXPECT_TRUE(IsLoopbackHost("localhost:8080", "127.0.0.1", 8080));
+  EXPECT_TRUE(IsLoopbackHost("[::1]:8080", "127.0.0.1", 8080));
+  EXPECT_TRUE(IsLoopbackHost("localhost", "127.0.0.1", 80));
+  // The address it is bound to (any of 127/8, or ::1).
+  EXPECT_TRUE(IsLoopbackHost("127.0.0.2:8080", "127.0.0.2", 8080));
+  EXPECT_TRUE(IsLoopbackHost("[::1]:8080", "::1", 8080));
   for (const char* bad : {"127.0.0.1:8081", "evil.example:8080", "127.0.0.1", "", "localhost:80800",
                           "127.0.0.1.evil.example:8080"}) {
-    EXPECT_FALSE(IsLoopbackHost(bad, 8080)) << bad;
+    EXPECT_FALSE(IsLoopbackHost(bad, "127.0.0.1", 8080)) << bad;
   }
 }
 
@@ -229,9 +239,7 @@ class WebTest : public ::testing::Test {
   std::string PlanBody(double sample_period_s) const {
     v1::PlanRequest request = server_->Request(*problem_, kChoice);
     request.set_sample_period_s(sample_period_s);
-    std::string json;
-    EXPECT_TRUE(google::protobuf::util::MessageToJsonString(request, &json).ok());
-    return json;
+    return RequestJson(request);
   }
 
   static inline const server::PlanChoice kChoice{"dirt_ma", 4, 1500};
@@ -359,9 +367,7 @@ TEST_F(WebTest, ARefusedPlanIsAnErrorEventWithTheStatusAndMessage) {
   httplib::Client c = web_->Client();
   v1::PlanRequest request = server_->Request(*problem_, kChoice);
   (*request.mutable_planner_params())["no_such_parameter"] = "1";
-  std::string body;
-  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(request, &body).ok());
-  auto r = c.Post("/api/plan", body, "application/json");
+  auto r = c.Post("/api/plan", RequestJson(request), "application/json");
   ASSERT_TRUE(r);
   const auto events = Events(r->body);
   ASSERT_EQ(events.size(), 1u) << r->body;
@@ -468,9 +474,7 @@ TEST(WebNotServing, HealthSaysNotServingWhileTheServerDrainsAndPlansAreRefused) 
     if (status != "NOT_SERVING") std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(status, "NOT_SERVING");
-  std::string body;
-  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(request, &body).ok());
-  auto r = c.Post("/api/plan", body, "application/json");
+  auto r = c.Post("/api/plan", RequestJson(request), "application/json");
   ASSERT_TRUE(r);
   const auto events = Events(r->body);
   ASSERT_EQ(events.size(), 1u) << r->body;
