@@ -149,8 +149,10 @@ void BM_ShortestPath1024(benchmark::State& state) {
 }
 BENCHMARK(BM_ShortestPath1024)->Unit(benchmark::kMillisecond);
 
-// The per-plan cost-to-go field of DIRT's map heuristic (random start / goal pairs).
-void BM_CostToGo1024(benchmark::State& state) {
+// `search(field, goal x, goal y, tolerance, radius, start x, start y)` over random start / goal
+// pairs of Berlin_0_1024 (the same pairs for every search).
+template <typename Search>
+void OverRandomPairs(benchmark::State& state, Search search) {
   const Bundle& b = *Berlin1024();
   const auto points = FreePoints(b, 16, 9);
   size_t i = 0;
@@ -158,24 +160,20 @@ void BM_CostToGo1024(benchmark::State& state) {
     const auto& a = points[i % 16];
     const auto& c = points[(i + 5) % 16];
     ++i;
-    benchmark::DoNotOptimize(CostToGo::Compute(b.distance_field(), c.first, c.second, 0.5,
-                                               b.options().radius_m, a.first, a.second));
+    benchmark::DoNotOptimize(search(b.distance_field(), c.first, c.second, 0.5,
+                                    b.options().radius_m, a.first, a.second));
   }
+}
+
+// The per-plan cost-to-go field of DIRT's map heuristic.
+void BM_CostToGo1024(benchmark::State& state) {
+  OverRandomPairs(state, [](auto&&... args) { return CostToGo::Compute(args...); });
 }
 BENCHMARK(BM_CostToGo1024)->Unit(benchmark::kMillisecond);
 
 // The answer's lower bound alone (every plan computes it): the same search, ending at the start.
 void BM_CostToGoStartBound1024(benchmark::State& state) {
-  const Bundle& b = *Berlin1024();
-  const auto points = FreePoints(b, 16, 9);
-  size_t i = 0;
-  for (auto _ : state) {
-    const auto& a = points[i % 16];
-    const auto& c = points[(i + 5) % 16];
-    ++i;
-    benchmark::DoNotOptimize(CostToGo::StartLowerBoundM(b.distance_field(), c.first, c.second, 0.5,
-                                                        b.options().radius_m, a.first, a.second));
-  }
+  OverRandomPairs(state, [](auto&&... args) { return CostToGo::StartLowerBoundM(args...); });
 }
 BENCHMARK(BM_CostToGoStartBound1024)->Unit(benchmark::kMillisecond);
 
