@@ -212,19 +212,11 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanProgress
   bool finished_ GUARDED_BY(mu_) = false;  // Finish was started
 };
 
-// The training-range check of a Predict batch (Controller::OutOfRangeInput): queries,
+// The training-range check of a Predict batch (Prediction::out_of_range_input): queries,
 // out_of_range and out_of_range_by_input of a ModelHealthStats, nothing measured.
-plan::ModelHealthStats RangeCheck(const learn::Controller& controller,
-                                  std::span<const dynamics::State> from,
-                                  std::span<const dynamics::State> waypoints) {
+plan::ModelHealthStats RangeCheck(std::span<const learn::Prediction> predictions) {
   plan::ModelHealthStats health;
-  health.queries = from.size();
-  for (size_t i = 0; i < from.size(); ++i) {
-    const int input = controller.OutOfRangeInput(from[i], waypoints[i]);
-    if (input < 0) continue;
-    ++health.out_of_range;
-    ++health.out_of_range_by_input[input];
-  }
+  for (const learn::Prediction& p : predictions) health.AddQuery(p.out_of_range_input);
   return health;
 }
 
@@ -531,8 +523,7 @@ grpc::Status PlannerService::DoPredict(const v1::PredictRequest& request,
   std::vector<learn::Prediction> predictions(n);
   controller.PredictBatch(from, waypoints, predictions);
   metrics_->ModelQueried(request.model(), QuerySource::kPredict,
-                         learn::FeatureNames(robot.system()),
-                         RangeCheck(controller, from, waypoints));
+                         learn::FeatureNames(robot.system()), RangeCheck(predictions));
   for (size_t i = 0; i < n; ++i) {
     const learn::Prediction& p = predictions[i];
     v1::Prediction* out = response->add_predictions();

@@ -454,21 +454,21 @@ void Controller::Features(const dynamics::State& from, const dynamics::State& wa
 int Controller::OutOfRangeInput(const dynamics::State& from,
                                 const dynamics::State& waypoint) const {
   double features[kMaxFeatures];
+  float inputs[kMaxFeatures];
   Features(from, waypoint, features);
+  return NormalizeInputs(features, inputs);
+}
+
+int Controller::NormalizeInputs(const double* features, float* inputs) const {
+  int outside = -1;
   for (int i = 0; i < input_dim_; ++i) {
     // (value - offset) * scale is the normalised input: the trained range is [-1, 1].
     const double v = (features[i] - in_offset_[i]) * in_scale_[i];
-    if (!(std::abs(v) <= 1.0 + kRangeSlack)) return i;
-  }
-  return -1;
-}
-
-void Controller::NormalizeInputs(const double* features, float* inputs) const {
-  for (int i = 0; i < input_dim_; ++i) {
-    const double v = (features[i] - in_offset_[i]) * in_scale_[i];
+    if (outside < 0 && !(std::abs(v) <= 1.0 + kRangeSlack)) outside = i;
     // NaN maps to 0 (the middle of the range) so the prediction stays in bounds.
     inputs[i] = std::isnan(v) ? 0.0f : static_cast<float>(std::clamp(v, -1.0, 1.0));
   }
+  return outside;
 }
 
 Prediction Controller::Decode(const float* out) const {
@@ -501,9 +501,11 @@ Prediction Controller::Predict(const dynamics::State& from, const dynamics::Stat
   float inputs[7];
   float outputs[3];
   Features(from, waypoint, features);
-  NormalizeInputs(features, inputs);
+  const int outside = NormalizeInputs(features, inputs);
   ForwardNormalized({inputs, static_cast<size_t>(input_dim_)}, outputs);
-  return Decode(outputs);
+  Prediction p = Decode(outputs);
+  p.out_of_range_input = outside;
+  return p;
 }
 
 bool Controller::PredictBatch(std::span<const dynamics::State> from,
@@ -516,12 +518,13 @@ bool Controller::PredictBatch(std::span<const dynamics::State> from,
     const int groups = (n + 7) / 8;
     float* a = buffers[0];
     float* next = buffers[1];
+    int outside[kBatchBlock];
     for (int j = 0; j < 8 * groups; ++j) {
       double features[7] = {0, 0, 0, 0, 0, 0, 0};
       float inputs[7] = {0, 0, 0, 0, 0, 0, 0};
       if (j < n) {
         Features(from[start + j], waypoints[start + j], features);
-        NormalizeInputs(features, inputs);
+        outside[j] = NormalizeInputs(features, inputs);
       }
       for (int k = 0; k < input_dim_; ++k) a[k * kBatchBlock + j] = inputs[k];
     }
@@ -551,6 +554,7 @@ bool Controller::PredictBatch(std::span<const dynamics::State> from,
     for (int j = 0; j < n; ++j) {
       const float o[3] = {a[j], a[kBatchBlock + j], a[2 * kBatchBlock + j]};
       out[start + j] = Decode(o);
+      out[start + j].out_of_range_input = outside[j];
     }
   }
   return true;

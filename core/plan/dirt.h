@@ -161,6 +161,8 @@ class Dirt : public ompl::base::Planner {
   // Used by the next solve() that starts a tree.
   void SetWarmStart(std::vector<Edge> edges) { warm_start_ = std::move(edges); }
   void SetEdgeValidator(EdgeValidFn fn) { edge_valid_ = std::move(fn); }
+  // The expansion function this planner owns.
+  const Expander& expander() const { return *expander_; }
   // The refinement attempts' steering (DirtParams::refine_every); null: none.
   void SetRefiner(std::unique_ptr<Refiner> refiner) { refiner_ = std::move(refiner); }
   // Refinement attempts made and accepted since clear(), and the cost they took off the

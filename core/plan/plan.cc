@@ -48,6 +48,20 @@ const char* OutcomeName(Outcome outcome) {
   return "unknown";
 }
 
+void ModelHealthStats::AddQuery(int out_of_range_input) {
+  ++queries;
+  if (out_of_range_input < 0) return;
+  ++out_of_range;
+  ++out_of_range_by_input[static_cast<std::size_t>(out_of_range_input)];
+}
+
+void ModelHealthStats::AddMiss(double miss_m) {
+  const auto* bound =
+      std::lower_bound(kModelHealthMissBucketsM.begin(), kModelHealthMissBucketsM.end(), miss_m);
+  ++miss_counts[static_cast<std::size_t>(bound - kModelHealthMissBucketsM.begin())];
+  miss_sum_m += miss_m;
+}
+
 double Trajectory::cost_s() const {
   long total = 0;
   for (int s : steps) total += s;

@@ -76,12 +76,8 @@ class Sst final : public oc::SST {
 // node cap itself.
 class DirtAdapter final : public PlannerAdapter {
  public:
-  // `expander`: the one `dirt` owns.
-  DirtAdapter(std::shared_ptr<Dirt> dirt, const Expander* expander, bool map_heuristic)
-      : PlannerAdapter(dirt),
-        dirt_(dirt.get()),
-        expander_(expander),
-        map_heuristic_(map_heuristic) {}
+  DirtAdapter(std::shared_ptr<Dirt> dirt, bool map_heuristic)
+      : PlannerAdapter(dirt), dirt_(dirt.get()), map_heuristic_(map_heuristic) {}
 
   bool map_heuristic() const override { return map_heuristic_; }
   void Attach(SpecGoal* /*goal*/, RunHooks hooks) override {
@@ -99,12 +95,13 @@ class DirtAdapter final : public PlannerAdapter {
     stats->refine_accepted = dirt_->refine_accepted();
     stats->refine_saved_s = dirt_->refine_saved_s();
     stats->refine_time_s = dirt_->refine_time_s();
-    if (const ModelHealthStats* health = expander_->health()) stats->model_health = *health;
+    if (const ModelHealthStats* health = dirt_->expander().health()) {
+      stats->model_health = *health;
+    }
   }
 
  private:
-  Dirt* const dirt_;                // owned by the base's planner()
-  const Expander* const expander_;  // owned by *dirt_
+  Dirt* const dirt_;  // owned by the base's planner()
   const bool map_heuristic_;
 };
 
@@ -294,11 +291,10 @@ OptionsFactory<DirtOptions> DirtFactory(std::string name, ExpanderFactory expand
     p.stop_at_first_solution = query.stop_at_first_solution;
     p.max_tree_nodes = query.max_tree_nodes;
     p.world_moves = world.scene != nullptr && world.scene->has_moving();
-    const Expander* expander_ptr = e->get();
     auto dirt = std::make_shared<Dirt>(si, world.robot, *std::move(e), query.seed, p);
     dirt->setName(name);
     if (p.refine_every > 0) dirt->SetRefiner(std::make_unique<Refiner>(world.robot));
-    return std::make_unique<DirtAdapter>(std::move(dirt), expander_ptr, options.map_heuristic);
+    return std::make_unique<DirtAdapter>(std::move(dirt), options.map_heuristic);
   };
 }
 

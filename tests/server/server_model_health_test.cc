@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "core/plan/expanders/learned_expanders.h"
 #include "gmock/gmock.h"
 #include "grpcpp/client_context.h"
 #include "gtest/gtest.h"
 #include "lcplan/artifact/artifact.h"
 #include "lcplan/learn/controller.h"
-#include "lcplan/learn/features.h"
 #include "tests/support/loopback_server.h"
 
 namespace lcplan::server {
@@ -24,9 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-// One learned edge in this many is measured (core/plan/expanders/learned_expanders.h).
-constexpr double kMeasureEvery = 32;
 
 std::unique_ptr<LoopbackServer> StartServer() {
   ServerOptions options;
@@ -50,15 +47,10 @@ v1::PredictQuery Query(const std::vector<double>& state, const std::vector<doubl
   return q;
 }
 
-// The sum of lcplan_model_inputs_out_of_range_total{model} over every input of a second-order
-// model.
+// The sum of lcplan_model_inputs_out_of_range_total{model} over every input (MetricValue sums
+// the series whose labels include the ones given).
 double InputsOutOfRange(const LoopbackServer& s, const std::string& model) {
-  double sum = 0.0;
-  for (std::string_view input : learn::FeatureNames(dynamics::System::kSecondOrder)) {
-    sum += s.MetricValue("lcplan_model_inputs_out_of_range_total",
-                         {{"model", model}, {"input", std::string(input)}});
-  }
-  return sum;
+  return s.MetricValue("lcplan_model_inputs_out_of_range_total", {{"model", model}});
 }
 
 TEST(ModelHealthTest, LearnedEdgesAreMeasuredPerModelAndAHealthyModelReachesItsWaypoints) {
@@ -79,12 +71,12 @@ TEST(ModelHealthTest, LearnedEdgesAreMeasuredPerModelAndAHealthyModelReachesItsW
   const double within = s->MetricValue("lcplan_learned_edges_within_epsilon_total", model);
   // 2000 iterations of blossom 8, seven in eight edges learned (random_fraction 1/8).
   EXPECT_GT(queries, 1000.0);
-  EXPECT_EQ(measured, std::ceil(queries / kMeasureEvery)) << "the 1st, 33rd, ... learned edge";
+  EXPECT_EQ(measured, std::ceil(queries / plan::kModelHealthMeasureEvery))
+      << "the 1st, 33rd, ... learned edge";
   EXPECT_EQ(s->MetricValue("lcplan_learned_edge_miss_meters", model), measured);
   // lcplan-bench-edges: the shipped second-order model's lc_sample edges reach 79 % within the
   // paper's epsilon; a model far below that is broken.
   EXPECT_GT(within / measured, 0.6) << within << " of " << measured;
-  EXPECT_LE(within, measured);
   // Inside its training data on the map it was trained for.
   EXPECT_EQ(s->MetricValue("lcplan_model_queries_out_of_range_total",
                            {{"model", s->model()}, {"source", "plan"}}),

@@ -14,13 +14,6 @@ namespace lcplan::plan {
 
 static_assert(kModelHealthInputs == learn::kMaxFeatures);
 
-void ModelHealthStats::AddMiss(double miss_m) {
-  const auto* bound =
-      std::lower_bound(kModelHealthMissBucketsM.begin(), kModelHealthMissBucketsM.end(), miss_m);
-  ++miss_counts[bound - kModelHealthMissBucketsM.begin()];
-  miss_sum_m += miss_m;
-}
-
 LcSampleExpander::LcSampleExpander(std::shared_ptr<const learn::Controller> controller)
     : controller_(std::move(controller)), eps_(dynamics::PaperEpsilon(controller_->robot())) {}
 
@@ -38,11 +31,9 @@ void LcSampleExpander::Expand(const dynamics::State& from, int count, bool /*fir
 
 void LcSampleExpander::Count(const dynamics::State& from, const dynamics::State& waypoint,
                              const learn::Prediction& p) {
-  if (const int input = controller_->OutOfRangeInput(from, waypoint); input >= 0) {
-    ++health_.out_of_range;
-    ++health_.out_of_range_by_input[input];
-  }
-  if (health_.queries++ % kModelHealthMeasureEvery != 0) return;
+  const bool measure = health_.queries % kModelHealthMeasureEvery == 0;
+  health_.AddQuery(p.out_of_range_input);
+  if (!measure) return;
   const dynamics::State reached = controller_->robot().Propagate(from, p.control, p.steps);
   ++health_.measured;
   if (dynamics::WithinEpsilon(reached, waypoint, eps_)) ++health_.within_epsilon;

@@ -54,6 +54,9 @@ struct Prediction {
   dynamics::Control control;
   // Duration in whole steps of robot().step_s(), within [min_steps(), max_steps()].
   int steps = 0;
+  // Controller::OutOfRangeInput of the query, found while normalising its inputs: the first input
+  // outside the trained range, or -1.
+  int out_of_range_input = -1;
 };
 
 // The trained network plus its metadata. Create with Load() / FromProto().
@@ -179,7 +182,8 @@ class Controller {
   absl::Status InitVelocityHistogram(std::string_view name);
   absl::Status InitReachableRegion(std::string_view name);
   Prediction Decode(const float* outputs) const;
-  void NormalizeInputs(const double* features, float* inputs) const;
+  // Returns the index of the first input outside the trained range (kRangeSlack), or -1.
+  int NormalizeInputs(const double* features, float* inputs) const;
   absl::Status InitWaypointGroups(std::string_view name);
   int GroupAxisCell(double v_mps) const;
   size_t GroupCell(double v_left_mps, double v_right_mps) const;

@@ -211,6 +211,9 @@ struct ModelHealthStats {
   std::uint64_t within_epsilon = 0;
   std::array<std::uint64_t, kModelHealthMissBucketsM.size() + 1> miss_counts{};
   double miss_sum_m = 0.0;
+  // Counts one controller query whose first input outside the training range is
+  // out_of_range_input (-1: none; learn::Prediction::out_of_range_input).
+  void AddQuery(int out_of_range_input);
   // Adds one measured edge's miss, metres.
   void AddMiss(double miss_m);
 };
