@@ -17,17 +17,16 @@ setup_server_test "$@"
 
 cd "$WORK"
 mkdir -p tls probe-tls
-openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj "/CN=lcplan probe test CA" \
-  -keyout ca.key -out tls/ca.crt 2>/dev/null
-make_cert() {  # OUT_DIR CN EXT
-  openssl req -newkey rsa:2048 -nodes -subj "/CN=$2" -keyout "$1/tls.key" -out "$1/tls.csr" 2>/dev/null
-  printf '%s\n' "$3" >"$1/tls.ext"
-  openssl x509 -req -in "$1/tls.csr" -CA tls/ca.crt -CAkey ca.key -CAcreateserial -days 2 \
-    -extfile "$1/tls.ext" -out "$1/tls.crt" 2>/dev/null
-}
-make_cert tls lcplan "subjectAltName=DNS:localhost,DNS:lcplan-headless
+make_ca ca
+make_cert lcplan ca "subjectAltName=DNS:localhost,DNS:lcplan-headless
 extendedKeyUsage=serverAuth"
-make_cert probe-tls probe "extendedKeyUsage=clientAuth"
+make_cert probe ca "extendedKeyUsage=clientAuth"
+# Laid out as the Secrets mount them (tls.crt, tls.key, ca.crt).
+cp ca.pem tls/ca.crt
+cp lcplan.pem tls/tls.crt
+cp lcplan.key tls/tls.key
+cp probe.pem probe-tls/tls.crt
+cp probe.key probe-tls/tls.key
 MODELS="$(artifact_dir models "$ROOT/models/second_order.lcm")"
 MAPS="$(artifact_dir maps "$BUILD_MAPS/Berlin_0_256.lcmap")"
 

@@ -76,3 +76,17 @@ metric() {
   awk -v re="^$2 " '$0 ~ re && !done {printf "%d\n", $NF; done = 1} END {if (!done) print 0}' \
     <<<"$text"
 }
+
+# Test certificates in the current directory: make_ca NAME writes NAME.key and NAME.pem (a
+# self-signed CA); make_cert NAME CA EXT writes NAME.key and NAME.pem signed by CA, with the
+# openssl extensions EXT (one per line).
+make_ca() {  # NAME
+  openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj "/CN=$1 test CA" \
+    -keyout "$1.key" -out "$1.pem" 2>/dev/null
+}
+make_cert() {  # NAME CA EXT
+  openssl req -newkey rsa:2048 -nodes -subj "/CN=$1" -keyout "$1.key" -out "$1.csr" 2>/dev/null
+  printf '%s\n' "$3" >"$1.ext"
+  openssl x509 -req -in "$1.csr" -CA "$2.pem" -CAkey "$2.key" -CAcreateserial -days 2 \
+    -extfile "$1.ext" -out "$1.pem" 2>/dev/null
+}

@@ -18,16 +18,6 @@ set -euo pipefail
 setup_server_test "$@"
 
 cd "$WORK"
-make_ca() {  # NAME
-  openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj "/CN=$1 test CA" \
-    -keyout "$1.key" -out "$1.pem" 2>/dev/null
-}
-make_cert() {  # NAME CA EXT
-  openssl req -newkey rsa:2048 -nodes -subj "/CN=$1" -keyout "$1.key" -out "$1.csr" 2>/dev/null
-  printf '%s\n' "$3" >"$1.ext"
-  openssl x509 -req -in "$1.csr" -CA "$2.pem" -CAkey "$2.key" -CAcreateserial -days 2 \
-    -extfile "$1.ext" -out "$1.pem" 2>/dev/null
-}
 make_ca ca
 make_ca rogue
 make_cert server ca "subjectAltName=IP:127.0.0.1,DNS:localhost
